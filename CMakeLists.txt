@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(graspsim VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the tick budget is measured on optimised code.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GRASPSIM_WERROR "Treat warnings as errors (CI sets this)" OFF)
+set(GRASPSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+# Determinism (STYLE.md practice 7): no FMA contraction, no fast-math, no -march=native.
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic)
+if(GRASPSIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(GRASPSIM_SANITIZE)
+  add_compile_options(-fsanitize=${GRASPSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GRASPSIM_SANITIZE})
+endif()
+
+find_package(glm CONFIG REQUIRED)
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# Every module includes its headers as "<folder>/<file>.hpp" from the repository root.
+set(GRASPSIM_INCLUDE_ROOT ${PROJECT_SOURCE_DIR})
+# Data files (hand synergies, DH tables) are found relative to this at run time.
+set(GRASPSIM_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+
+# Layers, lowest first (DESIGN.md): each folder links only the ones above it here.
+add_subdirectory(sim)
+add_subdirectory(contact)
+add_subdirectory(avatar)
+add_subdirectory(haptics)
+add_subdirectory(scenes)
+
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+  if(BUILD_TESTING)
+    find_package(GTest CONFIG REQUIRED)
+    add_subdirectory(tests)
+  endif()
+  option(GRASPSIM_BENCHMARKS "Build the Google Benchmark programs" ON)
+  if(GRASPSIM_BENCHMARKS)
+    find_package(benchmark CONFIG REQUIRED)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Sets everything up (scripts/setup.sh), then runs the main job: the hand demo, tracking a pinch.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$here/scripts/setup.sh" "$here/build" >/dev/null
+exec "$here/build/scenes/graspsim" hand track --side right --synergies 2 \
+  --thumb 0.005,0.100,0.030 --index -0.005,0.120,0.040 --ticks 500 "$@"

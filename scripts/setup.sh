@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian packages graspsim needs, only those missing, then configures and builds.
+# Idempotent: a second run installs nothing and rebuilds incrementally.
+#   scripts/setup.sh [BUILD_DIR] [extra cmake args...]
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-"$here/build"}
+[ $# -gt 0 ] && shift
+
+packages=(
+  g++ cmake ninja-build pkg-config
+  libglm-dev libeigen3-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcgal-dev libgmp-dev libmpfr-dev
+  libembree-dev
+  libusb-1.0-0-dev libhidapi-dev umockdev libumockdev-dev
+  libosmesa6-dev
+  gnuplot-nox
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$here" -B "$build" -G Ninja "$@"
+cmake --build "$build" -j "$(nproc)"
