@@ -1,4 +1,12 @@
-# graspsim::avatar (see ../../shared/DESIGN.md for what it owns and may link).
-add_library(graspsim_avatar INTERFACE)
+# graspsim::avatar: skeleton, synergies, controller (see ../../shared/DESIGN.md). Depends on
+# Eigen only; it knows nothing of sim, contact or haptics.
+add_library(graspsim_avatar STATIC
+  hand_types.cpp
+  bone_lengths.cpp
+  skeleton.cpp
+  synergies.cpp
+  hand_model.cpp
+  controller.cpp)
 add_library(graspsim::avatar ALIAS graspsim_avatar)
-target_include_directories(graspsim_avatar INTERFACE ${GRASPSIM_INCLUDE_ROOT})
+target_include_directories(graspsim_avatar PUBLIC ${GRASPSIM_INCLUDE_ROOT})
+target_link_libraries(graspsim_avatar PUBLIC Eigen3::Eigen)

@@ -1,0 +1,47 @@
+#include "avatar/bone_lengths.hpp"
+
+namespace graspsim::avatar {
+namespace {
+
+// Seed paper, Table 1 (mp/dp, pp/dp, mc/dp), right then left.
+constexpr std::array<BoneRatios, kFingerCount> kRight = {{
+    {2.09, 1.37, 0.0},   // thumb (no mp)
+    {4.17, 2.45, 1.41},  // index
+    {3.71, 2.54, 1.60},  // middle
+    {3.25, 2.33, 1.50},  // ring
+    {3.32, 2.04, 1.15},  // pinky
+}};
+constexpr std::array<BoneRatios, kFingerCount> kLeft = {{
+    {2.08, 1.36, 0.0},
+    {4.10, 2.44, 1.41},
+    {3.71, 2.54, 1.59},
+    {3.22, 2.31, 1.49},
+    {3.32, 2.04, 1.16},
+}};
+
+// Buchholz, Armstrong & Goldstein (1992): distal phalanx / hand length.
+constexpr double kBuchholzDistalIndex = 0.097;
+constexpr std::array<double, kFingerCount> kBuchholzDistal = {0.0, 0.097, 0.108, 0.107, 0.093};
+
+constexpr double kDistalThumbM = 0.022;  // dp_T, paper section 4
+constexpr double kDistalIndexM = 0.019;  // dp_I, paper section 4
+
+}  // namespace
+
+BoneRatios table1_ratios(Side side, Finger finger) {
+  const auto& table = side == Side::kRight ? kRight : kLeft;
+  return table[static_cast<std::size_t>(finger_index(finger))];
+}
+
+double distal_phalanx_m(Finger finger) {
+  if (finger == Finger::kThumb) return kDistalThumbM;
+  return kDistalIndexM * kBuchholzDistal[static_cast<std::size_t>(finger_index(finger))] / kBuchholzDistalIndex;
+}
+
+BoneLengths bone_lengths(Side side, Finger finger) {
+  const BoneRatios r = table1_ratios(side, finger);
+  const double dp = distal_phalanx_m(finger);
+  return {r.mc_over_dp * dp, r.pp_over_dp * dp, r.mp_over_dp * dp, dp};
+}
+
+}  // namespace graspsim::avatar

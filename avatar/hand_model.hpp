@@ -1,0 +1,56 @@
+#pragma once
+// The constant hand model: skeleton, synergy subspace and joint ranges, built once (at load time)
+// and read by every controller tick.
+#include <string>
+
+#include "avatar/skeleton.hpp"
+#include "avatar/synergies.hpp"
+
+namespace graspsim::avatar {
+
+/// Gains of the synergy controller (seed paper section 3), SI units. See controller.hpp.
+struct ControllerGains {
+  /// k_vc, virtual spring stiffness (N/m). The paper's k_vc = 0.05 with positions in mm and
+  /// forces in N is 0.05 N/mm = 50 N/m.
+  double spring_n_per_m = 50.0;
+  /// k_sigma, synergy gain (rad of z per N m of sigma). The paper's 0.004 rad/(N mm) is
+  /// 4 rad/(N m); this default is larger because the step is damped (controller.hpp): the
+  /// loop gain per tick is at most k_sigma k_vc mu = 1000 * 50 * 1e-6 = 0.05, so a reachable
+  /// target is approached like exp(-t / 20 ms), 0.5 mm from 5 cm away in about 90 ticks.
+  double synergy_gain_rad_per_nm = 1000.0;
+  /// mu, damping of the step (m^2/rad^2): below it the step is the paper's k_sigma * sigma.
+  double damping_m2_per_rad2 = 1.0e-6;
+  /// k_w, wrist gain of eq. 5 (m of wrist motion per N per tick); 0 keeps the palm still.
+  double wrist_gain_m_per_n = 0.0;
+  /// Spring stretch above which the force saturates (m), so far targets pull at a bounded rate.
+  double max_stretch_m = 0.05;
+};
+
+/// Everything constant about one hand.
+struct HandModel {
+  Side side = Side::kRight;
+  Skeleton skeleton;
+  int synergy_count = 2;                           ///< n_z, 1..15
+  JointVector mean_rad = JointVector::Zero();      ///< q_m, skeleton convention
+  SynergyMatrix synergies;                         ///< S, first n_z columns, skeleton convention
+  JointLimits limits;                              ///< reconciled Table 2 ranges
+  JointMapping mapping;                            ///< data -> skeleton conventions
+  ControllerGains gains;
+};
+
+/// Builds the model of one side with n_z synergies from loaded data. Throws
+/// std::invalid_argument when n_z is outside 1..15.
+HandModel build_hand_model(Side side, int synergy_count, const SynergyData& data);
+
+/// q_m + S z (rad), unclamped. z must have n_z entries.
+JointVector synergy_posture(const HandModel& model, const SynergyVector& z);
+
+/// Clamps q into the model's ranges; returns the number of joints it moved.
+int clamp_to_limits(const HandModel& model, JointVector& q);
+
+/// Fingertip of one finger in the palm frame (m).
+inline Vec3 fingertip(const HandModel& model, Finger f, const JointVector& q) {
+  return fingertip(model.skeleton, f, finger_joints(q, f));
+}
+
+}  // namespace graspsim::avatar

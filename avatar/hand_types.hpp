@@ -1,0 +1,56 @@
+#pragma once
+// Shared vocabulary of the hand avatar: sides, fingers, joint indexing and the fixed-size Eigen
+// types every per-tick routine uses (no heap: the largest synergy space, 15, is a compile-time
+// bound).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstddef>
+#include <string_view>
+
+namespace graspsim::avatar {
+
+/// Which hand. The left hand is the right one mirrored through the palm frame's y-z plane.
+enum class Side { kRight, kLeft };
+
+/// Fingers in the paper's order (eq. 1): q = [q_T q_I q_M q_R q_P].
+enum class Finger : int { kThumb = 0, kIndex = 1, kMiddle = 2, kRing = 3, kPinky = 4 };
+
+inline constexpr int kFingerCount = 5;
+inline constexpr int kJointsPerFinger = 4;
+inline constexpr int kJointCount = kFingerCount * kJointsPerFinger;  // 20
+/// Columns of the Santello matrix; n_z ranges over 1..kMaxSynergies.
+inline constexpr int kMaxSynergies = 15;
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Transform = Eigen::Isometry3d;
+/// Joint angles (rad) in the paper's order; per finger: [abduction-type, flexion, flexion, flexion]
+/// (thumb: TM abduction, TM flexion, MCP, IP).
+using JointVector = Eigen::Matrix<double, kJointCount, 1>;
+/// One finger's four joint angles (rad).
+using FingerJoints = Eigen::Matrix<double, kJointsPerFinger, 1>;
+/// Fingertip Jacobian d x_tip / d q_f (m/rad), palm frame.
+using FingerJacobian = Eigen::Matrix<double, 3, kJointsPerFinger>;
+/// Synergy coordinates z (n_z <= 15), stored inline.
+using SynergyVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSynergies, 1>;
+/// The synergy matrix S (20 x n_z), stored inline.
+using SynergyMatrix = Eigen::Matrix<double, kJointCount, Eigen::Dynamic, 0, kJointCount, kMaxSynergies>;
+/// Square n_z x n_z work matrix, stored inline.
+using SynergySquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSynergies, kMaxSynergies>;
+
+inline constexpr int finger_index(Finger f) { return static_cast<int>(f); }
+inline constexpr int joint_index(Finger f, int k) { return finger_index(f) * kJointsPerFinger + k; }
+
+inline constexpr std::array<Finger, kFingerCount> kAllFingers = {Finger::kThumb, Finger::kIndex, Finger::kMiddle,
+                                                                 Finger::kRing, Finger::kPinky};
+
+/// Lower-case finger name as used in files and JSON ("thumb", "index", "middle", "ring", "pinky").
+std::string_view finger_name(Finger f);
+/// Joint name in paper order, e.g. "thumb_tm_abd", "index_mcp_flex".
+std::string_view joint_name(int joint);
+/// "right" or "left".
+std::string_view side_name(Side s);
+
+}  // namespace graspsim::avatar

@@ -1,0 +1,162 @@
+// Skeleton and forward kinematics (seed paper section 2, Table 1; DH after Denavit & Hartenberg
+// 1964, Jacobian by the cross-product rule of Sciavicco & Siciliano 2000).
+//
+// Layout, in the palm frame (see skeleton.hpp), every chain after Rz(+90 deg):
+// - Index: the paper's rows (Table 1): fixed row (a = mc_I, theta = 22 deg), then
+//   (0, -90 deg, 0, q4), (pp_I, 0, 0, q5), (mp_I, 0, 0, q6), (dp_I, 0, 0, q7).
+//   The paper writes -22 deg about a carpus z that points out of the palm; our z points out of
+//   the back (the data's convention, in which positive flexion closes the hand), so the same
+//   physical rotation, toward the thumb, is +22 deg.
+// - Middle, ring, pinky: the index's rows with their own lengths; the fixed row's angle points
+//   the metacarpal at the paradigmatic hand's MCP base position (x, y) = (-8, 73), (8, 73),
+//   (24, 73) mm: theta = atan2(-x, y) = +6.26, -6.26, -18.21 deg.
+// - Thumb: the paper's rows (Table 1): fixed row (a_o, 0, d_1, 51 deg; sign as for the index),
+//   then (0, 90 deg, 0, q0), (mc_T, 90 deg, 0, q1), (pp_T, 0, 0, q2), (dp_T, 0, 0, q3). The paper
+//   does not give a_o and d_1: a_o = 58.26 mm is the distance of the paradigmatic thumb base
+//   (-37, 45, 0) mm from the carpus, d_1 = 0 (that base lies in the palm plane).
+#include "avatar/skeleton.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace graspsim::avatar {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Fixed-row angles of the long fingers (rad), from the paradigmatic MCP base positions.
+double base_angle_from_position(double x_mm, double y_mm) { return std::atan2(-x_mm, y_mm); }
+
+Transform dh_transform(const DhRow& row, double q) {
+  const double theta = q + row.theta_offset_rad;
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double ca = std::cos(row.alpha_rad), sa = std::sin(row.alpha_rad);
+  Transform t = Transform::Identity();
+  t.linear() << ct, -st * ca, st * sa,  //
+      st, ct * ca, -ct * sa,            //
+      0.0, sa, ca;
+  t.translation() << row.a_m * ct, row.a_m * st, row.d_m;
+  return t;
+}
+
+Transform rot_z(double angle) {
+  Transform t = Transform::Identity();
+  t.linear() = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+// Reflection x -> -x of the left hand, applied to a frame: M H M keeps it a rotation.
+Transform mirror(const Transform& h) {
+  Transform m = h;
+  m.linear().row(0) *= -1.0;
+  m.linear().col(0) *= -1.0;
+  m.translation().x() *= -1.0;
+  return m;
+}
+
+// Frame in which every chain starts: the DH x axis along the palm's +y.
+const Transform& chain_root() {
+  static const Transform root = rot_z(90.0 * kDeg);
+  return root;
+}
+
+FingerChain long_finger(const BoneLengths& b, double base_angle_rad) {
+  FingerChain c;
+  c.fixed = {b.mc_m, 0.0, 0.0, base_angle_rad};
+  c.rows = {{{0.0, -90.0 * kDeg, 0.0, 0.0}, {b.pp_m, 0.0, 0.0, 0.0}, {b.mp_m, 0.0, 0.0, 0.0}, {b.dp_m, 0.0, 0.0, 0.0}}};
+  return c;
+}
+
+FingerChain thumb(const BoneLengths& b) {
+  FingerChain c;
+  const double a_o_m = std::hypot(0.037, 0.045);
+  c.fixed = {a_o_m, 0.0, 0.0, 51.0 * kDeg};
+  c.rows = {{{0.0, 90.0 * kDeg, 0.0, 0.0}, {b.mc_m, 90.0 * kDeg, 0.0, 0.0}, {b.pp_m, 0.0, 0.0, 0.0}, {b.dp_m, 0.0, 0.0, 0.0}}};
+  return c;
+}
+
+// Frames in the right-hand layout (before mirroring).
+FingerFrames unmirrored_frames(const FingerChain& c, const FingerJoints& q) {
+  FingerFrames f;
+  f.frames[0] = chain_root() * dh_transform(c.fixed, 0.0);
+  for (int k = 0; k < kJointsPerFinger; ++k) f.frames[k + 1] = f.frames[k] * dh_transform(c.rows[k], q[k]);
+  return f;
+}
+
+}  // namespace
+
+Skeleton build_skeleton(Side side) {
+  Skeleton s;
+  s.side = side;
+  for (Finger f : kAllFingers) s.bones[finger_index(f)] = bone_lengths(side, f);
+  s.chains[0] = thumb(s.bones[0]);
+  s.chains[1] = long_finger(s.bones[1], 22.0 * kDeg);
+  s.chains[2] = long_finger(s.bones[2], base_angle_from_position(-8.0, 73.0));
+  s.chains[3] = long_finger(s.bones[3], base_angle_from_position(8.0, 73.0));
+  s.chains[4] = long_finger(s.bones[4], base_angle_from_position(24.0, 73.0));
+  return s;
+}
+
+FingerFrames finger_frames(const Skeleton& skeleton, Finger finger, const FingerJoints& q) {
+  FingerFrames f = unmirrored_frames(skeleton.chains[finger_index(finger)], q);
+  if (skeleton.side == Side::kLeft)
+    for (auto& h : f.frames) h = mirror(h);
+  return f;
+}
+
+Vec3 fingertip(const Skeleton& skeleton, Finger finger, const FingerJoints& q) {
+  return finger_frames(skeleton, finger, q).frames[kJointsPerFinger].translation();
+}
+
+FingerJacobian fingertip_jacobian(const Skeleton& skeleton, Finger finger, const FingerJoints& q, Vec3* tip_out) {
+  // Revolute joint k turns about z of frames[k] through its origin: column = z_k x (tip - o_k).
+  const FingerFrames f = unmirrored_frames(skeleton.chains[finger_index(finger)], q);
+  Vec3 tip = f.frames[kJointsPerFinger].translation();
+  FingerJacobian j;
+  for (int k = 0; k < kJointsPerFinger; ++k)
+    j.col(k) = f.frames[k].linear().col(2).cross(tip - f.frames[k].translation());
+  // Left hand: tip_left(q) = M tip_right(q), so J_left = M J_right.
+  if (skeleton.side == Side::kLeft) {
+    j.row(0) *= -1.0;
+    tip.x() = -tip.x();
+  }
+  if (tip_out != nullptr) *tip_out = tip;
+  return j;
+}
+
+std::array<Vec3, 3> joint_positions(const Skeleton& skeleton, Finger finger, const FingerJoints& q) {
+  const FingerFrames f = finger_frames(skeleton, finger, q);
+  // Frames 0 and 1 share the 2-DoF joint's centre (a = 0 in the first joint row).
+  return {f.frames[0].translation(), f.frames[2].translation(), f.frames[3].translation()};
+}
+
+void bone_transforms(const Skeleton& skeleton, const JointVector& q, BoneTransforms& out) {
+  for (Finger finger : kAllFingers) {
+    const int fi = finger_index(finger);
+    const FingerChain& c = skeleton.chains[fi];
+    const FingerJoints qf = finger_joints(q, finger);
+    const FingerFrames f = unmirrored_frames(c, qf);
+    // A bone frame: the proximal joint's frame turned by that joint, before the bone's length.
+    auto bone_at_row = [&](int row) {  // row 0 = the fixed row, 1..4 = joint rows
+      if (row == 0) return Transform(chain_root() * rot_z(c.fixed.theta_offset_rad));
+      return Transform(f.frames[row - 1] * rot_z(qf[row - 1] + c.rows[row - 1].theta_offset_rad));
+    };
+    Transform* slot = &out[static_cast<std::size_t>(fi * kBonesPerFinger)];
+    if (finger == Finger::kThumb) {
+      // The thumb's metacarpal moves with the TM joint (row 2); the fixed row is carpal offset.
+      slot[0] = bone_at_row(2);
+      slot[1] = bone_at_row(3);
+      slot[3] = bone_at_row(4);
+      slot[2] = slot[3];
+    } else {
+      slot[0] = bone_at_row(0);
+      slot[1] = bone_at_row(2);
+      slot[2] = bone_at_row(3);
+      slot[3] = bone_at_row(4);
+    }
+    if (skeleton.side == Side::kLeft)
+      for (int b = 0; b < kBonesPerFinger; ++b) slot[b] = mirror(slot[b]);
+  }
+}
+
+}  // namespace graspsim::avatar

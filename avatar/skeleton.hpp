@@ -1,0 +1,81 @@
+#pragma once
+// The hand skeleton of the seed paper (section 2, Figure 1, Table 1): five Denavit-Hartenberg
+// chains fixed to the palm frame at the carpus, 20 joint variables.
+//
+// Palm frame (right hand): origin at the carpus, +y toward the fingers, +z out of the back of the
+// hand (the palm faces -z), +x toward the little finger (the thumb is on -x). This is the frame
+// of the SynGrasp paradigmatic hand (data/hand/paradigmatic_hand_dh.csv), whose finger bases are
+// Rz(+90 deg) then a translation; every chain here starts with that Rz(+90 deg), so each DH x
+// axis points along the fingers at q = 0 and positive flexion closes the hand toward -z.
+// The left hand is the right one (with the left ratios) mirrored through the y-z plane: every
+// position is reflected x -> -x and every frame conjugated by that reflection, which keeps
+// the frames right-handed and leaves joint angles and their signs unchanged.
+#include <array>
+
+#include "avatar/bone_lengths.hpp"
+#include "avatar/hand_types.hpp"
+
+namespace graspsim::avatar {
+
+/// One standard Denavit-Hartenberg row: Rz(theta) Tz(d) Tx(a) Rx(alpha), theta = q + offset.
+struct DhRow {
+  double a_m = 0.0;
+  double alpha_rad = 0.0;
+  double d_m = 0.0;
+  double theta_offset_rad = 0.0;
+};
+
+/// One finger: a fixed row 0 (the metacarpal of the long fingers; the carpal offset a_o, d_1 of
+/// the thumb) and four joint rows. Joint k of the finger is the theta of rows[k].
+struct FingerChain {
+  DhRow fixed;
+  std::array<DhRow, kJointsPerFinger> rows;
+};
+
+/// Bones per finger slot: mc, pp, mp, dp. The thumb has no mp (slot 2).
+enum class Bone : int { kMc = 0, kPp = 1, kMp = 2, kDp = 3 };
+inline constexpr int kBonesPerFinger = 4;
+inline constexpr bool bone_exists(Finger f, Bone b) { return !(f == Finger::kThumb && b == Bone::kMp); }
+
+/// The constant skeleton of one hand.
+struct Skeleton {
+  Side side = Side::kRight;
+  std::array<FingerChain, kFingerCount> chains;
+  std::array<BoneLengths, kFingerCount> bones;
+};
+
+/// Builds the skeleton of one side (documented in skeleton.cpp: rows, base angles, sources).
+Skeleton build_skeleton(Side side);
+
+/// Frames of one finger in the palm frame: frames[0] after the fixed row (the first joint's
+/// frame), frames[k] after joint row k (frames[4] sits at the fingertip).
+struct FingerFrames {
+  std::array<Transform, kJointsPerFinger + 1> frames;
+};
+
+/// Forward kinematics of one finger for its four joint angles (rad), palm frame.
+FingerFrames finger_frames(const Skeleton& skeleton, Finger finger, const FingerJoints& q);
+
+/// Fingertip position (m, palm frame).
+Vec3 fingertip(const Skeleton& skeleton, Finger finger, const FingerJoints& q);
+
+/// Analytic fingertip Jacobian d tip / d q_f (3 x 4, m/rad, palm frame), optionally returning
+/// the tip position too.
+FingerJacobian fingertip_jacobian(const Skeleton& skeleton, Finger finger, const FingerJoints& q,
+                                  Vec3* tip_out = nullptr);
+
+/// Joint centres of one finger (m, palm frame): thumb TM, MCP, IP; long fingers MCP, PIP, DIP.
+std::array<Vec3, 3> joint_positions(const Skeleton& skeleton, Finger finger, const FingerJoints& q);
+
+/// Global bone transforms H_j(q) (paper eq. 2), 4 slots per finger (Bone order; the thumb's mp
+/// slot repeats its dp frame and is never skinned). Each bone frame has its origin at the
+/// bone's proximal joint and its x axis along the bone.
+using BoneTransforms = std::array<Transform, kFingerCount * kBonesPerFinger>;
+void bone_transforms(const Skeleton& skeleton, const JointVector& q, BoneTransforms& out);
+
+/// The joint angles of one finger taken out of the full vector.
+inline FingerJoints finger_joints(const JointVector& q, Finger f) {
+  return q.segment<kJointsPerFinger>(finger_index(f) * kJointsPerFinger);
+}
+
+}  // namespace graspsim::avatar
