@@ -133,6 +133,8 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
     gram.noalias() += js.transpose() * js;
   }
 
+  // the posture spring: a weak pull toward the mean that acts where the fingertips leave z free
+  sigma.noalias() -= g.posture_stiffness_nm_per_rad * state.z;
   // dz = k_sigma (I + G/mu)^-1 sigma = k_sigma mu (G + mu I)^-1 sigma, within the ranges
   const SynergyVector z_before = state.z;
   const JointVector q_before = state.q;

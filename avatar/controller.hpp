@@ -1,7 +1,8 @@
 #pragma once
 // The synergy controller of the seed paper (section 3, eq. 4-5), one 1 kHz tick per call:
 //   F_f   = k_vc (x_f - x_hat_f)                virtual spring on each haptic fingertip
-//   sigma = S_bar^T J^T F                        synergy-space generalised force
+//   sigma = S_bar^T J^T F - kappa z              synergy-space generalised force (kappa: a
+//                                                weak posture spring, see ControllerGains)
 //   dz    = k_sigma (I + S_bar^T J^T J S_bar / mu)^-1 sigma
 //   z    <- z + dz, restricted to the joint ranges (no wind-up), q = q_m + S z
 //   P_w  <- P_w + k_w F_w                        wrist translation, F_w the mean spring force

@@ -69,7 +69,8 @@ std::array<Vec3, 3> joint_positions(const Skeleton& skeleton, Finger finger, con
 
 /// Global bone transforms H_j(q) (paper eq. 2), 4 slots per finger (Bone order; the thumb's mp
 /// slot repeats its dp frame and is never skinned). Each bone frame has its origin at the
-/// bone's proximal joint and its x axis along the bone.
+/// bone's proximal joint and its x axis along the bone (right hand; the left hand's frames are
+/// those conjugated by the reflection, so their x axes point back along the bone).
 using BoneTransforms = std::array<Transform, kFingerCount * kBonesPerFinger>;
 void bone_transforms(const Skeleton& skeleton, const JointVector& q, BoneTransforms& out);
 

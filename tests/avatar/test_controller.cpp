@@ -1,0 +1,225 @@
+// Controller acceptance (issue 2): reachable targets tracked to 0.5 mm within 200 ticks without
+// overshoot, unreachable targets kept finite and within the ranges, no wind-up, no allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "tests/avatar/test_support.hpp"
+#include "tests/support/alloc_counter.hpp"
+
+namespace graspsim::avatar {
+namespace {
+
+constexpr double kTolM = 0.5e-3;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double max_error(const HandModel& m, const HandState& s, const FingerTargets& t) {
+  double e = 0.0;
+  for (Finger f : kAllFingers)
+    if (t.active[static_cast<std::size_t>(finger_index(f))])
+      e = std::max(e, (world_fingertip(m, s, f) - t.position_m[static_cast<std::size_t>(finger_index(f))]).norm());
+  return e;
+}
+
+double worst_range_violation(const HandModel& m, const JointVector& q) {
+  double v = 0.0;
+  for (int j = 0; j < kJointCount; ++j)
+    v = std::max({v, m.limits.lower_rad[j] - q[j], q[j] - m.limits.upper_rad[j]});
+  return v;
+}
+
+// A reachable target: the tips of q_m + S z*, every moving joint at least 5 deg inside its
+// range (targets on a range's edge are the evaluate command's business, see the report).
+bool reachable_posture(const HandModel& m, std::mt19937_64& rng, JointVector& q) {
+  std::uniform_real_distribution<double> u(-0.7, 0.7);
+  SynergyVector z(m.synergy_count);
+  for (int i = 0; i < m.synergy_count; ++i) z[i] = u(rng);
+  q = synergy_posture(m, z);
+  for (int j = 0; j < kJointCount; ++j) {
+    if (m.synergies.row(j).norm() == 0.0) continue;
+    if (q[j] < m.limits.lower_rad[j] + 5 * kDeg || q[j] > m.limits.upper_rad[j] - 5 * kDeg) return false;
+  }
+  return true;
+}
+
+bool reachable_target(const HandModel& m, std::mt19937_64& rng, FingerTargets& out) {
+  JointVector q;
+  if (!reachable_posture(m, rng, q)) return false;
+  out = FingerTargets::pinch(fingertip(m, Finger::kThumb, q), fingertip(m, Finger::kIndex, q));
+  return true;
+}
+
+struct Track {
+  int converged_tick = -1;  // first tick after which the error stays under 0.5 mm
+  double overshoot_m = 0.0;  // furthest any tip went past its target along its approach
+  double start_error_m = 0.0;
+};
+
+Track track(const HandModel& m, const FingerTargets& t, HandState& s, int ticks) {
+  Track r;
+  r.start_error_m = max_error(m, s, t);
+  std::array<Vec3, kFingerCount> approach{};
+  for (Finger f : kAllFingers) {
+    const auto i = static_cast<std::size_t>(finger_index(f));
+    approach[i] = (t.position_m[i] - world_fingertip(m, s, f)).normalized();
+  }
+  for (int k = 1; k <= ticks; ++k) {
+    EXPECT_EQ(update(m, t, s).status, UpdateStatus::kOk);
+    for (Finger f : kAllFingers) {
+      const auto i = static_cast<std::size_t>(finger_index(f));
+      if (t.active[i]) r.overshoot_m = std::max(r.overshoot_m, (world_fingertip(m, s, f) - t.position_m[i]).dot(approach[i]));
+    }
+    if (max_error(m, s, t) < kTolM) {
+      if (r.converged_tick < 0) r.converged_tick = k;
+    } else {
+      r.converged_tick = -1;
+    }
+  }
+  return r;
+}
+
+class AvatarReachable : public ::testing::TestWithParam<int> {};
+
+TEST_P(AvatarReachable, TrackedUnderHalfMillimetreWithin200TicksWithoutOvershoot) {
+  const int n_z = GetParam();
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    const HandModel m = test::model(side, n_z);
+    std::mt19937_64 rng(1000 + static_cast<unsigned>(n_z));
+    int tried = 0, worst_tick = 0;
+    double worst_overshoot = 0.0, mean_start = 0.0;
+    while (tried < 40) {
+      FingerTargets t;
+      if (!reachable_target(m, rng, t)) continue;
+      ++tried;
+      HandState s = mean_state(m);
+      const Track r = track(m, t, s, 300);
+      ASSERT_GT(r.converged_tick, 0) << "n_z " << n_z << " target " << tried << " never converged";
+      EXPECT_LE(r.converged_tick, 200) << "n_z " << n_z << " target " << tried;
+      EXPECT_LE(r.overshoot_m, kTolM) << "n_z " << n_z << " target " << tried;
+      worst_tick = std::max(worst_tick, r.converged_tick);
+      worst_overshoot = std::max(worst_overshoot, r.overshoot_m);
+      mean_start += r.start_error_m / 40.0;
+    }
+    std::printf("%s n_z=%d: 40 targets, mean start error %.1f mm, worst converged tick %d, worst overshoot %.3f mm\n",
+                std::string(side_name(side)).c_str(), n_z, mean_start * 1e3, worst_tick, worst_overshoot * 1e3);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Synergies, AvatarReachable, ::testing::Values(2, 3, 6));
+
+TEST(AvatarController, UnreachableTargetsStayFiniteInRangeAndRecover) {
+  // Recovery is asserted for the n_z of the reachable acceptance (2, 3, 6); with 15 synergies
+  // the hand stays finite and in range, but can settle on a range short of a returned target.
+  for (int n_z : {2, 3, 6, 15}) {
+    const HandModel m = test::model(Side::kRight, n_z);
+    std::mt19937_64 rng(77);
+    FingerTargets reach;
+    while (!reachable_target(m, rng, reach)) {
+    }
+    HandState s = mean_state(m);
+    FingerTargets far = reach;
+    far.position_m[0] += Vec3(0.3, -0.3, -0.3);   // ~0.52 m away
+    far.position_m[1] += Vec3(-0.3, 0.3, 0.3);
+    double worst = 0.0;
+    int ranges_met = 0;
+    for (int k = 0; k < 1000; ++k) {
+      const UpdateResult r = update(m, far, s);
+      ASSERT_EQ(r.status, UpdateStatus::kOk);
+      ranges_met = std::max(ranges_met, r.ranges_met);
+      ASSERT_TRUE(s.q.allFinite() && s.z.allFinite());
+      worst = std::max(worst, worst_range_violation(m, s.q));
+    }
+    EXPECT_LE(worst, 0.0) << "n_z " << n_z;
+    EXPECT_GT(ranges_met, 0) << "the far pull must have driven the hand into its ranges";
+    // no wind-up: z still describes exactly the posture shown
+    EXPECT_LT((synergy_posture(m, s.z) - s.q).cwiseAbs().maxCoeff(), 1e-12);
+    const Track back = track(m, reach, s, 400);
+    std::printf("n_z=%d unreachable: max range violation %.3g rad; back in reach: converged at tick %d\n", n_z, worst,
+                back.converged_tick);
+    if (n_z == 15) continue;
+    EXPECT_GT(back.converged_tick, 0) << "n_z " << n_z << " final error " << max_error(m, s, reach);
+    EXPECT_LE(back.converged_tick, 200) << "n_z " << n_z;
+  }
+}
+
+TEST(AvatarController, AnySubsetOfFingersCanBeHaptic) {
+  const HandModel m = test::model(Side::kRight, 6);
+  std::mt19937_64 rng(5);
+  JointVector q;
+  while (!reachable_posture(m, rng, q)) {
+  }
+  FingerTargets t;
+  for (Finger f : {Finger::kIndex, Finger::kMiddle}) {  // two fingers, no thumb
+    t.active[static_cast<std::size_t>(finger_index(f))] = true;
+    t.position_m[static_cast<std::size_t>(finger_index(f))] = fingertip(m, f, q);
+  }
+  HandState s = mean_state(m);
+  const Track r = track(m, t, s, 300);
+  EXPECT_GT(r.converged_tick, 0) << max_error(m, s, t) << " " << worst_range_violation(m, q);
+  EXPECT_LE(r.converged_tick, 200);
+  FingerTargets one;
+  one.active[finger_index(Finger::kRing)] = true;
+  one.position_m[finger_index(Finger::kRing)] = fingertip(m, Finger::kRing, q);
+  HandState s1 = mean_state(m);
+  EXPECT_GT(track(m, one, s1, 300).converged_tick, 0);
+}
+
+TEST(AvatarController, WristFollowsTheMeanSpringForce) {
+  HandModel m = test::model(Side::kRight, 2);
+  m.gains.wrist_gain_m_per_n = 2e-4;
+  HandState s = mean_state(m, Vec3(0.1, 0.2, 0.3));
+  const Vec3 offset(0.004, -0.002, 0.001);  // both targets displaced alike
+  const FingerTargets t = FingerTargets::pinch(world_fingertip(m, s, Finger::kThumb) + offset,
+                                               world_fingertip(m, s, Finger::kIndex) + offset);
+  update(m, t, s);
+  // eq. 5: P_w += k_w * mean(k_vc * stretch) = k_w k_vc offset
+  EXPECT_LT((s.wrist_m - (Vec3(0.1, 0.2, 0.3) + 2e-4 * 50.0 * offset)).norm(), 1e-15);
+  const Track r = track(m, t, s, 1000);
+  EXPECT_GT(r.converged_tick, 0) << max_error(m, s, t);
+  EXPECT_LE(r.overshoot_m, kTolM);
+}
+
+TEST(AvatarController, BadTargetsLeaveTheStateUntouched) {
+  const HandModel m = test::model(Side::kRight, 3);
+  HandState s = mean_state(m);
+  const HandState before = s;
+  FingerTargets t = FingerTargets::pinch(Vec3(0, 0.1, -0.05), Vec3(std::nan(""), 0.1, 0));
+  EXPECT_EQ(update(m, t, s).status, UpdateStatus::kInvalidTarget);
+  t.position_m[1] = Vec3(INFINITY, 0, 0);
+  EXPECT_EQ(update(m, t, s).status, UpdateStatus::kInvalidTarget);
+  EXPECT_EQ(update(m, FingerTargets{}, s).status, UpdateStatus::kNoActiveFinger);
+  EXPECT_EQ(s.q, before.q);
+  EXPECT_EQ(s.z, before.z);
+  EXPECT_EQ(s.wrist_m, before.wrist_m);
+}
+
+TEST(AvatarController, UpdateAllocatesNothing) {
+  for (int n_z : {1, 2, 15}) {
+    const HandModel m = test::model(Side::kLeft, n_z);
+    HandState s = mean_state(m);
+    FingerTargets t = FingerTargets::pinch(Vec3(0.3, 0.3, -0.3), Vec3(-0.3, 0.3, 0.3));  // far: ranges engage
+    t.active[finger_index(Finger::kPinky)] = true;
+    t.position_m[finger_index(Finger::kPinky)] = Vec3(0.02, 0.1, -0.02);
+    update(m, t, s);
+    const graspsim::test::AllocationScope scope;
+    for (int k = 0; k < 200; ++k) update(m, t, s);
+    EXPECT_EQ(scope.count(), 0u) << "n_z " << n_z;
+  }
+}
+
+TEST(AvatarController, IsDeterministic) {
+  const HandModel m = test::model(Side::kRight, 6);
+  const FingerTargets t = FingerTargets::pinch(Vec3(-0.03, 0.07, -0.06), Vec3(-0.04, 0.1, -0.05));
+  HandState a = mean_state(m), b = mean_state(m);
+  for (int k = 0; k < 300; ++k) {
+    update(m, t, a);
+    update(m, t, b);
+  }
+  EXPECT_EQ(a.z, b.z);
+  EXPECT_EQ(a.q, b.q);
+}
+
+}  // namespace
+}  // namespace graspsim::avatar
