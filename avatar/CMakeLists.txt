@@ -6,7 +6,8 @@ add_library(graspsim_avatar STATIC
   skeleton.cpp
   synergies.cpp
   hand_model.cpp
-  controller.cpp)
+  controller.cpp
+  evaluation.cpp)
 add_library(graspsim::avatar ALIAS graspsim_avatar)
 target_include_directories(graspsim_avatar PUBLIC ${GRASPSIM_INCLUDE_ROOT})
 target_link_libraries(graspsim_avatar PUBLIC Eigen3::Eigen)

@@ -1,8 +1,310 @@
-// graspsim hand ...: the avatar's command line (issue 2). Filled in with avatar/.
+// graspsim hand pose | track | evaluate: the avatar's command line (issue 2). The JSON field
+// names are a contract other tools read.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "avatar/evaluation.hpp"
 #include "scenes/cli.hpp"
 
 namespace graspsim::cli {
-void add_hand_commands(CLI::App& app) { app.add_subcommand("hand", "the synergy-driven hand")->require_subcommand(1); }
+namespace {
+
+using avatar::Finger;
+using avatar::Side;
+using avatar::Vec3;
+using nlohmann::json;
+
+std::string synergy_csv() {
+  if (const char* dir = std::getenv("GRASPSIM_DATA_DIR")) return std::string(dir) + "/hand/santello_synergies.csv";
+  return GRASPSIM_DATA_DIR "/hand/santello_synergies.csv";
+}
+
+// Comma-separated finite numbers; `count` < 0 accepts any number of them.
+std::vector<double> parse_numbers(const std::string& text, const std::string& option, int count, const char* example) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    std::size_t used = 0;
+    double v = 0.0;
+    bool ok = !cell.empty();
+    if (ok) {
+      try {
+        v = std::stod(cell, &used);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok || used != cell.size() || !std::isfinite(v))
+      throw CliError(option + ": '" + cell + "' is not a finite number (e.g. " + option + " " + example + ")");
+    values.push_back(v);
+  }
+  if (!text.empty() && text.back() == ',') throw CliError(option + ": trailing comma (e.g. " + option + " " + example + ")");
+  if (count >= 0 && static_cast<int>(values.size()) != count)
+    throw CliError(option + ": expected " + std::to_string(count) + " values, got " + std::to_string(values.size()) +
+                   " (e.g. " + option + " " + example + ")");
+  return values;
+}
+
+Vec3 parse_point(const std::string& text, const std::string& option) {
+  const auto v = parse_numbers(text, option, 3, "0.01,0.09,-0.05 in metres");
+  return {v[0], v[1], v[2]};
+}
+
+Side parse_side(const std::string& s) { return s == "left" ? Side::kLeft : Side::kRight; }
+
+avatar::HandModel load_model(const std::string& side, int synergies) {
+  if (synergies < 1 || synergies > avatar::kMaxSynergies)
+    throw CliError("--synergies " + std::to_string(synergies) + " is out of range: use 1 to 15");
+  try {
+    return avatar::build_hand_model(parse_side(side), synergies, avatar::load_synergy_csv(synergy_csv()));
+  } catch (const std::invalid_argument& e) {
+    throw CliError(e.what());
+  }
+}
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json joint_vector(const avatar::JointVector& q) {
+  json a = json::array();
+  for (int j = 0; j < avatar::kJointCount; ++j) a.push_back(q[j]);
+  return a;
+}
+
+json synergy_vector(const avatar::SynergyVector& z) {
+  json a = json::array();
+  for (int i = 0; i < z.size(); ++i) a.push_back(z[i]);
+  return a;
+}
+
+json pose_json(const avatar::HandModel& m, const avatar::SynergyVector& z, const avatar::JointVector& q,
+               const std::vector<std::string>& clamped) {
+  json bones, tips, joints;
+  for (Finger f : avatar::kAllFingers) {
+    const std::string name(avatar::finger_name(f));
+    const auto& b = m.skeleton.bones[static_cast<std::size_t>(avatar::finger_index(f))];
+    json jb = {{"mc", b.mc_m}, {"pp", b.pp_m}};
+    if (f != Finger::kThumb) jb["mp"] = b.mp_m;
+    jb["dp"] = b.dp_m;
+    bones[name] = jb;
+    tips[name] = vec(avatar::fingertip(m, f, q));
+    const auto jp = avatar::joint_positions(m.skeleton, f, avatar::finger_joints(q, f));
+    if (f == Finger::kThumb) joints[name] = {{"tm", vec(jp[0])}, {"mcp", vec(jp[1])}, {"ip", vec(jp[2])}};
+    else joints[name] = {{"mcp", vec(jp[0])}, {"pip", vec(jp[1])}, {"dip", vec(jp[2])}};
+  }
+  return {{"side", avatar::side_name(m.side)}, {"synergies", m.synergy_count}, {"z", synergy_vector(z)},
+          {"q_rad", joint_vector(q)},        {"bones_m", bones},            {"fingertips_m", tips},
+          {"joints_m", joints},              {"clamped_joints", clamped}};
+}
+
+struct PoseOptions {
+  std::string side = "right";
+  int synergies = 2;
+  std::string z;
+  bool json = false;
+};
+
+void run_pose(const PoseOptions& o) {
+  const avatar::HandModel m = load_model(o.side, o.synergies);
+  avatar::SynergyVector z = avatar::SynergyVector::Zero(o.synergies);
+  if (!o.z.empty()) {
+    const auto v = parse_numbers(o.z, "--z", o.synergies, "0.5,-0.2 (one value per synergy)");
+    for (int i = 0; i < o.synergies; ++i) z[i] = v[static_cast<std::size_t>(i)];
+  }
+  avatar::JointVector q = avatar::synergy_posture(m, z);
+  std::vector<std::string> clamped;
+  for (int j = 0; j < avatar::kJointCount; ++j)
+    if (q[j] < m.limits.lower_rad[j] || q[j] > m.limits.upper_rad[j]) clamped.emplace_back(avatar::joint_name(j));
+  avatar::clamp_to_limits(m, q);
+  const json out = pose_json(m, z, q, clamped);
+  if (o.json) {
+    std::printf("%s\n", out.dump(2).c_str());
+    return;
+  }
+  std::printf("%s hand, %d synergies\n%-16s %9s %9s %9s\n", o.side.c_str(), o.synergies, "joint", "q_deg", "min_deg", "max_deg");
+  for (int j = 0; j < avatar::kJointCount; ++j)
+    std::printf("%-16s %9.2f %9.2f %9.2f\n", std::string(avatar::joint_name(j)).c_str(), q[j] * 180 / M_PI,
+                m.limits.lower_rad[j] * 180 / M_PI, m.limits.upper_rad[j] * 180 / M_PI);
+  for (Finger f : avatar::kAllFingers) {
+    const Vec3 t = avatar::fingertip(m, f, q);
+    std::printf("%-6s tip %8.4f %8.4f %8.4f m\n", std::string(avatar::finger_name(f)).c_str(), t.x(), t.y(), t.z());
+  }
+  std::printf("clamped joints: %zu\n", clamped.size());
+}
+
+struct TrackOptions {
+  std::string side = "right";
+  int synergies = 2;
+  std::string thumb, index;
+  int ticks = 500;
+  double wrist_gain = 0.0;
+  bool json = false;
+};
+
+void run_track(const TrackOptions& o) {
+  const avatar::HandModel base = load_model(o.side, o.synergies);
+  const Vec3 thumb = parse_point(o.thumb, "--thumb");
+  const Vec3 index = parse_point(o.index, "--index");
+  if (o.ticks < 1 || o.ticks > 10'000'000) throw CliError("--ticks " + std::to_string(o.ticks) + " is out of range: use 1 to 10000000");
+  if (!std::isfinite(o.wrist_gain) || o.wrist_gain < 0.0)
+    throw CliError("--wrist-gain must be a finite number >= 0 (m per N per tick)");
+  avatar::HandModel m = base;
+  m.gains.wrist_gain_m_per_n = o.wrist_gain;
+  avatar::HandState s = avatar::mean_state(m);  // the palm frame at the world origin
+  const double t0 = (avatar::world_fingertip(m, s, Finger::kThumb) - thumb).norm();
+  const double i0 = (avatar::world_fingertip(m, s, Finger::kIndex) - index).norm();
+  std::vector<std::array<double, 3>> table = {{0.0, t0, i0}};
+  auto on_tick = [&](int k, const avatar::HandState& st) {
+    const bool print = k == o.ticks || k == 1 || k == 2 || k == 5 || (k % 10 == 0 && (k <= 50 || k % 50 == 0) &&
+                                                                       (k <= 200 || k % 100 == 0));
+    if (print)
+      table.push_back({static_cast<double>(k), (avatar::world_fingertip(m, st, Finger::kThumb) - thumb).norm(),
+                       (avatar::world_fingertip(m, st, Finger::kIndex) - index).norm()});
+  };
+  const avatar::TrackRun run = avatar::track_pinch(m, thumb, index, o.ticks, s, on_tick);
+  if (o.json) {
+    const json out = {{"side", o.side},
+                      {"synergies", o.synergies},
+                      {"ticks", o.ticks},
+                      {"thumb_error_m", run.thumb_error_m},
+                      {"index_error_m", run.index_error_m},
+                      {"converged_tick", run.converged_tick < 0 ? json(nullptr) : json(run.converged_tick)},
+                      {"max_limit_violation_rad", run.max_limit_violation_rad},
+                      {"z", synergy_vector(s.z)},
+                      {"q_rad", joint_vector(s.q)},
+                      {"wrist_m", vec(s.wrist_m)},
+                      {"fingertips_m", {{"thumb", vec(avatar::world_fingertip(m, s, Finger::kThumb))},
+                                        {"index", vec(avatar::world_fingertip(m, s, Finger::kIndex))}}}};
+    std::printf("%s\n", out.dump(2).c_str());
+    return;
+  }
+  std::printf("graspsim hand track: %s hand, %d synergies, %d ticks of 1 ms from the mean posture\n", o.side.c_str(),
+              o.synergies, o.ticks);
+  std::printf("%8s %16s %16s\n", "tick", "thumb_error_mm", "index_error_mm");
+  for (const auto& r : table) std::printf("%8.0f %16.3f %16.3f\n", r[0], r[1] * 1e3, r[2] * 1e3);
+  if (run.converged_tick > 0) std::printf("converged (both under 0.5 mm from then on) at tick %d\n", run.converged_tick);
+  else std::printf("not converged to 0.5 mm (the targets may be out of reach for %d synergies)\n", o.synergies);
+  std::printf("max joint range violation: %.3g rad\n", run.max_limit_violation_rad);
+}
+
+struct EvaluateOptions {
+  std::string side = "right";
+  int targets = 200;
+  int ticks = 1000;
+  std::string out_dir;
+  bool json = false;
+};
+
+void write_plot(const std::string& dir, const std::vector<avatar::EvaluationRow>& rows) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw CliError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+  const std::string dat = (fs::path(dir) / "hand_evaluate.dat").string();
+  {
+    std::ofstream f(dat);
+    if (!f) throw CliError("--out " + dir + ": cannot write " + dat);
+    f << "# synergies mean_mm median_mm p95_mm max_mm\n";
+    for (const auto& r : rows)
+      f << r.synergy_count << ' ' << r.mean_error_m * 1e3 << ' ' << r.median_error_m * 1e3 << ' ' << r.p95_error_m * 1e3
+        << ' ' << r.max_error_m * 1e3 << '\n';
+  }
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    std::fprintf(stderr, "graspsim: gnuplot not found: wrote %s only (install gnuplot-nox for the plot)\n", dat.c_str());
+    return;
+  }
+  const std::string png = (fs::path(dir) / "hand_evaluate.png").string();
+  const std::string gp = (fs::path(dir) / "hand_evaluate.gp").string();
+  {
+    std::ofstream f(gp);
+    f << "set terminal pngcairo size 900,600\nset output '" << png << "'\n"
+      << "set title 'Residual pinch error after tracking vs number of synergies'\n"
+      << "set xlabel 'synergies n_z'\nset ylabel 'fingertip error (mm)'\nset logscale y\nset grid\nset xtics 1\n"
+      << "set key top right\n"
+      << "plot '" << dat << "' using 1:2 with linespoints title 'mean', '' using 1:3 with linespoints title 'median', "
+      << "'' using 1:4 with linespoints title '95th percentile'\n";
+  }
+  if (std::system(("gnuplot '" + gp + "'").c_str()) != 0) throw CliError("gnuplot failed on " + gp);
+  std::fprintf(stderr, "graspsim: wrote %s\n", png.c_str());
+}
+
+void run_evaluate(const EvaluateOptions& o) {
+  if (o.targets < 1 || o.targets > 100000) throw CliError("--targets must be 1 to 100000");
+  if (o.ticks < 1 || o.ticks > 100000) throw CliError("--ticks must be 1 to 100000");
+  load_model(o.side, 1);  // checks the data file
+  constexpr std::uint64_t kSeed = 20100627;  // fixed: the same targets on every run
+  const auto rows = avatar::evaluate_synergy_counts(parse_side(o.side), avatar::load_synergy_csv(synergy_csv()),
+                                                    o.targets, o.ticks, kSeed);
+  if (!o.out_dir.empty()) write_plot(o.out_dir, rows);
+  if (o.json) {
+    json table = json::array();
+    for (const auto& r : rows)
+      table.push_back({{"synergies", r.synergy_count},
+                       {"mean_error_m", r.mean_error_m},
+                       {"median_error_m", r.median_error_m},
+                       {"p95_error_m", r.p95_error_m},
+                       {"max_error_m", r.max_error_m},
+                       {"mean_thumb_error_m", r.mean_thumb_error_m},
+                       {"mean_index_error_m", r.mean_index_error_m},
+                       {"converged_fraction", r.converged_fraction}});
+    const json out = {{"side", o.side}, {"targets", o.targets}, {"ticks", o.ticks}, {"seed", kSeed}, {"rows", table}};
+    std::printf("%s\n", out.dump(2).c_str());
+    return;
+  }
+  std::printf("graspsim hand evaluate: %s hand, %d pinch targets (tips of random full-hand postures within the ranges,"
+              " seed %llu), %d ticks from the mean\n",
+              o.side.c_str(), o.targets, static_cast<unsigned long long>(kSeed), o.ticks);
+  std::printf("%4s %10s %10s %10s %10s %10s %10s %9s\n", "n_z", "mean_mm", "median_mm", "p95_mm", "max_mm", "thumb_mm",
+              "index_mm", "<0.5mm");
+  for (const auto& r : rows)
+    std::printf("%4d %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8.1f%%\n", r.synergy_count, r.mean_error_m * 1e3,
+                r.median_error_m * 1e3, r.p95_error_m * 1e3, r.max_error_m * 1e3, r.mean_thumb_error_m * 1e3,
+                r.mean_index_error_m * 1e3, r.converged_fraction * 100);
+}
+
+}  // namespace
+
+void add_hand_commands(CLI::App& app) {
+  CLI::App* hand = app.add_subcommand("hand", "the synergy-driven hand avatar")->require_subcommand(1);
+  const auto sides = CLI::IsMember({"right", "left"});
+
+  auto pose = std::make_shared<PoseOptions>();
+  CLI::App* p = hand->add_subcommand("pose", "the posture q_m + S z, its bones, joints and fingertips");
+  p->add_option("--side", pose->side, "right or left")->check(sides);
+  p->add_option("--synergies", pose->synergies, "number of synergies n_z (1..15)");
+  p->add_option("--z", pose->z, "synergy values z1,z2,... (n_z of them; default zeros)");
+  p->add_flag("--json", pose->json, "print JSON");
+  p->callback([pose] { run_pose(*pose); });
+
+  auto track = std::make_shared<TrackOptions>();
+  CLI::App* t = hand->add_subcommand("track", "track fixed thumb and index targets (world = palm frame at the origin)");
+  t->add_option("--side", track->side, "right or left")->check(sides);
+  t->add_option("--synergies", track->synergies, "number of synergies n_z (1..15)");
+  t->add_option("--thumb", track->thumb, "thumb target x,y,z (m)")->required();
+  t->add_option("--index", track->index, "index target x,y,z (m)")->required();
+  t->add_option("--ticks", track->ticks, "controller ticks of 1 ms (default 500)");
+  t->add_option("--wrist-gain", track->wrist_gain, "k_w of eq. 5, m per N per tick (default 0: palm fixed)");
+  t->add_flag("--json", track->json, "print JSON");
+  t->callback([track] { run_track(*track); });
+
+  auto eval = std::make_shared<EvaluateOptions>();
+  CLI::App* e = hand->add_subcommand("evaluate", "residual pinch error against the number of synergies, n_z = 1..15");
+  e->add_option("--side", eval->side, "right or left")->check(sides);
+  e->add_option("--targets", eval->targets, "number of seeded pinch targets (default 200)");
+  e->add_option("--ticks", eval->ticks, "ticks per target (default 1000)");
+  e->add_option("--out", eval->out_dir, "directory for hand_evaluate.dat and the gnuplot image hand_evaluate.png");
+  e->add_flag("--json", eval->json, "print JSON");
+  e->callback([eval] { run_evaluate(*eval); });
+}
+
 }  // namespace graspsim::cli

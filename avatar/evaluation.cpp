@@ -1,0 +1,61 @@
+#include "avatar/evaluation.hpp"
+
+#include <algorithm>
+#include <random>
+
+namespace graspsim::avatar {
+
+TrackRun track_pinch(const HandModel& model, const Vec3& thumb_m, const Vec3& index_m, int ticks, HandState& state,
+                     double tolerance_m) {
+  return track_pinch(model, thumb_m, index_m, ticks, state, [](int, const HandState&) {}, tolerance_m);
+}
+
+std::vector<std::pair<Vec3, Vec3>> random_pinch_targets(const HandModel& model, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<std::pair<Vec3, Vec3>> targets;
+  targets.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    JointVector q;
+    for (int j = 0; j < kJointCount; ++j) {
+      std::uniform_real_distribution<double> u(model.limits.lower_rad[j], model.limits.upper_rad[j]);
+      q[j] = u(rng);
+    }
+    targets.emplace_back(fingertip(model, Finger::kThumb, q), fingertip(model, Finger::kIndex, q));
+  }
+  return targets;
+}
+
+std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData& data, int target_count, int ticks,
+                                                   std::uint64_t seed) {
+  // the target set depends only on the skeleton and the ranges, which n_z does not change
+  const auto targets = random_pinch_targets(build_hand_model(side, 1, data), target_count, seed);
+  std::vector<EvaluationRow> rows;
+  for (int n_z = 1; n_z <= kMaxSynergies; ++n_z) {
+    const HandModel model = build_hand_model(side, n_z, data);
+    std::vector<double> errors;
+    EvaluationRow row;
+    row.synergy_count = n_z;
+    for (const auto& [thumb, index] : targets) {
+      HandState state = mean_state(model);
+      const TrackRun run = track_pinch(model, thumb, index, ticks, state);
+      errors.push_back(std::max(run.thumb_error_m, run.index_error_m));
+      row.mean_thumb_error_m += run.thumb_error_m;
+      row.mean_index_error_m += run.index_error_m;
+      if (errors.back() < 0.5e-3) row.converged_fraction += 1.0;
+    }
+    const double n = static_cast<double>(targets.size());
+    row.mean_thumb_error_m /= n;
+    row.mean_index_error_m /= n;
+    row.converged_fraction /= n;
+    for (double e : errors) row.mean_error_m += e / n;
+    std::sort(errors.begin(), errors.end());
+    auto quantile = [&](double p) { return errors[static_cast<std::size_t>(p * static_cast<double>(errors.size() - 1) + 0.5)]; };
+    row.median_error_m = quantile(0.5);
+    row.p95_error_m = quantile(0.95);
+    row.max_error_m = errors.back();
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace graspsim::avatar
