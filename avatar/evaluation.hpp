@@ -36,13 +36,17 @@ struct EvaluationRow {
   double mean_thumb_error_m = 0.0;
   double mean_index_error_m = 0.0;
   double converged_fraction = 0.0;  ///< share of targets under 0.5 mm at the end
+  /// The same without joint ranges: what the synergy subspace alone leaves (max(thumb, index)).
+  double free_mean_error_m = 0.0;
+  double free_median_error_m = 0.0;
 };
 
 /// Pinch targets: thumb and index tips of `count` postures of the full 20-joint hand drawn
 /// uniformly inside the joint ranges with a fixed seed (std::mt19937_64).
 std::vector<std::pair<Vec3, Vec3>> random_pinch_targets(const HandModel& model, int count, std::uint64_t seed);
 
-/// Tracks every target from the mean posture for `ticks` ticks with n_z = 1..15.
+/// Tracks every target from the mean posture for `ticks` ticks with n_z = 1..15, with the joint
+/// ranges and (the free_ columns) without them.
 std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData& data, int target_count, int ticks,
                                                    std::uint64_t seed);
 

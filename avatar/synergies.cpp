@@ -25,9 +25,10 @@
 // directly. The ranges go through the same map (a sign flip swaps the bounds). The long fingers'
 // means then lie inside Table 2 as written. The thumb's do not (TM abduction: mean 56.3 deg vs
 // [0, 55]; TM flexion: -79.2 vs [-190, -100]; IP: -5.2 vs [0, 40]): the thumb's convention
-// differs from the paper's, so each thumb bound is widened until the mean lies 15 deg inside
-// it (the synergies move the thumb by about that much per unit of z), giving TM abduction
-// [0, 71.3], TM flexion [-190, -64.2], MCP [0, 55], IP [-20.2, 40] deg; no other range changes.
+// differs from the paper's by an unknown zero, so each thumb range keeps Table 2's width (its
+// range of motion) and slides until the mean lies at least 15 deg inside it (the synergies move
+// the thumb by about that much per unit of z): TM abduction [16.3, 71.3], TM flexion
+// [-154.2, -64.2], MCP [0, 55], IP [-20.2, 19.8] deg. No other range changes.
 #include "avatar/synergies.hpp"
 
 #include <algorithm>
@@ -145,9 +146,22 @@ JointLimits reconciled_limits(const JointMapping& mapping, const JointVector& me
       a = mapping.sign[j] * a + mapping.offset_rad[j];
       b = mapping.sign[j] * b + mapping.offset_rad[j];
     }
-    const double margin = j < kJointsPerFinger ? kThumbMeanMarginRad : 0.0;
-    l.lower_rad[j] = std::min(std::min(a, b), mean_skeleton_rad[j] - margin);
-    l.upper_rad[j] = std::max(std::max(a, b), mean_skeleton_rad[j] + margin);
+    double lo = std::min(a, b), hi = std::max(a, b);
+    if (j < kJointsPerFinger) {
+      // thumb: slide the range (keeping Table 2's width) until the mean is the margin inside
+      const double mean = mean_skeleton_rad[j];
+      if (mean > hi - kThumbMeanMarginRad) {
+        const double shift = mean + kThumbMeanMarginRad - hi;
+        lo += shift;
+        hi += shift;
+      } else if (mean < lo + kThumbMeanMarginRad) {
+        const double shift = lo - (mean - kThumbMeanMarginRad);
+        lo -= shift;
+        hi -= shift;
+      }
+    }
+    l.lower_rad[j] = lo;
+    l.upper_rad[j] = hi;
   }
   return l;
 }

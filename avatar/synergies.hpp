@@ -36,7 +36,7 @@ struct JointLimits {
 };
 
 /// Table 2 of the seed paper (after Chao 1989) mapped into the skeleton's convention, each bound
-/// the thumb's bounds widened so that the mapped mean lies 15 deg inside them (synergies.cpp).
+/// the thumb's ranges slid so that the mapped mean lies 15 deg inside them (synergies.cpp).
 JointLimits reconciled_limits(const JointMapping& mapping, const JointVector& mean_skeleton_rad);
 
 /// The ranges of Table 2 exactly as written (rad), in the data's convention (see synergies.cpp).

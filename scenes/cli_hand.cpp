@@ -214,10 +214,10 @@ void write_plot(const std::string& dir, const std::vector<avatar::EvaluationRow>
   {
     std::ofstream f(dat);
     if (!f) throw CliError("--out " + dir + ": cannot write " + dat);
-    f << "# synergies mean_mm median_mm p95_mm max_mm\n";
+    f << "# synergies mean_mm median_mm p95_mm max_mm free_mean_mm free_median_mm\n";
     for (const auto& r : rows)
       f << r.synergy_count << ' ' << r.mean_error_m * 1e3 << ' ' << r.median_error_m * 1e3 << ' ' << r.p95_error_m * 1e3
-        << ' ' << r.max_error_m * 1e3 << '\n';
+        << ' ' << r.max_error_m * 1e3 << ' ' << r.free_mean_error_m * 1e3 << ' ' << r.free_median_error_m * 1e3 << '\n';
   }
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     std::fprintf(stderr, "graspsim: gnuplot not found: wrote %s only (install gnuplot-nox for the plot)\n", dat.c_str());
@@ -232,11 +232,15 @@ void write_plot(const std::string& dir, const std::vector<avatar::EvaluationRow>
       << "set xlabel 'synergies n_z'\nset ylabel 'fingertip error (mm)'\nset logscale y\nset grid\nset xtics 1\n"
       << "set key top right\n"
       << "plot '" << dat << "' using 1:2 with linespoints title 'mean', '' using 1:3 with linespoints title 'median', "
-      << "'' using 1:4 with linespoints title '95th percentile'\n";
+      << "'' using 1:4 with linespoints title '95th percentile', "
+      << "'' using 1:6 with linespoints dashtype 2 title 'mean, no joint ranges', "
+      << "'' using 1:7 with linespoints dashtype 2 title 'median, no joint ranges'\n";
   }
   if (std::system(("gnuplot '" + gp + "'").c_str()) != 0) throw CliError("gnuplot failed on " + gp);
   std::fprintf(stderr, "graspsim: wrote %s\n", png.c_str());
 }
+
+void print_evaluation(const EvaluateOptions& o, const std::vector<avatar::EvaluationRow>& rows, std::uint64_t seed);
 
 void run_evaluate(const EvaluateOptions& o) {
   if (o.targets < 1 || o.targets > 100000) throw CliError("--targets must be 1 to 100000");
@@ -245,7 +249,6 @@ void run_evaluate(const EvaluateOptions& o) {
   constexpr std::uint64_t kSeed = 20100627;  // fixed: the same targets on every run
   const auto rows = avatar::evaluate_synergy_counts(parse_side(o.side), avatar::load_synergy_csv(synergy_csv()),
                                                     o.targets, o.ticks, kSeed);
-  if (!o.out_dir.empty()) write_plot(o.out_dir, rows);
   if (o.json) {
     json table = json::array();
     for (const auto& r : rows)
@@ -256,20 +259,30 @@ void run_evaluate(const EvaluateOptions& o) {
                        {"max_error_m", r.max_error_m},
                        {"mean_thumb_error_m", r.mean_thumb_error_m},
                        {"mean_index_error_m", r.mean_index_error_m},
-                       {"converged_fraction", r.converged_fraction}});
+                       {"converged_fraction", r.converged_fraction},
+                       {"free_mean_error_m", r.free_mean_error_m},
+                       {"free_median_error_m", r.free_median_error_m}});
     const json out = {{"side", o.side}, {"targets", o.targets}, {"ticks", o.ticks}, {"seed", kSeed}, {"rows", table}};
     std::printf("%s\n", out.dump(2).c_str());
-    return;
+  } else {
+    print_evaluation(o, rows, kSeed);
   }
+  std::fflush(stdout);
+  if (!o.out_dir.empty()) write_plot(o.out_dir, rows);
+}
+
+void print_evaluation(const EvaluateOptions& o, const std::vector<avatar::EvaluationRow>& rows, std::uint64_t seed) {
   std::printf("graspsim hand evaluate: %s hand, %d pinch targets (tips of random full-hand postures within the ranges,"
               " seed %llu), %d ticks from the mean\n",
-              o.side.c_str(), o.targets, static_cast<unsigned long long>(kSeed), o.ticks);
-  std::printf("%4s %10s %10s %10s %10s %10s %10s %9s\n", "n_z", "mean_mm", "median_mm", "p95_mm", "max_mm", "thumb_mm",
-              "index_mm", "<0.5mm");
+              o.side.c_str(), o.targets, static_cast<unsigned long long>(seed), o.ticks);
+  std::printf("error = max(thumb, index) final fingertip error; free_ = the same run without joint ranges\n");
+  std::printf("%4s %9s %9s %9s %9s %9s %9s %7s %11s %11s\n", "n_z", "mean_mm", "median_mm", "p95_mm", "max_mm", "thumb_mm",
+              "index_mm", "<0.5mm", "free_mean", "free_median");
   for (const auto& r : rows)
-    std::printf("%4d %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8.1f%%\n", r.synergy_count, r.mean_error_m * 1e3,
+    std::printf("%4d %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %6.1f%% %11.3f %11.3f\n", r.synergy_count, r.mean_error_m * 1e3,
                 r.median_error_m * 1e3, r.p95_error_m * 1e3, r.max_error_m * 1e3, r.mean_thumb_error_m * 1e3,
-                r.mean_index_error_m * 1e3, r.converged_fraction * 100);
+                r.mean_index_error_m * 1e3, r.converged_fraction * 100, r.free_mean_error_m * 1e3,
+                r.free_median_error_m * 1e3);
 }
 
 }  // namespace
