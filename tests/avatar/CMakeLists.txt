@@ -2,3 +2,10 @@
 graspsim_add_test(NAME avatar_tests LABEL avatar
   SOURCES test_skeleton.cpp test_synergies.cpp test_controller.cpp
   LIBS graspsim::avatar)
+
+# The command line, run as the built executable.
+graspsim_add_test(NAME avatar_cli_tests LABEL avatar
+  SOURCES test_cli.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(avatar_cli_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
+add_dependencies(avatar_cli_tests graspsim)
