@@ -20,13 +20,16 @@ bool damped_step(const HandModel& model, const SynergySquare& gram, const Synerg
                  const SynergySquare& basis, int met, SynergyVector& dz) {
   const ControllerGains& g = model.gains;
   const int n = model.synergy_count;
-  SynergySquare p = SynergySquare::Identity(n, n);
-  if (met > 0) p.noalias() -= basis.leftCols(met) * basis.leftCols(met).transpose();
-  SynergySquare a(n, n);
-  a.noalias() = p * gram * p;
+  SynergySquare a = gram;
+  SynergyVector rhs = sigma;
+  if (met > 0) {
+    SynergySquare p = SynergySquare::Identity(n, n);
+    p.noalias() -= basis.leftCols(met) * basis.leftCols(met).transpose();
+    const SynergySquare gp = gram * p;
+    a.noalias() = p * gp;
+    rhs.noalias() = p * sigma;
+  }
   a.diagonal().array() += g.damping_m2_per_rad2;
-  SynergyVector rhs(n);
-  rhs.noalias() = p * sigma;
   const Eigen::LLT<SynergySquare> llt(a);
   dz = llt.solve(rhs);
   dz *= g.synergy_gain_rad_per_nm * g.damping_m2_per_rad2;
