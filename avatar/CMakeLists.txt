@@ -1,5 +1,5 @@
 # graspsim::avatar: skeleton, synergies, controller (see ../../shared/DESIGN.md). Depends on
-# Eigen only; it knows nothing of sim, contact or haptics.
+# Eigen and tinygltf (the hand mesh); it knows nothing of sim, contact or haptics.
 add_library(graspsim_avatar STATIC
   hand_types.cpp
   bone_lengths.cpp
@@ -7,7 +7,9 @@ add_library(graspsim_avatar STATIC
   synergies.cpp
   hand_model.cpp
   controller.cpp
-  evaluation.cpp)
+  evaluation.cpp
+  hand_mesh.cpp)
 add_library(graspsim::avatar ALIAS graspsim_avatar)
 target_include_directories(graspsim_avatar PUBLIC ${GRASPSIM_INCLUDE_ROOT})
-target_link_libraries(graspsim_avatar PUBLIC Eigen3::Eigen)
+find_package(TinyGLTF CONFIG REQUIRED)
+target_link_libraries(graspsim_avatar PUBLIC Eigen3::Eigen PRIVATE TinyGLTF::TinyGLTF)

@@ -1,0 +1,252 @@
+// glTF hand loading and linear blend skinning (seed paper eq. 2); see hand_mesh.hpp.
+#include "avatar/hand_mesh.hpp"
+
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#include <tiny_gltf.h>
+
+#include <cstring>
+#include <map>
+#include <stdexcept>
+
+namespace graspsim::avatar {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::invalid_argument(path + ": " + what + " (expected a WebXR generic-hand .glb, see data/hand/)");
+}
+
+// Reads element `i`, component `c` of an accessor as double.
+double read(const tinygltf::Model& m, const tinygltf::Accessor& a, std::size_t i, int c) {
+  const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  const tinygltf::Buffer& b = m.buffers[static_cast<std::size_t>(v.buffer)];
+  const int stride = a.ByteStride(v);
+  const std::size_t comp = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType)));
+  const std::size_t at = v.byteOffset + a.byteOffset + i * static_cast<std::size_t>(stride) + static_cast<std::size_t>(c) * comp;
+  const unsigned char* p = b.data.data() + at;
+  switch (a.componentType) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float f;
+      std::memcpy(&f, p, 4);
+      return f;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t s;
+      std::memcpy(&s, p, 2);
+      return s;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      std::uint32_t u;
+      std::memcpy(&u, p, 4);
+      return u;
+    }
+    default: return 0.0;
+  }
+}
+
+const tinygltf::Accessor& accessor(const tinygltf::Model& m, int index, const std::string& path, const std::string& what,
+                                   int type, std::initializer_list<int> components) {
+  if (index < 0 || static_cast<std::size_t>(index) >= m.accessors.size()) fail(path, "missing " + what);
+  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
+  bool ok = a.type == type && a.bufferView >= 0 && !a.sparse.isSparse;
+  bool comp_ok = false;
+  for (int c : components) comp_ok = comp_ok || a.componentType == c;
+  if (!ok || !comp_ok) fail(path, what + " has an unsupported layout");
+  const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  const std::size_t comp = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType)));
+  const std::size_t elem = comp * static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
+  const std::size_t need = v.byteOffset + a.byteOffset + (a.count == 0 ? 0 : (a.count - 1) * static_cast<std::size_t>(a.ByteStride(v)) + elem);
+  if (static_cast<std::size_t>(v.buffer) >= m.buffers.size() || need > m.buffers[static_cast<std::size_t>(v.buffer)].data.size())
+    fail(path, what + " runs past its buffer");
+  return a;
+}
+
+Eigen::Matrix4d node_matrix(const tinygltf::Node& n) {
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  if (n.matrix.size() == 16) {
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) t(r, c) = n.matrix[static_cast<std::size_t>(c * 4 + r)];
+    return t;
+  }
+  Eigen::Matrix3d rs = Eigen::Matrix3d::Identity();
+  if (n.rotation.size() == 4) rs = Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized().toRotationMatrix();
+  if (n.scale.size() == 3) rs = rs * Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]).asDiagonal();
+  t.topLeftCorner<3, 3>() = rs;
+  if (n.translation.size() == 3) t.topRightCorner<3, 1>() = Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]);
+  return t;
+}
+
+// The WebXR joint name of a bone, finger by finger: metacarpal, proximal, intermediate, distal, tip.
+struct JointRole {
+  const char* name;
+  Finger finger;
+  int bone;  // Bone slot, -1 = palm
+};
+
+const std::vector<JointRole>& roles() {
+  static const std::vector<JointRole> r = {
+      {"wrist", Finger::kThumb, -1},
+      {"thumb-metacarpal", Finger::kThumb, 0},          {"thumb-phalanx-proximal", Finger::kThumb, 1},
+      {"thumb-phalanx-distal", Finger::kThumb, 3},      {"thumb-tip", Finger::kThumb, 3},
+      {"index-finger-metacarpal", Finger::kIndex, 0},   {"index-finger-phalanx-proximal", Finger::kIndex, 1},
+      {"index-finger-phalanx-intermediate", Finger::kIndex, 2}, {"index-finger-phalanx-distal", Finger::kIndex, 3},
+      {"index-finger-tip", Finger::kIndex, 3},
+      {"middle-finger-metacarpal", Finger::kMiddle, 0}, {"middle-finger-phalanx-proximal", Finger::kMiddle, 1},
+      {"middle-finger-phalanx-intermediate", Finger::kMiddle, 2}, {"middle-finger-phalanx-distal", Finger::kMiddle, 3},
+      {"middle-finger-tip", Finger::kMiddle, 3},
+      {"ring-finger-metacarpal", Finger::kRing, 0},     {"ring-finger-phalanx-proximal", Finger::kRing, 1},
+      {"ring-finger-phalanx-intermediate", Finger::kRing, 2}, {"ring-finger-phalanx-distal", Finger::kRing, 3},
+      {"ring-finger-tip", Finger::kRing, 3},
+      {"pinky-finger-metacarpal", Finger::kPinky, 0},   {"pinky-finger-phalanx-proximal", Finger::kPinky, 1},
+      {"pinky-finger-phalanx-intermediate", Finger::kPinky, 2}, {"pinky-finger-phalanx-distal", Finger::kPinky, 3},
+      {"pinky-finger-tip", Finger::kPinky, 3},
+  };
+  return r;
+}
+
+}  // namespace
+
+HandMesh load_hand_mesh(const std::string& path, Side side) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path)) fail(path, "cannot load: " + err);
+  if (model.skins.size() != 1 || model.meshes.empty()) fail(path, "needs one skin and a mesh");
+  const tinygltf::Skin& skin = model.skins[0];
+  int mesh_index = -1;
+  for (const auto& n : model.nodes)
+    if (n.skin == 0 && n.mesh >= 0) mesh_index = n.mesh;
+  if (mesh_index < 0 || model.meshes[static_cast<std::size_t>(mesh_index)].primitives.size() != 1)
+    fail(path, "needs one skinned mesh node with one primitive");
+  const tinygltf::Primitive& prim = model.meshes[static_cast<std::size_t>(mesh_index)].primitives[0];
+  auto attr = [&](const char* name) {
+    const auto it = prim.attributes.find(name);
+    return it == prim.attributes.end() ? -1 : it->second;
+  };
+
+  HandMesh mesh;
+  mesh.side = side;
+  const auto& pos = accessor(model, attr("POSITION"), path, "POSITION", TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+  const auto& jnt = accessor(model, attr("JOINTS_0"), path, "JOINTS_0", TINYGLTF_TYPE_VEC4,
+                             {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+  const auto& wgt = accessor(model, attr("WEIGHTS_0"), path, "WEIGHTS_0", TINYGLTF_TYPE_VEC4, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+  const auto& idx = accessor(model, prim.indices, path, "indices", TINYGLTF_TYPE_SCALAR,
+                             {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
+  const auto& ibm = accessor(model, skin.inverseBindMatrices, path, "inverseBindMatrices", TINYGLTF_TYPE_MAT4,
+                             {TINYGLTF_COMPONENT_TYPE_FLOAT});
+  if (jnt.count != pos.count || wgt.count != pos.count || ibm.count != skin.joints.size())
+    fail(path, "attribute counts disagree");
+  const std::size_t joint_count = skin.joints.size();
+  for (std::size_t i = 0; i < pos.count; ++i) {
+    mesh.bind_positions.emplace_back(read(model, pos, i, 0), read(model, pos, i, 1), read(model, pos, i, 2));
+    std::array<int, 4> js{};
+    std::array<double, 4> ws{};
+    double sum = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      js[static_cast<std::size_t>(c)] = static_cast<int>(read(model, jnt, i, c));
+      ws[static_cast<std::size_t>(c)] = read(model, wgt, i, c);
+      if (static_cast<std::size_t>(js[static_cast<std::size_t>(c)]) >= joint_count || ws[static_cast<std::size_t>(c)] < 0.0)
+        fail(path, "vertex " + std::to_string(i) + " has a bad joint index or negative weight");
+      sum += ws[static_cast<std::size_t>(c)];
+    }
+    if (!(sum > 0.0)) fail(path, "vertex " + std::to_string(i) + " has no skin weight");
+    for (double& w : ws) w /= sum;  // eq. 2 needs sum_j w_ij = 1
+    mesh.vertex_joints.push_back(js);
+    mesh.vertex_weights.push_back(ws);
+  }
+  for (std::size_t i = 0; i < idx.count; ++i) {
+    const double v = read(model, idx, i, 0);
+    if (v >= static_cast<double>(pos.count)) fail(path, "triangle index out of range");
+    mesh.indices.push_back(static_cast<std::uint32_t>(v));
+  }
+  std::map<std::string, int> by_name;
+  for (std::size_t j = 0; j < joint_count; ++j) {
+    const int node = skin.joints[j];
+    if (node < 0 || static_cast<std::size_t>(node) >= model.nodes.size()) fail(path, "skin joint out of range");
+    mesh.joint_names.push_back(model.nodes[static_cast<std::size_t>(node)].name);
+    by_name[mesh.joint_names.back()] = static_cast<int>(j);
+    Eigen::Matrix4d m;
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m(r, c) = read(model, ibm, j, c * 4 + r);
+    mesh.inverse_bind.push_back(m);
+    // the WebXR hand's joints all hang directly under an identity armature: node TRS is global
+    mesh.bind_global.push_back(node_matrix(model.nodes[static_cast<std::size_t>(node)]));
+  }
+  mesh.bone_slot.assign(joint_count, -1);
+  mesh.chain_parent.assign(joint_count, -1);
+  int previous = -1;
+  Finger previous_finger = Finger::kThumb;
+  for (const JointRole& r : roles()) {
+    const auto it = by_name.find(r.name);
+    if (it == by_name.end()) fail(path, std::string("missing joint ") + r.name);
+    const int j = it->second;
+    if (r.bone >= 0) {
+      mesh.bone_slot[static_cast<std::size_t>(j)] = finger_index(r.finger) * kBonesPerFinger + r.bone;
+      if (r.bone != 0 && previous >= 0 && previous_finger == r.finger) mesh.chain_parent[static_cast<std::size_t>(j)] = previous;
+    }
+    previous = j;
+    previous_finger = r.finger;
+  }
+  // palm frame in the mesh: y from the wrist to the middle MCP, x across the MCPs toward the
+  // little finger (right hand) or the thumb (left hand, the mirror image), z = x cross y
+  auto at = [&](const char* n) { return Eigen::Vector3d(mesh.bind_global[static_cast<std::size_t>(by_name[n])].topRightCorner<3, 1>()); };
+  const Vec3 wrist = at("wrist");
+  const Vec3 y = (at("middle-finger-phalanx-proximal") - wrist).normalized();
+  Vec3 across = at("pinky-finger-phalanx-proximal") - at("index-finger-phalanx-proximal");
+  if (side == Side::kLeft) across = -across;
+  const Vec3 x = (across - across.dot(y) * y).normalized();
+  mesh.palm_to_mesh.linear().col(0) = x;
+  mesh.palm_to_mesh.linear().col(1) = y;
+  mesh.palm_to_mesh.linear().col(2) = x.cross(y);
+  mesh.palm_to_mesh.translation() = wrist;
+  return mesh;
+}
+
+void skinning_matrices(const HandMesh& mesh, const Skeleton& skeleton, const JointVector& q,
+                       std::vector<Eigen::Matrix4d>& out) {
+  BoneTransforms now, ref;
+  bone_transforms(skeleton, q, now);
+  bone_transforms(skeleton, JointVector::Zero(), ref);
+  const Mat3 a = mesh.palm_to_mesh.linear();
+  const std::size_t n = mesh.bind_global.size();
+  out.resize(n);
+  std::vector<Mat3> turn(n, Mat3::Identity());
+  std::vector<Eigen::Matrix4d> global = mesh.bind_global;
+  for (std::size_t j = 0; j < n; ++j) {
+    const int b = mesh.bone_slot[j];
+    if (b >= 0) {
+      const auto bs = static_cast<std::size_t>(b);
+      turn[j] = a * now[bs].linear() * ref[bs].linear().transpose() * a.transpose();
+    }
+    global[j].topLeftCorner<3, 3>() = turn[j] * mesh.bind_global[j].topLeftCorner<3, 3>();
+  }
+  // positions down each finger, base to tip (chains are at most 5 joints long, so 5 sweeps
+  // settle every joint whatever the file's joint order); chain_parent < 0 keeps the bind
+  // position (wrist, metacarpal bases)
+  for (std::size_t pass = 0; pass < 5; ++pass)
+    for (std::size_t j = 0; j < n; ++j) {
+      const int p = mesh.chain_parent[j];
+      if (p < 0) continue;
+      const auto ps = static_cast<std::size_t>(p);
+      const Vec3 bone = mesh.bind_global[j].topRightCorner<3, 1>() - mesh.bind_global[ps].topRightCorner<3, 1>();
+      global[j].topRightCorner<3, 1>() = global[ps].topRightCorner<3, 1>() + turn[ps] * bone;
+    }
+  for (std::size_t j = 0; j < n; ++j) out[j] = global[j] * mesh.inverse_bind[j];
+}
+
+void skin_vertices(const HandMesh& mesh, const std::vector<Eigen::Matrix4d>& joint_matrices,
+                   std::vector<Eigen::Vector3d>& out) {
+  out.resize(mesh.bind_positions.size());
+  for (std::size_t i = 0; i < mesh.bind_positions.size(); ++i) {
+    const Eigen::Vector4d v0(mesh.bind_positions[i].x(), mesh.bind_positions[i].y(), mesh.bind_positions[i].z(), 1.0);
+    Eigen::Vector4d v = Eigen::Vector4d::Zero();
+    for (int c = 0; c < 4; ++c) {
+      const auto cs = static_cast<std::size_t>(c);
+      v += mesh.vertex_weights[i][cs] * (joint_matrices[static_cast<std::size_t>(mesh.vertex_joints[i][cs])] * v0);
+    }
+    out[i] = v.head<3>();
+  }
+}
+
+}  // namespace graspsim::avatar
