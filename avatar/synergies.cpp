@@ -11,8 +11,8 @@
 //   mean abductions (26.0, 0, -12.8, -30.3 deg) to 10.2, 0, -0.3, -5.8 deg: inside Table 2.
 // - Thumb: the data's angles belong to the paradigmatic hand's TM frames, which differ from the
 //   paper's thumb rows (Table 1) by a half turn about the TM flexion axis and a reflection. The
-//   mapping (-q0, q1 - 180 deg, -q2, -q3) was chosen as the one (of all sign flips and quarter-turn
-//   offsets) whose metacarpal and tip directions best match the paradigmatic thumb's over the
+//   mapping (-q0, q1 - 180 deg, -q2, -q3) was chosen as the one (of all 16 sign flips, with 0, +-90 or +-180 deg
+//   added to either TM angle) whose metacarpal and tip directions best match the paradigmatic thumb's over the
 //   mean and +-1.5 of synergies 1 and 2 (mean mismatch 0.16 rad; the unmapped angles are off by
 //   3 rad and put the thumb on the back of the hand). With it, positive MCP and IP flexion
 //   close the thumb toward the fingers.
