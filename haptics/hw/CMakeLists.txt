@@ -1,0 +1,17 @@
+# graspsim::haptics_hw: the Novint Falcon (libusb) and 3Dconnexion SpaceMouse (hidapi) backends,
+# linked into graspsim::haptics. Layers (REFERENCES.md section 7): transports, pure codecs and
+# kinematics, devices.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
+
+add_library(graspsim_haptics_hw STATIC
+  transport.cpp
+  falcon_codec.cpp
+  falcon_kinematics.cpp
+  falcon_firmware.cpp
+  falcon_device.cpp
+)
+add_library(graspsim::haptics_hw ALIAS graspsim_haptics_hw)
+target_include_directories(graspsim_haptics_hw PUBLIC ${GRASPSIM_INCLUDE_ROOT})
+target_link_libraries(graspsim_haptics_hw PRIVATE PkgConfig::LIBUSB PkgConfig::HIDAPI)

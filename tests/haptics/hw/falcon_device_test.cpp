@@ -1,0 +1,204 @@
+// The Falcon backend end to end against the in-process emulator (layer 2): firmware load,
+// homing, 10,000 lock-step packets, the force mapping, hot-unplug and allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "haptics/hw/falcon_device.hpp"
+#include "tests/haptics/hw/falcon_emulator.hpp"
+#include "tests/haptics/hw/falcon_reference.hpp"
+#include "tests/support/alloc_counter.hpp"
+
+namespace graspsim::haptics::hw {
+namespace {
+
+using test::FalconEmulator;
+using test::FalconEmulatorConfig;
+using test::FalconEmulatorTransport;
+
+std::string write_firmware_file(const std::vector<std::uint8_t>& fw, const char* tag) {
+  const auto path = std::filesystem::temp_directory_path() / (std::string("graspsim_falcon_fw_") + tag + ".bin");
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(fw.data()), static_cast<long>(fw.size()));
+  return path.string();
+}
+
+UsbTransportFactory factory_for(FalconEmulator& emu) {
+  return [&emu] { return std::make_unique<FalconEmulatorTransport>(emu); };
+}
+
+double dist(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+// A test force for tick k: sweeps direction and size, every 97th far beyond the motors' limit.
+Vec3 test_force(int k) {
+  const double s = (k % 97 == 0) ? 400.0 : 3.0;
+  return {s * std::sin(0.01 * k), s * std::cos(0.013 * k), s * std::sin(0.007 * k + 1.0)};
+}
+
+TEST(FalconDevice, LoadsFirmwareHomesAndStreamsTenThousandPackets) {
+  const auto fw = test::dummy_falcon_firmware(4321);
+  const auto traj = test::lissajous_trajectory(10000);
+  FalconEmulatorConfig cfg;
+  cfg.firmware = fw;
+  cfg.script = traj.script;
+  FalconEmulator emu(cfg);
+  FalconOptions opt;
+  opt.firmware_path = write_firmware_file(fw, "stream");
+  FalconDevice dev("falcon:0", factory_for(emu), opt);
+
+  dev.open();
+  EXPECT_TRUE(dev.firmware_was_loaded());
+  EXPECT_EQ(emu.firmware_bytes_received(), fw.size());
+  EXPECT_TRUE(emu.running());
+  DeviceSample s;
+  EXPECT_EQ(dev.read(s), DeviceStatus::not_homed);
+  EXPECT_EQ(dev.write({{1, 2, 3}}), DeviceStatus::not_homed);
+  EXPECT_EQ(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));  // no force before homing
+
+  dev.home();
+  EXPECT_TRUE(emu.homed());
+
+  const FalconGeometry g;
+  double worst_position = 0.0;
+  int worst_motor = 0, saturated = 0;
+  for (int k = 0; k < 10000; ++k) {
+    ASSERT_EQ(dev.read(s), DeviceStatus::ok) << dev.error_message();
+    const std::int64_t idx = emu.last_delivered_script_index();
+    ASSERT_GE(idx, 0);
+    const Vec3& ref = traj.reference_m[static_cast<std::size_t>(idx)];
+    worst_position = std::max(worst_position, dist(s.position_m, ref));
+    EXPECT_EQ(s.buttons, traj.script[static_cast<std::size_t>(idx)].buttons);
+
+    const Vec3 f = test_force(k);
+    ASSERT_EQ(dev.write({f}), DeviceStatus::ok);
+    // expected: the Jacobian transpose at the emulator's true position
+    const auto jx = *falcon_position_jacobian(g, *falcon_inverse_kinematics(g, ref));
+    const FalconMotorCommand want = falcon_force_to_motor(jx, f);
+    const FalconPacket got = emu.last_accepted_command();
+    for (int i = 0; i < 3; ++i) {
+      worst_motor = std::max(worst_motor, std::abs(int{got.values[i]} - int{want.motor[i]}));
+      ASSERT_LE(std::abs(int{got.values[i]}), 32767);
+    }
+    saturated += want.scaled ? 1 : 0;
+  }
+  std::printf("10000 packets: worst position error %.3g m, worst motor difference %d counts, %d saturated\n",
+              worst_position, worst_motor, saturated);
+  EXPECT_LT(worst_position, 1e-6);
+  EXPECT_LE(worst_motor, 1);  // rounding of a torque computed 1e-6 m apart
+  EXPECT_GT(saturated, 50);
+  EXPECT_GT(s.sequence, 10000u);
+  dev.close();
+  EXPECT_EQ(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+}
+
+TEST(FalconDevice, SkipsLoadingWhenFirmwareIsResident) {
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  FalconEmulator emu(cfg);
+  FalconDevice dev("falcon:1", factory_for(emu), {});  // no firmware path needed
+  dev.open();
+  EXPECT_FALSE(dev.firmware_was_loaded());
+  EXPECT_EQ(emu.firmware_bytes_received(), 0u);
+  dev.home();
+  DeviceSample s;
+  EXPECT_EQ(dev.read(s), DeviceStatus::ok);
+}
+
+TEST(FalconDevice, MissingFirmwareFileIsAClearError) {
+  FalconEmulatorConfig cfg;
+  cfg.firmware = test::dummy_falcon_firmware(100);
+  FalconEmulator emu(cfg);
+  {
+    FalconDevice dev("falcon:0", factory_for(emu), {});
+    try {
+      dev.open();
+      FAIL() << "open() without firmware must throw";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find("falcon:0: the Falcon's firmware is not loaded"), std::string::npos) << e.what();
+    }
+  }
+  FalconOptions opt;
+  opt.firmware_path = "/nonexistent/falcon.bin";
+  FalconDevice dev("falcon:0", factory_for(emu), opt);
+  try {
+    dev.open();
+    FAIL() << "open() with a missing file must throw";
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open the firmware file '/nonexistent/falcon.bin'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FalconDevice, WrongFirmwareIsDetected) {
+  FalconEmulatorConfig cfg;
+  cfg.firmware = test::dummy_falcon_firmware(500, 1);
+  FalconEmulator emu(cfg);
+  FalconOptions opt;
+  opt.firmware_path = write_firmware_file(test::dummy_falcon_firmware(500, 2), "wrong");
+  FalconDevice dev("falcon:0", factory_for(emu), opt);
+  // the echo matches (the bootloader echoes whatever it gets) but the DSP never starts
+  EXPECT_THROW(dev.open(), DeviceError);
+  EXPECT_FALSE(emu.running());
+}
+
+TEST(FalconDevice, VanishingMidStreamLeavesZeroForceAndAClearError) {
+  const auto traj = test::lissajous_trajectory(1000);
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  cfg.script = traj.script;
+  cfg.vanish_after_commands = 600;  // homing takes 25 + 1, then ~574 ticks
+  FalconEmulator emu(cfg);
+  FalconDevice dev("falcon:0", factory_for(emu), {});
+  dev.open();
+  dev.home();
+  DeviceSample s;
+  int ok_ticks = 0;
+  DeviceStatus last = DeviceStatus::ok;
+  for (int k = 0; k < 2000; ++k) {
+    dev.read(s);
+    last = dev.write({{2.0, -1.0, 3.0}});  // a force that is never zero
+    if (last == DeviceStatus::ok) ++ok_ticks;
+  }
+  EXPECT_TRUE(emu.gone());
+  EXPECT_EQ(last, DeviceStatus::disconnected);
+  EXPECT_EQ(s.status, DeviceStatus::disconnected);
+  EXPECT_GT(ok_ticks, 500);
+  EXPECT_LT(ok_ticks, 600);
+  // the last command the host tried to write is zero force
+  EXPECT_EQ(emu.last_attempted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  // while the last one the device took was a real force
+  EXPECT_NE(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  EXPECT_NE(dev.error_message().find("LIBUSB_ERROR_NO_DEVICE"), std::string_view::npos) << dev.error_message();
+  EXPECT_NE(dev.error_message().find("falcon:0"), std::string_view::npos);
+  // the sample keeps its last good position, finite
+  for (double v : s.position_m) EXPECT_TRUE(std::isfinite(v));
+  dev.close();  // no throw, no crash
+}
+
+TEST(FalconDevice, TickAllocatesNothingAfterWarmUp) {
+  const auto traj = test::lissajous_trajectory(2000);
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  cfg.script = traj.script;
+  FalconEmulator emu(cfg);
+  FalconDevice dev("falcon:0", factory_for(emu), {});
+  dev.open();
+  dev.home();
+  DeviceSample s;
+  for (int k = 0; k < 100; ++k) {
+    dev.read(s);
+    dev.write({test_force(k)});
+  }
+  graspsim::test::AllocationScope scope;
+  for (int k = 0; k < 1000; ++k) {
+    dev.read(s);
+    dev.write({test_force(k)});
+  }
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+}  // namespace
+}  // namespace graspsim::haptics::hw
