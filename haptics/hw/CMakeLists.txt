@@ -11,6 +11,9 @@ add_library(graspsim_haptics_hw STATIC
   falcon_kinematics.cpp
   falcon_firmware.cpp
   falcon_device.cpp
+  spacemouse_report.cpp
+  spacemouse_mapping.cpp
+  spacemouse_device.cpp
 )
 add_library(graspsim::haptics_hw ALIAS graspsim_haptics_hw)
 target_include_directories(graspsim_haptics_hw PUBLIC ${GRASPSIM_INCLUDE_ROOT})

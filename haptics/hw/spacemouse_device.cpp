@@ -1,0 +1,89 @@
+#include "haptics/hw/spacemouse_device.hpp"
+
+#include <cstdio>
+
+#include "haptics/hw/monotonic.hpp"
+
+namespace graspsim::haptics::hw {
+
+DeviceLimits spacemouse_limits(const SpaceMouseMapping& m) {
+  DeviceLimits l;
+  l.has_force_output = false;
+  l.workspace_center_m = m.center_m;
+  l.workspace_radius_m = m.control == SpaceMouseControl::position ? m.range_m * 1.7320508075688772 : m.workspace_radius_m;
+  return l;
+}
+
+SpaceMouseDevice::SpaceMouseDevice(std::string name, HidTransportFactory factory, SpaceMouseOptions options)
+    : name_(std::move(name)), factory_(std::move(factory)), options_(options) {}
+
+void SpaceMouseDevice::open() {
+  if (transport_) return;
+  transport_ = factory_();
+  if (!transport_) throw DeviceError(name_ + ": no transport (the HID device could not be opened)");
+  raw_ = SpaceMouseRaw{};
+  pose_ = spacemouse_rest_pose(options_.mapping);
+  sample_ = DeviceSample{};
+  sample_.position_m = pose_.position_m;
+  error_[0] = '\0';
+  status_ = DeviceStatus::ok;
+}
+
+void SpaceMouseDevice::close() {
+  transport_.reset();
+  status_ = DeviceStatus::not_open;
+}
+
+void SpaceMouseDevice::home() {
+  pose_ = spacemouse_rest_pose(options_.mapping);
+  sample_.position_m = pose_.position_m;
+  sample_.rotation_rad = {0, 0, 0};
+}
+
+void SpaceMouseDevice::fault(DeviceStatus s, const char* what) {
+  if (status_ != DeviceStatus::ok) return;
+  status_ = s;
+  std::snprintf(error_, sizeof error_, "%s: %s", name_.c_str(), what);
+}
+
+DeviceStatus SpaceMouseDevice::read(DeviceSample& out) {
+  if (status_ == DeviceStatus::ok) {
+    for (int i = 0; i < options_.max_reports_per_read; ++i) {
+      const IoResult r = transport_->read_report(report_.data(), report_.size(), 0);
+      if (r.status == IoStatus::no_device) {
+        fault(DeviceStatus::disconnected, "the SpaceMouse vanished: plug it back in and open it again");
+        break;
+      }
+      if (r.status == IoStatus::error) {
+        fault(DeviceStatus::io_error, "a HID read failed: replug the SpaceMouse and open it again");
+        break;
+      }
+      if (r.status == IoStatus::timeout || r.bytes == 0) break;  // drained
+      if (apply_spacemouse_report(report_.data(), r.bytes, raw_) == SpaceMouseReport::malformed) {
+        fault(DeviceStatus::protocol_error, "a HID report too short for its id: is this a 3Dconnexion device?");
+        break;
+      }
+    }
+  }
+  if (status_ == DeviceStatus::ok) {
+    const double now = monotonic_now_s();
+    const double dt = sample_.sequence > 0 ? now - sample_.timestamp_s : 0.0;
+    const SpaceMouseAxes axes = normalise_spacemouse(raw_, options_.swap_negate_yz, options_.dead_band_counts);
+    advance_spacemouse_pose(options_.mapping, axes, dt, pose_);
+    sample_.position_m = pose_.position_m;
+    sample_.velocity_m_per_s = pose_.velocity_m_per_s;
+    sample_.rotation_rad = pose_.rotation_rad;
+    sample_.buttons = raw_.buttons;
+    sample_.timestamp_s = now;
+    ++sample_.sequence;
+  } else {
+    sample_.velocity_m_per_s = {0, 0, 0};
+  }
+  out = sample_;
+  out.status = status_;
+  return status_;
+}
+
+DeviceStatus SpaceMouseDevice::write(const DeviceCommand&) { return status_; }  // no actuators
+
+}  // namespace graspsim::haptics::hw

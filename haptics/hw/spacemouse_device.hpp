@@ -1,0 +1,58 @@
+#pragma once
+// The 3Dconnexion SpaceMouse as a graspsim Device (issue 5 backend 5; REFERENCES.md section
+// 6): a 6-DoF input, no force output. read() drains every pending HID report without waiting
+// and maps the newest axes to a pose; write() takes no force.
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "haptics/device.hpp"
+#include "haptics/hw/spacemouse_mapping.hpp"
+#include "haptics/hw/transport.hpp"
+
+namespace graspsim::haptics::hw {
+
+struct SpaceMouseOptions {
+  SpaceMouseMapping mapping{};
+  bool swap_negate_yz = true;  // spacenavd's convention for most models
+  int dead_band_counts = 8;
+  int max_reports_per_read = 64;  // bounds the work of one tick
+};
+
+using HidTransportFactory = std::function<std::unique_ptr<HidTransport>()>;
+
+DeviceLimits spacemouse_limits(const SpaceMouseMapping& m);
+
+class SpaceMouseDevice final : public Device {
+ public:
+  SpaceMouseDevice(std::string name, HidTransportFactory factory, SpaceMouseOptions options = {});
+
+  const std::string& name() const override { return name_; }
+  DeviceLimits limits() const override { return spacemouse_limits(options_.mapping); }
+  void open() override;
+  void close() override;
+  void home() override;  // back to the centre, rotation zero
+  DeviceStatus read(DeviceSample& out) override;
+  DeviceStatus write(const DeviceCommand& command) override;
+
+  std::string_view error_message() const { return error_; }
+  const SpaceMouseRaw& raw() const { return raw_; }
+
+ private:
+  void fault(DeviceStatus s, const char* what);
+
+  std::string name_;
+  HidTransportFactory factory_;
+  SpaceMouseOptions options_;
+  std::unique_ptr<HidTransport> transport_;
+  std::array<std::uint8_t, 64> report_{};
+  SpaceMouseRaw raw_{};
+  SpaceMousePose pose_{};
+  DeviceSample sample_{};
+  DeviceStatus status_ = DeviceStatus::not_open;
+  char error_[256] = {};
+};
+
+}  // namespace graspsim::haptics::hw

@@ -1,0 +1,221 @@
+// SpaceMouse: report parsing tables, the Y/Z convention, the model table, position and rate
+// control, and the device against a scripted HID transport.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "haptics/hw/spacemouse_device.hpp"
+#include "haptics/hw/spacemouse_mapping.hpp"
+#include "haptics/hw/spacemouse_report.hpp"
+#include "tests/haptics/hw/spacemouse_emulator.hpp"
+#include "tests/support/alloc_counter.hpp"
+
+namespace graspsim::haptics::hw {
+namespace {
+
+using test::spacemouse_axes_report;
+using test::spacemouse_button_report;
+using test::spacemouse_six_axis_report;
+
+TEST(SpaceMouseReport, ParsesEachReportKind) {
+  SpaceMouseRaw s;
+  // report 1, three axes: X = 100, Y = -200, Z = 350 (bytes 64 00 38 ff 5e 01)
+  const std::uint8_t r1[] = {1, 0x64, 0x00, 0x38, 0xff, 0x5e, 0x01};
+  EXPECT_EQ(apply_spacemouse_report(r1, sizeof r1, s), SpaceMouseReport::translation);
+  EXPECT_EQ(s.translation, (std::array<std::int16_t, 3>{100, -200, 350}));
+  // report 2: Rx, Ry, Rz
+  const std::uint8_t r2[] = {2, 0xff, 0xff, 0x01, 0x00, 0x9c, 0xff};
+  EXPECT_EQ(apply_spacemouse_report(r2, sizeof r2, s), SpaceMouseReport::rotation);
+  EXPECT_EQ(s.rotation, (std::array<std::int16_t, 3>{-1, 1, -100}));
+  EXPECT_EQ(s.translation, (std::array<std::int16_t, 3>{100, -200, 350}));  // untouched
+  // report 1, six axes (13 bytes)
+  const auto r6 = spacemouse_six_axis_report({1, 2, 3, -4, -5, -6});
+  ASSERT_EQ(r6.size(), 13u);
+  EXPECT_EQ(apply_spacemouse_report(r6.data(), r6.size(), s), SpaceMouseReport::translation_rotation);
+  EXPECT_EQ(s.translation, (std::array<std::int16_t, 3>{1, 2, 3}));
+  EXPECT_EQ(s.rotation, (std::array<std::int16_t, 3>{-4, -5, -6}));
+  // report 3: buttons bitmask
+  const std::uint8_t r3[] = {3, 0x05, 0x80};
+  EXPECT_EQ(apply_spacemouse_report(r3, sizeof r3, s), SpaceMouseReport::buttons);
+  EXPECT_EQ(s.buttons, 0x8005u);
+  // others
+  const std::uint8_t led[] = {4, 1};
+  EXPECT_EQ(apply_spacemouse_report(led, sizeof led, s), SpaceMouseReport::ignored);
+  EXPECT_EQ(apply_spacemouse_report(r1, 4, s), SpaceMouseReport::malformed);
+  EXPECT_EQ(apply_spacemouse_report(r3, 1, s), SpaceMouseReport::malformed);
+}
+
+TEST(SpaceMouseReport, SwapsAndNegatesYAndZ) {
+  SpaceMouseRaw raw;
+  raw.translation = {175, 35, -350};
+  raw.rotation = {-70, 0, 350};
+  const SpaceMouseAxes a = normalise_spacemouse(raw);
+  EXPECT_DOUBLE_EQ(a.translation[0], 0.5);
+  EXPECT_DOUBLE_EQ(a.translation[1], 1.0);   // -Z
+  EXPECT_DOUBLE_EQ(a.translation[2], -0.1);  // -Y
+  EXPECT_DOUBLE_EQ(a.rotation[0], -0.2);
+  EXPECT_DOUBLE_EQ(a.rotation[1], -1.0);
+  EXPECT_DOUBLE_EQ(a.rotation[2], 0.0);
+  const SpaceMouseAxes plain = normalise_spacemouse(raw, false);
+  EXPECT_DOUBLE_EQ(plain.translation[1], 0.1);
+  EXPECT_DOUBLE_EQ(plain.translation[2], -1.0);
+  // dead band and clamping
+  raw.translation = {8, -8, 9};
+  raw.rotation = {700, -700, 0};
+  const SpaceMouseAxes d = normalise_spacemouse(raw, false, 8);
+  EXPECT_EQ(d.translation[0], 0.0);
+  EXPECT_EQ(d.translation[1], 0.0);
+  EXPECT_DOUBLE_EQ(d.translation[2], 9.0 / 350.0);
+  EXPECT_EQ(d.rotation[0], 1.0);
+  EXPECT_EQ(d.rotation[1], -1.0);
+}
+
+TEST(SpaceMouseReport, KnowsTheModelTable) {
+  EXPECT_EQ(spacemouse_model_count(), 22u);
+  ASSERT_NE(find_spacemouse_model(0x046d, 0xc626), nullptr);
+  EXPECT_EQ(find_spacemouse_model(0x046d, 0xc626)->name, "SpaceNavigator");
+  ASSERT_NE(find_spacemouse_model(0x256f, 0xc652), nullptr);
+  EXPECT_EQ(find_spacemouse_model(0x046d, 0xc52b), nullptr);  // a Logitech receiver, not a SpaceMouse
+  EXPECT_EQ(find_spacemouse_model(0x256f, 0xc626), nullptr);  // right product, wrong vendor
+  for (std::size_t i = 0; i < spacemouse_model_count(); ++i) {
+    const auto& m = spacemouse_model(i);
+    EXPECT_TRUE(m.vendor_id == 0x046d || m.vendor_id == 0x256f);
+    EXPECT_EQ(find_spacemouse_model(m.vendor_id, m.product_id), &m);
+  }
+}
+
+TEST(SpaceMouseMapping, PositionControlIsAnOffsetFromTheCentre) {
+  SpaceMouseMapping m;
+  m.control = SpaceMouseControl::position;
+  m.center_m = {0.1, 0.2, 0.3};
+  m.range_m = 0.04;
+  SpaceMousePose p = spacemouse_rest_pose(m);
+  SpaceMouseAxes a;
+  a.translation = {0.5, -1.0, 0.25};
+  a.rotation = {1.0, 0.0, -0.5};
+  advance_spacemouse_pose(m, a, 0.001, p);
+  EXPECT_DOUBLE_EQ(p.position_m[0], 0.1 + 0.02);
+  EXPECT_DOUBLE_EQ(p.position_m[1], 0.2 - 0.04);
+  EXPECT_DOUBLE_EQ(p.position_m[2], 0.3 + 0.01);
+  EXPECT_DOUBLE_EQ(p.rotation_rad[0], 0.5);
+  EXPECT_DOUBLE_EQ(p.rotation_rad[2], -0.25);
+  EXPECT_NEAR(p.velocity_m_per_s[0], 0.02 / 0.001, 1e-9);
+}
+
+TEST(SpaceMouseMapping, RateControlIntegratesAndStaysInTheWorkspace) {
+  SpaceMouseMapping m;
+  m.control = SpaceMouseControl::rate;
+  m.speed_m_per_s = 0.1;
+  m.workspace_radius_m = 0.05;
+  SpaceMousePose p = spacemouse_rest_pose(m);
+  SpaceMouseAxes a;
+  a.translation = {1.0, 0.0, -0.5};
+  for (int k = 0; k < 100; ++k) advance_spacemouse_pose(m, a, 0.001, p);  // 0.1 s
+  EXPECT_NEAR(p.position_m[0], 0.01, 1e-12);
+  EXPECT_NEAR(p.position_m[2], -0.005, 1e-12);
+  EXPECT_NEAR(p.velocity_m_per_s[0], 0.1, 1e-9);
+  for (int k = 0; k < 5000; ++k) advance_spacemouse_pose(m, a, 0.001, p);  // pushed for 5 s
+  const double r = std::sqrt(p.position_m[0] * p.position_m[0] + p.position_m[1] * p.position_m[1] +
+                             p.position_m[2] * p.position_m[2]);
+  EXPECT_NEAR(r, 0.05, 1e-12);
+  // released: it stays where it is
+  const Vec3 held = p.position_m;
+  advance_spacemouse_pose(m, SpaceMouseAxes{}, 0.001, p);
+  EXPECT_EQ(p.position_m, held);
+}
+
+SpaceMouseDevice make_device(test::ScriptedHidTransport*& handle, SpaceMouseOptions opt) {
+  return SpaceMouseDevice("spacemouse:0", [&handle] {
+    auto t = std::make_unique<test::ScriptedHidTransport>();
+    handle = t.get();
+    return t;
+  }, opt);
+}
+
+TEST(SpaceMouseDevice, ScriptedReportsBecomeThePositionsAndButtons) {
+  test::ScriptedHidTransport* hid = nullptr;
+  SpaceMouseOptions opt;
+  opt.mapping.control = SpaceMouseControl::position;
+  opt.mapping.center_m = {0, 0, 0.1};
+  opt.mapping.range_m = 0.035;
+  SpaceMouseDevice dev = make_device(hid, opt);
+  dev.open();
+  ASSERT_NE(hid, nullptr);
+  EXPECT_FALSE(dev.limits().has_force_output);
+
+  struct Step {
+    std::vector<std::vector<std::uint8_t>> reports;
+    Vec3 position;
+    Vec3 rotation;
+    std::uint32_t buttons;
+  };
+  const Step steps[] = {
+      {{}, {0, 0, 0.1}, {0, 0, 0}, 0},
+      {{spacemouse_axes_report(1, 350, 0, 0)}, {0.035, 0, 0.1}, {0, 0, 0}, 0},
+      // older model: translation and rotation in reports 1 and 2, Y/Z swapped and negated
+      {{spacemouse_axes_report(1, 0, 175, -350), spacemouse_axes_report(2, 35, 0, 0)},
+       {0, 0.035, 0.1 - 0.0175}, {0.05, 0, 0}, 0},
+      {{spacemouse_button_report(0x3)}, {0, 0.035, 0.1 - 0.0175}, {0.05, 0, 0}, 3},
+      // newer model: six axes in report 1; several reports in one tick: the newest wins
+      {{spacemouse_six_axis_report({10, 20, 30, 40, 50, 60}), spacemouse_six_axis_report({-175, 0, 0, 0, 0, -350}),
+        spacemouse_button_report(0x0)},
+       {-0.0175, 0, 0.1}, {0, 0.5, 0}, 0},
+  };
+  DeviceSample s;
+  for (const Step& st : steps) {
+    for (const auto& r : st.reports) hid->push(r);
+    ASSERT_EQ(dev.read(s), DeviceStatus::ok);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(s.position_m[i], st.position[i], 1e-15) << i;
+      EXPECT_NEAR(s.rotation_rad[i], st.rotation[i], 1e-15) << i;
+    }
+    EXPECT_EQ(s.buttons, st.buttons);
+    EXPECT_EQ(dev.write({{1, 1, 1}}), DeviceStatus::ok);  // no actuators: ignored
+  }
+}
+
+TEST(SpaceMouseDevice, RateControlFollowsTheSampleClock) {
+  test::ScriptedHidTransport* hid = nullptr;
+  SpaceMouseOptions opt;
+  opt.mapping.control = SpaceMouseControl::rate;
+  opt.mapping.speed_m_per_s = 0.2;
+  SpaceMouseDevice dev = make_device(hid, opt);
+  dev.open();
+  hid->push(spacemouse_axes_report(1, 0, 0, -350));  // full deflection: +Y after the swap
+  DeviceSample s;
+  dev.read(s);
+  const double t0 = s.timestamp_s;
+  const double y0 = s.position_m[1];
+  for (int k = 0; k < 50; ++k) dev.read(s);
+  EXPECT_NEAR(s.position_m[1] - y0, 0.2 * (s.timestamp_s - t0), 1e-12);
+  EXPECT_NEAR(s.velocity_m_per_s[1], 0.2, 1e-9);
+}
+
+TEST(SpaceMouseDevice, UnplugIsAClearErrorAndNoCrash) {
+  test::ScriptedHidTransport* hid = nullptr;
+  SpaceMouseDevice dev = make_device(hid, {});
+  dev.open();
+  DeviceSample s;
+  hid->push(spacemouse_axes_report(1, 100, 0, 0));
+  EXPECT_EQ(dev.read(s), DeviceStatus::ok);
+  hid->vanish();
+  EXPECT_EQ(dev.read(s), DeviceStatus::disconnected);
+  EXPECT_EQ(dev.read(s), DeviceStatus::disconnected);
+  EXPECT_EQ(s.velocity_m_per_s, (Vec3{0, 0, 0}));
+  EXPECT_NE(dev.error_message().find("spacemouse:0: the SpaceMouse vanished"), std::string_view::npos);
+  dev.close();
+}
+
+TEST(SpaceMouseDevice, ReadAllocatesNothingAfterWarmUp) {
+  test::ScriptedHidTransport* hid = nullptr;
+  SpaceMouseDevice dev = make_device(hid, {});
+  dev.open();
+  DeviceSample s;
+  dev.read(s);
+  graspsim::test::AllocationScope scope;
+  for (int k = 0; k < 1000; ++k) dev.read(s);
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+}  // namespace
+}  // namespace graspsim::haptics::hw
