@@ -14,6 +14,9 @@ add_library(graspsim_haptics_hw STATIC
   spacemouse_report.cpp
   spacemouse_mapping.cpp
   spacemouse_device.cpp
+  libusb_transport.cpp
+  hidapi_transport.cpp
+  backends.cpp
 )
 add_library(graspsim::haptics_hw ALIAS graspsim_haptics_hw)
 target_include_directories(graspsim_haptics_hw PUBLIC ${GRASPSIM_INCLUDE_ROOT})

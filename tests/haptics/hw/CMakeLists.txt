@@ -5,5 +5,5 @@ target_include_directories(graspsim_haptics_hw_emulators PUBLIC ${GRASPSIM_INCLU
 target_link_libraries(graspsim_haptics_hw_emulators PUBLIC graspsim::haptics_hw)
 
 graspsim_add_test(NAME haptics_hw_tests LABEL haptics
-  SOURCES falcon_codec_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp
+  SOURCES falcon_codec_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp backends_test.cpp
   LIBS graspsim::haptics_hw graspsim_haptics_hw_emulators)
