@@ -7,3 +7,16 @@ target_link_libraries(graspsim_haptics_hw_emulators PUBLIC graspsim::haptics_hw)
 graspsim_add_test(NAME haptics_hw_tests LABEL haptics
   SOURCES falcon_codec_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp backends_test.cpp
   LIBS graspsim::haptics_hw graspsim_haptics_hw_emulators)
+
+# Layer 3: the real libusb/hidapi transports against umockdev testbeds. The program runs with
+# libumockdev-preload (umockdev-wrapper), for discovery and for every test.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
+find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
+# gtest_discover_tests takes its launcher from the target's CROSSCOMPILING_EMULATOR, which the
+# target takes from this variable when it is created.
+set(CMAKE_CROSSCOMPILING_EMULATOR ${UMOCKDEV_WRAPPER})
+graspsim_add_test(NAME haptics_hw_umockdev_tests LABEL haptics
+  SOURCES umockdev_falcon.cpp umockdev_test.cpp
+  LIBS graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
+unset(CMAKE_CROSSCOMPILING_EMULATOR)

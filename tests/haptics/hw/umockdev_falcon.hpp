@@ -1,0 +1,60 @@
+#pragma once
+// Emulated Falcons for libusb through umockdev (REFERENCES.md section 7, layer 3): each is a
+// USB device 0403:cb48 in a umockdev testbed whose usbfs node is served by an ioctl handler
+// that turns URBs into calls on a FalconEmulator (control requests, bulk OUT, bulk IN with the
+// FTDI status bytes), in the way libusb's own tests/umockdev.c emulates URBs. The process must
+// run with libumockdev-preload (umockdev-wrapper).
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "tests/haptics/hw/falcon_emulator.hpp"
+
+typedef struct _UMockdevTestbed UMockdevTestbed;
+typedef struct _UMockdevIoctlBase UMockdevIoctlBase;
+typedef struct _UMockdevIoctlClient UMockdevIoctlClient;
+typedef struct _UMockdevIoctlData UMockdevIoctlData;
+
+namespace graspsim::haptics::hw::test {
+
+// True when the process runs under libumockdev-preload.
+bool in_umockdev();
+
+class UmockdevTestbed {
+ public:
+  UmockdevTestbed();
+  ~UmockdevTestbed();
+  UmockdevTestbed(const UmockdevTestbed&) = delete;
+  UmockdevTestbed& operator=(const UmockdevTestbed&) = delete;
+  UMockdevTestbed* get() const { return testbed_; }
+
+ private:
+  UMockdevTestbed* testbed_;
+};
+
+// One emulated Falcon on bus 1 at the given device number.
+class UmockdevFalcon {
+ public:
+  UmockdevFalcon(UmockdevTestbed& testbed, FalconEmulator& emulator, int devnum, int port);
+  ~UmockdevFalcon();
+  UmockdevFalcon(const UmockdevFalcon&) = delete;
+  UmockdevFalcon& operator=(const UmockdevFalcon&) = delete;
+
+  std::uint64_t urbs_submitted() const;
+
+ private:
+  static int on_ioctl(UMockdevIoctlBase* handler, UMockdevIoctlClient* client, void* self);
+  bool handle(UMockdevIoctlClient* client);
+
+  UmockdevTestbed& testbed_;
+  FalconEmulator& emulator_;
+  UMockdevIoctlBase* handler_;
+  std::string devnode_;
+  mutable std::mutex mutex_;
+  std::deque<UMockdevIoctlData*> completed_;  // URBs waiting to be reaped
+  std::uint64_t submitted_ = 0;
+};
+
+}  // namespace graspsim::haptics::hw::test

@@ -1,0 +1,166 @@
+// End to end through umockdev (layer 3): the Falcon backend over the real libusb transport
+// against URB-level emulated Falcons. Runs under umockdev-wrapper (LD_PRELOAD).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "haptics/hw/backends.hpp"
+#include "haptics/hw/falcon_device.hpp"
+#include "tests/haptics/hw/falcon_reference.hpp"
+#include "tests/haptics/hw/umockdev_falcon.hpp"
+
+namespace graspsim::haptics::hw {
+namespace {
+
+using test::FalconEmulator;
+using test::FalconEmulatorConfig;
+
+class Umockdev : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!test::in_umockdev()) GTEST_SKIP() << "run under umockdev-wrapper (ctest does)";
+  }
+};
+
+TEST_F(Umockdev, EnumeratesFalconsWithStableNames) {
+  test::UmockdevTestbed bed;
+  FalconEmulator a({}), b({});
+  EXPECT_TRUE(enumerate_falcons().empty());
+  test::UmockdevFalcon fb(bed, b, 9, 4);  // added first, but on a later port
+  test::UmockdevFalcon fa(bed, a, 5, 2);
+  const auto found = describe_falcons();
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0].name, "falcon:0");
+  EXPECT_EQ(found[1].name, "falcon:1");
+  std::printf("%s: %s\n%s: %s\n", found[0].name.c_str(), found[0].description.c_str(), found[1].name.c_str(),
+              found[1].description.c_str());
+  EXPECT_NE(found[0].description.find("address 5"), std::string::npos);
+  EXPECT_NE(found[1].description.find("address 9"), std::string::npos);
+}
+
+std::string write_firmware_file(const std::vector<std::uint8_t>& fw) {
+  const auto path = std::filesystem::temp_directory_path() / "graspsim_falcon_fw_umockdev.bin";
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(fw.data()), static_cast<long>(fw.size()));
+  return path.string();
+}
+
+double dist(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+TEST_F(Umockdev, FalconLoadsFirmwareHomesAndStreamsTenThousandPacketsOverLibusb) {
+  test::UmockdevTestbed bed;
+  const auto fw = test::dummy_falcon_firmware(3000, 7);
+  const auto traj = test::lissajous_trajectory(10000);
+  FalconEmulatorConfig cfg;
+  cfg.firmware = fw;
+  cfg.script = traj.script;
+  FalconEmulator emu(cfg);
+  test::UmockdevFalcon usb(bed, emu, 3, 1);
+
+  FalconOptions opt;
+  opt.firmware_path = write_firmware_file(fw);
+  auto dev = make_falcon("falcon:0", opt);
+  dev->open();
+  EXPECT_EQ(emu.firmware_bytes_received(), fw.size());
+  EXPECT_TRUE(emu.running());
+  dev->home();
+  EXPECT_TRUE(emu.homed());
+
+  const FalconGeometry g;
+  DeviceSample s;
+  double worst_position = 0.0;
+  int worst_motor = 0, saturated = 0;
+  for (int k = 0; k < 10000; ++k) {
+    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
+    const std::int64_t idx = emu.last_delivered_script_index();
+    ASSERT_GE(idx, 0);
+    const Vec3& ref = traj.reference_m[static_cast<std::size_t>(idx)];
+    worst_position = std::max(worst_position, dist(s.position_m, ref));
+    ASSERT_EQ(s.buttons, traj.script[static_cast<std::size_t>(idx)].buttons);
+    const double scale = (k % 89 == 0) ? 300.0 : 4.0;
+    const Vec3 f{scale * std::cos(0.002 * k), scale * std::sin(0.003 * k), -scale * 0.5};
+    ASSERT_EQ(dev->write({f}), DeviceStatus::ok);
+    const auto jx = *falcon_position_jacobian(g, *falcon_inverse_kinematics(g, ref));
+    const FalconMotorCommand want = falcon_force_to_motor(jx, f);
+    const FalconPacket got = emu.last_accepted_command();
+    for (int i = 0; i < 3; ++i) worst_motor = std::max(worst_motor, std::abs(int{got.values[i]} - int{want.motor[i]}));
+    saturated += want.scaled ? 1 : 0;
+  }
+  std::printf("umockdev/libusb, 10000 packets: worst position error %.3g m, worst motor difference %d counts, "
+              "%d saturated, %llu URBs\n",
+              worst_position, worst_motor, saturated, static_cast<unsigned long long>(usb.urbs_submitted()));
+  EXPECT_LT(worst_position, 1e-6);
+  EXPECT_LE(worst_motor, 1);
+  EXPECT_GT(saturated, 50);
+  dev->close();
+  EXPECT_EQ(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+}
+
+TEST_F(Umockdev, FalconVanishingMidStreamGivesNoDeviceZeroForceAndNoCrash) {
+  test::UmockdevTestbed bed;
+  const auto traj = test::lissajous_trajectory(1000);
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  cfg.script = traj.script;
+  cfg.vanish_after_commands = 400;
+  FalconEmulator emu(cfg);
+  test::UmockdevFalcon usb(bed, emu, 4, 1);
+  auto dev = make_falcon("falcon:0");
+  dev->open();
+  dev->home();
+  DeviceSample s;
+  DeviceStatus last = DeviceStatus::ok;
+  int ok_ticks = 0;
+  for (int k = 0; k < 1000; ++k) {
+    dev->read(s);
+    last = dev->write({{1.0, 2.0, -1.5}});
+    ok_ticks += last == DeviceStatus::ok ? 1 : 0;
+  }
+  EXPECT_TRUE(emu.gone());
+  EXPECT_EQ(last, DeviceStatus::disconnected);
+  EXPECT_EQ(s.status, DeviceStatus::disconnected);
+  EXPECT_GT(ok_ticks, 300);
+  EXPECT_EQ(emu.last_attempted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  EXPECT_NE(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  auto* falcon = dynamic_cast<FalconDevice*>(dev.get());
+  ASSERT_NE(falcon, nullptr);
+  std::printf("after the unplug: %.*s\n", static_cast<int>(falcon->error_message().size()), falcon->error_message().data());
+  EXPECT_NE(falcon->error_message().find("LIBUSB_ERROR_NO_DEVICE"), std::string_view::npos);
+  dev->close();
+}
+
+TEST_F(Umockdev, TwoFalconsAtOnce) {
+  test::UmockdevTestbed bed;
+  const auto ta = test::lissajous_trajectory(100), tb = test::lissajous_trajectory(77);
+  FalconEmulatorConfig ca, cb;
+  ca.firmware_resident = cb.firmware_resident = true;
+  ca.script = ta.script;
+  cb.script = tb.script;
+  FalconEmulator ea(ca), eb(cb);
+  test::UmockdevFalcon ua(bed, ea, 2, 1), ub(bed, eb, 7, 3);
+  auto a = make_falcon("falcon:0");
+  auto b = make_falcon("falcon:1");
+  a->open();
+  b->open();
+  a->home();
+  b->home();
+  DeviceSample sa, sb;
+  double worst = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(a->read(sa), DeviceStatus::ok);
+    ASSERT_EQ(b->read(sb), DeviceStatus::ok);
+    worst = std::max(worst, dist(sa.position_m, ta.reference_m[static_cast<std::size_t>(ea.last_delivered_script_index())]));
+    worst = std::max(worst, dist(sb.position_m, tb.reference_m[static_cast<std::size_t>(eb.last_delivered_script_index())]));
+    a->write({{1, 0, 0}});
+    b->write({{0, 0, -1}});
+  }
+  EXPECT_GT(ea.commands_received(), 300u);
+  EXPECT_GT(eb.commands_received(), 300u);
+  EXPECT_LT(worst, 1e-6);  // each device reads its own Falcon
+}
+
+}  // namespace
+}  // namespace graspsim::haptics::hw
