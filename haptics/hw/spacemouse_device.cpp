@@ -49,7 +49,7 @@ void SpaceMouseDevice::fault(DeviceStatus s, const char* what) {
 DeviceStatus SpaceMouseDevice::read(DeviceSample& out) {
   if (status_ == DeviceStatus::ok) {
     for (int i = 0; i < options_.max_reports_per_read; ++i) {
-      const IoResult r = transport_->read_report(report_.data(), report_.size(), 0);
+      const IoResult r = transport_->read_report(report_.data(), report_.size(), options_.read_timeout_ms);
       if (r.status == IoStatus::no_device) {
         fault(DeviceStatus::disconnected, "the SpaceMouse vanished: plug it back in and open it again");
         break;

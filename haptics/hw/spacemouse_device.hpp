@@ -19,6 +19,10 @@ struct SpaceMouseOptions {
   bool swap_negate_yz = true;  // spacenavd's convention for most models
   int dead_band_counts = 8;
   int max_reports_per_read = 64;  // bounds the work of one tick
+  // Passed to HidTransport::read_report: 0 = take what is pending, never wait (the tick).
+  // -1 = hidapi's blocking read() without poll(): only for nodes that never block, i.e. the
+  // umockdev testbed, whose emulated hidraw node answers read() but never signals POLLIN.
+  int read_timeout_ms = 0;
 };
 
 using HidTransportFactory = std::function<std::unique_ptr<HidTransport>()>;

@@ -38,7 +38,7 @@ class HidTransport {
  public:
   virtual ~HidTransport() = default;
   // Reads one input report; timeout (bytes = 0) when none arrived within timeout_ms
-  // (0 = do not wait).
+  // (0 = do not wait, -1 = wait without a limit).
   virtual IoResult read_report(std::uint8_t* data, std::size_t capacity, int timeout_ms) = 0;
 };
 

@@ -17,6 +17,6 @@ find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
 # target takes from this variable when it is created.
 set(CMAKE_CROSSCOMPILING_EMULATOR ${UMOCKDEV_WRAPPER})
 graspsim_add_test(NAME haptics_hw_umockdev_tests LABEL haptics
-  SOURCES umockdev_falcon.cpp umockdev_test.cpp
+  SOURCES umockdev_falcon.cpp umockdev_spacemouse.cpp umockdev_test.cpp
   LIBS graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
 unset(CMAKE_CROSSCOMPILING_EMULATOR)

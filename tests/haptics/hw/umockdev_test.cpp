@@ -9,7 +9,9 @@
 #include "haptics/hw/backends.hpp"
 #include "haptics/hw/falcon_device.hpp"
 #include "tests/haptics/hw/falcon_reference.hpp"
+#include "tests/haptics/hw/spacemouse_emulator.hpp"
 #include "tests/haptics/hw/umockdev_falcon.hpp"
+#include "tests/haptics/hw/umockdev_spacemouse.hpp"
 
 namespace graspsim::haptics::hw {
 namespace {
@@ -160,6 +162,66 @@ TEST_F(Umockdev, TwoFalconsAtOnce) {
   EXPECT_GT(ea.commands_received(), 300u);
   EXPECT_GT(eb.commands_received(), 300u);
   EXPECT_LT(worst, 1e-6);  // each device reads its own Falcon
+}
+
+TEST_F(Umockdev, EnumeratesSpaceMiceOfTheModelTableOnly) {
+  test::UmockdevTestbed bed;
+  EXPECT_TRUE(enumerate_spacemice().empty());
+  test::UmockdevSpaceMouse pro(bed, 0x256f, 0xc631, 1);
+  test::UmockdevSpaceMouse receiver(bed, 0x046d, 0xc52b, 2);  // a Logitech Unifying receiver
+  test::UmockdevSpaceMouse nav(bed, 0x046d, 0xc626, 0);
+  const auto found = describe_spacemice();
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0].name, "spacemouse:0");
+  EXPECT_EQ(found[1].name, "spacemouse:1");
+  std::printf("%s: %s\n%s: %s\n", found[0].name.c_str(), found[0].description.c_str(), found[1].name.c_str(),
+              found[1].description.c_str());
+  EXPECT_NE(found[0].description.find("SpaceNavigator at /dev/hidraw0"), std::string::npos);
+  EXPECT_NE(found[1].description.find("SpaceMouse Pro Wireless (cable) at /dev/hidraw1"), std::string::npos);
+}
+
+SpaceMouseOptions umockdev_spacemouse_options(SpaceMouseControl control) {
+  SpaceMouseOptions opt;
+  opt.mapping.control = control;
+  opt.mapping.center_m = {0.0, 0.0, 0.1};
+  opt.mapping.range_m = 0.035;
+  opt.read_timeout_ms = -1;  // the emulated node answers read() but never signals POLLIN
+  return opt;
+}
+
+TEST_F(Umockdev, SpaceMouseScriptedReportsBecomePositionsAndButtonsOverHidapi) {
+  test::UmockdevTestbed bed;
+  test::UmockdevSpaceMouse hid(bed, 0x046d, 0xc626, 0);
+  auto dev = make_spacemouse("spacemouse:0", umockdev_spacemouse_options(SpaceMouseControl::position));
+  dev->open();
+  struct Step {
+    std::vector<std::vector<std::uint8_t>> reports;
+    Vec3 position;
+    Vec3 rotation;
+    std::uint32_t buttons;
+  };
+  const Step steps[] = {
+      {{}, {0, 0, 0.1}, {0, 0, 0}, 0},
+      {{test::spacemouse_axes_report(1, 350, 0, 0)}, {0.035, 0, 0.1}, {0, 0, 0}, 0},
+      {{test::spacemouse_axes_report(1, -70, 175, -350), test::spacemouse_axes_report(2, 0, 0, 175)},
+       {-0.007, 0.035, 0.1 - 0.0175}, {0, -0.25, 0}, 0},
+      {{test::spacemouse_button_report(0x2)}, {-0.007, 0.035, 0.1 - 0.0175}, {0, -0.25, 0}, 2},
+      {{test::spacemouse_six_axis_report({0, 0, 0, 0, 0, 0}), test::spacemouse_button_report(0x1)}, {0, 0, 0.1}, {0, 0, 0}, 1},
+  };
+  DeviceSample s;
+  for (const Step& st : steps) {
+    for (const auto& r : st.reports) hid.push(r);
+    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
+    EXPECT_EQ(hid.pending(), 0u);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(s.position_m[i], st.position[i], 1e-15) << i;
+      EXPECT_NEAR(s.rotation_rad[i], st.rotation[i], 1e-15) << i;
+    }
+    EXPECT_EQ(s.buttons, st.buttons);
+  }
+  hid.vanish();
+  EXPECT_EQ(dev->read(s), DeviceStatus::disconnected);
+  dev->close();
 }
 
 }  // namespace
