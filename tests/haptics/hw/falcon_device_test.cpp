@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "haptics/hw/falcon_device.hpp"
+#include "tests/haptics/hw/device_checks.hpp"
 #include "tests/haptics/hw/falcon_emulator.hpp"
 #include "tests/haptics/hw/falcon_reference.hpp"
 #include "tests/support/alloc_counter.hpp"
@@ -27,16 +28,6 @@ std::string write_firmware_file(const std::vector<std::uint8_t>& fw, const char*
 
 UsbTransportFactory factory_for(FalconEmulator& emu) {
   return [&emu] { return std::make_unique<FalconEmulatorTransport>(emu); };
-}
-
-double dist(const Vec3& a, const Vec3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
-
-// A test force for tick k: sweeps direction and size, every 97th far beyond the motors' limit.
-Vec3 test_force(int k) {
-  const double s = (k % 97 == 0) ? 400.0 : 3.0;
-  return {s * std::sin(0.01 * k), s * std::cos(0.013 * k), s * std::sin(0.007 * k + 1.0)};
 }
 
 TEST(FalconDevice, LoadsFirmwareHomesAndStreamsTenThousandPackets) {
@@ -62,34 +53,14 @@ TEST(FalconDevice, LoadsFirmwareHomesAndStreamsTenThousandPackets) {
   dev.home();
   EXPECT_TRUE(emu.homed());
 
-  const FalconGeometry g;
-  double worst_position = 0.0;
-  int worst_motor = 0, saturated = 0;
-  for (int k = 0; k < 10000; ++k) {
-    ASSERT_EQ(dev.read(s), DeviceStatus::ok) << dev.error_message();
-    const std::int64_t idx = emu.last_delivered_script_index();
-    ASSERT_GE(idx, 0);
-    const Vec3& ref = traj.reference_m[static_cast<std::size_t>(idx)];
-    worst_position = std::max(worst_position, dist(s.position_m, ref));
-    EXPECT_EQ(s.buttons, traj.script[static_cast<std::size_t>(idx)].buttons);
-
-    const Vec3 f = test_force(k);
-    ASSERT_EQ(dev.write({f}), DeviceStatus::ok);
-    // expected: the Jacobian transpose at the emulator's true position
-    const auto jx = *falcon_position_jacobian(g, *falcon_inverse_kinematics(g, ref));
-    const FalconMotorCommand want = falcon_force_to_motor(jx, f);
-    const FalconPacket got = emu.last_accepted_command();
-    for (int i = 0; i < 3; ++i) {
-      worst_motor = std::max(worst_motor, std::abs(int{got.values[i]} - int{want.motor[i]}));
-      ASSERT_LE(std::abs(int{got.values[i]}), 32767);
-    }
-    saturated += want.scaled ? 1 : 0;
-  }
+  const test::FalconStreamStats st = test::stream_and_check(dev, emu, traj, 10000);
   std::printf("10000 packets: worst position error %.3g m, worst motor difference %d counts, %d saturated\n",
-              worst_position, worst_motor, saturated);
-  EXPECT_LT(worst_position, 1e-6);
-  EXPECT_LE(worst_motor, 1);  // rounding of a torque computed 1e-6 m apart
-  EXPECT_GT(saturated, 50);
+              st.worst_position_m, st.worst_motor_counts, st.saturated);
+  EXPECT_EQ(st.ticks_ok, 10000) << dev.error_message();
+  EXPECT_LT(st.worst_position_m, 1e-6);
+  EXPECT_LE(st.worst_motor_counts, 1);  // rounding of a torque computed 1e-6 m apart
+  EXPECT_GT(st.saturated, 50);
+  dev.read(s);
   EXPECT_GT(s.sequence, 10000u);
   dev.close();
   EXPECT_EQ(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
@@ -190,12 +161,12 @@ TEST(FalconDevice, TickAllocatesNothingAfterWarmUp) {
   DeviceSample s;
   for (int k = 0; k < 100; ++k) {
     dev.read(s);
-    dev.write({test_force(k)});
+    dev.write({test::sweeping_test_force(k)});
   }
   graspsim::test::AllocationScope scope;
   for (int k = 0; k < 1000; ++k) {
     dev.read(s);
-    dev.write({test_force(k)});
+    dev.write({test::sweeping_test_force(k)});
   }
   EXPECT_EQ(scope.count(), 0u);
 }

@@ -7,6 +7,7 @@
 #include "haptics/hw/spacemouse_device.hpp"
 #include "haptics/hw/spacemouse_mapping.hpp"
 #include "haptics/hw/spacemouse_report.hpp"
+#include "tests/haptics/hw/device_checks.hpp"
 #include "tests/haptics/hw/spacemouse_emulator.hpp"
 #include "tests/support/alloc_counter.hpp"
 
@@ -143,13 +144,7 @@ TEST(SpaceMouseDevice, ScriptedReportsBecomeThePositionsAndButtons) {
   ASSERT_NE(hid, nullptr);
   EXPECT_FALSE(dev.limits().has_force_output);
 
-  struct Step {
-    std::vector<std::vector<std::uint8_t>> reports;
-    Vec3 position;
-    Vec3 rotation;
-    std::uint32_t buttons;
-  };
-  const Step steps[] = {
+  const std::vector<test::SpaceMouseStep> steps = {
       {{}, {0, 0, 0.1}, {0, 0, 0}, 0},
       {{spacemouse_axes_report(1, 350, 0, 0)}, {0.035, 0, 0.1}, {0, 0, 0}, 0},
       // older model: translation and rotation in reports 1 and 2, Y/Z swapped and negated
@@ -161,17 +156,7 @@ TEST(SpaceMouseDevice, ScriptedReportsBecomeThePositionsAndButtons) {
         spacemouse_button_report(0x0)},
        {-0.0175, 0, 0.1}, {0, 0.5, 0}, 0},
   };
-  DeviceSample s;
-  for (const Step& st : steps) {
-    for (const auto& r : st.reports) hid->push(r);
-    ASSERT_EQ(dev.read(s), DeviceStatus::ok);
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(s.position_m[i], st.position[i], 1e-15) << i;
-      EXPECT_NEAR(s.rotation_rad[i], st.rotation[i], 1e-15) << i;
-    }
-    EXPECT_EQ(s.buttons, st.buttons);
-    EXPECT_EQ(dev.write({{1, 1, 1}}), DeviceStatus::ok);  // no actuators: ignored
-  }
+  test::run_spacemouse_steps(dev, [hid](const std::vector<std::uint8_t>& r) { hid->push(r); }, steps);
 }
 
 TEST(SpaceMouseDevice, RateControlFollowsTheSampleClock) {

@@ -8,6 +8,7 @@
 
 #include "haptics/hw/backends.hpp"
 #include "haptics/hw/falcon_device.hpp"
+#include "tests/haptics/hw/device_checks.hpp"
 #include "tests/haptics/hw/falcon_reference.hpp"
 #include "tests/haptics/hw/spacemouse_emulator.hpp"
 #include "tests/haptics/hw/umockdev_falcon.hpp"
@@ -48,10 +49,6 @@ std::string write_firmware_file(const std::vector<std::uint8_t>& fw) {
   return path.string();
 }
 
-double dist(const Vec3& a, const Vec3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 TEST_F(Umockdev, FalconLoadsFirmwareHomesAndStreamsTenThousandPacketsOverLibusb) {
   test::UmockdevTestbed bed;
   const auto fw = test::dummy_falcon_firmware(3000, 7);
@@ -71,32 +68,15 @@ TEST_F(Umockdev, FalconLoadsFirmwareHomesAndStreamsTenThousandPacketsOverLibusb)
   dev->home();
   EXPECT_TRUE(emu.homed());
 
-  const FalconGeometry g;
-  DeviceSample s;
-  double worst_position = 0.0;
-  int worst_motor = 0, saturated = 0;
-  for (int k = 0; k < 10000; ++k) {
-    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
-    const std::int64_t idx = emu.last_delivered_script_index();
-    ASSERT_GE(idx, 0);
-    const Vec3& ref = traj.reference_m[static_cast<std::size_t>(idx)];
-    worst_position = std::max(worst_position, dist(s.position_m, ref));
-    ASSERT_EQ(s.buttons, traj.script[static_cast<std::size_t>(idx)].buttons);
-    const double scale = (k % 89 == 0) ? 300.0 : 4.0;
-    const Vec3 f{scale * std::cos(0.002 * k), scale * std::sin(0.003 * k), -scale * 0.5};
-    ASSERT_EQ(dev->write({f}), DeviceStatus::ok);
-    const auto jx = *falcon_position_jacobian(g, *falcon_inverse_kinematics(g, ref));
-    const FalconMotorCommand want = falcon_force_to_motor(jx, f);
-    const FalconPacket got = emu.last_accepted_command();
-    for (int i = 0; i < 3; ++i) worst_motor = std::max(worst_motor, std::abs(int{got.values[i]} - int{want.motor[i]}));
-    saturated += want.scaled ? 1 : 0;
-  }
+  const test::FalconStreamStats st = test::stream_and_check(*dev, emu, traj, 10000);
   std::printf("umockdev/libusb, 10000 packets: worst position error %.3g m, worst motor difference %d counts, "
               "%d saturated, %llu URBs\n",
-              worst_position, worst_motor, saturated, static_cast<unsigned long long>(usb.urbs_submitted()));
-  EXPECT_LT(worst_position, 1e-6);
-  EXPECT_LE(worst_motor, 1);
-  EXPECT_GT(saturated, 50);
+              st.worst_position_m, st.worst_motor_counts, st.saturated,
+              static_cast<unsigned long long>(usb.urbs_submitted()));
+  EXPECT_EQ(st.ticks_ok, 10000);
+  EXPECT_LT(st.worst_position_m, 1e-6);
+  EXPECT_LE(st.worst_motor_counts, 1);
+  EXPECT_GT(st.saturated, 50);
   dev->close();
   EXPECT_EQ(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
 }
@@ -154,8 +134,8 @@ TEST_F(Umockdev, TwoFalconsAtOnce) {
   for (int k = 0; k < 300; ++k) {
     ASSERT_EQ(a->read(sa), DeviceStatus::ok);
     ASSERT_EQ(b->read(sb), DeviceStatus::ok);
-    worst = std::max(worst, dist(sa.position_m, ta.reference_m[static_cast<std::size_t>(ea.last_delivered_script_index())]));
-    worst = std::max(worst, dist(sb.position_m, tb.reference_m[static_cast<std::size_t>(eb.last_delivered_script_index())]));
+    worst = std::max(worst, test::distance(sa.position_m, ta.reference_m[static_cast<std::size_t>(ea.last_delivered_script_index())]));
+    worst = std::max(worst, test::distance(sb.position_m, tb.reference_m[static_cast<std::size_t>(eb.last_delivered_script_index())]));
     a->write({{1, 0, 0}});
     b->write({{0, 0, -1}});
   }
@@ -194,13 +174,7 @@ TEST_F(Umockdev, SpaceMouseScriptedReportsBecomePositionsAndButtonsOverHidapi) {
   test::UmockdevSpaceMouse hid(bed, 0x046d, 0xc626, 0);
   auto dev = make_spacemouse("spacemouse:0", umockdev_spacemouse_options(SpaceMouseControl::position));
   dev->open();
-  struct Step {
-    std::vector<std::vector<std::uint8_t>> reports;
-    Vec3 position;
-    Vec3 rotation;
-    std::uint32_t buttons;
-  };
-  const Step steps[] = {
+  const std::vector<test::SpaceMouseStep> steps = {
       {{}, {0, 0, 0.1}, {0, 0, 0}, 0},
       {{test::spacemouse_axes_report(1, 350, 0, 0)}, {0.035, 0, 0.1}, {0, 0, 0}, 0},
       {{test::spacemouse_axes_report(1, -70, 175, -350), test::spacemouse_axes_report(2, 0, 0, 175)},
@@ -208,17 +182,9 @@ TEST_F(Umockdev, SpaceMouseScriptedReportsBecomePositionsAndButtonsOverHidapi) {
       {{test::spacemouse_button_report(0x2)}, {-0.007, 0.035, 0.1 - 0.0175}, {0, -0.25, 0}, 2},
       {{test::spacemouse_six_axis_report({0, 0, 0, 0, 0, 0}), test::spacemouse_button_report(0x1)}, {0, 0, 0.1}, {0, 0, 0}, 1},
   };
+  test::run_spacemouse_steps(*dev, [&hid](const std::vector<std::uint8_t>& r) { hid.push(r); }, steps);
+  EXPECT_EQ(hid.pending(), 0u);
   DeviceSample s;
-  for (const Step& st : steps) {
-    for (const auto& r : st.reports) hid.push(r);
-    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
-    EXPECT_EQ(hid.pending(), 0u);
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(s.position_m[i], st.position[i], 1e-15) << i;
-      EXPECT_NEAR(s.rotation_rad[i], st.rotation[i], 1e-15) << i;
-    }
-    EXPECT_EQ(s.buttons, st.buttons);
-  }
   hid.vanish();
   EXPECT_EQ(dev->read(s), DeviceStatus::disconnected);
   dev->close();
