@@ -14,8 +14,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
 find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
 # gtest_discover_tests takes its launcher from the target's CROSSCOMPILING_EMULATOR, which the
-# target takes from this variable when it is created.
-set(CMAKE_CROSSCOMPILING_EMULATOR ${UMOCKDEV_WRAPPER})
+# target takes from this variable when it is created. The script preloads umockdev and keeps
+# ASan's link-order check quiet (discovery runs at build time, outside CI's environment).
+set(CMAKE_CROSSCOMPILING_EMULATOR env UMOCKDEV_WRAPPER=${UMOCKDEV_WRAPPER} /bin/sh
+  ${CMAKE_CURRENT_SOURCE_DIR}/run_under_umockdev.sh)
 graspsim_add_test(NAME haptics_hw_umockdev_tests LABEL haptics
   SOURCES umockdev_falcon.cpp umockdev_spacemouse.cpp umockdev_test.cpp
   LIBS graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
