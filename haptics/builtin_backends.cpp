@@ -1,0 +1,117 @@
+// The built-in backends: scripted, operator (virtual operator) and replay.
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "haptics/operator.hpp"
+#include "haptics/registry.hpp"
+#include "haptics/replay.hpp"
+#include "haptics/scripted.hpp"
+#include "haptics/session_log.hpp"
+
+namespace graspsim::haptics {
+namespace {
+
+std::string option(const DeviceOptions& options, std::string_view key, std::string fallback) {
+  const auto it = options.find(key);
+  return it == options.end() ? fallback : it->second;
+}
+
+double number_option(const DeviceOptions& options, std::string_view key, double fallback,
+                     const std::string& device) {
+  const auto it = options.find(key);
+  if (it == options.end()) return fallback;
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(it->second, &used);
+    if (used == it->second.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw DeviceError(device + ": option " + std::string(key) + "='" + it->second +
+                    "' is not a number");
+}
+
+// A built-in trajectory's name or a .json/.csv file.
+Trajectory trajectory_option(const DeviceOptions& options, const std::string& fallback,
+                             const std::string& device) {
+  const std::string value = option(options, "trajectory", fallback);
+  try {
+    for (const std::string& name : Trajectory::builtin_names())
+      if (value == name) return Trajectory::builtin(value);
+    return Trajectory::from_file(value);
+  } catch (const std::invalid_argument& e) {
+    throw DeviceError(device + ": " + e.what());
+  }
+}
+
+std::shared_ptr<const SessionLog> replay_log(const DeviceOptions& options, const std::string& device) {
+  const std::string file = option(options, "file", "");
+  if (file.empty())
+    throw DeviceError(device + ": replay needs the session log, option file=PATH (a .gslog "
+                      "written by a recorded run)");
+  try {
+    return std::make_shared<const SessionLog>(read_session_log(file));
+  } catch (const std::invalid_argument& e) {
+    throw DeviceError(device + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+void register_builtin_backends(Registry& registry) {
+  registry.add(Backend{
+      "scripted",
+      "keyframed fingertip trajectories (option trajectory=still|press|square|FILE.json|FILE.csv)",
+      [](const DeviceOptions&) {
+        return std::vector<DeviceInfo>{
+            {"scripted:0", "scripted", "built-in or file trajectory, ignores force"}};
+      },
+      [](int index, const DeviceOptions& options) -> std::unique_ptr<Device> {
+        const std::string name = "scripted:" + std::to_string(index);
+        return std::make_unique<ScriptedDevice>(name, trajectory_option(options, "square", name));
+      }});
+  registry.add(Backend{
+      "operator",
+      "virtual operator: a mass-spring-damper finger following a trajectory, pushed by the "
+      "force (options trajectory, mass_kg, stiffness_n_per_m, damping_ns_per_m)",
+      [](const DeviceOptions&) {
+        return std::vector<DeviceInfo>{
+            {"operator:0", "operator", "virtual finger, closed loop with the rendered force"}};
+      },
+      [](int index, const DeviceOptions& options) -> std::unique_ptr<Device> {
+        const std::string name = "operator:" + std::to_string(index);
+        OperatorModel model;
+        model.mass_kg = number_option(options, "mass_kg", model.mass_kg, name);
+        model.stiffness_n_per_m = number_option(options, "stiffness_n_per_m", model.stiffness_n_per_m, name);
+        model.damping_ns_per_m = number_option(options, "damping_ns_per_m", model.damping_ns_per_m, name);
+        try {
+          return std::make_unique<VirtualOperator>(name, trajectory_option(options, "press", name), model);
+        } catch (const std::invalid_argument& e) {
+          throw DeviceError(e.what());
+        }
+      }});
+  registry.add(Backend{
+      "replay",
+      "a recorded session, tick for tick (option file=SESSION.gslog; replay:N is its device N)",
+      [](const DeviceOptions& options) {
+        std::vector<DeviceInfo> out;
+        if (options.find("file") == options.end()) return out;
+        const auto log = replay_log(options, "replay");
+        for (std::size_t d = 0; d < log->devices(); ++d)
+          out.push_back({"replay:" + std::to_string(d), "replay",
+                         "recorded " + log->header.device_names[d] + ", " +
+                             std::to_string(log->ticks()) + " ticks"});
+        return out;
+      },
+      [](int index, const DeviceOptions& options) -> std::unique_ptr<Device> {
+        const std::string name = "replay:" + std::to_string(index);
+        const auto log = replay_log(options, name);
+        try {
+          return std::make_unique<ReplayDevice>(name, log, static_cast<std::size_t>(index));
+        } catch (const std::invalid_argument& e) {
+          throw DeviceError(e.what());
+        }
+      }});
+}
+
+}  // namespace graspsim::haptics

@@ -1,0 +1,57 @@
+#pragma once
+// The virtual operator backend (issue 5): a closed-loop model of a human finger holding the
+// handle, so offline regression scenes exercise the force loop as a person does. Per axis,
+//   m x'' = k (x_d - x) + b (v_d - v) + F,
+// a mass-spring-damper pulled toward the intended trajectory x_d(t) (the person's intent,
+// a Trajectory) and pushed by the force F the device renders. Default impedance: a fingertip
+// plus a light handle, in the range Hajian & Howe (1997) measured at the index fingertip.
+// The force of the last write() acts over the next tick (zero-order hold); the state advances
+// by the exact discretisation of the linear system over dt, so it matches the closed form.
+#include <array>
+#include <string>
+
+#include "haptics/device.hpp"
+#include "haptics/scripted.hpp"
+#include "haptics/trajectory.hpp"
+
+namespace graspsim::haptics {
+
+struct OperatorModel {
+  double mass_kg = 0.05;
+  double stiffness_n_per_m = 200.0;
+  double damping_ns_per_m = 2.0;
+};
+
+class VirtualOperator final : public Device {
+ public:
+  // Throws std::invalid_argument when a parameter is not positive and finite.
+  VirtualOperator(std::string name, Trajectory intended, OperatorModel model = {},
+                  DeviceLimits limits = virtual_device_limits(), double dt_s = 0.001);
+
+  const std::string& name() const override { return name_; }
+  DeviceLimits limits() const override { return limits_; }
+  void open() override;  // the finger starts on the intended point at t = 0
+  void close() override;
+  DeviceStatus read(DeviceSample& out) override;
+  DeviceStatus write(const DeviceCommand& command) override;
+
+  const OperatorModel& model() const { return model_; }
+
+ private:
+  void advance();  // one tick under the held force
+
+  std::string name_;
+  Trajectory intended_;
+  OperatorModel model_;
+  DeviceLimits limits_;
+  double dt_s_;
+  // exact discretisation of [x, v]' = A [x, v] + [0, 1] u over dt (u = acceleration input)
+  std::array<double, 4> phi_{};    // exp(A dt), row major
+  std::array<double, 2> gamma_{};  // integral of exp(A s) ds [0, 1]
+  bool open_ = false;
+  std::uint64_t sequence_ = 0;
+  Vec3 x_{0, 0, 0}, v_{0, 0, 0};
+  Vec3 force_n_{0, 0, 0};
+};
+
+}  // namespace graspsim::haptics

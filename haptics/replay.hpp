@@ -1,0 +1,49 @@
+#pragma once
+// The replay backend (issue 5): one device of a recorded session, tick for tick. Sample k is
+// the recorded sample of tick k, bit for bit; each write() is compared bit for bit with the
+// command recorded at the same tick, so replaying a session through the same tick function
+// proves the commands are reproduced exactly. The log's closing record (written after a stop,
+// watchdog or fault, all zero force) is not replayed.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "haptics/device.hpp"
+#include "haptics/session_log.hpp"
+
+namespace graspsim::haptics {
+
+class ReplayDevice final : public Device {
+ public:
+  // Throws std::invalid_argument when the log has no device `device`.
+  ReplayDevice(std::string name, std::shared_ptr<const SessionLog> log, std::size_t device);
+
+  const std::string& name() const override { return name_; }
+  DeviceLimits limits() const override;
+  void open() override;
+  void close() override;
+  // After the last recorded tick the last sample is held and finished() is true.
+  DeviceStatus read(DeviceSample& out) override;
+  DeviceStatus write(const DeviceCommand& command) override;
+
+  std::size_t ticks() const { return ticks_; }  // replayable ticks in the log
+  bool finished() const { return next_ >= ticks_; }
+  std::uint64_t compared_commands() const { return compared_; }
+  std::uint64_t mismatched_commands() const { return mismatched_; }
+  // The first tick whose command differed, or -1.
+  std::int64_t first_mismatch_tick() const { return first_mismatch_; }
+
+ private:
+  std::string name_;
+  std::shared_ptr<const SessionLog> log_;
+  std::size_t device_;
+  std::size_t ticks_ = 0;
+  bool open_ = false;
+  std::size_t next_ = 0;     // the record the next read() returns
+  std::size_t current_ = 0;  // the record the last read() returned
+  bool has_current_ = false;
+  std::uint64_t compared_ = 0, mismatched_ = 0;
+  std::int64_t first_mismatch_ = -1;
+};
+
+}  // namespace graspsim::haptics

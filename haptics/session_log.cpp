@@ -1,0 +1,233 @@
+// The session log's codec and reader.
+#include "haptics/session_log.hpp"
+
+#include <array>
+#include <bit>
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <ostream>
+#include <stdexcept>
+
+namespace graspsim::haptics {
+
+static_assert(std::endian::native == std::endian::little,
+              "the session log stores native little-endian values");
+
+namespace {
+
+constexpr char kMagic[8] = {'G', 'S', 'P', 'L', 'O', 'G', '0', '1'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kTickBytes = 8 + 8 + 4;
+constexpr std::size_t kDeviceBytes = 9 * 8 + 8 + 8 + 4 + 1 + 1 + 2 + 3 * 8;
+
+template <class T>
+void put(std::byte*& p, const T& v) {
+  std::memcpy(p, &v, sizeof(T));
+  p += sizeof(T);
+}
+
+template <class T>
+T get(const std::byte*& p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  p += sizeof(T);
+  return v;
+}
+
+void put3(std::byte*& p, const Vec3& v) {
+  for (double x : v) put(p, x);
+}
+
+Vec3 get3(const std::byte*& p) {
+  Vec3 v;
+  for (double& x : v) x = get<double>(p);
+  return v;
+}
+
+const std::array<std::uint32_t, 256>& crc_table() {
+  static const std::array<std::uint32_t, 256> table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+std::uint32_t crc32(std::span<const std::byte> bytes) {
+  const auto& table = crc_table();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::byte b : bytes) c = table[(c ^ static_cast<std::uint32_t>(b)) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::size_t session_record_bytes(std::size_t devices) {
+  return kTickBytes + devices * kDeviceBytes + 4;
+}
+
+std::vector<std::byte> encode_session_header(const SessionHeader& header) {
+  const std::size_t n = header.device_names.size();
+  if (header.device_limits.size() != n)
+    throw std::invalid_argument("session log: as many device limits as device names are needed");
+  std::size_t bytes = 8 + 4 + 4 + 8 + 4 + 4 + 4;
+  for (const std::string& name : header.device_names) {
+    if (name.size() > 0xFFFF) throw std::invalid_argument("session log: device name too long");
+    bytes += 2 + name.size() + 7 * 8 + 1;
+  }
+  std::vector<std::byte> out(bytes);
+  std::byte* p = out.data();
+  std::memcpy(p, kMagic, 8);
+  p += 8;
+  put(p, kVersion);
+  put(p, static_cast<std::uint32_t>(bytes));
+  put(p, header.period_s);
+  put(p, static_cast<std::uint32_t>(n));
+  put(p, static_cast<std::uint32_t>(session_record_bytes(n)));
+  for (std::size_t d = 0; d < n; ++d) {
+    const std::string& name = header.device_names[d];
+    const DeviceLimits& l = header.device_limits[d];
+    put(p, static_cast<std::uint16_t>(name.size()));
+    std::memcpy(p, name.data(), name.size());
+    p += name.size();
+    put(p, l.peak_force_n);
+    put(p, l.stiffness_n_per_m);
+    put(p, l.damping_ns_per_m);
+    put(p, l.workspace_radius_m);
+    put3(p, l.workspace_center_m);
+    put(p, static_cast<std::uint8_t>(l.has_force_output ? 1 : 0));
+  }
+  put(p, crc32({out.data(), bytes - 4}));
+  return out;
+}
+
+void encode_session_record(std::span<std::byte> out, std::uint64_t tick, double time_s,
+                           std::uint32_t loop_flags, std::span<const DeviceSample> samples,
+                           std::span<const DeviceCommand> commands,
+                           std::span<const std::uint16_t> safety_flags) {
+  std::byte* p = out.data();
+  put(p, tick);
+  put(p, time_s);
+  put(p, loop_flags);
+  for (std::size_t d = 0; d < samples.size(); ++d) {
+    const DeviceSample& s = samples[d];
+    put3(p, s.position_m);
+    put3(p, s.velocity_m_per_s);
+    put3(p, s.rotation_rad);
+    put(p, s.timestamp_s);
+    put(p, s.sequence);
+    put(p, s.buttons);
+    put(p, static_cast<std::uint8_t>(s.status));
+    put(p, std::uint8_t{0});
+    put(p, safety_flags[d]);
+    put3(p, commands[d].force_n);
+  }
+}
+
+SessionLog read_session_log(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the session log (check the path)");
+  const std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto* base = reinterpret_cast<const std::byte*>(raw.data());
+  const std::size_t size = raw.size();
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument(path + ": not a readable graspsim session log (" + why + ")");
+  };
+  constexpr std::size_t fixed = 8 + 4 + 4 + 8 + 4 + 4;
+  if (size < fixed + 4 || std::memcmp(base, kMagic, 8) != 0)
+    throw bad("no GSPLOG01 header; was it written by graspsim?");
+  const std::byte* p = base + 8;
+  const auto version = get<std::uint32_t>(p);
+  const auto header_bytes = get<std::uint32_t>(p);
+  if (version != kVersion) throw bad("version " + std::to_string(version) + ", expected 1");
+  if (header_bytes > size || header_bytes < fixed + 4) throw bad("header truncated");
+  std::uint32_t stored_crc;
+  std::memcpy(&stored_crc, base + header_bytes - 4, 4);
+  if (crc32({base, header_bytes - 4u}) != stored_crc) throw bad("header checksum mismatch");
+
+  SessionLog log;
+  log.header.period_s = get<double>(p);
+  const auto devices = get<std::uint32_t>(p);
+  const auto record_bytes = get<std::uint32_t>(p);
+  if (record_bytes != session_record_bytes(devices)) throw bad("record size does not match");
+  for (std::uint32_t d = 0; d < devices; ++d) {
+    if (static_cast<std::size_t>(p - base) + 2 > header_bytes) throw bad("header truncated");
+    const auto len = get<std::uint16_t>(p);
+    if (static_cast<std::size_t>(p - base) + len + 7 * 8 + 1 > header_bytes - 4u)
+      throw bad("header truncated");
+    log.header.device_names.emplace_back(reinterpret_cast<const char*>(p), len);
+    p += len;
+    DeviceLimits l;
+    l.peak_force_n = get<double>(p);
+    l.stiffness_n_per_m = get<double>(p);
+    l.damping_ns_per_m = get<double>(p);
+    l.workspace_radius_m = get<double>(p);
+    l.workspace_center_m = get3(p);
+    l.has_force_output = get<std::uint8_t>(p) != 0;
+    log.header.device_limits.push_back(l);
+  }
+
+  std::size_t offset = header_bytes;
+  const std::size_t count = (size - offset) / record_bytes;
+  log.tick.reserve(count);
+  log.samples.reserve(count * devices);
+  while (offset + record_bytes <= size) {
+    const std::byte* r = base + offset;
+    std::uint32_t crc;
+    std::memcpy(&crc, r + record_bytes - 4, 4);
+    if (crc32({r, record_bytes - 4u}) != crc) break;  // torn record: the readable log ends here
+    log.tick.push_back(get<std::uint64_t>(r));
+    log.time_s.push_back(get<double>(r));
+    log.loop_flags.push_back(get<std::uint32_t>(r));
+    for (std::uint32_t d = 0; d < devices; ++d) {
+      DeviceSample s;
+      s.position_m = get3(r);
+      s.velocity_m_per_s = get3(r);
+      s.rotation_rad = get3(r);
+      s.timestamp_s = get<double>(r);
+      s.sequence = get<std::uint64_t>(r);
+      s.buttons = get<std::uint32_t>(r);
+      s.status = static_cast<DeviceStatus>(get<std::uint8_t>(r));
+      r += 1;
+      log.safety_flags.push_back(get<std::uint16_t>(r));
+      log.commands.push_back(DeviceCommand{get3(r)});
+      log.samples.push_back(s);
+    }
+    offset += record_bytes;
+  }
+  log.trailing_bytes = size - offset;
+  return log;
+}
+
+void write_session_csv(const SessionLog& log, std::ostream& out) {
+  out << "tick,time_s,loop_flags,device,px,py,pz,vx,vy,vz,rx,ry,rz,buttons,timestamp_s,"
+         "sequence,status,safety_flags,fx,fy,fz\n";
+  char line[1024];
+  for (std::size_t t = 0; t < log.ticks(); ++t) {
+    for (std::size_t d = 0; d < log.devices(); ++d) {
+      const DeviceSample& s = log.sample(t, d);
+      const Vec3& f = log.command(t, d).force_n;
+      std::snprintf(line, sizeof line,
+                    "%" PRIu64 ",%.17g,%" PRIu32 ",%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                    "%.17g,%.17g,%.17g,%" PRIu32 ",%.17g,%" PRIu64 ",%s,%u,%.17g,%.17g,%.17g\n",
+                    log.tick[t], log.time_s[t], log.loop_flags[t],
+                    log.header.device_names[d].c_str(), s.position_m[0], s.position_m[1],
+                    s.position_m[2], s.velocity_m_per_s[0], s.velocity_m_per_s[1],
+                    s.velocity_m_per_s[2], s.rotation_rad[0], s.rotation_rad[1],
+                    s.rotation_rad[2], s.buttons, s.timestamp_s, s.sequence,
+                    std::string(to_string(s.status)).c_str(),
+                    static_cast<unsigned>(log.safety_flags[t * log.devices() + d]), f[0], f[1],
+                    f[2]);
+      out << line;
+    }
+  }
+}
+
+}  // namespace graspsim::haptics
