@@ -1,0 +1,77 @@
+// The backend registry: names, enumeration and creation.
+#include <gtest/gtest.h>
+
+#include "haptics/recorder.hpp"
+#include "haptics/registry.hpp"
+
+using namespace graspsim::haptics;
+
+TEST(Registry, ParsesStableNames) {
+  const DeviceName n = parse_device_name("falcon:12");
+  EXPECT_EQ(n.backend, "falcon");
+  EXPECT_EQ(n.index, 12);
+  for (const char* bad : {"falcon", "falcon:", ":0", "falcon:-1", "falcon:1x", "falcon:x"})
+    EXPECT_THROW(parse_device_name(bad), std::invalid_argument) << bad;
+}
+
+TEST(Registry, DefaultHasTheBuiltInBackendsInOrder) {
+  const Registry r = default_registry();
+  ASSERT_GE(r.backends().size(), 3u);
+  EXPECT_EQ(r.backends()[0].name, "scripted");
+  EXPECT_EQ(r.backends()[1].name, "operator");
+  EXPECT_EQ(r.backends()[2].name, "replay");
+  std::vector<std::string> errors;
+  const auto devices = r.enumerate({}, &errors);
+  ASSERT_GE(devices.size(), 2u);
+  EXPECT_EQ(devices[0].name, "scripted:0");
+  EXPECT_EQ(devices[1].name, "operator:0");
+}
+
+TEST(Registry, CreatesByNameWithOptions) {
+  const Registry r = default_registry();
+  auto dev = r.create("scripted:3", {{"trajectory", "still"}});
+  EXPECT_EQ(dev->name(), "scripted:3");
+  dev->open();
+  DeviceSample s;
+  EXPECT_EQ(dev->read(s), DeviceStatus::ok);
+  EXPECT_EQ(s.position_m, (Vec3{0, 0, 0}));
+  auto op = r.create("operator:0", {{"mass_kg", "0.1"}});
+  EXPECT_EQ(op->name(), "operator:0");
+}
+
+TEST(Registry, ErrorsNameTheFix) {
+  const Registry r = default_registry();
+  const auto message = [&](std::string_view name, const DeviceOptions& o) {
+    try {
+      r.create(name, o);
+    } catch (const DeviceError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("phantom:0", {}).find("registered backends: scripted, operator, replay"), std::string::npos);
+  EXPECT_NE(message("replay:0", {}).find("option file=PATH"), std::string::npos);
+  EXPECT_NE(message("operator:0", {{"mass_kg", "heavy"}}).find("mass_kg='heavy' is not a number"), std::string::npos);
+  EXPECT_NE(message("operator:0", {{"mass_kg", "-1"}}).find("must be positive"), std::string::npos);
+  EXPECT_NE(message("scripted:0", {{"trajectory", "/no/such.csv"}}).find("cannot open"), std::string::npos);
+  EXPECT_NE(message("scripted", {}).find("<backend>:<index>"), std::string::npos);
+  Registry dup;
+  register_builtin_backends(dup);
+  EXPECT_THROW(register_builtin_backends(dup), std::invalid_argument);
+}
+
+TEST(Registry, ReplayEnumeratesTheDevicesOfALog) {
+  const std::string path = ::testing::TempDir() + "enum.gslog";
+  {
+    SessionHeader h;
+    h.device_names = {"falcon:0", "falcon:1"};
+    h.device_limits = {DeviceLimits{}, DeviceLimits{}};
+    SessionRecorder rec(path, h);
+  }
+  const Registry r = default_registry();
+  const auto devices = r.find("replay")->enumerate({{"file", path}});
+  ASSERT_EQ(devices.size(), 2u);
+  EXPECT_EQ(devices[1].name, "replay:1");
+  EXPECT_NE(devices[1].description.find("falcon:1"), std::string::npos);
+  EXPECT_THROW(r.create("replay:2", {{"file", path}}), DeviceError);
+}
