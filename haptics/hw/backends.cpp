@@ -1,12 +1,54 @@
 #include "haptics/hw/backends.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 
 #include "haptics/hw/hidapi_transport.hpp"
 #include "haptics/hw/libusb_transport.hpp"
 
 namespace graspsim::haptics::hw {
+namespace {
+
+double positive_number(const HardwareOptions& o, std::string_view key, std::string_view backend, double fallback) {
+  const auto it = o.find(key);
+  if (it == o.end()) return fallback;
+  double v = 0.0;
+  const char* first = it->second.data();
+  const char* last = first + it->second.size();
+  const auto [end, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc() || end != last || !(v > 0.0) || !std::isfinite(v))
+    throw DeviceError(std::string(backend) + ": option " + std::string(key) + "='" + it->second +
+                      "' is not a positive number (SI units, e.g. 0.05)");
+  return v;
+}
+
+}  // namespace
+
+FalconOptions falcon_options_from(const HardwareOptions& o) {
+  FalconOptions f;
+  if (const auto it = o.find("firmware"); it != o.end()) f.firmware_path = it->second;
+  f.homing_timeout_s = positive_number(o, "homing_timeout_s", "falcon", f.homing_timeout_s);
+  return f;
+}
+
+SpaceMouseOptions spacemouse_options_from(const HardwareOptions& o) {
+  SpaceMouseOptions s;
+  if (const auto it = o.find("control"); it != o.end()) {
+    if (it->second == "position") s.mapping.control = SpaceMouseControl::position;
+    else if (it->second == "rate") s.mapping.control = SpaceMouseControl::rate;
+    else throw DeviceError("spacemouse: option control='" + it->second + "' must be 'position' or 'rate'");
+  }
+  if (const auto it = o.find("swap_yz"); it != o.end()) {
+    if (it->second == "true") s.swap_negate_yz = true;
+    else if (it->second == "false") s.swap_negate_yz = false;
+    else throw DeviceError("spacemouse: option swap_yz='" + it->second + "' must be 'true' or 'false'");
+  }
+  s.mapping.range_m = positive_number(o, "range_m", "spacemouse", s.mapping.range_m);
+  s.mapping.speed_m_per_s = positive_number(o, "speed_m_per_s", "spacemouse", s.mapping.speed_m_per_s);
+  s.mapping.workspace_radius_m = positive_number(o, "workspace_radius_m", "spacemouse", s.mapping.workspace_radius_m);
+  return s;
+}
 
 std::vector<HardwareDevice> describe_falcons() {
   std::vector<HardwareDevice> out;

@@ -1,6 +1,8 @@
 #pragma once
 // The hardware backends as the registry sees them: enumeration with stable names and
 // factories by name. Nothing here touches a device until Device::open().
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -18,7 +20,18 @@ struct HardwareDevice {
   std::string description;  // "Novint Falcon at bus 1 port 2 (address 5)"
 };
 
+// User settings by key, as the registry passes them (haptics::DeviceOptions).
+using HardwareOptions = std::map<std::string, std::string, std::less<>>;
+
+// Falcon keys: "firmware" (path of Novint's firmware file), "homing_timeout_s".
+// SpaceMouse keys: "control" (position | rate), "range_m", "speed_m_per_s",
+// "workspace_radius_m", "swap_yz" (true | false). Unknown keys are ignored; a malformed value
+// throws DeviceError naming the key and the expected form.
+FalconOptions falcon_options_from(const HardwareOptions& options);
+SpaceMouseOptions spacemouse_options_from(const HardwareOptions& options);
+
 // Connected Falcons (0403:cb48), sorted by USB bus and port: falcon:0, falcon:1, ...
+// The enumerations throw DeviceError when their library (libusb, hidapi) cannot start.
 std::vector<HardwareDevice> describe_falcons();
 std::vector<std::string> enumerate_falcons();
 // Connected SpaceMice of the model table, sorted by hidraw path: spacemouse:0, ...

@@ -33,7 +33,7 @@ class HidapiTransport final : public HidTransport {
 
 std::vector<HidDeviceInfo> list_spacemice() {
   std::vector<HidDeviceInfo> out;
-  if (hid_init() != 0) return out;
+  if (hid_init() != 0) throw DeviceError("spacemouse: hidapi could not start (hid_init failed)");
   for (unsigned short vendor : {0x046d, 0x256f}) {
     hid_device_info* all = hid_enumerate(vendor, 0);
     for (hid_device_info* d = all; d; d = d->next) {

@@ -17,7 +17,8 @@ struct HidDeviceInfo {
 };
 
 // Every connected SpaceMouse of the model table, one entry per device (its multi-axis
-// interface), sorted by path so that spacemouse:N is stable while the nodes stay.
+// interface), sorted by path so that spacemouse:N is stable while the nodes stay. Throws
+// DeviceError when hidapi cannot start.
 std::vector<HidDeviceInfo> list_spacemice();
 
 // Opens a hidraw path; throws DeviceError naming the fix.

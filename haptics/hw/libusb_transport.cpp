@@ -17,13 +17,17 @@ constexpr std::size_t kMaxTransfer = 512;
 constexpr std::uint8_t kFtdiRequestOut = 0x40;  // vendor request, to the device, no data
 
 // One libusb context for all Falcons of the process, alive while any transport uses it.
-std::shared_ptr<libusb_context> shared_context() {
+// Throws DeviceError when libusb cannot start.
+std::shared_ptr<libusb_context> shared_context(std::string_view who) {
   static std::mutex mutex;
   static std::weak_ptr<libusb_context> weak;
   std::lock_guard lock(mutex);
   if (auto ctx = weak.lock()) return ctx;
   libusb_context* raw = nullptr;
-  if (libusb_init(&raw) != 0) return nullptr;
+  const int rc = libusb_init(&raw);
+  if (rc != 0)
+    throw DeviceError(std::string(who) + ": libusb could not start (" + libusb_error_name(rc) +
+                      "): is USB available here (/dev/bus/usb, /sys/bus/usb)?");
   std::shared_ptr<libusb_context> ctx(raw, [](libusb_context* c) { libusb_exit(c); });
   weak = ctx;
   return ctx;
@@ -143,11 +147,10 @@ std::string UsbLocation::describe() const {
 }
 
 std::vector<UsbLocation> list_falcon_usb() {
-  auto ctx = shared_context();
-  if (!ctx) return {};
+  auto ctx = shared_context("falcon");
   libusb_device** list = nullptr;
   const ssize_t n = libusb_get_device_list(ctx.get(), &list);
-  if (n < 0) return {};
+  if (n < 0) throw DeviceError(std::string("falcon: cannot list USB devices: ") + libusb_error_name(static_cast<int>(n)));
   std::vector<UsbLocation> out;
   for (auto& f : falcons_in(list, n)) out.push_back(f.first);
   libusb_free_device_list(list, 1);
@@ -156,8 +159,7 @@ std::vector<UsbLocation> list_falcon_usb() {
 
 std::unique_ptr<UsbTransport> open_falcon_usb(std::size_t index, std::string_view name) {
   const std::string who(name);
-  auto ctx = shared_context();
-  if (!ctx) throw DeviceError(who + ": libusb could not start: is USB available on this machine?");
+  auto ctx = shared_context(who);
   libusb_device** list = nullptr;
   const ssize_t n = libusb_get_device_list(ctx.get(), &list);
   if (n < 0) throw DeviceError(who + ": cannot list USB devices: " + libusb_error_name(static_cast<int>(n)));

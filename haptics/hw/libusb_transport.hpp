@@ -24,7 +24,7 @@ struct UsbLocation {
   std::string describe() const;  // "bus 1 port 2.3 (address 7)"
 };
 
-// Every connected Falcon (0403:cb48), sorted. Empty when libusb cannot start (no USB at all).
+// Every connected Falcon (0403:cb48), sorted. Throws DeviceError when libusb cannot start.
 std::vector<UsbLocation> list_falcon_usb();
 
 // Opens the index-th Falcon of list_falcon_usb(); throws DeviceError naming the fix

@@ -6,7 +6,7 @@ target_link_libraries(graspsim_haptics_hw_emulators PUBLIC graspsim::haptics_hw)
 
 graspsim_add_test(NAME haptics_hw_tests LABEL haptics
   SOURCES falcon_codec_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp backends_test.cpp
-  LIBS graspsim::haptics_hw graspsim_haptics_hw_emulators)
+  LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators)
 
 # Layer 3: the real libusb/hidapi transports against umockdev testbeds. The program runs with
 # libumockdev-preload (umockdev-wrapper), for discovery and for every test.
@@ -20,5 +20,5 @@ set(CMAKE_CROSSCOMPILING_EMULATOR env UMOCKDEV_WRAPPER=${UMOCKDEV_WRAPPER} /bin/
   ${CMAKE_CURRENT_SOURCE_DIR}/run_under_umockdev.sh)
 graspsim_add_test(NAME haptics_hw_umockdev_tests LABEL haptics
   SOURCES umockdev_falcon.cpp umockdev_spacemouse.cpp umockdev_test.cpp
-  LIBS graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
+  LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
 unset(CMAKE_CROSSCOMPILING_EMULATOR)

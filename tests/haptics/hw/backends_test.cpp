@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "haptics/hw/backends.hpp"
+#include "haptics/registry.hpp"
 
 namespace graspsim::haptics::hw {
 namespace {
@@ -44,6 +45,37 @@ TEST(HardwareBackends, NoHardwareMeansEmptyListsAndAClearOpenError) {
   EXPECT_EQ(f->read(sample), DeviceStatus::not_open);
   auto s = make_spacemouse("spacemouse:0");
   EXPECT_THROW(s->open(), DeviceError);
+}
+
+TEST(HardwareBackends, OptionsFromTheRegistryMap) {
+  const FalconOptions f = falcon_options_from({{"firmware", "/fw/falcon.bin"}, {"homing_timeout_s", "12.5"}, {"x", "y"}});
+  EXPECT_EQ(f.firmware_path, "/fw/falcon.bin");
+  EXPECT_DOUBLE_EQ(f.homing_timeout_s, 12.5);
+  EXPECT_TRUE(falcon_options_from({}).firmware_path.empty());
+  const SpaceMouseOptions s = spacemouse_options_from({{"control", "position"}, {"range_m", "0.02"}, {"swap_yz", "false"}});
+  EXPECT_EQ(s.mapping.control, SpaceMouseControl::position);
+  EXPECT_DOUBLE_EQ(s.mapping.range_m, 0.02);
+  EXPECT_FALSE(s.swap_negate_yz);
+  try {
+    spacemouse_options_from({{"speed_m_per_s", "fast"}});
+    FAIL();
+  } catch (const DeviceError& e) {
+    EXPECT_STREQ(e.what(), "spacemouse: option speed_m_per_s='fast' is not a positive number (SI units, e.g. 0.05)");
+  }
+  EXPECT_THROW(spacemouse_options_from({{"control", "velocity"}}), DeviceError);
+  EXPECT_THROW(falcon_options_from({{"homing_timeout_s", "-1"}}), DeviceError);
+  EXPECT_THROW(falcon_options_from({{"homing_timeout_s", "nan"}}), DeviceError);
+}
+
+TEST(HardwareBackends, TheDefaultRegistryHasBothHardwareBackends) {
+  const Registry r = default_registry();
+  ASSERT_NE(r.find("falcon"), nullptr);
+  ASSERT_NE(r.find("spacemouse"), nullptr);
+  auto f = r.create("falcon:1", {{"firmware", "/nonexistent.bin"}});
+  EXPECT_EQ(f->name(), "falcon:1");
+  auto s = r.create("spacemouse:0", {{"control", "rate"}});
+  EXPECT_EQ(s->name(), "spacemouse:0");
+  EXPECT_THROW(r.create("spacemouse:0", {{"control", "sideways"}}), DeviceError);
 }
 
 }  // namespace

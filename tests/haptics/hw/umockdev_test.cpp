@@ -8,6 +8,7 @@
 
 #include "haptics/hw/backends.hpp"
 #include "haptics/hw/falcon_device.hpp"
+#include "haptics/registry.hpp"
 #include "tests/haptics/hw/device_checks.hpp"
 #include "tests/haptics/hw/falcon_reference.hpp"
 #include "tests/haptics/hw/spacemouse_emulator.hpp"
@@ -158,6 +159,19 @@ TEST_F(Umockdev, EnumeratesSpaceMiceOfTheModelTableOnly) {
               found[1].description.c_str());
   EXPECT_NE(found[0].description.find("SpaceNavigator at /dev/hidraw0"), std::string::npos);
   EXPECT_NE(found[1].description.find("SpaceMouse Pro Wireless (cable) at /dev/hidraw1"), std::string::npos);
+}
+
+TEST_F(Umockdev, TheRegistryListsEmulatedHardware) {
+  test::UmockdevTestbed bed;
+  FalconEmulator emu({});
+  test::UmockdevFalcon falcon(bed, emu, 6, 2);
+  test::UmockdevSpaceMouse mouse(bed, 0x256f, 0xc635, 0);
+  std::vector<std::string> errors;
+  std::vector<std::string> names;
+  for (const DeviceInfo& d : default_registry().enumerate({}, &errors))
+    if (d.backend == "falcon" || d.backend == "spacemouse") names.push_back(d.name);
+  EXPECT_TRUE(errors.empty());
+  EXPECT_EQ(names, (std::vector<std::string>{"falcon:0", "spacemouse:0"}));
 }
 
 SpaceMouseOptions umockdev_spacemouse_options(SpaceMouseControl control) {
