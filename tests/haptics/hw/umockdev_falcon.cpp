@@ -60,12 +60,21 @@ UmockdevFalcon::UmockdevFalcon(UmockdevTestbed& testbed, FalconEmulator& emulato
                 "H: descriptors=%s\n",
                 port, devnum, devnum, devnode_.c_str(), devnum, kFalconDescriptors);
   umockdev_testbed_add_from_string(testbed_.get(), text, nullptr);
+  std::snprintf(text, sizeof text, "/sys/devices/pci0000:00/usb1/1-%d", port);
+  syspath_ = text;
+}
+
+void UmockdevFalcon::unplug() {
+  emulator_.vanish();
+  umockdev_testbed_uevent(testbed_.get(), syspath_.c_str(), "remove");
+  umockdev_testbed_remove_device(testbed_.get(), syspath_.c_str());
 }
 
 UmockdevFalcon::~UmockdevFalcon() {
   umockdev_testbed_detach_ioctl(testbed_.get(), devnode_.c_str(), nullptr);
   g_object_unref(handler_);
-  for (UMockdevIoctlData* d : completed_) umockdev_ioctl_data_unref(d);
+  for (std::size_t i = 0; i < completed_size_; ++i)
+    umockdev_ioctl_data_unref(completed_[(completed_head_ + i) % completed_.size()]);
 }
 
 std::uint64_t UmockdevFalcon::urbs_submitted() const {
@@ -142,10 +151,19 @@ bool UmockdevFalcon::handle(UMockdevIoctlClient* client) {
       }
       urb->status = status == IoStatus::ok ? 0 : status == IoStatus::no_device ? -ENODEV : -EPIPE;
       umockdev_ioctl_data_unref(buf);
+      bool queued = false;
       {
         std::lock_guard lock(mutex_);
-        completed_.push_back(urb_data);  // reaped by the next REAPURB
+        if (completed_size_ < completed_.size()) {  // reaped by the next REAPURB
+          completed_[(completed_head_ + completed_size_++) % completed_.size()] = urb_data;
+          queued = true;
+        }
         ++submitted_;
+      }
+      if (!queued) {  // libusb never has this many in flight; refuse rather than lose one
+        umockdev_ioctl_data_unref(urb_data);
+        umockdev_ioctl_client_complete(client, -1, ENOMEM);
+        return true;
       }
       umockdev_ioctl_client_complete(client, 0, 0);
       return true;
@@ -155,9 +173,10 @@ bool UmockdevFalcon::handle(UMockdevIoctlClient* client) {
       UMockdevIoctlData* urb_data = nullptr;
       {
         std::lock_guard lock(mutex_);
-        if (!completed_.empty()) {
-          urb_data = completed_.front();
-          completed_.pop_front();
+        if (completed_size_ > 0) {
+          urb_data = completed_[completed_head_];
+          completed_head_ = (completed_head_ + 1) % completed_.size();
+          --completed_size_;
         }
       }
       if (!urb_data) {

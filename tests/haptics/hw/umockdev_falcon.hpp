@@ -4,7 +4,7 @@
 // that turns URBs into calls on a FalconEmulator (control requests, bulk OUT, bulk IN with the
 // FTDI status bytes), in the way libusb's own tests/umockdev.c emulates URBs. The process must
 // run with libumockdev-preload (umockdev-wrapper).
-#include <deque>
+#include <array>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -43,6 +43,9 @@ class UmockdevFalcon {
   UmockdevFalcon& operator=(const UmockdevFalcon&) = delete;
 
   std::uint64_t urbs_submitted() const;
+  // The cable is pulled: the emulator vanishes (URBs fail with ENODEV) and the device leaves
+  // the testbed (udev "remove", which libusb's hotplug thread sees).
+  void unplug();
 
  private:
   static int on_ioctl(UMockdevIoctlBase* handler, UMockdevIoctlClient* client, void* self);
@@ -52,8 +55,12 @@ class UmockdevFalcon {
   FalconEmulator& emulator_;
   UMockdevIoctlBase* handler_;
   std::string devnode_;
+  std::string syspath_;
   mutable std::mutex mutex_;
-  std::deque<UMockdevIoctlData*> completed_;  // URBs waiting to be reaped
+  // URBs waiting to be reaped, a fixed ring (a deque would allocate as it cycles, which the
+  // allocation test would count)
+  std::array<UMockdevIoctlData*, 64> completed_{};
+  std::size_t completed_head_ = 0, completed_size_ = 0;
   std::uint64_t submitted_ = 0;
 };
 

@@ -14,6 +14,7 @@
 #include "tests/haptics/hw/spacemouse_emulator.hpp"
 #include "tests/haptics/hw/umockdev_falcon.hpp"
 #include "tests/haptics/hw/umockdev_spacemouse.hpp"
+#include "tests/support/alloc_counter.hpp"
 
 namespace graspsim::haptics::hw {
 namespace {
@@ -113,6 +114,59 @@ TEST_F(Umockdev, FalconVanishingMidStreamGivesNoDeviceZeroForceAndNoCrash) {
   std::printf("after the unplug: %.*s\n", static_cast<int>(falcon->error_message().size()), falcon->error_message().data());
   EXPECT_NE(falcon->error_message().find("LIBUSB_ERROR_NO_DEVICE"), std::string_view::npos);
   dev->close();
+}
+
+TEST_F(Umockdev, FalconUnpluggedFromTheTestbedMidStream) {
+  test::UmockdevTestbed bed;
+  const auto traj = test::lissajous_trajectory(500);
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  cfg.script = traj.script;
+  FalconEmulator emu(cfg);
+  test::UmockdevFalcon usb(bed, emu, 8, 5);
+  auto dev = make_falcon("falcon:0");
+  dev->open();
+  dev->home();
+  DeviceSample s;
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
+    ASSERT_EQ(dev->write({{0.5, 0.5, 0.5}}), DeviceStatus::ok);
+  }
+  usb.unplug();  // between two ticks, as a pulled cable
+  DeviceStatus r = dev->read(s), w = dev->write({{0.5, 0.5, 0.5}});
+  EXPECT_EQ(r, DeviceStatus::disconnected);
+  EXPECT_EQ(w, DeviceStatus::disconnected);
+  for (int k = 0; k < 100; ++k) {  // the loop keeps ticking: no crash, status stays
+    EXPECT_EQ(dev->read(s), DeviceStatus::disconnected);
+    EXPECT_EQ(dev->write({{0.5, 0.5, 0.5}}), DeviceStatus::disconnected);
+  }
+  EXPECT_EQ(emu.last_attempted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  dev->close();
+  EXPECT_TRUE(enumerate_falcons().empty());
+}
+
+TEST_F(Umockdev, FalconTickOverLibusbAllocatesNothingAfterWarmUp) {
+  test::UmockdevTestbed bed;
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  cfg.script = test::lissajous_trajectory(300).script;
+  FalconEmulator emu(cfg);
+  test::UmockdevFalcon usb(bed, emu, 10, 6);
+  auto dev = make_falcon("falcon:0");
+  dev->open();
+  dev->home();
+  DeviceSample s;
+  for (int k = 0; k < 50; ++k) {
+    dev->read(s);
+    dev->write({{1, 2, 3}});
+  }
+  // counts operator new in this process: ours and the emulator's (libusb itself uses malloc)
+  graspsim::test::AllocationScope scope;
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
+    ASSERT_EQ(dev->write({{1, 2, 3}}), DeviceStatus::ok);
+  }
+  EXPECT_EQ(scope.count(), 0u);
 }
 
 TEST_F(Umockdev, TwoFalconsAtOnce) {
