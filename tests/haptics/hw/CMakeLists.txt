@@ -11,8 +11,13 @@ graspsim_add_test(NAME haptics_hw_tests LABEL haptics
 # Layer 3: the real libusb/hidapi transports against umockdev testbeds. The program runs with
 # libumockdev-preload (umockdev-wrapper), for discovery and for every test.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
-find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
+pkg_check_modules(UMOCKDEV IMPORTED_TARGET umockdev-1.0)
+find_program(UMOCKDEV_WRAPPER umockdev-wrapper)
+if(NOT UMOCKDEV_FOUND OR NOT UMOCKDEV_WRAPPER)
+  message(WARNING "umockdev (libumockdev-dev, umockdev) not found: the end-to-end Falcon and "
+                  "SpaceMouse tests are not built; scripts/setup.sh installs both")
+  return()
+endif()
 # gtest_discover_tests takes its launcher from the target's CROSSCOMPILING_EMULATOR, which the
 # target takes from this variable when it is created. The script preloads umockdev and keeps
 # ASan's link-order check quiet (discovery runs at build time, outside CI's environment).

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 
 #include "haptics/hw/backends.hpp"
@@ -27,6 +28,26 @@ class Umockdev : public ::testing::Test {
   void SetUp() override {
     if (!test::in_umockdev()) GTEST_SKIP() << "run under umockdev-wrapper (ctest does)";
   }
+};
+
+// An emulated Falcon with resident firmware on the testbed, opened and homed by name.
+struct HomedFalcon {
+  static FalconEmulatorConfig resident(std::vector<test::FalconScriptEntry> script, std::uint64_t vanish_after) {
+    FalconEmulatorConfig cfg;
+    cfg.firmware_resident = true;
+    cfg.script = std::move(script);
+    cfg.vanish_after_commands = vanish_after;
+    return cfg;
+  }
+  HomedFalcon(test::UmockdevTestbed& bed, const char* name, std::vector<test::FalconScriptEntry> script, int devnum,
+              int port, std::uint64_t vanish_after = std::numeric_limits<std::uint64_t>::max())
+      : emu(resident(std::move(script), vanish_after)), usb(bed, emu, devnum, port), dev(make_falcon(name)) {
+    dev->open();
+    dev->home();
+  }
+  FalconEmulator emu;
+  test::UmockdevFalcon usb;
+  std::unique_ptr<Device> dev;
 };
 
 TEST_F(Umockdev, EnumeratesFalconsWithStableNames) {
@@ -85,86 +106,63 @@ TEST_F(Umockdev, FalconLoadsFirmwareHomesAndStreamsTenThousandPacketsOverLibusb)
 
 TEST_F(Umockdev, FalconVanishingMidStreamGivesNoDeviceZeroForceAndNoCrash) {
   test::UmockdevTestbed bed;
-  const auto traj = test::lissajous_trajectory(1000);
-  FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  cfg.script = traj.script;
-  cfg.vanish_after_commands = 400;
-  FalconEmulator emu(cfg);
-  test::UmockdevFalcon usb(bed, emu, 4, 1);
-  auto dev = make_falcon("falcon:0");
-  dev->open();
-  dev->home();
+  HomedFalcon f(bed, "falcon:0", test::lissajous_trajectory(1000).script, 4, 1, 400);
   DeviceSample s;
   DeviceStatus last = DeviceStatus::ok;
   int ok_ticks = 0;
   for (int k = 0; k < 1000; ++k) {
-    dev->read(s);
-    last = dev->write({{1.0, 2.0, -1.5}});
+    f.dev->read(s);
+    last = f.dev->write({{1.0, 2.0, -1.5}});
     ok_ticks += last == DeviceStatus::ok ? 1 : 0;
   }
-  EXPECT_TRUE(emu.gone());
+  EXPECT_TRUE(f.emu.gone());
   EXPECT_EQ(last, DeviceStatus::disconnected);
   EXPECT_EQ(s.status, DeviceStatus::disconnected);
   EXPECT_GT(ok_ticks, 300);
-  EXPECT_EQ(emu.last_attempted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
-  EXPECT_NE(emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
-  auto* falcon = dynamic_cast<FalconDevice*>(dev.get());
+  EXPECT_EQ(f.emu.last_attempted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  EXPECT_NE(f.emu.last_accepted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  auto* falcon = dynamic_cast<FalconDevice*>(f.dev.get());
   ASSERT_NE(falcon, nullptr);
   std::printf("after the unplug: %.*s\n", static_cast<int>(falcon->error_message().size()), falcon->error_message().data());
   EXPECT_NE(falcon->error_message().find("LIBUSB_ERROR_NO_DEVICE"), std::string_view::npos);
-  dev->close();
+  f.dev->close();
 }
 
 TEST_F(Umockdev, FalconUnpluggedFromTheTestbedMidStream) {
   test::UmockdevTestbed bed;
-  const auto traj = test::lissajous_trajectory(500);
-  FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  cfg.script = traj.script;
-  FalconEmulator emu(cfg);
-  test::UmockdevFalcon usb(bed, emu, 8, 5);
-  auto dev = make_falcon("falcon:0");
-  dev->open();
-  dev->home();
+  HomedFalcon f(bed, "falcon:0", test::lissajous_trajectory(500).script, 8, 5);
   DeviceSample s;
   for (int k = 0; k < 300; ++k) {
-    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
-    ASSERT_EQ(dev->write({{0.5, 0.5, 0.5}}), DeviceStatus::ok);
+    ASSERT_EQ(f.dev->read(s), DeviceStatus::ok);
+    ASSERT_EQ(f.dev->write({{0.5, 0.5, 0.5}}), DeviceStatus::ok);
   }
-  usb.unplug();  // between two ticks, as a pulled cable
-  DeviceStatus r = dev->read(s), w = dev->write({{0.5, 0.5, 0.5}});
+  f.usb.unplug();  // between two ticks, as a pulled cable
+  const DeviceStatus r = f.dev->read(s);
+  const DeviceStatus w = f.dev->write({{0.5, 0.5, 0.5}});
   EXPECT_EQ(r, DeviceStatus::disconnected);
   EXPECT_EQ(w, DeviceStatus::disconnected);
   for (int k = 0; k < 100; ++k) {  // the loop keeps ticking: no crash, status stays
-    EXPECT_EQ(dev->read(s), DeviceStatus::disconnected);
-    EXPECT_EQ(dev->write({{0.5, 0.5, 0.5}}), DeviceStatus::disconnected);
+    EXPECT_EQ(f.dev->read(s), DeviceStatus::disconnected);
+    EXPECT_EQ(f.dev->write({{0.5, 0.5, 0.5}}), DeviceStatus::disconnected);
   }
-  EXPECT_EQ(emu.last_attempted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
-  dev->close();
+  EXPECT_EQ(f.emu.last_attempted_command().values, (std::array<std::int16_t, 3>{0, 0, 0}));
+  f.dev->close();
   EXPECT_TRUE(enumerate_falcons().empty());
 }
 
 TEST_F(Umockdev, FalconTickOverLibusbAllocatesNothingAfterWarmUp) {
   test::UmockdevTestbed bed;
-  FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  cfg.script = test::lissajous_trajectory(300).script;
-  FalconEmulator emu(cfg);
-  test::UmockdevFalcon usb(bed, emu, 10, 6);
-  auto dev = make_falcon("falcon:0");
-  dev->open();
-  dev->home();
+  HomedFalcon f(bed, "falcon:0", test::lissajous_trajectory(300).script, 10, 6);
   DeviceSample s;
   for (int k = 0; k < 50; ++k) {
-    dev->read(s);
-    dev->write({{1, 2, 3}});
+    f.dev->read(s);
+    f.dev->write({{1, 2, 3}});
   }
   // counts operator new in this process: ours and the emulator's (libusb itself uses malloc)
   graspsim::test::AllocationScope scope;
   for (int k = 0; k < 300; ++k) {
-    ASSERT_EQ(dev->read(s), DeviceStatus::ok);
-    ASSERT_EQ(dev->write({{1, 2, 3}}), DeviceStatus::ok);
+    ASSERT_EQ(f.dev->read(s), DeviceStatus::ok);
+    ASSERT_EQ(f.dev->write({{1, 2, 3}}), DeviceStatus::ok);
   }
   EXPECT_EQ(scope.count(), 0u);
 }
@@ -172,30 +170,20 @@ TEST_F(Umockdev, FalconTickOverLibusbAllocatesNothingAfterWarmUp) {
 TEST_F(Umockdev, TwoFalconsAtOnce) {
   test::UmockdevTestbed bed;
   const auto ta = test::lissajous_trajectory(100), tb = test::lissajous_trajectory(77);
-  FalconEmulatorConfig ca, cb;
-  ca.firmware_resident = cb.firmware_resident = true;
-  ca.script = ta.script;
-  cb.script = tb.script;
-  FalconEmulator ea(ca), eb(cb);
-  test::UmockdevFalcon ua(bed, ea, 2, 1), ub(bed, eb, 7, 3);
-  auto a = make_falcon("falcon:0");
-  auto b = make_falcon("falcon:1");
-  a->open();
-  b->open();
-  a->home();
-  b->home();
+  HomedFalcon a(bed, "falcon:0", ta.script, 2, 1);
+  HomedFalcon b(bed, "falcon:1", tb.script, 7, 3);
   DeviceSample sa, sb;
   double worst = 0.0;
   for (int k = 0; k < 300; ++k) {
-    ASSERT_EQ(a->read(sa), DeviceStatus::ok);
-    ASSERT_EQ(b->read(sb), DeviceStatus::ok);
-    worst = std::max(worst, test::distance(sa.position_m, ta.reference_m[static_cast<std::size_t>(ea.last_delivered_script_index())]));
-    worst = std::max(worst, test::distance(sb.position_m, tb.reference_m[static_cast<std::size_t>(eb.last_delivered_script_index())]));
-    a->write({{1, 0, 0}});
-    b->write({{0, 0, -1}});
+    ASSERT_EQ(a.dev->read(sa), DeviceStatus::ok);
+    ASSERT_EQ(b.dev->read(sb), DeviceStatus::ok);
+    worst = std::max(worst, test::distance(sa.position_m, ta.reference_m[static_cast<std::size_t>(a.emu.last_delivered_script_index())]));
+    worst = std::max(worst, test::distance(sb.position_m, tb.reference_m[static_cast<std::size_t>(b.emu.last_delivered_script_index())]));
+    a.dev->write({{1, 0, 0}});
+    b.dev->write({{0, 0, -1}});
   }
-  EXPECT_GT(ea.commands_received(), 300u);
-  EXPECT_GT(eb.commands_received(), 300u);
+  EXPECT_GT(a.emu.commands_received(), 300u);
+  EXPECT_GT(b.emu.commands_received(), 300u);
   EXPECT_LT(worst, 1e-6);  // each device reads its own Falcon
 }
 
