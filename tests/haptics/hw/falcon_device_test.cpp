@@ -149,6 +149,64 @@ TEST(FalconDevice, VanishingMidStreamLeavesZeroForceAndAClearError) {
   dev.close();  // no throw, no crash
 }
 
+// Delivers nothing on every other read (only the 2 status bytes, as an FTDI chip does when the
+// latency timer fires first), so the next read brings two replies at once.
+class BurstyTransport final : public UsbTransport {
+ public:
+  explicit BurstyTransport(FalconEmulator& emu) : inner_(emu) {}
+  IoResult bulk_write(const std::uint8_t* d, std::size_t n, unsigned t) override { return inner_.bulk_write(d, n, t); }
+  IoResult bulk_read(std::uint8_t* d, std::size_t cap, unsigned t) override {
+    if (withhold_ && (++reads_ % 2 == 1)) {
+      d[0] = 0x31;
+      d[1] = 0x60;
+      return {IoStatus::ok, 2};
+    }
+    return inner_.bulk_read(d, cap, t);
+  }
+  IoStatus ftdi_control(std::uint8_t r, std::uint16_t v, std::uint16_t i) override { return inner_.ftdi_control(r, v, i); }
+  bool withhold_ = false;
+
+ private:
+  FalconEmulatorTransport inner_;
+  int reads_ = 0;
+};
+
+TEST(FalconDevice, TwoRepliesInOneReadTakeTheNewest) {
+  const auto traj = test::lissajous_trajectory(400);
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  cfg.script = traj.script;
+  FalconEmulator emu(cfg);
+  BurstyTransport* bursty = nullptr;
+  FalconDevice dev("falcon:0", [&] {
+    auto t = std::make_unique<BurstyTransport>(emu);
+    bursty = t.get();
+    return t;
+  });
+  dev.open();
+  dev.home();
+  DeviceSample s;
+  ASSERT_EQ(dev.read(s), DeviceStatus::ok);
+  ASSERT_EQ(dev.write({{0.5, 0, 0}}), DeviceStatus::ok);
+  std::uint64_t last_sequence = s.sequence;
+  bursty->withhold_ = true;
+  int fresh = 0, stale = 0;
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(dev.read(s), DeviceStatus::ok);
+    if (s.sequence != last_sequence) {
+      ++fresh;
+      const auto idx = static_cast<std::size_t>(emu.last_delivered_script_index());
+      EXPECT_LT(test::distance(s.position_m, traj.reference_m[idx]), 1e-6) << k;
+    } else {
+      ++stale;  // nothing came: the previous sample stands
+    }
+    last_sequence = s.sequence;
+    ASSERT_EQ(dev.write({{0.5, 0, 0}}), DeviceStatus::ok);
+  }
+  EXPECT_EQ(fresh, 150);
+  EXPECT_EQ(stale, 150);
+}
+
 TEST(FalconDevice, TickAllocatesNothingAfterWarmUp) {
   const auto traj = test::lissajous_trajectory(2000);
   FalconEmulatorConfig cfg;
