@@ -86,10 +86,7 @@ BENCHMARK(BM_FalconForceToMotor);
 // One tick (read + write) of the Falcon device against the in-process emulator; the emulator's
 // own work is included, so this is an upper bound on the device's cost.
 void BM_FalconTick(benchmark::State& state) {
-  test::FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  cfg.script = test::lissajous_trajectory(5000).script;
-  test::FalconEmulator emu(cfg);
+  test::FalconEmulator emu(test::resident_falcon(test::lissajous_trajectory(5000).script));
   FalconDevice dev("falcon:0", [&emu] { return std::make_unique<test::FalconEmulatorTransport>(emu); });
   dev.open();
   dev.home();

@@ -67,9 +67,7 @@ TEST(FalconDevice, LoadsFirmwareHomesAndStreamsTenThousandPackets) {
 }
 
 TEST(FalconDevice, SkipsLoadingWhenFirmwareIsResident) {
-  FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  FalconEmulator emu(cfg);
+  FalconEmulator emu(test::resident_falcon());
   FalconDevice dev("falcon:1", factory_for(emu), {});  // no firmware path needed
   dev.open();
   EXPECT_FALSE(dev.firmware_was_loaded());
@@ -117,11 +115,7 @@ TEST(FalconDevice, WrongFirmwareIsDetected) {
 
 TEST(FalconDevice, VanishingMidStreamLeavesZeroForceAndAClearError) {
   const auto traj = test::lissajous_trajectory(1000);
-  FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  cfg.script = traj.script;
-  cfg.vanish_after_commands = 600;  // homing takes 25 + 1, then ~574 ticks
-  FalconEmulator emu(cfg);
+  FalconEmulator emu(test::resident_falcon(traj.script, 600));  // homing takes 25 + 1, then ~574 ticks
   FalconDevice dev("falcon:0", factory_for(emu), {});
   dev.open();
   dev.home();
@@ -173,10 +167,7 @@ class BurstyTransport final : public UsbTransport {
 
 TEST(FalconDevice, TwoRepliesInOneReadTakeTheNewest) {
   const auto traj = test::lissajous_trajectory(400);
-  FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  cfg.script = traj.script;
-  FalconEmulator emu(cfg);
+  FalconEmulator emu(test::resident_falcon(traj.script));
   BurstyTransport* bursty = nullptr;
   FalconDevice dev("falcon:0", [&] {
     auto t = std::make_unique<BurstyTransport>(emu);
@@ -209,10 +200,7 @@ TEST(FalconDevice, TwoRepliesInOneReadTakeTheNewest) {
 
 TEST(FalconDevice, TickAllocatesNothingAfterWarmUp) {
   const auto traj = test::lissajous_trajectory(2000);
-  FalconEmulatorConfig cfg;
-  cfg.firmware_resident = true;
-  cfg.script = traj.script;
-  FalconEmulator emu(cfg);
+  FalconEmulator emu(test::resident_falcon(traj.script));
   FalconDevice dev("falcon:0", factory_for(emu), {});
   dev.open();
   dev.home();

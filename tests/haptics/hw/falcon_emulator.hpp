@@ -29,6 +29,16 @@ struct FalconEmulatorConfig {
   std::uint64_t vanish_after_commands = std::numeric_limits<std::uint64_t>::max();
 };
 
+// A Falcon whose firmware is already loaded, replaying script, vanishing after that many commands.
+inline FalconEmulatorConfig resident_falcon(std::vector<FalconScriptEntry> script = {},
+                                            std::uint64_t vanish_after_commands = std::numeric_limits<std::uint64_t>::max()) {
+  FalconEmulatorConfig cfg;
+  cfg.firmware_resident = true;
+  cfg.script = std::move(script);
+  cfg.vanish_after_commands = vanish_after_commands;
+  return cfg;
+}
+
 class FalconEmulator {
  public:
   explicit FalconEmulator(FalconEmulatorConfig config);

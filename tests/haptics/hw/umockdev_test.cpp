@@ -32,16 +32,9 @@ class Umockdev : public ::testing::Test {
 
 // An emulated Falcon with resident firmware on the testbed, opened and homed by name.
 struct HomedFalcon {
-  static FalconEmulatorConfig resident(std::vector<test::FalconScriptEntry> script, std::uint64_t vanish_after) {
-    FalconEmulatorConfig cfg;
-    cfg.firmware_resident = true;
-    cfg.script = std::move(script);
-    cfg.vanish_after_commands = vanish_after;
-    return cfg;
-  }
   HomedFalcon(test::UmockdevTestbed& bed, const char* name, std::vector<test::FalconScriptEntry> script, int devnum,
               int port, std::uint64_t vanish_after = std::numeric_limits<std::uint64_t>::max())
-      : emu(resident(std::move(script), vanish_after)), usb(bed, emu, devnum, port), dev(make_falcon(name)) {
+      : emu(test::resident_falcon(std::move(script), vanish_after)), usb(bed, emu, devnum, port), dev(make_falcon(name)) {
     dev->open();
     dev->home();
   }
