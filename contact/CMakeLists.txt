@@ -1,4 +1,18 @@
-# graspsim::contact (see ../../shared/DESIGN.md for what it owns and may link).
-add_library(graspsim_contact INTERFACE)
+# graspsim::contact (see ../../shared/DESIGN.md): haptic contact on Embree.
+find_package(embree 3 REQUIRED)
+
+add_library(graspsim_contact STATIC
+  mesh.cpp
+  triangle_queries.cpp
+  proximity.cpp
+  material.cpp
+  friction_cone.cpp
+  soft_finger.cpp
+  cone_projection.cpp
+  contact_model.cpp
+  contact_update.cpp
+  primitive_meshes.cpp
+)
 add_library(graspsim::contact ALIAS graspsim_contact)
-target_include_directories(graspsim_contact INTERFACE ${GRASPSIM_INCLUDE_ROOT})
+target_include_directories(graspsim_contact PUBLIC ${GRASPSIM_INCLUDE_ROOT})
+target_link_libraries(graspsim_contact PUBLIC glm::glm graspsim::sim PRIVATE embree)

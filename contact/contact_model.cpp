@@ -1,0 +1,72 @@
+#include "contact/contact_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace graspsim::contact {
+namespace {
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument("contact model: " + message);
+}
+
+bool finite_nonnegative(double x) { return std::isfinite(x) && x >= 0.0; }
+
+}  // namespace
+
+ContactModelSettings ContactModel::validated(ContactModelSettings s) {
+  require(s.body_material.size() == s.body_mesh.size(),
+          "body_material has " + std::to_string(s.body_material.size()) + " entries but body_mesh has " +
+              std::to_string(s.body_mesh.size()) + "; give one material per body");
+  require(!s.materials.empty(), "no materials; add at least one");
+  for (std::size_t m = 0; m < s.materials.size(); ++m) {
+    const Material& mat = s.materials[m];
+    require(finite_nonnegative(mat.static_friction) && finite_nonnegative(mat.dynamic_friction),
+            "material " + std::to_string(m) + " has a negative or non-finite friction coefficient");
+  }
+  for (std::size_t b = 0; b < s.body_material.size(); ++b) {
+    require(s.body_material[b] < s.materials.size(),
+            "body " + std::to_string(b) + " uses material " + std::to_string(s.body_material[b]) + " of " +
+                std::to_string(s.materials.size()));
+  }
+  for (const FrictionPairOverride& o : s.pair_overrides) {
+    require(o.material_a < s.materials.size() && o.material_b < s.materials.size(),
+            "a friction pair override names a material that does not exist");
+    require(finite_nonnegative(o.friction.static_friction) && finite_nonnegative(o.friction.dynamic_friction),
+            "a friction pair override has a negative or non-finite coefficient");
+  }
+  for (std::size_t f = 0; f < s.fingers.size(); ++f) {
+    const FingerSettings& fs = s.fingers[f];
+    const std::string where = "finger " + std::to_string(f) + ": ";
+    require(finite_nonnegative(fs.radius_m) && fs.radius_m < 1.0, where + "radius_m must be in [0, 1) m");
+    require(std::isfinite(fs.stiffness_n_per_m) && fs.stiffness_n_per_m > 0.0,
+            where + "stiffness_n_per_m must be positive (e.g. the device's rated 1000-5000 N/m)");
+    require(finite_nonnegative(fs.damping_ns_per_m), where + "damping_ns_per_m must be >= 0");
+    require(std::isfinite(fs.hysteresis) && fs.hysteresis > 0.0 && fs.hysteresis <= 1.0,
+            where + "hysteresis must be in (0, 1] (0.6 is CHAI3D's)");
+    require(fs.material < s.materials.size(), where + "material index out of range");
+    require(finite_nonnegative(fs.soft.patch_coefficient), where + "soft.patch_coefficient must be >= 0");
+    require(std::isfinite(fs.soft.patch_exponent) && fs.soft.patch_exponent >= 0.0 &&
+                fs.soft.patch_exponent <= 1.0 / 3.0 + 1e-12,
+            where + "soft.patch_exponent must be in [0, 1/3]");
+    require(finite_nonnegative(fs.soft.torsional_stiffness_nm_per_rad) &&
+                finite_nonnegative(fs.soft.torsional_damping_nms_per_rad),
+            where + "torsional stiffness and damping must be >= 0");
+  }
+  require(std::isfinite(s.skin_m) && s.skin_m > 0.0 && s.skin_m < 1e-4, "skin_m must be in (0, 1e-4) m");
+  return s;
+}
+
+ContactModel::ContactModel(ContactModelSettings settings)
+    : settings_(validated(std::move(settings))), proximity_(settings_.meshes, settings_.body_mesh) {
+  pair_friction_.resize(finger_count() * body_count());
+  for (std::size_t f = 0; f < finger_count(); ++f) {
+    for (std::size_t b = 0; b < body_count(); ++b) {
+      pair_friction_[f * body_count() + b] = combine_friction(settings_.materials, settings_.pair_overrides,
+                                                              settings_.fingers[f].material, settings_.body_material[b]);
+    }
+  }
+}
+
+}  // namespace graspsim::contact

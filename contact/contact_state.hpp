@@ -1,0 +1,79 @@
+#pragma once
+// The mutable contact state: every proxy and the instanced proximity scene. The update writes
+// it in place; it allocates everything here, once.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include "contact/contact_model.hpp"
+#include "contact/proximity.hpp"
+
+namespace graspsim::contact {
+
+/// What one proxy did this tick: what regression scenes check. World frame, SI.
+struct ProxyRecord {
+  glm::dvec3 device_point_m{0.0};
+  glm::dvec3 proxy_point_m{0.0};       // the proxy sphere's centre
+  glm::dvec3 contact_point_m{0.0};     // on the touched surface (= proxy point for r = 0)
+  glm::dvec3 normal{0.0};              // contact normal, from the surface towards the proxy
+  glm::dvec3 force_n{0.0};             // to the device: k (x_p - x_d) + b (v_p - v_d)
+  double normal_force_n = 0.0;         // force . normal
+  glm::dvec3 tangential_force_n{0.0};  // force - normal part
+  std::uint32_t body = kNoBody;        // the touched body (the one the proxy rides on)
+  bool in_contact = false;
+  bool slipping = false;
+  bool torsion_slipping = false;
+  double torsion_torque_nm = 0.0;  // about `normal`, on the touched body
+  int constraint_count = 0;        // active planes (0 to 3)
+  /// The proxy centre at the start of the tick and after each straight sub-move (world): every
+  /// piece was a swept-sphere move, so a test can check the whole path, not just its ends.
+  static constexpr int kMaxPath = 12;
+  std::array<glm::dvec3, kMaxPath> path{};
+  int path_length = 0;
+};
+
+/// One proxy between ticks. The position is in the anchor body's frame (world if none), so a
+/// proxy resting on a moving body moves with it (CHAI3D's dynamic proxy).
+struct ProxyState {
+  glm::dvec3 position_m{0.0};
+  std::uint32_t anchor_body = kNoBody;
+  bool placed = false;  // false until the first update puts it at its device point
+  bool slipping = false;
+  glm::dvec3 last_proxy_world_m{0.0};
+  glm::dvec3 last_device_m{0.0};
+  // soft finger
+  double torsion_proxy_rad = 0.0;
+  double torsion_relative_rad = 0.0;
+  bool torsion_slipping = false;
+  glm::dquat last_anchor_orientation{1.0, 0.0, 0.0, 0.0};
+  ProxyRecord record;
+};
+
+/// Result of an update. Anything but ok leaves the proxies where they were and outputs zero.
+enum class ContactStatus { ok, bad_input };
+
+class ContactState {
+ public:
+  explicit ContactState(const ContactModel& model);
+
+  std::vector<ProxyState> proxies;
+  ProximityScene scene;  // derived from the poses every tick: not part of the hash
+
+  /// Puts proxy i at a world point (it must be outside every body) with no contact.
+  void place_proxy(std::size_t i, const glm::dvec3& world_point_m);
+  /// FNV-1a over every proxy's bits: equal states hash equal.
+  std::uint64_t hash() const;
+};
+
+/// The 1 kHz contact stage (DESIGN.md step 2). Moves the instances to poses_in, moves every
+/// proxy towards its device point (device_points_in[i] for finger i) against all bodies with
+/// friction, writes the records and adds each reaction wrench into wrenches_out (one per body;
+/// the caller zeroes it). Allocates nothing.
+ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
+                     std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state,
+                     std::span<BodyWrench> wrenches_out);
+
+}  // namespace graspsim::contact

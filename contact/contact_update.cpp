@@ -1,0 +1,334 @@
+// The per-tick proxy update: god-object / finger proxy (Zilles & Salisbury 1995; Ruspini,
+// Kolarov & Khatib 1997) with the friction cone (Harwin & Melder 2002), the soft finger
+// (Barbagli et al. 2004) and the visco-elastic coupling to the device.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include <glm/geometric.hpp>
+
+#include "contact/cone_projection.hpp"
+#include "contact/contact_state.hpp"
+#include "contact/friction_cone.hpp"
+#include "contact/triangle_queries.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+constexpr int kMaxPasses = 5;             // 3 planes plus room for a hit while sliding
+constexpr int kMaxPushOuts = 4;           // depenetration steps when a body moves into a proxy
+constexpr std::size_t kMaxConstraints = 8;  // nearest distinct planes kept per pass
+
+struct Constraint {
+  glm::dvec3 normal{0.0};  // world, from the surface towards the proxy centre
+  std::uint32_t body = kNoBody;
+  double distance_m = 0.0;  // from the proxy centre to the triangle
+};
+
+struct ConstraintSet {
+  std::array<Constraint, kMaxConstraints> items;
+  std::array<glm::dvec3, kMaxConstraints> normals;
+  std::size_t count = 0;
+};
+
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// The planes a sphere at x touches: every triangle within reach_m, as unit normals; parallel
+// planes merge (the first by body and triangle id wins), the nearest kMaxConstraints are kept.
+void collect_constraints(ProximityScene& scene, const glm::dvec3& x, double reach_m, ConstraintSet& out) {
+  out.count = 0;
+  scene.gather(x, x, reach_m);  // on overflow the gathered ones are still the right kind
+  const ProximityModel& model = scene.model();
+  for (const Candidate& c : scene.gathered()) {
+    glm::dvec3 a, b, cc;
+    model.triangle_in_body(c.body, c.triangle, a, b, cc);
+    const BodyPose& pose = scene.pose(c.body);
+    const glm::dvec3 p = to_body(pose, x);
+    glm::dvec3 n(0.0);
+    if (!contact_normal(p, closest_point_on_triangle(p, a, b, cc), a, b, cc, n)) continue;
+    const glm::dvec3 nw = glm::normalize(pose.orientation * n);
+    bool merged = false;
+    for (std::size_t k = 0; k < out.count && !merged; ++k) {
+      if (glm::dot(out.items[k].normal, nw) > 1.0 - 1e-12) {
+        out.items[k].distance_m = std::min(out.items[k].distance_m, c.distance_m);
+        merged = true;
+      }
+    }
+    if (merged) continue;
+    const Constraint item{nw, c.body, c.distance_m};
+    if (out.count < kMaxConstraints) {
+      out.items[out.count++] = item;
+    } else {
+      std::size_t far = 0;
+      for (std::size_t k = 1; k < out.count; ++k) {
+        if (out.items[k].distance_m > out.items[far].distance_m) far = k;
+      }
+      if (item.distance_m < out.items[far].distance_m) out.items[far] = item;
+    }
+  }
+  for (std::size_t k = 0; k < out.count; ++k) out.normals[k] = out.items[k].normal;
+}
+
+// Twist of the rotation q about the unit axis n (swing-twist decomposition), in (-pi, pi].
+double twist_about(glm::dquat q, const glm::dvec3& n) {
+  if (q.w < 0.0) q = -q;
+  return 2.0 * std::atan2(q.x * n.x + q.y * n.y + q.z * n.z, q.w);
+}
+
+bool inputs_valid(const ContactModel& model, std::span<const BodyPose> poses,
+                  std::span<const glm::dvec3> devices, double dt_s, std::span<BodyWrench> wrenches) {
+  if (poses.size() != model.body_count() || devices.size() != model.finger_count() ||
+      wrenches.size() != model.body_count() || !(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    return false;
+  }
+  for (const BodyPose& p : poses) {
+    const glm::dquat& q = p.orientation;
+    const double qq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+    if (!finite(p.position_m) || !std::isfinite(qq) || std::abs(qq - 1.0) > 1e-6) return false;
+  }
+  for (const glm::dvec3& d : devices) {
+    if (!finite(d)) return false;
+  }
+  return true;
+}
+
+struct ProxyOutcome {
+  glm::dvec3 position{0.0};
+  glm::dvec3 goal{0.0};
+  glm::dvec3 normal{0.0};
+  double depth_m = 0.0;
+  bool in_contact = false;
+  std::uint32_t body = kNoBody;
+  int active_count = 0;
+  std::array<glm::dvec3, ProxyRecord::kMaxPath> path{};
+  int path_length = 0;
+  void visit(const glm::dvec3& p) {
+    if (path_length < ProxyRecord::kMaxPath) path[path_length++] = p;
+  }
+};
+
+// Moves one proxy from x towards the device point xd: at most three planes at once, every
+// move checked by a swept sphere so it never passes through a surface.
+ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, ProximityScene& scene, glm::dvec3 x,
+                        const glm::dvec3& xd, ProxyState& ps, ConstraintSet& cs) {
+  const FingerSettings& fs = model.finger(finger);
+  const double skin = model.settings().skin_m;
+  const double radius = fs.radius_m + skin;
+  const double reach = radius + skin;  // touching band: the skin plus as much again
+  ProxyOutcome out;
+  bool decided = false;
+  int push_outs = 0;
+  out.visit(x);
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    collect_constraints(scene, x, reach, cs);
+    // a body moved into the sphere (or rounding ate the skin): push out along the deepest normal
+    std::size_t deepest = cs.count;
+    for (std::size_t k = 0; k < cs.count; ++k) {
+      if (cs.items[k].distance_m < fs.radius_m + 0.5 * skin &&
+          (deepest == cs.count || cs.items[k].distance_m < cs.items[deepest].distance_m)) {
+        deepest = k;
+      }
+    }
+    if (deepest < cs.count && push_outs < kMaxPushOuts) {
+      ++push_outs;
+      const glm::dvec3 out_to = x + cs.items[deepest].normal * (radius - cs.items[deepest].distance_m);
+      const CastHit block = scene.sphere_cast(x, out_to, fs.radius_m);
+      x = block.hit() ? x + (out_to - x) * block.fraction : out_to;
+      out.visit(x);
+      --pass;
+      continue;
+    }
+
+    const ConeProjection proj = project_onto_cone({cs.normals.data(), cs.count}, xd - x);
+    out.goal = x + proj.z;
+    out.active_count = proj.active_count;
+    out.depth_m = proj.active_count > 0 ? glm::length(out.goal - xd) : 0.0;
+    out.in_contact = out.depth_m > 0.0;
+    glm::dvec3 target = out.goal;
+    if (out.in_contact) {
+      out.normal = (out.goal - xd) / out.depth_m;
+      // the touched body: the plane the device pushes into hardest (lowest id on a tie)
+      double push = -1.0;
+      for (std::size_t k = 0; k < cs.count; ++k) {
+        const double p = -glm::dot(cs.items[k].normal, xd - x);
+        if (p > push) {
+          push = p;
+          out.body = cs.items[k].body;
+        }
+      }
+      const FrictionConeStep step = friction_cone_step(x, out.goal, out.depth_m, model.friction(finger, out.body),
+                                                       fs.hysteresis, ps.slipping, !decided);
+      decided = true;
+      ps.slipping = step.slipping;
+      target = step.target;
+    } else {
+      out.body = kNoBody;
+    }
+    if (target == x) break;
+    const CastHit hit = scene.sphere_cast(x, target, radius);
+    if (!hit.hit()) {
+      x = target;
+      out.visit(x);
+      break;
+    }
+    x = x + (target - x) * hit.fraction;
+    out.visit(x);
+  }
+  if (!out.in_contact) ps.slipping = false;
+  out.position = x;
+  return out;
+}
+
+void add_wrench(std::span<BodyWrench> wrenches, const ProximityScene& scene, std::uint32_t body,
+                const glm::dvec3& force, const glm::dvec3& point) {
+  BodyWrench& w = wrenches[body];
+  w.force_n += force;
+  w.torque_nm += glm::cross(point - scene.pose(body).position_m, force);
+}
+
+}  // namespace
+
+ContactState::ContactState(const ContactModel& model) : proxies(model.finger_count()), scene(model.proximity()) {}
+
+void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
+  ProxyState& ps = proxies[i];
+  ps = ProxyState{};
+  ps.position_m = world_point_m;
+  ps.placed = true;
+  ps.last_proxy_world_m = world_point_m;
+  ps.last_device_m = world_point_m;
+}
+
+std::uint64_t ContactState::hash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) {
+      h ^= bytes[i];
+      h *= 1099511628211ull;
+    }
+  };
+  const auto mix_vec = [&mix](const glm::dvec3& v) { mix(&v.x, sizeof(double) * 3); };
+  for (const ProxyState& p : proxies) {
+    mix_vec(p.position_m);
+    mix(&p.anchor_body, sizeof p.anchor_body);
+    const unsigned char flags[3] = {p.placed, p.slipping, p.torsion_slipping};
+    mix(flags, sizeof flags);
+    mix_vec(p.last_proxy_world_m);
+    mix_vec(p.last_device_m);
+    mix(&p.torsion_proxy_rad, sizeof(double));
+    mix(&p.torsion_relative_rad, sizeof(double));
+    const double q[4] = {p.last_anchor_orientation.w, p.last_anchor_orientation.x, p.last_anchor_orientation.y,
+                         p.last_anchor_orientation.z};
+    mix(q, sizeof q);
+  }
+  return h;
+}
+
+ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
+                     std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state,
+                     std::span<BodyWrench> wrenches_out) {
+  if (!inputs_valid(model, poses_in, device_points_in, dt_s, wrenches_out)) return ContactStatus::bad_input;
+  // 1. instances to this tick's poses; only the top level is rebuilt
+  state.scene.set_poses(poses_in);
+  ConstraintSet cs;
+  for (std::size_t i = 0; i < model.finger_count(); ++i) {
+    ProxyState& ps = state.proxies[i];
+    const FingerSettings& fs = model.finger(i);
+    const glm::dvec3 xd = device_points_in[i];
+    if (!ps.placed) state.place_proxy(i, xd);
+
+    // 2. the proxy rides on the body it touched last tick
+    const glm::dvec3 start =
+        ps.anchor_body == kNoBody ? ps.position_m : to_world(poses_in[ps.anchor_body], ps.position_m);
+
+    // 3. god-object move with friction
+    const ProxyOutcome o = move_proxy(model, i, state.scene, start, xd, ps, cs);
+
+    // 4. visco-elastic coupling
+    const glm::dvec3 v_p = (o.position - ps.last_proxy_world_m) / dt_s;
+    const glm::dvec3 v_d = (xd - ps.last_device_m) / dt_s;
+    const glm::dvec3 force = (o.position - xd) * fs.stiffness_n_per_m + (v_p - v_d) * fs.damping_ns_per_m;
+
+    ProxyRecord& rec = ps.record;
+    const bool was_on = rec.in_contact && ps.anchor_body == o.body;
+    rec = ProxyRecord{};
+    rec.device_point_m = xd;
+    rec.proxy_point_m = o.position;
+    rec.contact_point_m = o.position;
+    rec.force_n = force;
+    rec.in_contact = o.in_contact;
+    rec.constraint_count = o.active_count;
+    rec.path = o.path;
+    rec.path_length = o.path_length;
+
+    // 5. soft finger torsion and the reaction on the touched bodies
+    if (o.in_contact) {
+      rec.normal = o.normal;
+      rec.body = o.body;
+      rec.slipping = ps.slipping;
+      rec.normal_force_n = glm::dot(force, o.normal);
+      rec.tangential_force_n = force - o.normal * rec.normal_force_n;
+      rec.contact_point_m = o.position - o.normal * fs.radius_m;
+      const glm::dquat q_now = poses_in[o.body].orientation;
+      double twist_rate = 0.0;
+      if (was_on) {
+        const double delta = twist_about(q_now * glm::conjugate(ps.last_anchor_orientation), o.normal);
+        ps.torsion_relative_rad += delta;
+        twist_rate = delta / dt_s;
+      } else {
+        ps.torsion_relative_rad = 0.0;
+        ps.torsion_proxy_rad = 0.0;
+        ps.torsion_slipping = false;
+      }
+      ps.last_anchor_orientation = q_now;
+      const SoftFingerSettings& soft = fs.soft;
+      if (soft.torsional_stiffness_nm_per_rad > 0.0) {
+        const FrictionPair fr = model.friction(i, o.body);
+        const double mu = ps.torsion_slipping ? fr.dynamic_friction : fr.static_friction;
+        const double f_n = fs.stiffness_n_per_m * o.depth_m;
+        double tau_max = torsion_gamma_m(soft, mu, f_n) * f_n;
+        if (soft.limit_curve && mu > 0.0) {
+          const double ratio = std::min(1.0, glm::length(o.position - o.goal) / (mu * o.depth_m));
+          tau_max *= std::sqrt(1.0 - ratio * ratio);
+        }
+        const TorsionStep ts =
+            torsion_step(ps.torsion_proxy_rad, ps.torsion_relative_rad, tau_max, soft.torsional_stiffness_nm_per_rad);
+        ps.torsion_proxy_rad = ts.proxy_angle_rad;
+        ps.torsion_slipping = ts.slipping;
+        rec.torsion_slipping = ts.slipping;
+        rec.torsion_torque_nm = ts.torque_nm - soft.torsional_damping_nms_per_rad * twist_rate;
+      }
+      // the reaction -F, split between the touched bodies by how hard the device pushes into
+      // each one's planes (usually one body takes it all), at each contact point
+      double total = 0.0;
+      for (std::size_t k = 0; k < cs.count; ++k) total += std::max(0.0, -glm::dot(cs.items[k].normal, xd - o.position));
+      if (total > 0.0) {
+        for (std::size_t k = 0; k < cs.count; ++k) {
+          const double w = std::max(0.0, -glm::dot(cs.items[k].normal, xd - o.position)) / total;
+          if (w > 0.0) {
+            add_wrench(wrenches_out, state.scene, cs.items[k].body, -force * w,
+                       o.position - cs.items[k].normal * fs.radius_m);
+          }
+        }
+      } else {
+        add_wrench(wrenches_out, state.scene, o.body, -force, rec.contact_point_m);
+      }
+      wrenches_out[o.body].torque_nm += o.normal * rec.torsion_torque_nm;
+      ps.anchor_body = o.body;
+      ps.position_m = to_body(poses_in[o.body], o.position);
+    } else {
+      ps.anchor_body = kNoBody;
+      ps.position_m = o.position;
+      ps.torsion_relative_rad = 0.0;
+      ps.torsion_proxy_rad = 0.0;
+      ps.torsion_slipping = false;
+    }
+    ps.last_proxy_world_m = o.position;
+    ps.last_device_m = xd;
+  }
+  return ContactStatus::ok;
+}
+
+}  // namespace graspsim::contact

@@ -1,0 +1,25 @@
+#pragma once
+// Friction-cone god-object (Harwin & Melder 2002). The proxy x_p stays put while the device
+// point x_d lies inside the cone of half-angle atan(mu) whose axis is the contact normal and whose
+// apex is x_d; otherwise it slides to the cone's rim. With F = k (x_p - x_d) this gives
+// |F_t| / F_n = |x_p - g| / d <= mu, = mu while sliding.
+#include <glm/vec3.hpp>
+
+#include "contact/material.hpp"
+
+namespace graspsim::contact {
+
+struct FrictionConeStep {
+  glm::dvec3 target;  // where the proxy should go (x_p itself while stuck)
+  bool slipping;
+};
+
+/// proxy: x_p; goal: g, the frictionless goal (x_d projected onto the active constraints);
+/// depth_m: d = |g - x_d| > 0. State machine: stuck -> slipping when theta > atan(mu_s),
+/// slipping -> stuck when theta < h atan(mu_d) (h = hysteresis, 0.6 in CHAI3D); always slipping
+/// if mu_d > mu_s. update_state = false keeps `slipping` (later passes of the same tick).
+FrictionConeStep friction_cone_step(const glm::dvec3& proxy, const glm::dvec3& goal, double depth_m,
+                                    const FrictionPair& friction, double hysteresis, bool slipping,
+                                    bool update_state);
+
+}  // namespace graspsim::contact

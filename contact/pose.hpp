@@ -1,0 +1,28 @@
+#pragma once
+// Rigid pose of a body: its centre of mass in the world and its orientation, matching sim's
+// convention (mesh vertices are given in this centre-of-mass frame).
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+namespace graspsim::contact {
+
+/// World pose of a body frame: x_world = orientation * x_body + position_m.
+struct BodyPose {
+  glm::dvec3 position_m{0.0};
+  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
+};
+
+inline glm::dvec3 to_world(const BodyPose& pose, const glm::dvec3& x_body) {
+  return pose.orientation * x_body + pose.position_m;
+}
+inline glm::dvec3 to_body(const BodyPose& pose, const glm::dvec3& x_world) {
+  return glm::conjugate(pose.orientation) * (x_world - pose.position_m);
+}
+
+/// Force and torque (about the body's centre of mass), world frame, for sim's next step.
+struct BodyWrench {
+  glm::dvec3 force_n{0.0};
+  glm::dvec3 torque_nm{0.0};
+};
+
+}  // namespace graspsim::contact

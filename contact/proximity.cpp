@@ -1,0 +1,386 @@
+#include "contact/proximity.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "contact/triangle_queries.hpp"
+
+namespace graspsim::contact {
+
+struct ProximityModel::Impl {
+  RTCDevice device = nullptr;
+  std::vector<RTCScene> mesh_scenes;     // one bottom-level BVH per mesh
+  std::vector<glm::dvec3> bound_centre;  // per mesh, body frame
+  std::vector<double> bound_radius_m;    // per mesh
+};
+
+struct ProximityScene::Impl {
+  std::vector<glm::dmat3> world_to_body;  // conjugate rotation of each pose, as a matrix
+};
+
+namespace {
+
+// Embree answers in single precision: widen every query by this much so that no candidate
+// is lost, then decide in double. Queries run in the body frame, so the scale is the mesh's.
+double float_margin_m(const glm::dvec3& p_body, double bound_radius_m) {
+  return 1e-7 + 1e-6 * (std::abs(p_body.x) + std::abs(p_body.y) + std::abs(p_body.z) + bound_radius_m);
+}
+
+void check_device(RTCDevice device, const char* what) {
+  const RTCError err = rtcGetDeviceError(device);
+  if (err != RTC_ERROR_NONE) {
+    throw std::runtime_error(std::string("contact: Embree failed while ") + what + " (error " +
+                             std::to_string(static_cast<int>(err)) + ")");
+  }
+}
+
+bool candidate_less(const Candidate& x, const Candidate& y) {
+  return x.body != y.body ? x.body < y.body : x.triangle < y.triangle;
+}
+
+double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + ab * t));
+}
+
+struct GatherContext {
+  const ProximityModel* model;
+  std::uint32_t body;
+  glm::dvec3 a_body, b_body;
+  double radius_m;
+  Candidate* out;
+  std::size_t count, capacity;
+  bool overflow;
+};
+
+bool gather_callback(RTCPointQueryFunctionArguments* args) {
+  auto& ctx = *static_cast<GatherContext*>(args->userPtr);
+  glm::dvec3 a, b, c;
+  ctx.model->triangle_in_body(ctx.body, args->primID, a, b, c);
+  const double d = segment_triangle_distance(ctx.a_body, ctx.b_body, a, b, c);
+  if (d > ctx.radius_m) return false;
+  if (ctx.count == ctx.capacity) {
+    ctx.overflow = true;
+    return false;
+  }
+  ctx.out[ctx.count++] = Candidate{ctx.body, args->primID, d};
+  return false;
+}
+
+struct ClosestContext {
+  const ProximityModel* model;
+  std::uint32_t body;
+  glm::dvec3 p_body;
+  double margin_m;
+  Candidate best;
+  glm::dvec3 best_point_body;
+  bool found;
+};
+
+bool closest_callback(RTCPointQueryFunctionArguments* args) {
+  auto& ctx = *static_cast<ClosestContext*>(args->userPtr);
+  glm::dvec3 a, b, c;
+  ctx.model->triangle_in_body(ctx.body, args->primID, a, b, c);
+  const glm::dvec3 q = closest_point_on_triangle(ctx.p_body, a, b, c).point;
+  const double d = glm::length(ctx.p_body - q);
+  const Candidate cand{ctx.body, args->primID, d};
+  // lexicographic (distance, body, triangle): independent of the traversal order
+  if (d > ctx.best.distance_m) return false;
+  if (ctx.found && d == ctx.best.distance_m && !candidate_less(cand, ctx.best)) return false;
+  ctx.found = true;
+  ctx.best = cand;
+  ctx.best_point_body = q;
+  const float shrunk = static_cast<float>(d + ctx.margin_m);
+  if (shrunk < args->query->radius) {
+    args->query->radius = shrunk;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std::uint32_t> body_mesh)
+    : meshes_(std::move(meshes)), body_mesh_(std::move(body_mesh)), impl_(std::make_unique<Impl>()) {
+  for (std::size_t m = 0; m < meshes_.size(); ++m) validate_mesh(meshes_[m], "contact mesh " + std::to_string(m));
+  for (std::size_t b = 0; b < body_mesh_.size(); ++b) {
+    if (body_mesh_[b] != kNoMesh && body_mesh_[b] >= meshes_.size()) {
+      throw std::invalid_argument("contact: body " + std::to_string(b) + " names mesh " +
+                                  std::to_string(body_mesh_[b]) + " but there are " +
+                                  std::to_string(meshes_.size()) + " meshes");
+    }
+  }
+  impl_->device = rtcNewDevice("verbose=0");
+  if (impl_->device == nullptr) throw std::runtime_error("contact: could not create an Embree device");
+  for (const TriangleMesh& mesh : meshes_) {
+    RTCScene scene = rtcNewScene(impl_->device);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), mesh.vertices_m.size()));
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (std::size_t i = 0; i < mesh.vertices_m.size(); ++i) {
+      v[3 * i + 0] = static_cast<float>(mesh.vertices_m[i].x);
+      v[3 * i + 1] = static_cast<float>(mesh.vertices_m[i].y);
+      v[3 * i + 2] = static_cast<float>(mesh.vertices_m[i].z);
+      lo = glm::min(lo, mesh.vertices_m[i]);
+      hi = glm::max(hi, mesh.vertices_m[i]);
+    }
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               3 * sizeof(unsigned), mesh.triangles.size()));
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) idx[3 * t + k] = mesh.triangles[t][k];
+    }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(scene);
+    check_device(impl_->device, "building a mesh BVH");
+    impl_->mesh_scenes.push_back(scene);
+    const glm::dvec3 centre = (lo + hi) * 0.5;
+    double radius = 0.0;
+    for (const glm::dvec3& p : mesh.vertices_m) radius = std::max(radius, glm::length(p - centre));
+    impl_->bound_centre.push_back(centre);
+    impl_->bound_radius_m.push_back(radius);
+  }
+}
+
+ProximityModel::~ProximityModel() {
+  for (RTCScene s : impl_->mesh_scenes) rtcReleaseScene(s);
+  if (impl_->device != nullptr) rtcReleaseDevice(impl_->device);
+}
+
+const TriangleMesh* ProximityModel::body_mesh(std::uint32_t body) const {
+  if (body >= body_mesh_.size() || body_mesh_[body] == kNoMesh) return nullptr;
+  return &meshes_[body_mesh_[body]];
+}
+
+void ProximityModel::triangle_in_body(std::uint32_t body, std::uint32_t triangle, glm::dvec3& a, glm::dvec3& b,
+                                      glm::dvec3& c) const {
+  const TriangleMesh& mesh = meshes_[body_mesh_[body]];
+  const auto& tri = mesh.triangles[triangle];
+  a = mesh.vertices_m[tri[0]];
+  b = mesh.vertices_m[tri[1]];
+  c = mesh.vertices_m[tri[2]];
+}
+
+ProximityScene::ProximityScene(const ProximityModel& model, std::size_t candidate_capacity)
+    : model_(model), impl_(std::make_unique<Impl>()), poses_(model.body_count()), candidates_(candidate_capacity) {
+  impl_->world_to_body.assign(model.body_count(), glm::dmat3(1.0));
+}
+
+ProximityScene::~ProximityScene() = default;
+
+void ProximityScene::set_poses(std::span<const BodyPose> poses) {
+  for (std::uint32_t b = 0; b < poses_.size() && b < poses.size(); ++b) {
+    poses_[b] = poses[b];
+    impl_->world_to_body[b] = glm::transpose(glm::mat3_cast(poses[b].orientation));
+  }
+}
+
+bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m) {
+  const auto& mi = model_.impl();
+  GatherContext ctx{&model_, kNoBody, {}, {}, radius_m, candidates_.data(), 0, candidates_.size(), false};
+  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+    const std::uint32_t mesh = model_.mesh_index_of(body);
+    if (mesh == kNoMesh) continue;
+    // top level: the body's bounding sphere, in double
+    const glm::dvec3 a_body = impl_->world_to_body[body] * (a - poses_[body].position_m);
+    const glm::dvec3 b_body = impl_->world_to_body[body] * (b - poses_[body].position_m);
+    if (point_segment_distance(mi.bound_centre[mesh], a_body, b_body) > mi.bound_radius_m[mesh] + radius_m) continue;
+    // bottom level: Embree's BVH of the mesh, in the body frame
+    ctx.body = body;
+    ctx.a_body = a_body;
+    ctx.b_body = b_body;
+    const glm::dvec3 centre = (a_body + b_body) * 0.5;
+    RTCPointQuery query;
+    query.x = static_cast<float>(centre.x);
+    query.y = static_cast<float>(centre.y);
+    query.z = static_cast<float>(centre.z);
+    query.time = 0.0f;
+    query.radius = static_cast<float>(glm::length(b_body - a_body) * 0.5 + radius_m +
+                                      float_margin_m(centre, mi.bound_radius_m[mesh]));
+    RTCPointQueryContext qctx;
+    rtcInitPointQueryContext(&qctx);
+    rtcPointQuery(mi.mesh_scenes[mesh], &query, &qctx, gather_callback, &ctx);
+  }
+  candidate_count_ = ctx.count;
+  std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(candidate_count_), candidate_less);
+  return !ctx.overflow;
+}
+
+CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& end) {
+  const auto& mi = model_.impl();
+  CastHit result;
+  const glm::dvec3 d = end - start;
+  if (!(glm::length(d) > 0.0)) return result;
+  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+    const std::uint32_t mesh = model_.mesh_index_of(body);
+    if (mesh == kNoMesh) continue;
+    const glm::dmat3& w2b = impl_->world_to_body[body];
+    const glm::dvec3 o = w2b * (start - poses_[body].position_m);
+    const glm::dvec3 dir = w2b * d;
+    if (point_segment_distance(mi.bound_centre[mesh], o, o + dir) > mi.bound_radius_m[mesh]) continue;
+    const double len = glm::length(dir);
+    // Embree proposes the first float hit; it may be a false positive near an edge, so refine
+    // in double among the triangles around it and continue past it if none is really hit
+    double from = 0.0;
+    for (int attempt = 0; attempt < 8 && from <= 1.0; ++attempt) {
+      const glm::dvec3 org = o + dir * from;
+      const double margin = float_margin_m(org, mi.bound_radius_m[mesh]);
+      RTCRayHit rh;
+      rh.ray.org_x = static_cast<float>(org.x);
+      rh.ray.org_y = static_cast<float>(org.y);
+      rh.ray.org_z = static_cast<float>(org.z);
+      rh.ray.dir_x = static_cast<float>(dir.x / len);
+      rh.ray.dir_y = static_cast<float>(dir.y / len);
+      rh.ray.dir_z = static_cast<float>(dir.z / len);
+      rh.ray.tnear = 0.0f;
+      rh.ray.tfar = static_cast<float>(len * (1.0 - from) + margin);
+      rh.ray.time = 0.0f;
+      rh.ray.mask = 0xffffffffu;
+      rh.ray.id = 0;
+      rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      RTCIntersectContext ictx;
+      rtcInitIntersectContext(&ictx);
+      rtcIntersect1(mi.mesh_scenes[mesh], &ictx, &rh);
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+      const double t_float = from + static_cast<double>(rh.ray.tfar) / len;
+      GatherContext ctx{&model_, body, org + dir * (t_float - from), org + dir * (t_float - from), margin,
+                        candidates_.data(), 0, candidates_.size(), false};
+      const glm::dvec3 p = ctx.a_body;
+      RTCPointQuery query{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), 0.0f,
+                          static_cast<float>(2.0 * margin)};
+      RTCPointQueryContext qctx;
+      rtcInitPointQueryContext(&qctx);
+      rtcPointQuery(mi.mesh_scenes[mesh], &query, &qctx, gather_callback, &ctx);
+      std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
+      bool found = false;
+      for (std::size_t i = 0; i < ctx.count; ++i) {
+        glm::dvec3 a, b, c;
+        model_.triangle_in_body(body, candidates_[i].triangle, a, b, c);
+        const double t = segment_triangle_intersection(o, dir, a, b, c);
+        if (t >= 0.0 && (!result.hit() || t < result.fraction)) {
+          found = true;
+          result.fraction = t;
+          result.body = body;
+          result.triangle = candidates_[i].triangle;
+          const glm::dvec3 n = poses_[body].orientation * glm::normalize(glm::cross(b - a, c - a));
+          result.normal = glm::dot(n, d) > 0.0 ? -n : n;
+        }
+      }
+      candidate_count_ = 0;
+      if (found) break;
+      from = t_float + margin / len;
+    }
+  }
+  if (result.hit()) result.point_m = start + d * result.fraction;
+  return result;
+}
+
+bool ProximityScene::sphere_cast_window(const glm::dvec3& start, const glm::dvec3& motion, double radius_m,
+                                        CastHit& hit) {
+  if (!gather(start, start + motion, radius_m)) return false;
+  for (const Candidate& c : gathered()) {
+    glm::dvec3 a, b, cc;
+    model_.triangle_in_body(c.body, c.triangle, a, b, cc);
+    const BodyPose& pose = poses_[c.body];
+    const glm::dmat3& w2b = impl_->world_to_body[c.body];
+    const double t = sweep_sphere_triangle(w2b * (start - pose.position_m), w2b * motion, radius_m, a, b, cc);
+    if (t >= 0.0 && (!hit.hit() || t < hit.fraction)) {  // sorted candidates: ties keep the lowest id
+      hit.fraction = t;
+      hit.body = c.body;
+      hit.triangle = c.triangle;
+    }
+  }
+  return true;
+}
+
+CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m) {
+  const glm::dvec3 motion = end - start;
+  const double len = glm::length(motion);
+  // windows grow geometrically so a short move gathers little and a long one few times
+  double window = std::max(0.5e-3, radius_m);
+  double done = 0.0;
+  CastHit hit;
+  while (true) {
+    const double piece = std::min(window, len - done);
+    const glm::dvec3 from = start + (len > 0.0 ? motion * (done / len) : glm::dvec3(0.0));
+    const glm::dvec3 step = len > 0.0 ? motion * (piece / len) : glm::dvec3(0.0);
+    CastHit local;
+    if (!sphere_cast_window(from, step, radius_m, local)) {
+      if (piece > 1e-7) {
+        window = piece * 0.25;  // too many triangles near a long window: shorten it
+        continue;
+      }
+      hit.fraction = len > 0.0 ? done / len : 0.0;  // cannot tell: stop here, never pass through
+      hit.body = kNoBody;
+      hit.point_m = from;
+      return hit;
+    }
+    if (local.hit()) {
+      hit = local;
+      hit.fraction = len > 0.0 ? (done + local.fraction * piece) / len : 0.0;
+      break;
+    }
+    done += piece;
+    if (done >= len) return hit;
+    window *= 2.0;
+  }
+  // the touching point and normal, exactly, from the hit triangle
+  const glm::dvec3 centre = start + motion * hit.fraction;
+  glm::dvec3 a, b, c;
+  model_.triangle_in_body(hit.body, hit.triangle, a, b, c);
+  const BodyPose& pose = poses_[hit.body];
+  const glm::dvec3 p = impl_->world_to_body[hit.body] * (centre - pose.position_m);
+  const ClosestOnTriangle closest = closest_point_on_triangle(p, a, b, c);
+  glm::dvec3 n(0.0);
+  if (!contact_normal(p, closest, a, b, c, n)) n = -impl_->world_to_body[hit.body] * motion;
+  hit.point_m = to_world(pose, closest.point);
+  hit.normal = glm::normalize(pose.orientation * n);
+  return hit;
+}
+
+CastHit ProximityScene::closest_point(const glm::dvec3& p, double max_distance_m) {
+  const auto& mi = model_.impl();
+  ClosestContext ctx{&model_, kNoBody, {}, 0.0, {}, {}, false};
+  ctx.best.distance_m = max_distance_m;
+  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+    const std::uint32_t mesh = model_.mesh_index_of(body);
+    if (mesh == kNoMesh) continue;
+    const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
+    if (glm::length(p_body - mi.bound_centre[mesh]) - mi.bound_radius_m[mesh] > ctx.best.distance_m) continue;
+    ctx.body = body;
+    ctx.p_body = p_body;
+    ctx.margin_m = float_margin_m(p_body, mi.bound_radius_m[mesh]);
+    RTCPointQuery query{static_cast<float>(p_body.x), static_cast<float>(p_body.y), static_cast<float>(p_body.z),
+                        0.0f, static_cast<float>(ctx.best.distance_m + ctx.margin_m)};
+    RTCPointQueryContext qctx;
+    rtcInitPointQueryContext(&qctx);
+    rtcPointQuery(mi.mesh_scenes[mesh], &query, &qctx, closest_callback, &ctx);
+  }
+  CastHit hit;
+  if (!ctx.found) return hit;
+  hit.fraction = 0.0;
+  hit.body = ctx.best.body;
+  hit.triangle = ctx.best.triangle;
+  const BodyPose& pose = poses_[hit.body];
+  hit.point_m = to_world(pose, ctx.best_point_body);
+  const glm::dvec3 away = p - hit.point_m;
+  const double len = glm::length(away);
+  hit.normal = len > 0.0 ? away / len : glm::dvec3(0.0);
+  return hit;
+}
+
+}  // namespace graspsim::contact

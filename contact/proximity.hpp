@@ -1,0 +1,116 @@
+#pragma once
+// The proximity world on Embree 3: one triangle BVH per mesh, built once (ProximityModel), shared
+// by every body that uses the mesh, and a top level over the bodies at this tick's poses
+// (ProximityScene).
+//
+// The top level is ours, not an Embree instance scene: Embree 3.13's rtcCommitScene allocates
+// on the heap at every commit (a std::string in its builder, caught by the allocation test),
+// which the 1 kHz tick must not do, and a grasp scene has tens of bodies, for which a list of
+// bounding spheres tested in double is cheaper than rebuilding a top-level BVH. Queries are
+// carried into each body's frame in double, so Embree's single precision only ever sees body-
+// local coordinates. Embree only proposes candidates; every answer is refined in double from the
+// mesh (triangle_queries.hpp), and ties are broken by (body, triangle) id.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "contact/mesh.hpp"
+#include "contact/pose.hpp"
+
+namespace graspsim::contact {
+
+inline constexpr std::uint32_t kNoBody = 0xffffffffu;
+inline constexpr std::uint32_t kNoMesh = 0xffffffffu;
+
+/// A triangle of a body, with a distance that depends on the query.
+struct Candidate {
+  std::uint32_t body = kNoBody;
+  std::uint32_t triangle = 0;
+  double distance_m = 0.0;
+};
+
+/// What a cast hit: the fraction of the motion, the body and triangle, the world contact point
+/// and the unit normal pointing from the surface towards the caster.
+struct CastHit {
+  double fraction = -1.0;
+  std::uint32_t body = kNoBody;
+  std::uint32_t triangle = 0;
+  glm::dvec3 point_m{0.0};
+  glm::dvec3 normal{0.0};
+  bool hit() const { return fraction >= 0.0; }
+};
+
+/// Constant part: the meshes and their bottom-level BVHs. Build at scene-load time.
+class ProximityModel {
+ public:
+  /// meshes: the distinct meshes; body_mesh[b]: index into meshes of body b's mesh, or kNoMesh
+  /// for a body that cannot be touched. Throws std::invalid_argument on a bad mesh or index.
+  ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std::uint32_t> body_mesh);
+  ~ProximityModel();
+  ProximityModel(const ProximityModel&) = delete;
+  ProximityModel& operator=(const ProximityModel&) = delete;
+
+  std::size_t body_count() const { return body_mesh_.size(); }
+  const TriangleMesh* body_mesh(std::uint32_t body) const;
+  std::uint32_t mesh_index_of(std::uint32_t body) const { return body_mesh_[body]; }
+  void triangle_in_body(std::uint32_t body, std::uint32_t triangle, glm::dvec3& a, glm::dvec3& b,
+                        glm::dvec3& c) const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::vector<TriangleMesh> meshes_;
+  std::vector<std::uint32_t> body_mesh_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Mutable part: the body poses (the top level) and the query scratch. Sized at construction.
+class ProximityScene {
+ public:
+  /// candidate_capacity bounds one gather; a gather that would exceed it is split.
+  explicit ProximityScene(const ProximityModel& model, std::size_t candidate_capacity = 1u << 14);
+  ~ProximityScene();
+  ProximityScene(const ProximityScene&) = delete;
+  ProximityScene& operator=(const ProximityScene&) = delete;
+
+  /// Moves every body to its pose; the meshes' BVHs never change. poses.size() must equal the
+  /// model's body count. Allocates nothing.
+  void set_poses(std::span<const BodyPose> poses);
+  const BodyPose& pose(std::uint32_t body) const { return poses_[body]; }
+
+  /// Every triangle within radius_m of the segment [a, b] (exact, double), sorted by
+  /// (body, triangle), into the scene's scratch; returns false if it did not fit.
+  bool gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m);
+  std::span<const Candidate> gathered() const { return {candidates_.data(), candidate_count_}; }
+
+  /// First hit of the segment from start to end (two-sided triangles).
+  CastHit segment_cast(const glm::dvec3& start, const glm::dvec3& end);
+
+  /// First contact of a sphere of radius_m swept from start to end. A sphere already touching a
+  /// triangle hits it at fraction 0 only if the motion approaches it. Long motions are searched
+  /// in windows so each gather stays small.
+  CastHit sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m);
+
+  /// Closest surface point to p within max_distance_m (fraction 0 in the result, distance in
+  /// point_m - p); no hit if nothing is that close.
+  CastHit closest_point(const glm::dvec3& p, double max_distance_m);
+
+  const ProximityModel& model() const { return model_; }
+
+  struct Impl;
+
+ private:
+  bool sphere_cast_window(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, CastHit& hit);
+
+  const ProximityModel& model_;
+  std::unique_ptr<Impl> impl_;
+  std::vector<BodyPose> poses_;
+  std::vector<Candidate> candidates_;
+  std::size_t candidate_count_ = 0;
+};
+
+}  // namespace graspsim::contact

@@ -1,0 +1,36 @@
+#pragma once
+// Soft-finger torsional friction (Barbagli, Frisoli, Salisbury & Bergamasco 2004): a contact
+// resists rotation about its normal with |tau_n| <= gamma f_n, gamma = (2/3) mu a for a uniform
+// pressure over a patch of radius a, (3 pi / 16) mu a for a Hertzian one, and a = c f_n^g.
+// The proxy carries an angle theta_p about n: the one-dimensional friction cone.
+namespace graspsim::contact {
+
+enum class PatchPressure { uniform, hertz };
+
+/// Torsional friction of a finger. torsional_stiffness = 0 or patch_coefficient = 0 disables it.
+struct SoftFingerSettings {
+  PatchPressure pressure = PatchPressure::uniform;
+  double patch_coefficient = 0.0;  // c in a = c f_n^g, metres per newton^g (g = 0: a = c metres)
+  double patch_exponent = 0.0;     // g in [0, 1/3]; 1/3 is Hertz
+  double torsional_stiffness_nm_per_rad = 0.05;  // k_r of the torsional proxy spring
+  double torsional_damping_nms_per_rad = 0.0;    // on the object's twist rate relative to the finger
+  /// Couple with the tangential force by the limit curve (Frisoli et al.):
+  /// (f_t / f_t,max)^2 + (tau / tau_max)^2 <= 1, here by shrinking tau_max.
+  bool limit_curve = false;
+};
+
+/// gamma (m) for a normal force f_n (N) and friction coefficient mu.
+double torsion_gamma_m(const SoftFingerSettings& settings, double mu, double normal_force_n);
+
+struct TorsionStep {
+  double proxy_angle_rad;  // theta_p after the step
+  double torque_nm;        // k_r (theta_p - theta_rel): the spring's torque on the object about n
+  bool slipping;
+};
+
+/// theta_rel: the object's accumulated twist about n relative to the finger. Stuck while
+/// k_r |theta_rel - theta_p| <= tau_max; otherwise theta_p moves to within tau_max / k_r of it.
+TorsionStep torsion_step(double proxy_angle_rad, double relative_angle_rad, double max_torque_nm,
+                         double stiffness_nm_per_rad);
+
+}  // namespace graspsim::contact

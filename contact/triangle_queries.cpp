@@ -1,0 +1,196 @@
+#include "contact/triangle_queries.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace graspsim::contact {
+namespace {
+
+// Relative tolerance on the approach rate of an already-touching sphere: below it the motion
+// counts as tangential (rounding of a projection onto the contact plane).
+constexpr double kApproachTolerance = 1e-12;
+
+// Smallest root in [0, 1] of alpha t^2 + 2 beta t + gamma = 0 (gamma > 0: starts outside).
+double first_root(double alpha, double beta, double gamma) {
+  if (alpha <= 0.0 || beta >= 0.0) return -1.0;  // not approaching
+  const double disc = beta * beta - alpha * gamma;
+  if (disc < 0.0) return -1.0;
+  // stable form of (-beta - sqrt(disc)) / alpha
+  const double t = gamma / (-beta + std::sqrt(disc));
+  return t <= 1.0 ? t : -1.0;
+}
+
+// Closest points of segments [p1, q1] and [p2, q2] (Ericson 5.1.9); returns squared distance.
+double segment_segment_distance_sq(const glm::dvec3& p1, const glm::dvec3& q1, const glm::dvec3& p2,
+                                   const glm::dvec3& q2) {
+  const glm::dvec3 d1 = q1 - p1;
+  const glm::dvec3 d2 = q2 - p2;
+  const glm::dvec3 r = p1 - p2;
+  const double a = glm::dot(d1, d1);
+  const double e = glm::dot(d2, d2);
+  const double f = glm::dot(d2, r);
+  double s = 0.0;
+  double t = 0.0;
+  if (a <= 0.0 && e <= 0.0) return glm::dot(r, r);
+  if (a <= 0.0) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = glm::dot(d1, r);
+    if (e <= 0.0) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = glm::dot(d1, d2);
+      const double denom = a * e - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  const glm::dvec3 diff = (p1 + d1 * s) - (p2 + d2 * t);
+  return glm::dot(diff, diff);
+}
+
+}  // namespace
+
+ClosestOnTriangle closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                            const glm::dvec3& c) {
+  // Voronoi regions of the triangle, Ericson 5.1.5.
+  const glm::dvec3 ab = b - a;
+  const glm::dvec3 ac = c - a;
+  const glm::dvec3 ap = p - a;
+  const double d1 = glm::dot(ab, ap);
+  const double d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return {a, false};
+  const glm::dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp);
+  const double d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3) return {b, false};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return {a + ab * (d1 / (d1 - d3)), false};
+  const glm::dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp);
+  const double d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6) return {c, false};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return {a + ac * (d2 / (d2 - d6)), false};
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    return {b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))), false};
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  return {a + ab * (vb * denom) + ac * (vc * denom), true};
+}
+
+bool contact_normal(const glm::dvec3& p, const ClosestOnTriangle& closest, const glm::dvec3& a, const glm::dvec3& b,
+                    const glm::dvec3& c, glm::dvec3& normal_out) {
+  const glm::dvec3 away = p - closest.point;
+  if (closest.on_face_interior) {
+    // the exact face normal: better conditioned than a tiny difference vector
+    const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+    const double side = glm::dot(away, n);
+    if (side == 0.0) return false;
+    normal_out = side > 0.0 ? n : -n;
+    return true;
+  }
+  const double len = glm::length(away);
+  if (!(len > 0.0)) return false;
+  normal_out = away / len;
+  return true;
+}
+
+double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, const glm::dvec3& a,
+                             const glm::dvec3& b, const glm::dvec3& c) {
+  const double r2 = radius_m * radius_m;
+  const ClosestOnTriangle now = closest_point_on_triangle(start, a, b, c);
+  const glm::dvec3 away = start - now.point;
+  if (glm::dot(away, away) <= r2) {
+    // already touching: the distance to a convex set is convex along a line, so the sign of
+    // its derivative at t = 0 decides whether the motion ever gets closer
+    const double rate = glm::dot(away, motion);
+    return rate < -kApproachTolerance * glm::length(away) * glm::length(motion) ? 0.0 : -1.0;
+  }
+  double best = -1.0;
+  const auto consider = [&best](double t) {
+    if (t >= 0.0 && (best < 0.0 || t < best)) best = t;
+  };
+
+  // face: the sphere's leading point reaches the plane inside the triangle
+  const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+  const double s0 = glm::dot(n, start - a);
+  const double sm = glm::dot(n, motion);
+  const double side = s0 >= 0.0 ? 1.0 : -1.0;
+  if (side * sm < 0.0 && side * s0 >= radius_m) {
+    const double t = (side * s0 - radius_m) / (-side * sm);
+    if (t <= 1.0) {
+      const glm::dvec3 touch = start + motion * t - n * (side * radius_m);
+      // inside test by edge cross products (same sign as n)
+      const bool inside = glm::dot(glm::cross(b - a, touch - a), n) >= 0.0 &&
+                          glm::dot(glm::cross(c - b, touch - b), n) >= 0.0 &&
+                          glm::dot(glm::cross(a - c, touch - c), n) >= 0.0;
+      if (inside) consider(t);
+    }
+  }
+
+  // edges: the infinite cylinder around each edge, then the contact must lie on the edge
+  const glm::dvec3 verts[3] = {a, b, c};
+  for (int i = 0; i < 3; ++i) {
+    const glm::dvec3& p0 = verts[i];
+    const glm::dvec3 e = verts[(i + 1) % 3] - p0;
+    const double ee = glm::dot(e, e);
+    const glm::dvec3 d0 = start - p0;
+    const glm::dvec3 u = d0 - e * (glm::dot(d0, e) / ee);
+    const glm::dvec3 w = motion - e * (glm::dot(motion, e) / ee);
+    const double t = first_root(glm::dot(w, w), glm::dot(u, w), glm::dot(u, u) - r2);
+    if (t >= 0.0) {
+      const double s = glm::dot(start + motion * t - p0, e) / ee;
+      if (s >= 0.0 && s <= 1.0) consider(t);
+    }
+  }
+
+  // vertices
+  for (const glm::dvec3& v : verts) {
+    const glm::dvec3 d0 = start - v;
+    consider(first_root(glm::dot(motion, motion), glm::dot(d0, motion), glm::dot(d0, d0) - r2));
+  }
+  return best;
+}
+
+double segment_triangle_distance(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
+                                 const glm::dvec3& c) {
+  if (segment_triangle_intersection(p, q - p, a, b, c) >= 0.0) return 0.0;
+  double best = glm::length(p - closest_point_on_triangle(p, a, b, c).point);
+  best = std::min(best, glm::length(q - closest_point_on_triangle(q, a, b, c).point));
+  const glm::dvec3 verts[3] = {a, b, c};
+  for (int i = 0; i < 3; ++i) {
+    best = std::min(best, std::sqrt(segment_segment_distance_sq(p, q, verts[i], verts[(i + 1) % 3])));
+  }
+  return best;
+}
+
+double segment_triangle_intersection(const glm::dvec3& p, const glm::dvec3& d, const glm::dvec3& a,
+                                     const glm::dvec3& b, const glm::dvec3& c) {
+  const glm::dvec3 e1 = b - a;
+  const glm::dvec3 e2 = c - a;
+  const glm::dvec3 h = glm::cross(d, e2);
+  const double det = glm::dot(e1, h);
+  if (det == 0.0) return -1.0;  // parallel: a coplanar segment is caught by the edge distances
+  const double inv = 1.0 / det;
+  const glm::dvec3 s = p - a;
+  const double u = glm::dot(s, h) * inv;
+  if (u < 0.0 || u > 1.0) return -1.0;
+  const glm::dvec3 qv = glm::cross(s, e1);
+  const double v = glm::dot(d, qv) * inv;
+  if (v < 0.0 || u + v > 1.0) return -1.0;
+  const double t = glm::dot(e2, qv) * inv;
+  return (t >= 0.0 && t <= 1.0) ? t : -1.0;
+}
+
+}  // namespace graspsim::contact

@@ -1,0 +1,40 @@
+#pragma once
+// Exact double-precision queries against one triangle: closest point and the time of first
+// contact of a moving sphere (Ericson 2005, Real-Time Collision Detection, 5.1.5 and 5.5.7).
+// Embree finds candidate triangles in single precision; these decide.
+#include <glm/vec3.hpp>
+
+namespace graspsim::contact {
+
+/// Closest point of triangle (a, b, c) to p, and whether it lies inside the face (not on an edge
+/// or vertex); face contacts use the exact face normal.
+struct ClosestOnTriangle {
+  glm::dvec3 point;
+  bool on_face_interior;
+};
+ClosestOnTriangle closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                            const glm::dvec3& c);
+
+/// Unit normal of the constraint that the triangle puts on a sphere centred at p: from the
+/// closest point towards p (the signed face normal on the face interior). Returns false if p is
+/// on the triangle itself (no direction).
+bool contact_normal(const glm::dvec3& p, const ClosestOnTriangle& closest, const glm::dvec3& a, const glm::dvec3& b,
+                    const glm::dvec3& c, glm::dvec3& normal_out);
+
+/// Sweep a sphere of radius `radius_m` from `start` along `motion` (t in [0, 1]). Returns the
+/// first t at which it touches the triangle, or a negative number if it does not. A sphere that
+/// already overlaps the triangle at t = 0 hits at t = 0 only if the motion brings it closer
+/// (by more than a rounding tolerance); moving tangentially or away is free.
+double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, const glm::dvec3& a,
+                             const glm::dvec3& b, const glm::dvec3& c);
+
+/// Distance from the segment [p, q] to the triangle, used to filter candidates.
+double segment_triangle_distance(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
+                                 const glm::dvec3& c);
+
+/// Segment [p, p + d] against the triangle (Moeller & Trumbore 1997), two-sided: t in [0, 1]
+/// or negative if it misses.
+double segment_triangle_intersection(const glm::dvec3& p, const glm::dvec3& d, const glm::dvec3& a,
+                                     const glm::dvec3& b, const glm::dvec3& c);
+
+}  // namespace graspsim::contact

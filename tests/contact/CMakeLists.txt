@@ -1,0 +1,11 @@
+graspsim_add_test(NAME contact_tests LABEL contact
+  SOURCES
+    triangle_queries_test.cpp
+    proximity_test.cpp
+    proxy_surface_test.cpp
+    friction_cone_test.cpp
+    soft_finger_test.cpp
+    pop_through_test.cpp
+    moving_body_test.cpp
+    allocation_test.cpp
+  LIBS graspsim::contact)

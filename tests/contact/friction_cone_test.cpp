@@ -1,0 +1,119 @@
+// Harwin & Melder's friction cone on a flat surface: stick, slide on the rim, re-stick.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "contact/friction_cone.hpp"
+#include "contact/material.hpp"
+#include "helpers.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+using test::Driver;
+
+class FrictionCone : public ::testing::TestWithParam<double> {};
+
+TEST_P(FrictionCone, SticksSlidesOnTheRimAndResticksByHysteresis) {
+  const double r = GetParam();
+  const double k = 1000.0, mu_s = 0.6, mu_d = 0.4, h = 0.6, depth = 0.002;
+  FingerSettings f = test::finger(r, k);
+  f.hysteresis = h;
+  const ContactModel model(test::settings_for({test::ground_mesh()}, {f}, mu_s, mu_d));
+  Driver d(model);
+  const double z = r - depth;
+  d.tick(glm::dvec3(0.0, 0.0, r + 0.001));
+  d.tick(glm::dvec3(0.0, 0.0, z));
+  const double fn = k * depth;
+  const glm::dvec3 dir = glm::normalize(glm::dvec3(1.0, 0.5, 0.0));
+  const double step = 1e-5;  // 10 um per tick = 1 cm/s
+  double s = 0.0;
+  int first_slip = -1;
+  int tick = 0;
+  const auto check_cone = [&](const ProxyRecord& rec) {
+    ASSERT_TRUE(rec.in_contact);
+    EXPECT_NEAR(rec.normal_force_n, fn, 1e-6 * fn);
+    EXPECT_LE(glm::length(rec.tangential_force_n), mu_s * rec.normal_force_n * (1 + 1e-12)) << "tick " << tick;
+  };
+  // stick while k s < mu_s F_n, then slide with |F_t| = mu_d F_n
+  for (; tick < 300; ++tick) {
+    s += step;
+    d.tick(glm::dvec3(0.0, 0.0, z) + dir * s);
+    const ProxyRecord& rec = d.record();
+    check_cone(rec);
+    const double ft = glm::length(rec.tangential_force_n);
+    if (!rec.slipping) {
+      ASSERT_LT(first_slip, 0) << "slipping must last while the device keeps moving";
+      EXPECT_NEAR(ft, k * s, 1e-9 * k * s);
+      EXPECT_LE(k * s, mu_s * fn * (1 + 1e-12));
+    } else {
+      if (first_slip < 0) {
+        first_slip = tick;
+        EXPECT_GT(k * s, mu_s * fn * (1 - 1e-9));
+        EXPECT_LE(k * (s - step), mu_s * fn * (1 + 1e-9));
+      }
+      EXPECT_NEAR(ft, mu_d * fn, 1e-6 * mu_d * fn) << "tick " << tick;
+      // the tangential force points back along the motion
+      EXPECT_NEAR(glm::dot(rec.tangential_force_n, dir), -ft, 1e-9);
+    }
+  }
+  ASSERT_GT(first_slip, 0);
+  // the device stops: the proxy stays on the rim, no creep, still mu_d F_n
+  const glm::dvec3 held = d.record().proxy_point_m;
+  for (int i = 0; i < 100; ++i, ++tick) {
+    d.tick(glm::dvec3(0.0, 0.0, z) + dir * s);
+    check_cone(d.record());
+    EXPECT_EQ(d.record().proxy_point_m, held);
+    EXPECT_NEAR(glm::length(d.record().tangential_force_n), mu_d * fn, 1e-6 * mu_d * fn);
+  }
+  // easing back re-sticks once theta < h atan(mu_d), i.e. |x_p - g| < d tan(h atan(mu_d))
+  const double restick_offset = depth * std::tan(h * std::atan(mu_d));
+  const double rim = mu_d * depth;
+  bool restuck = false;
+  for (int i = 0; i < 200 && !restuck; ++i, ++tick) {
+    s -= step;
+    d.tick(glm::dvec3(0.0, 0.0, z) + dir * s);
+    const ProxyRecord& rec = d.record();
+    check_cone(rec);
+    const double offset = rim - (i + 1) * step;  // the proxy does not move while inside the cone
+    EXPECT_EQ(rec.proxy_point_m, held);
+    if (!rec.slipping) {
+      restuck = true;
+      EXPECT_LT(offset, restick_offset + 1e-12);
+      EXPECT_GE(offset + step, restick_offset - 1e-12);
+    } else {
+      EXPECT_GE(offset, restick_offset - 1e-12);
+    }
+  }
+  EXPECT_TRUE(restuck);
+  // stuck again: the static cone holds until k |x_p - g| > mu_s F_n
+  for (int i = 0; i < 60; ++i, ++tick) {
+    s += step;
+    d.tick(glm::dvec3(0.0, 0.0, z) + dir * s);
+    check_cone(d.record());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PointAndFinger, FrictionCone, ::testing::Values(0.0, 0.006));
+
+TEST(FrictionConeRule, AlwaysSlipsWhenDynamicExceedsStatic) {
+  const FrictionConeStep s = friction_cone_step({0.001, 0, 0}, {0, 0, 0}, 0.002, {0.3, 0.5}, 0.6, false, true);
+  EXPECT_TRUE(s.slipping);
+  EXPECT_NEAR(s.target.x, 0.001, 1e-15);  // inside the mu_d cone (0.001 / 0.002 < 0.5): no move
+}
+
+TEST(Materials, GeometricMeanUnlessOverridden) {
+  const std::vector<Material> mats{{0.81, 0.64}, {0.25, 0.16}, {0.0, 0.0}};
+  const std::vector<FrictionPairOverride> ov{{2, 1, {0.7, 0.6}}};
+  const FrictionPair p01 = combine_friction(mats, ov, 0, 1);
+  EXPECT_DOUBLE_EQ(p01.static_friction, std::sqrt(0.81 * 0.25));
+  EXPECT_DOUBLE_EQ(p01.dynamic_friction, std::sqrt(0.64 * 0.16));
+  EXPECT_DOUBLE_EQ(combine_friction(mats, ov, 0, 0).static_friction, 0.81);
+  EXPECT_DOUBLE_EQ(combine_friction(mats, ov, 0, 2).static_friction, 0.0);
+  EXPECT_DOUBLE_EQ(combine_friction(mats, ov, 1, 2).static_friction, 0.7);
+}
+
+}  // namespace
+}  // namespace graspsim::contact

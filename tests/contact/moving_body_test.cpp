@@ -1,0 +1,75 @@
+// A proxy resting on a body that translates and rotates rides along on its surface.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "contact/triangle_queries.hpp"
+#include "helpers.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+double distance_to_mesh(const TriangleMesh& mesh, const BodyPose& pose, const glm::dvec3& p_world) {
+  const glm::dvec3 p = to_body(pose, p_world);
+  double best = 1e300;
+  for (const auto& t : mesh.triangles) {
+    const glm::dvec3 q =
+        closest_point_on_triangle(p, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]], mesh.vertices_m[t[2]]).point;
+    best = std::min(best, glm::length(p - q));
+  }
+  return best;
+}
+
+struct MovingCase {
+  bool sphere;
+  double radius;
+  double mu;
+};
+
+class MovingBody : public ::testing::TestWithParam<MovingCase> {};
+
+TEST_P(MovingBody, ProxyStaysOnTheSurfaceWithinTenMicrometres) {
+  const MovingCase c = GetParam();
+  const TriangleMesh mesh = c.sphere ? sphere_mesh(0.03, 24, 32) : box_mesh({0.03, 0.02, 0.015}, 4);
+  const ContactModel model(test::settings_for({mesh}, {test::finger(c.radius, 1000.0)}, c.mu, c.mu * 0.8));
+  test::Driver d(model);
+  const auto pose_at = [](double t) {
+    BodyPose p;
+    p.position_m = {0.05 * std::sin(2.0 * t), 0.03 * t, 0.02 * std::cos(3.0 * t)};
+    p.orientation = glm::angleAxis(1.5 * t, glm::normalize(glm::dvec3(0.3, -0.5, 1.0)));
+    return p;
+  };
+  // the device presses 2 mm into the body's top and wanders over it, in the body's frame
+  const double top = c.sphere ? 0.03 : 0.015;
+  const auto device_local = [&](double t) {
+    return glm::dvec3(0.006 * std::sin(1.3 * t), 0.005 * std::sin(0.7 * t), top + c.radius - 0.002);
+  };
+  d.poses[0] = pose_at(0.0);
+  d.state.place_proxy(0, to_world(d.poses[0], device_local(0.0) + glm::dvec3(0, 0, 0.01)));
+  int in_contact = 0;
+  for (int i = 0; i <= 3000; ++i) {
+    const double t = i * 1e-3;
+    d.poses[0] = pose_at(t);
+    const double approach = std::max(0.0, 0.01 * (1.0 - i / 100.0));
+    d.tick(to_world(d.poses[0], device_local(t) + glm::dvec3(0, 0, approach)));
+    const ProxyRecord& rec = d.record();
+    const double gap = distance_to_mesh(mesh, d.poses[0], rec.proxy_point_m) - c.radius;
+    ASSERT_GE(gap, -1e-9) << "tick " << i;
+    if (i > 150) {
+      ASSERT_TRUE(rec.in_contact) << "tick " << i;
+      ++in_contact;
+      ASSERT_LE(gap, 1e-5) << "tick " << i;
+      EXPECT_GT(rec.normal_force_n, 0.5);  // still pressing (k * 2 mm at the top, less off it)
+    }
+  }
+  EXPECT_EQ(in_contact, 3000 - 150);
+}
+
+INSTANTIATE_TEST_SUITE_P(ShapesAndFriction, MovingBody,
+                         ::testing::Values(MovingCase{true, 0.0, 0.0}, MovingCase{true, 0.005, 0.5},
+                                           MovingCase{false, 0.0, 0.5}, MovingCase{false, 0.004, 0.0}));
+
+}  // namespace
+}  // namespace graspsim::contact

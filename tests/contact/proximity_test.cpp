@@ -1,0 +1,111 @@
+// The Embree proximity world against exact answers on instanced, moved bodies.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "contact/primitive_meshes.hpp"
+#include "contact/proximity.hpp"
+#include "contact/triangle_queries.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+// Two unit-ish boxes sharing one mesh, a sphere, at rotated, translated poses.
+struct World {
+  ProximityModel model{{box_mesh({0.05, 0.03, 0.02}, 3), sphere_mesh(0.04, 16, 24)}, {0, kNoMesh, 1, 0}};
+  ProximityScene scene{model};
+  std::vector<BodyPose> poses{
+      {{0.0, 0.0, 0.0}, glm::angleAxis(0.3, glm::normalize(glm::dvec3(1, 2, 3)))},
+      {{9.0, 9.0, 9.0}, {1, 0, 0, 0}},
+      {{0.2, 0.0, 0.05}, glm::angleAxis(-1.1, glm::normalize(glm::dvec3(0, 1, 1)))},
+      {{-0.15, 0.1, 0.0}, glm::angleAxis(2.0, glm::dvec3(0, 0, 1))}};
+  World() { scene.set_poses(poses); }
+
+  // brute force over every triangle of every body
+  double exact_distance(const glm::dvec3& p, std::uint32_t& body_out) const {
+    double best = 1e300;
+    for (std::uint32_t b = 0; b < poses.size(); ++b) {
+      const TriangleMesh* mesh = model.body_mesh(b);
+      if (mesh == nullptr) continue;
+      const glm::dvec3 q = to_body(poses[b], p);
+      for (std::uint32_t t = 0; t < mesh->triangles.size(); ++t) {
+        glm::dvec3 a, bb, c;
+        model.triangle_in_body(b, t, a, bb, c);
+        const double d = glm::length(q - closest_point_on_triangle(q, a, bb, c).point);
+        if (d < best) {
+          best = d;
+          body_out = b;
+        }
+      }
+    }
+    return best;
+  }
+};
+
+TEST(Proximity, ClosestPointMatchesBruteForce) {
+  World w;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.25, 0.3);
+  for (int i = 0; i < 300; ++i) {
+    const glm::dvec3 p(u(rng), u(rng), u(rng) * 0.5);
+    std::uint32_t body = kNoBody;
+    const double exact = w.exact_distance(p, body);
+    const CastHit hit = w.scene.closest_point(p, 1.0);
+    ASSERT_TRUE(hit.hit());
+    EXPECT_NEAR(glm::length(hit.point_m - p), exact, 1e-12);
+  }
+}
+
+TEST(Proximity, GatherFindsExactlyTheTrianglesNearASegment) {
+  World w;
+  const glm::dvec3 a(0.04, 0.0, 0.03), b(0.06, 0.01, 0.0);
+  const double radius = 0.01;
+  ASSERT_TRUE(w.scene.gather(a, b, radius));
+  std::size_t expected = 0;
+  for (std::uint32_t body = 0; body < w.poses.size(); ++body) {
+    const TriangleMesh* mesh = w.model.body_mesh(body);
+    if (mesh == nullptr) continue;
+    for (std::uint32_t t = 0; t < mesh->triangles.size(); ++t) {
+      glm::dvec3 p, q, r;
+      w.model.triangle_in_body(body, t, p, q, r);
+      const double d = segment_triangle_distance(to_body(w.poses[body], a), to_body(w.poses[body], b), p, q, r);
+      if (d <= radius) ++expected;
+    }
+  }
+  EXPECT_GT(expected, 0u);
+  EXPECT_EQ(w.scene.gathered().size(), expected);
+  const auto got = w.scene.gathered();
+  for (std::size_t i = 1; i < got.size(); ++i) {
+    EXPECT_TRUE(got[i - 1].body < got[i].body || (got[i - 1].body == got[i].body && got[i - 1].triangle < got[i].triangle));
+  }
+}
+
+TEST(Proximity, SegmentCastHitsTheMovedBoxFace) {
+  World w;
+  // straight down onto the sphere body at (0.2, 0, 0.05), radius 0.04 (vertex at the pole is
+  // rotated away, so the hit is on a facet slightly inside the sphere)
+  const CastHit hit = w.scene.segment_cast({0.2, 0.0, 0.2}, {0.2, 0.0, -0.2});
+  ASSERT_TRUE(hit.hit());
+  EXPECT_EQ(hit.body, 2u);
+  EXPECT_LE(hit.point_m.z, 0.05 + 0.04 + 1e-12);
+  EXPECT_GT(hit.point_m.z, 0.05 + 0.04 * std::cos(M_PI / 16) - 1e-9);
+  EXPECT_GT(hit.normal.z, 0.9);
+}
+
+TEST(Proximity, SphereCastStopsAtTheRadius) {
+  World w;
+  // a sphere of radius 5 mm falling onto the box body 3, whose top is z = 0.02 in its frame
+  const double r = 0.005;
+  const CastHit hit = w.scene.sphere_cast({-0.15, 0.1, 0.2}, {-0.15, 0.1, -0.2}, r);
+  ASSERT_TRUE(hit.hit());
+  EXPECT_EQ(hit.body, 3u);
+  const glm::dvec3 centre = glm::dvec3(-0.15, 0.1, 0.2) + glm::dvec3(0, 0, -0.4) * hit.fraction;
+  EXPECT_NEAR(centre.z, 0.02 + r, 1e-12);
+  EXPECT_NEAR(hit.normal.z, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace graspsim::contact

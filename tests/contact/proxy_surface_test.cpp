@@ -1,0 +1,110 @@
+// The god-object on a flat surface, several bodies at once, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "helpers.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+using test::Driver;
+
+class FlatSurface : public ::testing::TestWithParam<double> {};
+
+TEST_P(FlatSurface, DeviceTwoMillimetresBelowGivesKTimesDepth) {
+  const double r = GetParam();
+  const double k = 1500.0;
+  const ContactModel model(test::settings_for({test::ground_mesh()}, {test::finger(r, k)}));
+  Driver d(model);
+  // approach from above, then hold 2 mm below the surface (for a finger, its centre 2 mm
+  // closer than touching)
+  for (int i = 0; i <= 20; ++i) d.tick(glm::dvec3(0.01, -0.02, r + 0.01 - 0.012 * i / 20.0));
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_EQ(d.tick(glm::dvec3(0.01, -0.02, r - 0.002)), ContactStatus::ok);
+    const ProxyRecord& rec = d.record();
+    EXPECT_TRUE(rec.in_contact);
+    EXPECT_EQ(rec.body, 0u);
+    EXPECT_NEAR(rec.proxy_point_m.z, r, 2e-9);  // resting on the surface
+    EXPECT_NEAR(rec.force_n.z, k * 0.002, 1e-6 * k * 0.002);
+    EXPECT_NEAR(rec.force_n.x, 0.0, 1e-12);
+    EXPECT_NEAR(rec.force_n.y, 0.0, 1e-12);
+    EXPECT_NEAR(rec.normal_force_n, k * 0.002, 1e-6 * k * 0.002);
+    // the body feels the opposite force at the contact point
+    EXPECT_NEAR(d.wrenches[0].force_n.z, -k * 0.002, 1e-6 * k * 0.002);
+    EXPECT_NEAR(rec.contact_point_m.z, 0.0, 2e-9);
+  }
+  // pulled back out, the proxy follows freely and the force vanishes
+  d.tick(glm::dvec3(0.01, -0.02, r + 0.003));
+  EXPECT_FALSE(d.record().in_contact);
+  EXPECT_EQ(glm::length(d.record().force_n), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(PointAndFinger, FlatSurface, ::testing::Values(0.0, 0.008));
+
+TEST(ProxySurface, GrooveOfTwoBodiesHoldsTheProxyOnBothAndSplitsTheReaction) {
+  // two plates tilted 45 degrees into a V: the proxy sits in the groove touching both
+  TriangleMesh plate = box_mesh({0.05, 0.05, 0.001}, 1);
+  const double r = 0.004;
+  const ContactModel model(test::settings_for({plate, plate}, {test::finger(r)}));
+  Driver d(model);
+  const double s = std::sqrt(0.5);
+  d.poses[0] = {{-0.05 * s, 0.0, 0.05 * s}, glm::angleAxis(M_PI / 4, glm::dvec3(0, 1, 0))};
+  d.poses[1] = {{0.05 * s, 0.0, 0.05 * s}, glm::angleAxis(-M_PI / 4, glm::dvec3(0, 1, 0))};
+  for (int i = 0; i <= 40; ++i) d.tick(glm::dvec3(0.0, 0.0, 0.05 - 0.05 * i / 40.0));
+  for (int i = 0; i < 5; ++i) d.tick(glm::dvec3(0.0, 0.0, 0.0));
+  const ProxyRecord& rec = d.record();
+  ASSERT_TRUE(rec.in_contact);
+  EXPECT_EQ(rec.constraint_count, 2);
+  // symmetric groove: the proxy is on the axis, above the device, the force straight up
+  EXPECT_NEAR(rec.proxy_point_m.x, 0.0, 1e-9);
+  EXPECT_GT(rec.proxy_point_m.z, 0.0);
+  EXPECT_NEAR(rec.force_n.x, 0.0, 1e-6);
+  const glm::dvec3 total = d.wrenches[0].force_n + d.wrenches[1].force_n;
+  EXPECT_NEAR(glm::length(total + rec.force_n), 0.0, 1e-9);
+  EXPECT_NEAR(d.wrenches[0].force_n.z, d.wrenches[1].force_n.z, 1e-6);
+  EXPECT_LT(d.wrenches[0].force_n.z, 0.0);
+}
+
+TEST(ProxySurface, BadInputIsRefusedWithoutTouchingTheState) {
+  const ContactModel model(test::settings_for({test::ground_mesh()}, {test::finger(0.0)}));
+  Driver d(model);
+  d.tick(glm::dvec3(0, 0, 0.01));
+  const std::uint64_t before = d.state.hash();
+  EXPECT_EQ(d.tick(glm::dvec3(0, NAN, 0.01)), ContactStatus::bad_input);
+  EXPECT_EQ(d.tick(glm::dvec3(0, 0, 0.01), 0.0), ContactStatus::bad_input);
+  d.poses[0].orientation = glm::dquat(2.0, 0.0, 0.0, 0.0);
+  EXPECT_EQ(d.tick(glm::dvec3(0, 0, 0.01)), ContactStatus::bad_input);
+  EXPECT_EQ(d.state.hash(), before);
+}
+
+TEST(ProxySurface, ModelRejectsBadSettingsByName) {
+  auto s = test::settings_for({test::ground_mesh()}, {test::finger(0.0, -5.0)});
+  try {
+    ContactModel model(s);
+    FAIL() << "negative stiffness accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("finger 0: stiffness_n_per_m"), std::string::npos) << e.what();
+  }
+  auto bad_mesh = test::settings_for({test::ground_mesh()}, {test::finger(0.0)});
+  bad_mesh.meshes[0].triangles[3][1] = 99999;
+  EXPECT_THROW(ContactModel{bad_mesh}, std::invalid_argument);
+}
+
+TEST(ProxySurface, SameInputsSameBits) {
+  const ContactModel model(test::settings_for({sphere_mesh(0.03, 12, 16)}, {test::finger(0.002)}, 0.5, 0.3));
+  Driver a(model), b(model);
+  for (int i = 0; i < 500; ++i) {
+    const double t = i * 1e-3;
+    const glm::dvec3 p(0.02 * std::sin(7 * t), 0.015 * std::cos(5 * t), 0.05 - 0.04 * std::min(1.0, t * 4));
+    a.tick(p);
+    b.tick(p);
+  }
+  EXPECT_EQ(a.state.hash(), b.state.hash());
+  EXPECT_TRUE(a.record().in_contact);
+}
+
+}  // namespace
+}  // namespace graspsim::contact

@@ -1,0 +1,76 @@
+// Soft-finger torsional friction (Barbagli et al. 2004): gamma, the torsional cone, and the
+// torque a proxy puts on a body turning under it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+
+#include "contact/soft_finger.hpp"
+#include "helpers.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+TEST(SoftFinger, GammaForUniformAndHertzPressureAndThePowerLaw) {
+  SoftFingerSettings s;
+  s.patch_coefficient = 0.004;
+  s.pressure = PatchPressure::uniform;
+  EXPECT_DOUBLE_EQ(torsion_gamma_m(s, 0.8, 2.0), 2.0 / 3.0 * 0.8 * 0.004);
+  s.pressure = PatchPressure::hertz;
+  EXPECT_DOUBLE_EQ(torsion_gamma_m(s, 0.8, 2.0), 3.0 * std::numbers::pi / 16.0 * 0.8 * 0.004);
+  // a = c f^g: tau_max = gamma f grows as f^(1 + g)
+  s.patch_exponent = 1.0 / 3.0;
+  const double t1 = torsion_gamma_m(s, 0.8, 1.0) * 1.0;
+  const double t8 = torsion_gamma_m(s, 0.8, 8.0) * 8.0;
+  EXPECT_NEAR(t8 / t1, std::pow(8.0, 4.0 / 3.0), 1e-12);
+  EXPECT_EQ(torsion_gamma_m(s, 0.8, 0.0), 0.0);
+}
+
+TEST(SoftFinger, TorsionStepIsAOneDimensionalFrictionCone) {
+  const double k_r = 0.1, tau_max = 0.002;
+  TorsionStep st = torsion_step(0.0, 0.01, tau_max, k_r);  // inside: held
+  EXPECT_FALSE(st.slipping);
+  EXPECT_DOUBLE_EQ(st.torque_nm, -0.001);
+  st = torsion_step(0.0, 0.05, tau_max, k_r);  // outside: the proxy angle follows to the rim
+  EXPECT_TRUE(st.slipping);
+  EXPECT_NEAR(st.torque_nm, -tau_max, 1e-15);
+  EXPECT_NEAR(st.proxy_angle_rad, 0.05 - tau_max / k_r, 1e-15);
+}
+
+// A finger pressing on top of a disc-like box that turns about the contact normal (z).
+TEST(SoftFinger, TurningBodyFeelsHeldThenSlidingTorque) {
+  FingerSettings f = test::finger(0.0, 1000.0);
+  f.soft.patch_coefficient = 0.005;
+  f.soft.torsional_stiffness_nm_per_rad = 0.05;
+  const double mu = 0.8, depth = 0.002;
+  const ContactModel model(test::settings_for({box_mesh({0.05, 0.05, 0.01}, 2)}, {f}, mu, mu));
+  test::Driver d(model);
+  d.tick(glm::dvec3(0, 0, 0.02));
+  d.tick(glm::dvec3(0, 0, 0.01 - depth));
+  const double fn = 1000.0 * depth;
+  const double tau_max = 2.0 / 3.0 * mu * 0.005 * fn;
+  bool slipped = false;
+  for (int i = 1; i <= 400; ++i) {
+    const double angle = 5e-4 * i;  // the body turns 0.5 rad/s about z
+    d.poses[0].orientation = glm::angleAxis(angle, glm::dvec3(0, 0, 1));
+    d.tick(glm::dvec3(0, 0, 0.01 - depth));
+    const ProxyRecord& rec = d.record();
+    ASSERT_TRUE(rec.in_contact);
+    EXPECT_NEAR(rec.proxy_point_m.x, 0.0, 1e-12);  // on the axis: no translation
+    const double held = -0.05 * angle;
+    if (std::abs(held) <= tau_max) {
+      EXPECT_FALSE(rec.torsion_slipping);
+      EXPECT_NEAR(rec.torsion_torque_nm, held, 1e-12);
+    } else {
+      slipped = true;
+      EXPECT_NEAR(rec.torsion_torque_nm, -tau_max, 1e-6 * tau_max);  // f_n includes the 0.1 nm skin
+    }
+    EXPECT_NEAR(d.wrenches[0].torque_nm.z, rec.torsion_torque_nm, 1e-12);
+  }
+  EXPECT_TRUE(slipped);
+}
+
+}  // namespace
+}  // namespace graspsim::contact

@@ -1,0 +1,104 @@
+// Exact triangle queries against brute force.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "contact/triangle_queries.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+glm::dvec3 random_point(std::mt19937_64& rng, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  return {u(rng), u(rng), u(rng)};
+}
+
+double brute_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  double best = 1e300;
+  const int n = 200;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; i + j <= n; ++j) {
+      const glm::dvec3 s = a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n);
+      best = std::min(best, glm::length(p - s));
+    }
+  }
+  return best;
+}
+
+TEST(TriangleQueries, ClosestPointIsNoFartherThanAnySample) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const glm::dvec3 a = random_point(rng, 1), b = random_point(rng, 1), c = random_point(rng, 1);
+    const glm::dvec3 p = random_point(rng, 2);
+    const double d = glm::length(p - closest_point_on_triangle(p, a, b, c).point);
+    const double brute = brute_distance(p, a, b, c);
+    EXPECT_LE(d, brute + 1e-12);
+    EXPECT_GE(d, brute - 0.02);  // the sampling grid is 1/200 of the triangle
+  }
+}
+
+TEST(TriangleQueries, SweptSphereMatchesBisectionOfTheDistance) {
+  std::mt19937_64 rng(11);
+  int hits = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const glm::dvec3 a = random_point(rng, 1), b = random_point(rng, 1), c = random_point(rng, 1);
+    const glm::dvec3 start = random_point(rng, 2.5);
+    // half the motions aim at the triangle, so that many of them hit
+    const glm::dvec3 aim = (a + b + c) / 3.0 + random_point(rng, 0.5) - start;
+    const glm::dvec3 motion = trial % 2 == 0 ? aim * 1.5 : random_point(rng, 3);
+    const double r = std::uniform_real_distribution<double>(0.0, 0.5)(rng);
+    const auto dist = [&](double t) {
+      const glm::dvec3 p = start + motion * t;
+      return glm::length(p - closest_point_on_triangle(p, a, b, c).point);
+    };
+    if (dist(0.0) <= r) continue;
+    const double t = sweep_sphere_triangle(start, motion, r, a, b, c);
+    // reference: first sample below r among 4000, refined by bisection
+    double ref = -1.0;
+    const int n = 4000;
+    for (int i = 1; i <= n; ++i) {
+      if (dist(double(i) / n) <= r) {
+        double lo = double(i - 1) / n, hi = double(i) / n;
+        for (int k = 0; k < 60; ++k) {
+          const double mid = 0.5 * (lo + hi);
+          (dist(mid) <= r ? hi : lo) = mid;
+        }
+        ref = hi;
+        break;
+      }
+    }
+    if (ref < 0.0) {
+      // a miss, or a graze thinner than the sampling: the sweep must not report an early hit
+      if (t >= 0.0) {
+        EXPECT_NEAR(dist(t), r, 1e-9);
+      }
+      continue;
+    }
+    ++hits;
+    ASSERT_GE(t, 0.0) << "trial " << trial;
+    EXPECT_NEAR(t, ref, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(dist(t), r, 1e-9);
+  }
+  EXPECT_GT(hits, 1000);
+}
+
+TEST(TriangleQueries, TouchingSphereMovesTangentiallyButNotInwards) {
+  const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  const glm::dvec3 start(0.2, 0.2, 0.1);
+  EXPECT_LT(sweep_sphere_triangle(start, {0.1, 0.0, 0.0}, 0.1, a, b, c), 0.0);   // along
+  EXPECT_LT(sweep_sphere_triangle(start, {0.0, 0.0, 0.1}, 0.1, a, b, c), 0.0);   // away
+  EXPECT_EQ(sweep_sphere_triangle(start, {0.0, 0.0, -0.1}, 0.1, a, b, c), 0.0);  // into
+}
+
+TEST(TriangleQueries, SegmentDistanceAndIntersection) {
+  const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_DOUBLE_EQ(segment_triangle_intersection({0.2, 0.2, 1.0}, {0, 0, -2.0}, a, b, c), 0.5);
+  EXPECT_LT(segment_triangle_intersection({2.0, 2.0, 1.0}, {0, 0, -2.0}, a, b, c), 0.0);
+  EXPECT_DOUBLE_EQ(segment_triangle_distance({0.2, 0.2, 1.0}, {0.2, 0.2, 3.0}, a, b, c), 1.0);
+  EXPECT_DOUBLE_EQ(segment_triangle_distance({2.0, -1.0, 0.0}, {2.0, 1.0, 0.0}, a, b, c), 1.0);
+}
+
+}  // namespace
+}  // namespace graspsim::contact
