@@ -30,7 +30,7 @@ struct ProxyRecord {
   int constraint_count = 0;        // active planes (0 to 3)
   /// The proxy centre at the start of the tick and after each straight sub-move (world): every
   /// piece was a swept-sphere move, so a test can check the whole path, not just its ends.
-  static constexpr int kMaxPath = 12;
+  static constexpr int kMaxPath = 16;
   std::array<glm::dvec3, kMaxPath> path{};
   int path_length = 0;
 };

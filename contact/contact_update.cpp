@@ -16,13 +16,14 @@
 namespace graspsim::contact {
 namespace {
 
-constexpr int kMaxPasses = 5;             // 3 planes plus room for a hit while sliding
+constexpr int kMaxPasses = 8;             // 3 planes, plus slides that leave a convex surface
 constexpr int kMaxPushOuts = 4;           // depenetration steps when a body moves into a proxy
 constexpr std::size_t kMaxConstraints = 8;  // nearest distinct planes kept per pass
 
 struct Constraint {
   glm::dvec3 normal{0.0};  // world, from the surface towards the proxy centre
   std::uint32_t body = kNoBody;
+  std::uint32_t triangle = 0;
   double distance_m = 0.0;  // from the proxy centre to the triangle
 };
 
@@ -56,7 +57,7 @@ void collect_constraints(ProximityScene& scene, const glm::dvec3& x, double reac
       }
     }
     if (merged) continue;
-    const Constraint item{nw, c.body, c.distance_m};
+    const Constraint item{nw, c.body, c.triangle, c.distance_m};
     if (out.count < kMaxConstraints) {
       out.items[out.count++] = item;
     } else {
@@ -93,6 +94,17 @@ bool inputs_valid(const ContactModel& model, std::span<const BodyPose> poses,
   return true;
 }
 
+// Whether any of the constraints' triangles is still within reach of a sphere at x.
+bool still_touching(const ProximityScene& scene, const ConstraintSet& cs, const glm::dvec3& x, double reach_m) {
+  for (std::size_t k = 0; k < cs.count; ++k) {
+    glm::dvec3 a, b, c;
+    scene.model().triangle_in_body(cs.items[k].body, cs.items[k].triangle, a, b, c);
+    const glm::dvec3 p = to_body(scene.pose(cs.items[k].body), x);
+    if (glm::length(p - closest_point_on_triangle(p, a, b, c).point) <= reach_m) return true;
+  }
+  return false;
+}
+
 struct ProxyOutcome {
   glm::dvec3 position{0.0};
   glm::dvec3 goal{0.0};
@@ -120,8 +132,10 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
   bool decided = false;
   int push_outs = 0;
   out.visit(x);
-  for (int pass = 0; pass < kMaxPasses; ++pass) {
+  bool settled = false;
+  for (int pass = 0; pass <= kMaxPasses && !settled; ++pass) {
     collect_constraints(scene, x, reach, cs);
+    const bool last = pass == kMaxPasses;  // out of passes: only describe where the proxy is
     // a body moved into the sphere (or rounding ate the skin): push out along the deepest normal
     std::size_t deepest = cs.count;
     for (std::size_t k = 0; k < cs.count; ++k) {
@@ -130,7 +144,7 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
         deepest = k;
       }
     }
-    if (deepest < cs.count && push_outs < kMaxPushOuts) {
+    if (deepest < cs.count && push_outs < kMaxPushOuts && !last) {
       ++push_outs;
       const glm::dvec3 out_to = x + cs.items[deepest].normal * (radius - cs.items[deepest].distance_m);
       const CastHit block = scene.sphere_cast(x, out_to, fs.radius_m);
@@ -165,12 +179,15 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
     } else {
       out.body = kNoBody;
     }
-    if (target == x) break;
+    if (target == x || last) break;
     const CastHit hit = scene.sphere_cast(x, target, radius);
     if (!hit.hit()) {
       x = target;
       out.visit(x);
-      break;
+      // sliding along a plane can leave a convex surface (the tangent plane of an edge or a
+      // facet): if no touched triangle is within reach any more, search again from here
+      settled = !out.in_contact || still_touching(scene, cs, x, reach);
+      continue;
     }
     x = x + (target - x) * hit.fraction;
     out.visit(x);
