@@ -1,4 +1,25 @@
 # graspsim::sim (see ../../shared/DESIGN.md for what it owns and may link).
-add_library(graspsim_sim INTERFACE)
+find_package(CGAL REQUIRED)
+
+# CGAL's hull in its own library: it compiles slowly and its flags (-frounding-math) stay out
+# of the step's code.
+add_library(graspsim_sim_hull STATIC convex_hull_cgal.cpp)
+target_include_directories(graspsim_sim_hull PUBLIC ${GRASPSIM_INCLUDE_ROOT})
+target_link_libraries(graspsim_sim_hull PUBLIC glm::glm PRIVATE CGAL::CGAL)
+
+add_library(graspsim_sim STATIC
+  broadphase.cpp
+  collide.cpp
+  collide_polytope.cpp
+  collide_primitives.cpp
+  contacts.cpp
+  integrate.cpp
+  mass_properties.cpp
+  model.cpp
+  shape_mesh.cpp
+  solver.cpp
+  state.cpp
+  step.cpp)
 add_library(graspsim::sim ALIAS graspsim_sim)
-target_include_directories(graspsim_sim INTERFACE ${GRASPSIM_INCLUDE_ROOT})
+target_include_directories(graspsim_sim PUBLIC ${GRASPSIM_INCLUDE_ROOT})
+target_link_libraries(graspsim_sim PUBLIC glm::glm PRIVATE graspsim_sim_hull)

@@ -1,0 +1,34 @@
+#pragma once
+// Solver rows of one contact manifold, built each step from the manifold (Catto 2005,
+// "Iterative dynamics with temporal coherence"; Box2D v3 contact_solver.c).
+#include <array>
+#include <cstdint>
+
+#include <glm/mat3x3.hpp>
+
+#include "sim/types.hpp"
+
+namespace graspsim::sim {
+
+struct ContactConstraintPoint {
+  glm::dvec3 anchor_a_m{0.0}, anchor_b_m{0.0};  ///< contact point from each centre of mass
+  double normal_mass_kg = 0.0;                  ///< 1 / (J M^-1 J^T) along the normal
+  double tangent_mass_kg[2] = {0.0, 0.0};
+  double normal_impulse_n_s = 0.0;
+  double tangent_impulse_n_s[2] = {0.0, 0.0};
+  double position_impulse_n_s = 0.0;
+  double max_normal_impulse_n_s = 0.0;   ///< largest accumulated normal impulse (restitution)
+  double relative_velocity_m_per_s = 0.0;  ///< normal approach speed before the solve
+  double separation_m = 0.0;
+  double friction = 0.0;                 ///< mu_s or mu_d, chosen from the sliding speed
+};
+
+struct ContactConstraint {
+  BodyId body_a = 0, body_b = 0;
+  glm::dvec3 normal{0.0}, tangent[2] = {glm::dvec3(0.0), glm::dvec3(0.0)};
+  double restitution = 0.0;
+  std::uint32_t point_count = 0;
+  std::array<ContactConstraintPoint, 4> points{};
+};
+
+}  // namespace graspsim::sim

@@ -1,0 +1,52 @@
+// Semi-implicit (symplectic) Euler: v += dt a, then x += dt v with the new v. The gyroscopic
+// term w x (I w) is left out, as Box2D and Jolt do by default: explicit, it gains energy on
+// tumbling bodies; without it a free body keeps its angular velocity.
+#include <cmath>
+
+#include "sim/math.hpp"
+#include "sim/stages.hpp"
+
+namespace graspsim::sim {
+
+void integrate_velocities(const Model& model, State& s) {
+  const WorldSettings& ws = model.settings;
+  const double dt = ws.dt_s;
+  // damping as dv/dt = -c v, integrated implicitly (never reverses the velocity)
+  const double linear_keep = 1.0 / (1.0 + dt * ws.linear_damping_per_s);
+  const double angular_keep = 1.0 / (1.0 + dt * ws.angular_damping_per_s);
+  for (std::size_t i = 0; i < model.body_count(); ++i) {
+    const Body& b = model.bodies[i];
+    if (b.motion == MotionType::static_body) continue;
+    glm::dvec3& v = s.linear_velocity_m_per_s[i];
+    glm::dvec3& w = s.angular_velocity_rad_per_s[i];
+    v += dt * (ws.gravity_m_per_s2 + b.inverse_mass_per_kg * s.external_force_n[i]);
+    w += dt * (s.scratch.inverse_inertia_world[i] * s.external_torque_n_m[i]);
+    if (ws.linear_damping_per_s > 0.0) v *= linear_keep;
+    if (ws.angular_damping_per_s > 0.0) w *= angular_keep;
+  }
+}
+
+std::size_t integrate_positions(const Model& model, State& s) {
+  const double dt = model.settings.dt_s;
+  std::size_t reset = 0;
+  for (std::size_t i = 0; i < model.body_count(); ++i) {
+    if (model.bodies[i].motion == MotionType::static_body) continue;
+    glm::dvec3& v = s.linear_velocity_m_per_s[i];
+    glm::dvec3& w = s.angular_velocity_rad_per_s[i];
+    if (!is_finite(v) || !is_finite(w)) {
+      v = w = glm::dvec3(0.0);  // fail safe: stop the body rather than spread NaN
+      ++reset;
+    }
+    const glm::dvec3 move = v + s.scratch.pseudo_linear_m_per_s[i];
+    const glm::dvec3 spin = w + s.scratch.pseudo_angular_rad_per_s[i];
+    if (!is_finite(move) || !is_finite(spin)) continue;
+    s.position_m[i] += dt * move;
+    glm::dquat& q = s.orientation[i];
+    // dq/dt = (1/2) (0, w) q, then renormalise
+    const glm::dquat dq = glm::dquat(0.0, spin.x, spin.y, spin.z) * q;
+    q = glm::normalize(glm::dquat(q.w + 0.5 * dt * dq.w, q.x + 0.5 * dt * dq.x, q.y + 0.5 * dt * dq.y, q.z + 0.5 * dt * dq.z));
+  }
+  return reset;
+}
+
+}  // namespace graspsim::sim

@@ -1,0 +1,34 @@
+#pragma once
+// The stages of sim::step, in the order step() calls them (internal header). Each says what it
+// reads and writes, as Jolt's architecture notes do.
+#include <cstddef>
+
+#include "sim/model.hpp"
+#include "sim/state.hpp"
+
+namespace graspsim::sim {
+
+/// Reads poses and velocities; writes scratch bounds and the sorted candidate pairs.
+/// Returns the pairs dropped for lack of room.
+std::size_t find_pairs(const Model& model, State& state);
+/// Reads poses and pairs; writes the manifolds, carrying last step's impulses over by id.
+void update_contacts(const Model& model, State& state);
+/// Reads manifolds and velocities; writes the solver rows (effective masses, friction choice).
+void prepare_contacts(const Model& model, State& state);
+/// Writes velocities: gravity, external wrench, damping (the first half of semi-implicit Euler).
+void integrate_velocities(const Model& model, State& state);
+/// Writes velocities: applies the carried-over impulses.
+void warm_start(const Model& model, State& state);
+/// Writes velocities and impulses: sequential impulses on friction and non-penetration.
+void solve_velocities(const Model& model, State& state);
+/// Writes velocities: bounce at points that were approaching faster than the threshold.
+void apply_restitution(const Model& model, State& state);
+/// Writes pseudo velocities only: split impulses that remove penetration without adding energy.
+void solve_positions(const Model& model, State& state);
+/// Writes poses from velocities plus pseudo velocities (the second half of semi-implicit
+/// Euler). A body whose velocity is not finite is stopped instead; returns how many.
+std::size_t integrate_positions(const Model& model, State& state);
+/// Writes the impulses back into the manifolds and the per-body contact forces.
+void store_impulses(const Model& model, State& state);
+
+}  // namespace graspsim::sim

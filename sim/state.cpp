@@ -1,0 +1,153 @@
+// State creation, hashing and serialisation. One field visitor drives all three, so the hash
+// and the saved bytes always cover the same fields.
+#include "sim/state.hpp"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+namespace graspsim::sim {
+namespace {
+
+constexpr std::uint64_t fnv_offset = 0xcbf29ce484222325ull;
+constexpr std::uint64_t fnv_prime = 0x100000001b3ull;
+constexpr std::uint32_t format_magic = 0x53494d31;  // "SIM1"
+
+struct Hasher {
+  std::uint64_t h = fnv_offset;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * fnv_prime;
+  }
+};
+
+struct Writer {
+  std::vector<std::uint8_t>& out;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const std::uint8_t*>(p);
+    out.insert(out.end(), c, c + n);
+  }
+};
+
+struct Reader {
+  std::span<const std::uint8_t> in;
+  std::size_t at = 0;
+  void bytes(void* p, std::size_t n) {
+    if (at + n > in.size()) throw std::invalid_argument("sim::restore_state: the saved bytes are truncated");
+    std::memcpy(p, in.data() + at, n);
+    at += n;
+  }
+};
+
+// Visits every field the step reads, in a fixed order. Sink::bytes reads or writes raw bits.
+template <class Sink, class S>
+void visit_fields(Sink& sink, S& state) {
+  auto scalar = [&](auto& v) { sink.bytes(&v, sizeof v); };
+  auto vec3s = [&](auto& vs) {
+    for (auto& v : vs) sink.bytes(&v[0], 3 * sizeof(double));
+  };
+  std::uint32_t magic = format_magic;
+  auto bodies = static_cast<std::uint64_t>(state.position_m.size());
+  scalar(magic);
+  scalar(bodies);
+  if (magic != format_magic) throw std::invalid_argument("sim::restore_state: the bytes are not a saved sim state");
+  if (bodies != state.position_m.size())
+    throw std::invalid_argument("sim::restore_state: the saved state has " + std::to_string(bodies) +
+                                " bodies but the model has " + std::to_string(state.position_m.size()));
+  scalar(state.step_count);
+  scalar(state.time_s);
+  vec3s(state.position_m);
+  for (auto& q : state.orientation) {
+    scalar(q.w), scalar(q.x), scalar(q.y), scalar(q.z);
+  }
+  vec3s(state.linear_velocity_m_per_s);
+  vec3s(state.angular_velocity_rad_per_s);
+  vec3s(state.external_force_n);
+  vec3s(state.external_torque_n_m);
+  vec3s(state.contact_force_n);
+  vec3s(state.contact_torque_n_m);
+  auto count = static_cast<std::uint64_t>(state.manifold_count);
+  scalar(count);
+  if (count > state.manifolds.size())
+    throw std::invalid_argument("sim::restore_state: the saved state has more contacts than the model has room for");
+  if constexpr (std::is_same_v<Sink, Reader>) state.manifold_count = static_cast<std::size_t>(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    auto& m = state.manifolds[i];
+    scalar(m.body_a), scalar(m.body_b), scalar(m.point_count);
+    sink.bytes(&m.normal[0], 3 * sizeof(double));
+    if (m.point_count > 4) throw std::invalid_argument("sim::restore_state: a saved manifold has more than 4 points");
+    for (std::uint32_t k = 0; k < m.point_count; ++k) {
+      auto& p = m.points[k];
+      sink.bytes(&p.position_m[0], 3 * sizeof(double));
+      scalar(p.separation_m), scalar(p.id), scalar(p.normal_impulse_n_s), scalar(p.position_impulse_n_s);
+      sink.bytes(&p.tangent_impulse_n_s[0], 3 * sizeof(double));
+    }
+  }
+}
+
+}  // namespace
+
+State make_state(const Model& model) {
+  const std::size_t n = model.body_count();
+  State s;
+  s.position_m.resize(n);
+  s.orientation.resize(n);
+  s.linear_velocity_m_per_s.resize(n);
+  s.angular_velocity_rad_per_s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Body& b = model.bodies[i];
+    s.position_m[i] = b.initial_pose.position_m;
+    s.orientation[i] = b.initial_pose.orientation;
+    s.linear_velocity_m_per_s[i] = b.initial_linear_velocity_m_per_s;
+    s.angular_velocity_rad_per_s[i] = b.initial_angular_velocity_rad_per_s;
+  }
+  s.external_force_n.assign(n, glm::dvec3(0.0));
+  s.external_torque_n_m.assign(n, glm::dvec3(0.0));
+  s.contact_force_n.assign(n, glm::dvec3(0.0));
+  s.contact_torque_n_m.assign(n, glm::dvec3(0.0));
+  s.manifolds.resize(model.max_contact_pairs);
+
+  // scratch: sized once here so that the step never allocates
+  StepScratch& w = s.scratch;
+  w.bounds_min_m.resize(n);
+  w.bounds_max_m.resize(n);
+  w.sweep_order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) w.sweep_order[i] = static_cast<BodyId>(i);
+  w.pairs.resize(model.max_contact_pairs);
+  w.new_manifolds.resize(model.max_contact_pairs);
+  w.constraints.resize(model.max_contact_pairs);
+  w.inverse_inertia_world.resize(n);
+  w.pseudo_linear_m_per_s.resize(n);
+  w.pseudo_angular_rad_per_s.resize(n);
+  w.vertices_m.resize(std::max<std::size_t>(model.max_polytope_vertices, 8));
+  const std::size_t clip = 2 * model.max_face_vertices + 8;
+  w.clip_in_m.resize(clip);
+  w.clip_out_m.resize(clip);
+  w.clip_in_ids.resize(clip);
+  w.clip_out_ids.resize(clip);
+  w.candidates.resize(std::max(clip, w.vertices_m.size()));
+  return s;
+}
+
+std::uint64_t hash_state(const State& state) {
+  Hasher h;
+  visit_fields(h, const_cast<State&>(state));  // the hasher only reads
+  return h.h;
+}
+
+void save_state(const State& state, std::vector<std::uint8_t>& bytes_out) {
+  bytes_out.clear();
+  Writer w{bytes_out};
+  visit_fields(w, const_cast<State&>(state));  // the writer only reads
+}
+
+void restore_state(const Model& model, std::span<const std::uint8_t> bytes, State& state_out) {
+  if (state_out.position_m.size() != model.body_count() || state_out.manifolds.size() != model.max_contact_pairs)
+    state_out = make_state(model);
+  Reader r{bytes};
+  visit_fields(r, state_out);
+  if (r.at != bytes.size()) throw std::invalid_argument("sim::restore_state: extra bytes after the saved state");
+}
+
+}  // namespace graspsim::sim
