@@ -177,6 +177,6 @@ Model ModelBuilder::build() const {
   return m;
 }
 
-Pose shape_pose(const Body& body, const Pose& body_pose) { return compose(body_pose, inverse(body.shape_in_body)); }
+Pose shape_pose(const Body& body, const Pose& body_pose) { return compose(body_pose, body.shape_in_body); }
 
 }  // namespace graspsim::sim

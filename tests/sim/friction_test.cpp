@@ -1,0 +1,116 @@
+// Incline: stick below tan(angle) = mu, slide with a = g (sin - mu cos) above it; a sphere rolls
+// without slipping with a = (5/7) g sin.
+#include <gtest/gtest.h>
+
+#include "tests/sim/sim_scenes.hpp"
+
+namespace graspsim::sim {
+namespace {
+
+constexpr double g = 9.81;
+
+struct Incline {
+  Model model;
+  BodyId body = 0;
+  glm::dvec3 downhill{0.0};
+};
+
+// A half-space tilted by `angle` about x and a shape resting on it, centre `height` above it.
+Incline make_incline(double angle, const ShapeSettings& shape, double height, double mu) {
+  ModelBuilder builder;
+  const glm::dquat tilt = glm::angleAxis(angle, glm::dvec3(1.0, 0.0, 0.0));
+  Material material{mu, mu, 0.0};
+  BodySettings plane = scenes::ground(material);
+  plane.pose.orientation = tilt;
+  builder.add_body(plane);
+  BodySettings body;
+  body.shape = shape;
+  body.material = material;
+  body.pose.orientation = tilt;
+  body.pose.position_m = tilt * glm::dvec3(0.0, 0.0, height);
+  Incline incline;
+  incline.body = builder.add_body(body);
+  incline.model = builder.build();
+  incline.downhill = tilt * glm::dvec3(0.0, -1.0, 0.0);  // R_x(angle) tips +y upward
+  return incline;
+}
+
+double downhill_speed(const Incline& in, const State& s) { return glm::dot(s.linear_velocity_m_per_s[in.body], in.downhill); }
+
+TEST(Incline, BoxSticksWhenTanAngleIsBelowMu) {
+  const double mu = 0.5;
+  const Incline in = make_incline(std::atan(mu - 0.011), BoxSettings{glm::dvec3(0.05, 0.05, 0.03)}, 0.03, mu);
+  ASSERT_GT(glm::dot(in.downhill, glm::dvec3(0.0, 0.0, -1.0)), 0.0);
+  State state = make_state(in.model);
+  scenes::run(in.model, state, 200);
+  const glm::dvec3 settled = state.position_m[in.body];
+  scenes::run(in.model, state, 3000);
+  EXPECT_LT(glm::length(state.position_m[in.body] - settled), 1e-5);
+  EXPECT_LT(std::abs(downhill_speed(in, state)), 1e-6);
+}
+
+TEST(Incline, BoxSlidesWithCoulombAccelerationWhenTanAngleIsAboveMu) {
+  for (double mu : {0.2, 0.5, 0.8}) {
+    SCOPED_TRACE(mu);
+    const double angle = std::atan(mu + 0.011);
+    const Incline in = make_incline(angle, BoxSettings{glm::dvec3(0.05, 0.05, 0.03)}, 0.03, mu);
+    State state = make_state(in.model);
+    scenes::run(in.model, state, 100);
+    const double v0 = downhill_speed(in, state);
+    scenes::run(in.model, state, 1000);
+    const double a = (downhill_speed(in, state) - v0) / 1.0;
+    const double expected = g * (std::sin(angle) - mu * std::cos(angle));
+    EXPECT_GT(a, 0.0);
+    EXPECT_NEAR(a, expected, 0.01 * expected);
+  }
+}
+
+TEST(Incline, DynamicFrictionIsUsedOnceSliding) {
+  // mu_s holds it at rest; pushed into sliding, mu_d < tan(angle) keeps it sliding
+  const double angle = 0.35;  // tan = 0.365
+  ModelBuilder builder;
+  const glm::dquat tilt = glm::angleAxis(angle, glm::dvec3(1.0, 0.0, 0.0));
+  const Material material{0.5, 0.25, 0.0};
+  BodySettings plane = scenes::ground(material);
+  plane.pose.orientation = tilt;
+  builder.add_body(plane);
+  BodySettings box;
+  box.shape = BoxSettings{glm::dvec3(0.05, 0.05, 0.03)};
+  box.material = material;
+  box.pose.orientation = tilt;
+  box.pose.position_m = tilt * glm::dvec3(0.0, 0.0, 0.03);
+  const BodyId id = builder.add_body(box);
+  const Model model = builder.build();
+  const glm::dvec3 downhill = tilt * glm::dvec3(0.0, -1.0, 0.0);
+  State state = make_state(model);
+  scenes::run(model, state, 500);
+  EXPECT_LT(glm::length(state.linear_velocity_m_per_s[id]), 1e-6);
+  state.linear_velocity_m_per_s[id] = 0.2 * downhill;  // a kick
+  scenes::run(model, state, 100);
+  const double v0 = glm::dot(state.linear_velocity_m_per_s[id], downhill);
+  scenes::run(model, state, 500);
+  const double a = (glm::dot(state.linear_velocity_m_per_s[id], downhill) - v0) / 0.5;
+  const double expected = g * (std::sin(angle) - 0.25 * std::cos(angle));
+  EXPECT_NEAR(a, expected, 0.01 * expected);
+}
+
+TEST(Incline, SphereRollsWithoutSlipping) {
+  const double angle = 0.35, r = 0.05;
+  const Incline in = make_incline(angle, SphereSettings{r}, r, 1.0);
+  State state = make_state(in.model);
+  scenes::run(in.model, state, 50);
+  const double v0 = downhill_speed(in, state);
+  scenes::run(in.model, state, 1000);
+  const double v1 = downhill_speed(in, state);
+  const double a = (v1 - v0) / 1.0;
+  const double expected = 5.0 / 7.0 * g * std::sin(angle);
+  EXPECT_NEAR(a, expected, 0.02 * expected);
+  // rolling: the contact point is at rest, v = w x r
+  const glm::dvec3 n = glm::dvec3(0.0, -std::sin(angle), std::cos(angle));
+  const glm::dvec3 contact_velocity = state.linear_velocity_m_per_s[in.body] +
+                                      glm::cross(state.angular_velocity_rad_per_s[in.body], -r * n);
+  EXPECT_LT(glm::length(contact_velocity), 1e-3 * v1);
+}
+
+}  // namespace
+}  // namespace graspsim::sim

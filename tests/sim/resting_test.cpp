@@ -1,0 +1,103 @@
+// Bodies at rest: a box, a sphere, a capsule and a 200-point hull on the ground for 10 s, and
+// a stack of 5 boxes. Closed form: no motion, normal force = m g.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tests/sim/sim_scenes.hpp"
+
+namespace graspsim::sim {
+namespace {
+
+double rotation_angle(const glm::dquat& a, const glm::dquat& b) {
+  const glm::dquat d = glm::conjugate(a) * b;
+  return 2.0 * std::atan2(glm::length(glm::dvec3(d.x, d.y, d.z)), std::abs(d.w));
+}
+
+// 150 points on a sphere above z = -r/2 and 50 on the cut circle: a hull with a flat
+// 50-gon base to rest on.
+std::vector<glm::dvec3> truncated_sphere_points(double r) {
+  std::vector<glm::dvec3> p;
+  scenes::Random rng(3);
+  while (p.size() < 150) {
+    const double z = 2.0 * rng.next() - 1.0, a = 2.0 * std::numbers::pi * rng.next();
+    if (z <= -0.45) continue;
+    const double rho = std::sqrt(1.0 - z * z);
+    p.emplace_back(r * rho * std::cos(a), r * rho * std::sin(a), r * z);
+  }
+  const double rho = r * std::sqrt(0.75);
+  for (int i = 0; i < 50; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 50;
+    p.emplace_back(rho * std::cos(a), rho * std::sin(a), -0.5 * r);
+  }
+  return p;
+}
+
+TEST(Resting, FourShapesStayPutWithNormalForceMg) {
+  ModelBuilder builder;
+  builder.add_body(scenes::ground());
+  BodySettings box;
+  box.shape = BoxSettings{glm::dvec3(0.05, 0.07, 0.04)};
+  box.pose.position_m = glm::dvec3(0.0, 0.0, 0.04);
+  box.name = "box";
+  BodySettings sphere;
+  sphere.shape = SphereSettings{0.05};
+  sphere.pose.position_m = glm::dvec3(1.0, 0.0, 0.05);
+  sphere.name = "sphere";
+  BodySettings capsule;
+  capsule.shape = CapsuleSettings{0.03, 0.08};
+  capsule.pose.position_m = glm::dvec3(2.0, 0.0, 0.03);
+  capsule.pose.orientation = glm::angleAxis(std::numbers::pi / 2, glm::dvec3(1.0, 0.0, 0.0));  // lying down
+  capsule.name = "capsule";
+  BodySettings hull;
+  hull.shape = ConvexHullSettings{truncated_sphere_points(0.06)};
+  hull.pose.position_m = glm::dvec3(3.0, 0.0, 0.03);  // the base plane z = -r/2 on the ground
+  hull.name = "hull";
+  for (BodySettings* s : {&box, &sphere, &capsule, &hull}) builder.add_body(*s);
+  const Model model = builder.build();
+  ASSERT_EQ(model.bodies[4].polytope.vertices_m.size(), 200u);
+  State state = make_state(model);
+  const State start = state;
+  scenes::run(model, state, 10000);  // 10 s
+  for (BodyId id = 1; id <= 4; ++id) {
+    SCOPED_TRACE(model.bodies[id].name);
+    const double mg = model.bodies[id].mass_kg * 9.81;
+    EXPECT_LT(glm::length(state.position_m[id] - start.position_m[id]), 1e-5);
+    EXPECT_LT(rotation_angle(state.orientation[id], start.orientation[id]), 1e-4);
+    EXPECT_NEAR(state.contact_force_n[id].z, mg, 1e-3 * mg);
+    EXPECT_NEAR(glm::length(glm::dvec3(state.contact_force_n[id].x, state.contact_force_n[id].y, 0.0)), 0.0, 1e-6 * mg);
+    // the per-contact impulses add up to the same force
+    double impulse = 0.0;
+    for (const ContactManifold& m : state.contacts())
+      if (m.body_b == id)
+        for (std::uint32_t k = 0; k < m.point_count; ++k) impulse += m.points[k].normal_impulse_n_s;
+    EXPECT_NEAR(impulse / model.settings.dt_s, mg, 1e-3 * mg);
+  }
+}
+
+TEST(Resting, StackOfFiveBoxesStaysUp) {
+  ModelBuilder builder;
+  builder.add_body(scenes::ground());
+  const double h = 0.05;
+  for (int i = 0; i < 5; ++i) {
+    BodySettings b;
+    b.shape = BoxSettings{glm::dvec3(h)};
+    b.pose.position_m = glm::dvec3(0.0, 0.0, h + 2.0 * h * i);
+    builder.add_body(b);
+  }
+  const Model model = builder.build();
+  State state = make_state(model);
+  const State start = state;
+  scenes::run(model, state, 10000);
+  double mass_above = 0.0;
+  for (BodyId id = 5; id >= 1; --id) {
+    SCOPED_TRACE("box " + std::to_string(id));
+    EXPECT_LT(glm::length(state.position_m[id] - start.position_m[id]), 1e-3);
+    mass_above += model.bodies[id].mass_kg;
+  }
+  // the ground carries the whole stack
+  EXPECT_NEAR(-state.contact_force_n[0].z, mass_above * 9.81, 1e-3 * mass_above * 9.81);
+}
+
+}  // namespace
+}  // namespace graspsim::sim

@@ -1,0 +1,94 @@
+#pragma once
+// Scenes shared by the sim tests and benchmarks (header-only, built inline like MuJoCo's
+// test models).
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "sim/sim.hpp"
+
+namespace graspsim::sim::scenes {
+
+/// Static ground half-space through the origin, normal +z.
+inline BodySettings ground(const Material& material = {}) {
+  BodySettings g;
+  g.shape = HalfSpaceSettings{};
+  g.motion = MotionType::static_body;
+  g.material = material;
+  g.name = "ground";
+  return g;
+}
+
+/// Deterministic pseudo-random numbers in [0, 1) (SplitMix64), so scenes are the same everywhere.
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : s_(seed) {}
+  double next() {
+    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+
+ private:
+  std::uint64_t s_;
+};
+
+/// n points uniformly on a sphere of the given radius (a hull with n vertices).
+inline std::vector<glm::dvec3> sphere_points(int n, double radius, std::uint64_t seed) {
+  Random rng(seed);
+  std::vector<glm::dvec3> p;
+  for (int i = 0; i < n; ++i) {
+    const double z = 2.0 * rng.next() - 1.0, a = 2.0 * std::numbers::pi * rng.next();
+    const double rho = std::sqrt(1.0 - z * z);
+    p.emplace_back(radius * rho * std::cos(a), radius * rho * std::sin(a), radius * z);
+  }
+  return p;
+}
+
+/// A table (ground half-space) with n boxes of 10 cm resting on it in a grid, 5 cm apart.
+inline Model resting_boxes(int n) {
+  ModelBuilder builder;
+  builder.add_body(ground());
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  for (int i = 0; i < n; ++i) {
+    BodySettings b;
+    b.shape = BoxSettings{glm::dvec3(0.05)};
+    b.pose.position_m = glm::dvec3(0.15 * (i % side), 0.15 * (i / side), 0.05);
+    b.name = "box";
+    builder.add_body(b);
+  }
+  return builder.build();
+}
+
+/// n mixed shapes (box, sphere, capsule, 12-point hull) dropped in a column onto the ground.
+inline Model falling_pile(int n, std::uint64_t seed = 7) {
+  ModelBuilder builder;
+  builder.add_body(ground());
+  Random rng(seed);
+  for (int i = 0; i < n; ++i) {
+    BodySettings b;
+    switch (i % 4) {
+      case 0: b.shape = BoxSettings{glm::dvec3(0.03, 0.04, 0.05)}; break;
+      case 1: b.shape = SphereSettings{0.04}; break;
+      case 2: b.shape = CapsuleSettings{0.025, 0.04}; break;
+      default: b.shape = ConvexHullSettings{sphere_points(12, 0.045, seed + static_cast<std::uint64_t>(i))}; break;
+    }
+    const int layer = i / 9, cell = i % 9;
+    b.pose.position_m = glm::dvec3(0.11 * (cell % 3) + 0.01 * rng.next(), 0.11 * (cell / 3) + 0.01 * rng.next(),
+                                   0.1 + 0.12 * layer);
+    b.pose.orientation = glm::normalize(glm::dquat(1.0, rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5));
+    b.material.restitution = 0.2;
+    builder.add_body(b);
+  }
+  return builder.build();
+}
+
+/// Runs n steps.
+inline void run(const Model& model, State& state, int n) {
+  for (int i = 0; i < n; ++i) step(model, state);
+}
+
+}  // namespace graspsim::sim::scenes
