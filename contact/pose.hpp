@@ -4,13 +4,12 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "sim/types.hpp"
+
 namespace graspsim::contact {
 
-/// World pose of a body frame: x_world = orientation * x_body + position_m.
-struct BodyPose {
-  glm::dvec3 position_m{0.0};
-  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
-};
+/// World pose of a body frame: x_world = orientation * x_body + position_m (sim's Pose).
+using BodyPose = sim::Pose;
 
 inline glm::dvec3 to_world(const BodyPose& pose, const glm::dvec3& x_body) {
   return pose.orientation * x_body + pose.position_m;
