@@ -12,6 +12,7 @@ add_library(graspsim_contact STATIC
   contact_model.cpp
   contact_update.cpp
   primitive_meshes.cpp
+  sim_bridge.cpp
 )
 add_library(graspsim::contact ALIAS graspsim_contact)
 target_include_directories(graspsim_contact PUBLIC ${GRASPSIM_INCLUDE_ROOT})

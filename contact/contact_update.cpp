@@ -315,7 +315,12 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
         ps.torsion_proxy_rad = ts.proxy_angle_rad;
         ps.torsion_slipping = ts.slipping;
         rec.torsion_slipping = ts.slipping;
-        rec.torsion_torque_nm = ts.torque_nm - soft.torsional_damping_nms_per_rad * twist_rate;
+        // damping only while stuck, and never beyond tau_max: friction bounds the whole torque
+        double torque = ts.torque_nm;
+        if (!ts.slipping) {
+          torque = std::clamp(torque - soft.torsional_damping_nms_per_rad * twist_rate, -tau_max, tau_max);
+        }
+        rec.torsion_torque_nm = torque;
       }
       // the reaction -F, split between the touched bodies by how hard the device pushes into
       // each one's planes (usually one body takes it all), at each contact point

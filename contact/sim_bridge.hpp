@@ -1,0 +1,39 @@
+#pragma once
+// Joins contact to sim: a contact model from sim's bodies (their meshes and friction), the
+// update fed from sim's State, and the reaction wrenches handed to sim for its next step.
+#include <span>
+#include <vector>
+
+#include "contact/contact_model.hpp"
+#include "contact/contact_state.hpp"
+#include "sim/model.hpp"
+#include "sim/state.hpp"
+
+namespace graspsim::contact {
+
+/// One contact body per sim body (same ids), with the sim body's mesh and its mu_s / mu_d as
+/// its material. finger_materials are appended after the bodies' materials and each finger's
+/// `material` indexes finger_materials. Replace settings.meshes[b] to touch a finer mesh than
+/// the one sim draws (it must be in the same body frame).
+ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vector<FingerSettings> fingers,
+                                               const std::vector<Material>& finger_materials);
+
+/// The contact update with the body poses read from sim's state (copied into a buffer sized
+/// once; no allocation).
+class SimContact {
+ public:
+  explicit SimContact(const ContactModel& model);
+  ContactStatus update(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in, double dt_s,
+                       ContactState& state);
+  /// This tick's reaction wrenches, one per body.
+  std::span<const BodyWrench> wrenches() const { return wrenches_; }
+  /// Adds them to sim's external wrenches for its coming step (dynamic bodies only).
+  void apply(const sim::Model& sim_model, sim::State& sim_state) const;
+
+ private:
+  const ContactModel& model_;
+  std::vector<BodyPose> poses_;
+  std::vector<BodyWrench> wrenches_;
+};
+
+}  // namespace graspsim::contact

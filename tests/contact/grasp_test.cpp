@@ -1,0 +1,199 @@
+// Two-finger grasps with sim: a 50 g sphere of radius 2 cm pinched in the air (mu = 0.8) is held
+// iff sum(mu F_n) >= m g, and a torque about the grasp axis is held iff it is below
+// sum(gamma f_n) (Barbagli et al. 2004). Device points are fixed: the scripted operator holds
+// still; the sphere moves under gravity, the proxies' reactions and an applied torque.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <glm/geometric.hpp>
+
+#include "contact/primitive_meshes.hpp"
+#include "contact/sim_bridge.hpp"
+#include "sim/sim.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+constexpr double kMass = 0.05, kRadius = 0.02, kMu = 0.8, kG = 9.81;
+constexpr double kFingerRadius = 0.004, kStiffness = 1000.0;
+constexpr double kPatchRadius = 0.005;
+constexpr double kTorsionStiffness = 0.05;
+
+// m g / (2 mu): the squeeze at which two fingers just hold the sphere's weight.
+double pinch_threshold_n() { return kMass * kG / (2.0 * kMu); }
+
+struct Pinch {
+  sim::Model sim_model;
+  sim::State sim_state;
+  std::unique_ptr<ContactModel> model;
+  std::unique_ptr<ContactState> state;
+  std::unique_ptr<SimContact> bridge;
+  glm::dvec3 devices[2];
+  double applied_torque_nm = 0.0;
+
+  // squeeze_n: each finger's normal force k * depth; patch_m: soft-finger patch radius a
+  Pinch(double squeeze_n, double patch_m) {
+    sim::ModelBuilder builder;
+    sim::BodySettings ball;
+    ball.shape = sim::SphereSettings{kRadius};
+    ball.mass_kg = kMass;
+    ball.material = {kMu, kMu, 0.0};
+    ball.name = "ball";
+    builder.add_body(ball);
+    sim_model = builder.build();
+    sim_state = sim::make_state(sim_model);
+
+    FingerSettings f;
+    f.radius_m = kFingerRadius;
+    f.stiffness_n_per_m = kStiffness;
+    // critically damped sag: b = sqrt(2 k m) per finger for the pair's 2k on mass m
+    f.damping_ns_per_m = std::sqrt(2.0 * kStiffness * kMass);
+    f.soft.patch_coefficient = patch_m;
+    f.soft.torsional_stiffness_nm_per_rad = kTorsionStiffness;
+    // critical torsional damping for 2 k_r on I = (2/5) m r^2
+    f.soft.torsional_damping_nms_per_rad = std::sqrt(2.0 * kTorsionStiffness * 0.4 * kMass * kRadius * kRadius);
+    ContactModelSettings settings = contact_settings_from_sim(sim_model, {f, f}, {Material{kMu, kMu}});
+    // a finer surface than sim's icosphere, with a vertex ring on the equator and vertices on
+    // the grasp axis, in the body frame
+    TriangleMesh fine = sphere_mesh(kRadius, 32, 64);
+    for (glm::dvec3& v : fine.vertices_m) v = sim_model.body(0).shape_in_body.orientation * v;
+    settings.meshes[0] = fine;
+    model = std::make_unique<ContactModel>(settings);
+    state = std::make_unique<ContactState>(*model);
+    bridge = std::make_unique<SimContact>(*model);
+
+    const double depth = squeeze_n / kStiffness;
+    const glm::dvec3 axis = sim_model.body(0).shape_in_body.orientation * glm::dvec3(1, 0, 0);
+    devices[0] = axis * (kRadius + kFingerRadius - depth);
+    devices[1] = -devices[0];
+    // the proxies start just touching, on the grasp axis
+    state->place_proxy(0, axis * (kRadius + kFingerRadius + 1.5e-10));
+    state->place_proxy(1, -axis * (kRadius + kFingerRadius + 1.5e-10));
+  }
+
+  void tick() {
+    ASSERT_EQ(bridge->update(sim_state, devices, 1e-3, *state), ContactStatus::ok);
+    bridge->apply(sim_model, sim_state);
+    sim::apply_torque(sim_model, sim_state, 0, glm::dvec3(applied_torque_nm, 0, 0));
+    sim::step(sim_model, sim_state);
+  }
+  glm::dvec3 ball_relative_to_devices() const { return sim_state.position_m[0] - (devices[0] + devices[1]) * 0.5; }
+  // the ball's rotation about the grasp axis (x), unwrapped by the caller's accumulation
+  double twist_rate() const { return sim_state.angular_velocity_rad_per_s[0].x; }
+};
+
+// Held: after 1.5 s the ball is still within 5 mm of where it started (the elastic sag is
+// m g / (2 k) = 0.25 mm); slipped: it has dropped further.
+bool pinch_holds(double factor) {
+  Pinch p(factor * pinch_threshold_n(), 0.0);
+  for (int i = 0; i < 1500; ++i) p.tick();
+  return p.ball_relative_to_devices().z > -0.005;
+}
+
+TEST(Pinch, TenPercentAboveHoldsTenSecondsWithoutCreep) {
+  Pinch p(1.1 * pinch_threshold_n(), 0.0);
+  glm::dvec3 settled(0.0);
+  double creep = 0.0;
+  for (int i = 1; i <= 10000; ++i) {
+    p.tick();
+    if (i == 500) settled = p.ball_relative_to_devices();
+    if (i > 500) creep = std::max(creep, glm::length(p.ball_relative_to_devices() - settled));
+    if (i % 1000 == 0) {
+      for (int f = 0; f < 2; ++f) {
+        const ProxyRecord& rec = p.state->proxies[f].record;
+        ASSERT_TRUE(rec.in_contact);
+        EXPECT_FALSE(rec.slipping);
+        EXPECT_EQ(rec.body, 0u);
+      }
+    }
+  }
+  std::printf("pinch 1.10: sag %.6f mm (m g / 2k = %.6f mm), creep after 0.5 s %.3e mm\n", -settled.z * 1e3,
+              kMass * kG / (2 * kStiffness) * 1e3, creep * 1e3);
+  EXPECT_LT(creep, 1e-5);
+  EXPECT_NEAR(-settled.z, kMass * kG / (2 * kStiffness), 2e-5);
+}
+
+TEST(Pinch, TenPercentBelowSlipsOut) {
+  Pinch p(0.9 * pinch_threshold_n(), 0.0);
+  bool slipped = false;
+  for (int i = 0; i < 1000; ++i) {
+    p.tick();
+    slipped = slipped || p.state->proxies[0].record.slipping;
+  }
+  EXPECT_TRUE(slipped);
+  // out of the grasp: the ball's centre fell below the fingers by more than its radius
+  std::printf("pinch 0.90: ball %.1f mm below the devices after 1 s\n", -p.ball_relative_to_devices().z * 1e3);
+  EXPECT_LT(p.ball_relative_to_devices().z, -kRadius);
+}
+
+TEST(Pinch, SweepFindsTheThresholdWithinTwoPercent) {
+  double lo = 0.8, hi = 1.2;  // slips at lo, holds at hi
+  ASSERT_FALSE(pinch_holds(lo));
+  ASSERT_TRUE(pinch_holds(hi));
+  while (hi - lo > 0.002) {
+    const double mid = 0.5 * (lo + hi);
+    (pinch_holds(mid) ? hi : lo) = mid;
+  }
+  const double found = 0.5 * (lo + hi);
+  std::printf("pinch threshold: %.4f x m g / (2 mu) = %.5f N\n", found, found * pinch_threshold_n());
+  EXPECT_NEAR(found, 1.0, 0.02);
+}
+
+// The torque about the grasp axis that two soft fingers hold: sum(gamma f_n), with
+// gamma = (2/3) mu a (uniform pressure) and f_n = k depth.
+constexpr double kTorsionSqueeze = 1.0;  // N per finger, 3.3 x the pinch threshold
+double torsion_threshold_nm(double patch_m) { return 2.0 * (2.0 / 3.0) * kMu * patch_m * kTorsionSqueeze; }
+
+// Ramps the torque to its value over 0.3 s, holds it 0.7 s more; returns the turned angle.
+double turned_angle(double torque_nm, double patch_m) {
+  Pinch p(kTorsionSqueeze, patch_m);
+  double angle = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    p.applied_torque_nm = torque_nm * std::min(1.0, i / 300.0);
+    p.tick();
+    angle += p.twist_rate() * 1e-3;
+  }
+  return angle;
+}
+
+TEST(Torsion, HeldBelowSumOfGammaFnTurnsAbove) {
+  const double t_max = torsion_threshold_nm(kPatchRadius);
+  const double held = turned_angle(0.9 * t_max, kPatchRadius);
+  const double turned = turned_angle(1.1 * t_max, kPatchRadius);
+  std::printf("torsion: 0.9 x sum(gamma f_n) turns %.4f rad (elastic %.4f), 1.1 x turns %.2f rad\n", held,
+              0.9 * t_max / (2 * kTorsionStiffness), turned);
+  EXPECT_NEAR(held, 0.9 * t_max / (2 * kTorsionStiffness), 0.01);  // the torsional springs' twist only
+  EXPECT_GT(turned, 1.0);
+}
+
+TEST(Torsion, SweepFindsTheThresholdWithinTwoPercent) {
+  const double t_max = torsion_threshold_nm(kPatchRadius);
+  const auto holds = [&](double factor) { return turned_angle(factor * t_max, kPatchRadius) < 0.5; };
+  double lo = 1.2, hi = 0.8;  // turns at lo, holds at hi
+  ASSERT_FALSE(holds(lo));
+  ASSERT_TRUE(holds(hi));
+  while (lo - hi > 0.002) {
+    const double mid = 0.5 * (lo + hi);
+    (holds(mid) ? hi : lo) = mid;
+  }
+  const double found = 0.5 * (lo + hi);
+  std::printf("torsion threshold: %.4f x sum(gamma f_n) = %.6f N m\n", found, found * t_max);
+  EXPECT_NEAR(found, 1.0, 0.02);
+}
+
+TEST(Torsion, WithoutTorsionalFrictionAnyTorqueSpinsIt) {
+  // gamma = 0 (no patch): a torque 1 % of the soft finger's limit still spins the ball
+  const double torque = 0.01 * torsion_threshold_nm(kPatchRadius);
+  const double angle = turned_angle(torque, 0.0);
+  const double inertia = 0.4 * kMass * kRadius * kRadius;
+  // free spin under the ramp: theta = T/I (t_r^2 / 6 + t_r / 2 (t - t_r) + (t - t_r)^2 / 2)
+  const double expected = torque / inertia * (0.3 * 0.3 / 6.0 + 0.15 * 0.7 + 0.7 * 0.7 / 2.0);
+  std::printf("gamma = 0: torque %.2e N m turns %.3f rad (free spin %.3f rad)\n", torque, angle, expected);
+  EXPECT_NEAR(angle, expected, 0.01 * expected);
+}
+
+}  // namespace
+}  // namespace graspsim::contact
