@@ -19,6 +19,10 @@ namespace {
 constexpr int kMaxPasses = 8;             // 3 planes, plus slides that leave a convex surface
 constexpr int kMaxPushOuts = 4;           // depenetration steps when a body moves into a proxy
 constexpr std::size_t kMaxConstraints = 8;  // nearest distinct planes kept per pass
+// Normals closer than 4.5e-8 rad (1 - cos) merge into one plane. It must stay below the sweep's
+// approach tolerance (1e-7, triangle_queries.cpp), so that sliding along a merged plane never
+// counts as approaching its partner.
+constexpr double kParallel = 1e-15;
 
 struct Constraint {
   glm::dvec3 normal{0.0};  // world, from the surface towards the proxy centre
@@ -51,7 +55,7 @@ void collect_constraints(ProximityScene& scene, const glm::dvec3& x, double reac
     const glm::dvec3 nw = glm::normalize(pose.orientation * n);
     bool merged = false;
     for (std::size_t k = 0; k < out.count && !merged; ++k) {
-      if (glm::dot(out.items[k].normal, nw) > 1.0 - 1e-12) {
+      if (glm::dot(out.items[k].normal, nw) > 1.0 - kParallel) {
         out.items[k].distance_m = std::min(out.items[k].distance_m, c.distance_m);
         merged = true;
       }
@@ -185,8 +189,10 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
       x = target;
       out.visit(x);
       // sliding along a plane can leave a convex surface (the tangent plane of an edge or a
-      // facet): if no touched triangle is within reach any more, search again from here
-      settled = !out.in_contact || still_touching(scene, cs, x, reach);
+      // facet): if no touched triangle is within reach any more, drop back onto the surface
+      // and slide again. Without passes left for both, end on this slide: the cone holds
+      // exactly and the gap is the square of a slide that shrinks with every round.
+      settled = !out.in_contact || still_touching(scene, cs, x, reach) || pass + 2 >= kMaxPasses;
       continue;
     }
     x = x + (target - x) * hit.fraction;

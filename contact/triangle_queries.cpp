@@ -9,8 +9,13 @@ namespace graspsim::contact {
 namespace {
 
 // Relative tolerance on the approach rate of an already-touching sphere: below it the motion
-// counts as tangential (rounding of a projection onto the contact plane).
-constexpr double kApproachTolerance = 1e-12;
+// counts as tangential (rounding of a projection onto the contact plane and of the frame
+// change, and planes merged within 4.5e-8 rad by the proxy). A 0.1 mm move approaches by at
+// most 1e-11 m, inside the 1e-10 m skin; the next tick restores the skin.
+constexpr double kApproachTolerance = 1e-7;
+// A sphere this close to touching counts as touching: a nearly tangential move from a hair
+// outside the radius would otherwise "hit" at t = slack / (rounding-sized approach rate).
+constexpr double kTouchSlack = 1e-12;
 
 // Smallest root in [0, 1] of alpha t^2 + 2 beta t + gamma = 0 (gamma > 0: starts outside).
 double first_root(double alpha, double beta, double gamma) {
@@ -111,11 +116,15 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
   const double r2 = radius_m * radius_m;
   const ClosestOnTriangle now = closest_point_on_triangle(start, a, b, c);
   const glm::dvec3 away = start - now.point;
-  if (glm::dot(away, away) <= r2) {
+  const double touching = radius_m + kTouchSlack;
+  if (glm::dot(away, away) <= touching * touching) {
     // already touching: the distance to a convex set is convex along a line, so the sign of
-    // its derivative at t = 0 decides whether the motion ever gets closer
-    const double rate = glm::dot(away, motion);
-    return rate < -kApproachTolerance * glm::length(away) * glm::length(motion) ? 0.0 : -1.0;
+    // its derivative at t = 0 decides whether the motion ever gets closer. The direction is
+    // the one the constraint uses (the exact face normal on the face: a 0.1 nm difference of
+    // 5 cm coordinates is only good to 1e-7)
+    glm::dvec3 n(0.0);
+    if (!contact_normal(start, now, a, b, c, n)) return glm::dot(motion, motion) > 0.0 ? 0.0 : -1.0;
+    return glm::dot(n, motion) < -kApproachTolerance * glm::length(motion) ? 0.0 : -1.0;
   }
   double best = -1.0;
   const auto consider = [&best](double t) {

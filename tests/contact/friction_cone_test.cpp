@@ -117,3 +117,40 @@ TEST(Materials, GeometricMeanUnlessOverridden) {
 
 }  // namespace
 }  // namespace graspsim::contact
+
+namespace graspsim::contact {
+namespace {
+
+// Sliding around the equator of a coarse (960-triangle) sphere: across every facet edge the
+// proxy keeps up with the device and stays inside the cone, on its rim most of the time.
+class FacetedSliding : public ::testing::TestWithParam<double> {};
+
+TEST_P(FacetedSliding, StaysInsideTheConeAndOnItsRim) {
+  const double r = GetParam(), mu = 0.3, R = 0.05;
+  const ContactModel model(test::settings_for({sphere_mesh(R, 16, 32)}, {test::finger(r, 1000.0)}, mu, mu));
+  test::Driver d(model);
+  const double orbit = R + r - 0.002;
+  const auto device = [&](int tick) {
+    const double phi = 1e-4 * tick / orbit;  // 0.1 m/s
+    return glm::dvec3(orbit * std::cos(0.013) * std::cos(phi), orbit * std::cos(0.013) * std::sin(phi),
+                      orbit * std::sin(0.013));
+  };
+  d.state.place_proxy(0, device(0) * ((R + r + 0.005) / orbit));
+  int on_rim = 0, counted = 0;
+  for (int i = 0; i < 4000; ++i) {  // 0.4 m: more than a full turn
+    d.tick(device(i));
+    const ProxyRecord& rec = d.record();
+    if (i < 20) continue;
+    ASSERT_TRUE(rec.in_contact) << "tick " << i;
+    const double ratio = glm::length(rec.tangential_force_n) / rec.normal_force_n;
+    ASSERT_LE(ratio, mu * (1 + 1e-9)) << "tick " << i << " path " << rec.path_length << " planes " << rec.constraint_count;
+    ++counted;
+    on_rim += std::abs(ratio - mu) < 1e-6 * mu ? 1 : 0;
+  }
+  EXPECT_GT(on_rim, counted * 9 / 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(PointAndFinger, FacetedSliding, ::testing::Values(0.0, 0.005));
+
+}  // namespace
+}  // namespace graspsim::contact
