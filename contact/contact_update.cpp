@@ -23,6 +23,9 @@ constexpr std::size_t kMaxConstraints = 8;  // nearest distinct planes kept per 
 // approach tolerance (1e-7, triangle_queries.cpp), so that sliding along a merged plane never
 // counts as approaching its partner.
 constexpr double kParallel = 1e-15;
+// A slide that ends at most this far off the surface it slid on needs no drop back this tick:
+// the next tick starts from there (1 um, a hundredth of the 0.01 mm a proxy may float).
+constexpr double kSlideGap = 1e-6;
 
 struct Constraint {
   glm::dvec3 normal{0.0};  // world, from the surface towards the proxy centre
@@ -192,7 +195,7 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
       // facet): if no touched triangle is within reach any more, drop back onto the surface
       // and slide again. Without passes left for both, end on this slide: the cone holds
       // exactly and the gap is the square of a slide that shrinks with every round.
-      settled = !out.in_contact || still_touching(scene, cs, x, reach) || pass + 2 >= kMaxPasses;
+      settled = !out.in_contact || still_touching(scene, cs, x, reach + kSlideGap) || pass + 2 >= kMaxPasses;
       continue;
     }
     x = x + (target - x) * hit.fraction;

@@ -19,6 +19,9 @@ struct ProximityModel::Impl {
   std::vector<RTCScene> mesh_scenes;     // one bottom-level BVH per mesh
   std::vector<glm::dvec3> bound_centre;  // per mesh, body frame
   std::vector<double> bound_radius_m;    // per mesh
+  // per mesh, per triangle: a bounding sphere, to reject most candidates before the exact test
+  std::vector<std::vector<glm::dvec3>> tri_centre;
+  std::vector<std::vector<double>> tri_radius_m;
 };
 
 struct ProximityScene::Impl {
@@ -54,6 +57,8 @@ double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const gl
 
 struct GatherContext {
   const ProximityModel* model;
+  const glm::dvec3* tri_centre;
+  const double* tri_radius_m;
   std::uint32_t body;
   glm::dvec3 a_body, b_body;
   double radius_m;
@@ -64,9 +69,19 @@ struct GatherContext {
 
 bool gather_callback(RTCPointQueryFunctionArguments* args) {
   auto& ctx = *static_cast<GatherContext*>(args->userPtr);
+  const std::uint32_t t = args->primID;
+  if (point_segment_distance(ctx.tri_centre[t], ctx.a_body, ctx.b_body) > ctx.radius_m + ctx.tri_radius_m[t]) {
+    return false;
+  }
   glm::dvec3 a, b, c;
-  ctx.model->triangle_in_body(ctx.body, args->primID, a, b, c);
-  const double d = segment_triangle_distance(ctx.a_body, ctx.b_body, a, b, c);
+  ctx.model->triangle_in_body(ctx.body, t, a, b, c);
+  // the distance from the midpoint bounds the segment's: |d_seg - d_mid| <= half its length,
+  // so the exact segment test only runs where the bound cannot decide
+  const glm::dvec3 mid = (ctx.a_body + ctx.b_body) * 0.5;
+  const double d_mid = glm::length(mid - closest_point_on_triangle(mid, a, b, c).point);
+  const double half = 0.5 * glm::length(ctx.b_body - ctx.a_body);
+  if (d_mid - half > ctx.radius_m) return false;
+  const double d = half == 0.0 ? d_mid : segment_triangle_distance(ctx.a_body, ctx.b_body, a, b, c);
   if (d > ctx.radius_m) return false;
   if (ctx.count == ctx.capacity) {
     ctx.overflow = true;
@@ -151,6 +166,18 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
     for (const glm::dvec3& p : mesh.vertices_m) radius = std::max(radius, glm::length(p - centre));
     impl_->bound_centre.push_back(centre);
     impl_->bound_radius_m.push_back(radius);
+    std::vector<glm::dvec3> tc(mesh.triangles.size());
+    std::vector<double> tr(mesh.triangles.size());
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const glm::dvec3& a = mesh.vertices_m[mesh.triangles[t][0]];
+      const glm::dvec3& b = mesh.vertices_m[mesh.triangles[t][1]];
+      const glm::dvec3& c = mesh.vertices_m[mesh.triangles[t][2]];
+      tc[t] = (a + b + c) / 3.0;
+      // widened by a relative hair so rounding never rejects a touching triangle
+      tr[t] = std::max({glm::length(a - tc[t]), glm::length(b - tc[t]), glm::length(c - tc[t])}) * (1.0 + 1e-12) + 1e-15;
+    }
+    impl_->tri_centre.push_back(std::move(tc));
+    impl_->tri_radius_m.push_back(std::move(tr));
   }
 }
 
@@ -189,7 +216,7 @@ void ProximityScene::set_poses(std::span<const BodyPose> poses) {
 
 bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m) {
   const auto& mi = model_.impl();
-  GatherContext ctx{&model_, kNoBody, {}, {}, radius_m, candidates_.data(), 0, candidates_.size(), false};
+  GatherContext ctx{&model_, nullptr, nullptr, kNoBody, {}, {}, radius_m, candidates_.data(), 0, candidates_.size(), false};
   for (std::uint32_t body = 0; body < poses_.size(); ++body) {
     const std::uint32_t mesh = model_.mesh_index_of(body);
     if (mesh == kNoMesh) continue;
@@ -199,6 +226,8 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     if (point_segment_distance(mi.bound_centre[mesh], a_body, b_body) > mi.bound_radius_m[mesh] + radius_m) continue;
     // bottom level: Embree's BVH of the mesh, in the body frame
     ctx.body = body;
+    ctx.tri_centre = mi.tri_centre[mesh].data();
+    ctx.tri_radius_m = mi.tri_radius_m[mesh].data();
     ctx.a_body = a_body;
     ctx.b_body = b_body;
     const glm::dvec3 centre = (a_body + b_body) * 0.5;
@@ -257,8 +286,9 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
       rtcIntersect1(mi.mesh_scenes[mesh], &ictx, &rh);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
       const double t_float = from + static_cast<double>(rh.ray.tfar) / len;
-      GatherContext ctx{&model_, body, org + dir * (t_float - from), org + dir * (t_float - from), margin,
-                        candidates_.data(), 0, candidates_.size(), false};
+      GatherContext ctx{&model_, mi.tri_centre[mesh].data(), mi.tri_radius_m[mesh].data(), body,
+                        org + dir * (t_float - from), org + dir * (t_float - from), margin, candidates_.data(), 0,
+                        candidates_.size(), false};
       const glm::dvec3 p = ctx.a_body;
       RTCPointQuery query{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), 0.0f,
                           static_cast<float>(2.0 * margin)};
@@ -310,8 +340,10 @@ bool ProximityScene::sphere_cast_window(const glm::dvec3& start, const glm::dvec
 CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m) {
   const glm::dvec3 motion = end - start;
   const double len = glm::length(motion);
-  // windows grow geometrically so a short move gathers little and a long one few times
-  double window = std::max(0.5e-3, radius_m);
+  // windows grow geometrically from 50 um so a short move (or a move that touches at once,
+  // the usual case for a resting or sliding proxy) gathers few triangles and a long one
+  // gathers a few times; a ball of radius r + w/2 over a surface covers about pi r w of it
+  double window = 5e-5;
   double done = 0.0;
   CastHit hit;
   while (true) {
