@@ -59,7 +59,8 @@ ContactModelSettings ContactModel::validated(ContactModelSettings s) {
 }
 
 ContactModel::ContactModel(ContactModelSettings settings)
-    : settings_(validated(std::move(settings))), proximity_(settings_.meshes, settings_.body_mesh) {
+    : settings_(validated(std::move(settings))), proximity_(std::move(settings_.meshes), settings_.body_mesh) {
+  settings_.meshes.clear();  // they live in proximity() now: one copy of a million triangles
   pair_friction_.resize(finger_count() * body_count());
   for (std::size_t f = 0; f < finger_count(); ++f) {
     for (std::size_t b = 0; b < body_count(); ++b) {

@@ -50,6 +50,7 @@ class ContactModel {
   explicit ContactModel(ContactModelSettings settings);
 
   const ProximityModel& proximity() const { return proximity_; }
+  /// The settings it was built from, except the meshes, which moved into proximity().
   const ContactModelSettings& settings() const { return settings_; }
   std::size_t body_count() const { return settings_.body_mesh.size(); }
   std::size_t finger_count() const { return settings_.fingers.size(); }

@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "contact/triangle_queries.hpp"
+#include "sim/closest_points.hpp"
 
 namespace graspsim::contact {
 
@@ -49,10 +50,7 @@ bool candidate_less(const Candidate& x, const Candidate& y) {
 }
 
 double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
-  const glm::dvec3 ab = b - a;
-  const double len2 = glm::dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return glm::length(p - (a + ab * t));
+  return glm::length(p - (a + (b - a) * sim::closest_on_segment(p, a, b)));
 }
 
 struct GatherContext {

@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "sim/closest_points.hpp"  // segment-segment (Ericson 5.1.9), shared with sim
+
 namespace graspsim::contact {
 namespace {
 
@@ -25,42 +27,6 @@ double first_root(double alpha, double beta, double gamma) {
   // stable form of (-beta - sqrt(disc)) / alpha
   const double t = gamma / (-beta + std::sqrt(disc));
   return t <= 1.0 ? t : -1.0;
-}
-
-// Closest points of segments [p1, q1] and [p2, q2] (Ericson 5.1.9); returns squared distance.
-double segment_segment_distance_sq(const glm::dvec3& p1, const glm::dvec3& q1, const glm::dvec3& p2,
-                                   const glm::dvec3& q2) {
-  const glm::dvec3 d1 = q1 - p1;
-  const glm::dvec3 d2 = q2 - p2;
-  const glm::dvec3 r = p1 - p2;
-  const double a = glm::dot(d1, d1);
-  const double e = glm::dot(d2, d2);
-  const double f = glm::dot(d2, r);
-  double s = 0.0;
-  double t = 0.0;
-  if (a <= 0.0 && e <= 0.0) return glm::dot(r, r);
-  if (a <= 0.0) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = glm::dot(d1, r);
-    if (e <= 0.0) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = glm::dot(d1, d2);
-      const double denom = a * e - b * b;
-      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  const glm::dvec3 diff = (p1 + d1 * s) - (p2 + d2 * t);
-  return glm::dot(diff, diff);
 }
 
 }  // namespace
@@ -179,7 +145,10 @@ double segment_triangle_distance(const glm::dvec3& p, const glm::dvec3& q, const
   best = std::min(best, glm::length(q - closest_point_on_triangle(q, a, b, c).point));
   const glm::dvec3 verts[3] = {a, b, c};
   for (int i = 0; i < 3; ++i) {
-    best = std::min(best, std::sqrt(segment_segment_distance_sq(p, q, verts[i], verts[(i + 1) % 3])));
+    double s = 0.0, t = 0.0;
+    glm::dvec3 c1, c2;
+    sim::closest_segment_segment(p, q, verts[i], verts[(i + 1) % 3], s, t, c1, c2);
+    best = std::min(best, glm::length(c1 - c2));
   }
   return best;
 }

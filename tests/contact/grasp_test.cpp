@@ -129,15 +129,22 @@ TEST(Pinch, TenPercentBelowSlipsOut) {
   EXPECT_LT(p.ball_relative_to_devices().z, -kRadius);
 }
 
-TEST(Pinch, SweepFindsTheThresholdWithinTwoPercent) {
-  double lo = 0.8, hi = 1.2;  // slips at lo, holds at hi
-  ASSERT_FALSE(pinch_holds(lo));
-  ASSERT_TRUE(pinch_holds(hi));
-  while (hi - lo > 0.002) {
-    const double mid = 0.5 * (lo + hi);
-    (pinch_holds(mid) ? hi : lo) = mid;
+// Bisects the factor in [0.8, 1.2] at which `holds` turns true (to 0.1 %); it must fail at 0.8
+// and hold at 1.2 (for torsion: holds(f) is whether 2.0 - f is held).
+template <class Holds>
+double sweep_threshold(Holds holds) {
+  double fails = 0.8, held = 1.2;
+  EXPECT_FALSE(holds(fails));
+  EXPECT_TRUE(holds(held));
+  while (held - fails > 0.002) {
+    const double mid = 0.5 * (fails + held);
+    (holds(mid) ? held : fails) = mid;
   }
-  const double found = 0.5 * (lo + hi);
+  return 0.5 * (fails + held);
+}
+
+TEST(Pinch, SweepFindsTheThresholdWithinTwoPercent) {
+  const double found = sweep_threshold(pinch_holds);
   std::printf("pinch threshold: %.4f x m g / (2 mu) = %.5f N\n", found, found * pinch_threshold_n());
   EXPECT_NEAR(found, 1.0, 0.02);
 }
@@ -171,15 +178,9 @@ TEST(Torsion, HeldBelowSumOfGammaFnTurnsAbove) {
 
 TEST(Torsion, SweepFindsTheThresholdWithinTwoPercent) {
   const double t_max = torsion_threshold_nm(kPatchRadius);
-  const auto holds = [&](double factor) { return turned_angle(factor * t_max, kPatchRadius) < 0.5; };
-  double lo = 1.2, hi = 0.8;  // turns at lo, holds at hi
-  ASSERT_FALSE(holds(lo));
-  ASSERT_TRUE(holds(hi));
-  while (lo - hi > 0.002) {
-    const double mid = 0.5 * (lo + hi);
-    (holds(mid) ? hi : lo) = mid;
-  }
-  const double found = 0.5 * (lo + hi);
+  // a larger torque turns it: sweep over 2 - factor so that "holds" grows with the argument
+  const auto holds = [&](double f) { return turned_angle((2.0 - f) * t_max, kPatchRadius) < 0.5; };
+  const double found = 2.0 - sweep_threshold(holds);
   std::printf("torsion threshold: %.4f x sum(gamma f_n) = %.6f N m\n", found, found * t_max);
   EXPECT_NEAR(found, 1.0, 0.02);
 }
