@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include <glm/geometric.hpp>
 
@@ -49,6 +50,7 @@ TEST_P(MovingBody, ProxyStaysOnTheSurfaceWithinTenMicrometres) {
   d.poses[0] = pose_at(0.0);
   d.state.place_proxy(0, to_world(d.poses[0], device_local(0.0) + glm::dvec3(0, 0, 0.01)));
   int in_contact = 0;
+  double worst_gap = 0.0;
   for (int i = 0; i <= 3000; ++i) {
     const double t = i * 1e-3;
     d.poses[0] = pose_at(t);
@@ -61,10 +63,13 @@ TEST_P(MovingBody, ProxyStaysOnTheSurfaceWithinTenMicrometres) {
       ASSERT_TRUE(rec.in_contact) << "tick " << i;
       ++in_contact;
       ASSERT_LE(gap, 1e-5) << "tick " << i;
+      worst_gap = std::max(worst_gap, std::abs(gap));
       EXPECT_GT(rec.normal_force_n, 0.5);  // still pressing (k * 2 mm at the top, less off it)
     }
   }
   EXPECT_EQ(in_contact, 3000 - 150);
+  std::printf("moving %s, r = %.0f mm, mu = %.1f: largest |gap| to the surface %.3e mm over %d ticks\n",
+              c.sphere ? "sphere" : "box", c.radius * 1e3, c.mu, worst_gap * 1e3, in_contact);
 }
 
 INSTANTIATE_TEST_SUITE_P(ShapesAndFriction, MovingBody,

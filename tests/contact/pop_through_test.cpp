@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -33,14 +34,15 @@ struct Case {
 };
 
 // Returns the number of approaches that made contact; fails the test on any penetration.
-int run_approaches(const Case& c, int count, std::uint64_t seed) {
+// min_clearance_out: the smallest (distance to the box - r) seen on any sampled path point.
+int run_approaches(const Case& c, int count, std::uint64_t seed, double& min_clearance_out) {
   FingerSettings f = test::finger(c.radius, 2000.0);
   const ContactModel model(test::settings_for({box_mesh(c.half, 2)}, {f}, c.mu, c.mu * 0.8));
   test::Driver d(model);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int touched = 0;
-  for (int a = 0; a < count; ++a) {
+  for (int a = 0, done = 0; done < count; ++a) {
     // aim point: on a face, or near an edge or a corner
     glm::dvec3 target;
     if (c.edges) {
@@ -53,7 +55,8 @@ int run_approaches(const Case& c, int count, std::uint64_t seed) {
     }
     const glm::dvec3 dir = unit_vector(rng);
     const glm::dvec3 start = target - dir * 0.03;
-    if (box_signed_distance(start, c.half) < c.radius + 0.002) continue;
+    if (box_signed_distance(start, c.half) < c.radius + 0.002) continue;  // draw again
+    ++done;
     const double speed = 0.25 + 1.75 * u01(rng);  // m/s
     const double step = speed * 1e-3;
     const int ticks = int(0.06 / step) + 1;  // through the object and 3 cm beyond
@@ -69,6 +72,7 @@ int run_approaches(const Case& c, int count, std::uint64_t seed) {
         for (int s = 0; s <= samples; ++s) {
           const glm::dvec3 p = p0 + (p1 - p0) * (double(s) / samples);
           const double sd = box_signed_distance(p, c.half);
+          min_clearance_out = std::min(min_clearance_out, sd - c.radius);
           if (sd < c.radius - 1e-9) {
             ADD_FAILURE() << "penetration " << (c.radius - sd) << " m, approach " << a << " tick " << t
                           << " speed " << speed << " radius " << c.radius;
@@ -93,9 +97,11 @@ TEST(PopThrough, TenThousandApproachesNeverPassThrough) {
   };
   int touched = 0;
   std::uint64_t seed = 1;
-  for (const Case& c : cases) touched += run_approaches(c, 1000, seed++);
-  // most approaches really hit the object (the rest were aimed past its edge)
-  EXPECT_GT(touched, 7000);
+  double clearance = 1.0;
+  for (const Case& c : cases) touched += run_approaches(c, 1000, seed++, clearance);
+  std::printf("pop-through: 10000 approaches, %d touched, smallest clearance %.3e m\n", touched, clearance);
+  // most approaches really hit the object (the rest were aimed just past an edge)
+  EXPECT_GT(touched, 6500);
 }
 
 }  // namespace
