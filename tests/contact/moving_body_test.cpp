@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -74,7 +75,12 @@ TEST_P(MovingBody, ProxyStaysOnTheSurfaceWithinTenMicrometres) {
 
 INSTANTIATE_TEST_SUITE_P(ShapesAndFriction, MovingBody,
                          ::testing::Values(MovingCase{true, 0.0, 0.0}, MovingCase{true, 0.005, 0.5},
-                                           MovingCase{false, 0.0, 0.5}, MovingCase{false, 0.004, 0.0}));
+                                           MovingCase{false, 0.0, 0.5}, MovingCase{false, 0.004, 0.0}),
+                         [](const ::testing::TestParamInfo<MovingCase>& info) {
+                           const MovingCase& c = info.param;
+                           return std::string(c.sphere ? "Sphere" : "Box") + "R" +
+                                  std::to_string(int(c.radius * 1e3)) + "mmMu" + std::to_string(int(c.mu * 10));
+                         });
 
 }  // namespace
 }  // namespace graspsim::contact
