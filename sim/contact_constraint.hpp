@@ -12,6 +12,10 @@ namespace graspsim::sim {
 
 struct ContactConstraintPoint {
   glm::dvec3 anchor_a_m{0.0}, anchor_b_m{0.0};  ///< contact point from each centre of mass
+  // Jacobian angular parts r x d and their images I^-1 (r x d) for d = normal, tangent 0, 1,
+  // precomputed so an iteration needs no matrix products (Jolt's AxisConstraintPart).
+  glm::dvec3 arm_a[3], arm_b[3];
+  glm::dvec3 spin_a[3], spin_b[3];
   double normal_mass_kg = 0.0;                  ///< 1 / (J M^-1 J^T) along the normal
   double tangent_mass_kg[2] = {0.0, 0.0};
   double normal_impulse_n_s = 0.0;
@@ -27,6 +31,8 @@ struct ContactConstraint {
   BodyId body_a = 0, body_b = 0;
   glm::dvec3 normal{0.0}, tangent[2] = {glm::dvec3(0.0), glm::dvec3(0.0)};
   double restitution = 0.0;
+  double inverse_mass_a = 0.0, inverse_mass_b = 0.0;  ///< 0 for static bodies
+  bool dynamic_a = false, dynamic_b = false;
   std::uint32_t point_count = 0;
   std::array<ContactConstraintPoint, 4> points{};
 };

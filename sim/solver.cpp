@@ -18,44 +18,46 @@
 namespace graspsim::sim {
 namespace {
 
-struct Bodies {
-  std::vector<glm::dvec3>& v;
-  std::vector<glm::dvec3>& w;
-  const std::vector<glm::dmat3>& inv_inertia;
-  const Model& model;
+// Velocities the solver works on: the real ones, or the split-impulse pseudo velocities.
+struct Velocities {
+  glm::dvec3* v;
+  glm::dvec3* w;
+};
 
-  double inv_mass(BodyId id) const { return model.bodies[id].inverse_mass_per_kg; }
-  glm::dvec3 point_velocity(BodyId id, const glm::dvec3& r) const { return v[id] + glm::cross(w[id], r); }
-  // impulse p at anchor r on body id
-  void apply(BodyId id, const glm::dvec3& r, const glm::dvec3& p) {
-    if (model.bodies[id].motion == MotionType::static_body) return;
-    v[id] += inv_mass(id) * p;
-    w[id] += inv_inertia[id] * glm::cross(r, p);
+Velocities real_velocities(State& s) { return {s.linear_velocity_m_per_s.data(), s.angular_velocity_rad_per_s.data()}; }
+Velocities pseudo_velocities(State& s) {
+  return {s.scratch.pseudo_linear_m_per_s.data(), s.scratch.pseudo_angular_rad_per_s.data()};
+}
+
+// The two bodies of one manifold, held in registers while its points are solved.
+struct PairVelocities {
+  glm::dvec3 va, wa, vb, wb;
+
+  PairVelocities(const Velocities& vel, const ContactConstraint& c)
+      : va(vel.v[c.body_a]), wa(vel.w[c.body_a]), vb(vel.v[c.body_b]), wb(vel.w[c.body_b]) {}
+  void store(Velocities& vel, const ContactConstraint& c) const {
+    if (c.dynamic_a) vel.v[c.body_a] = va, vel.w[c.body_a] = wa;
+    if (c.dynamic_b) vel.v[c.body_b] = vb, vel.w[c.body_b] = wb;
   }
-  void apply_pair(const ContactConstraint& c, const ContactConstraintPoint& q, const glm::dvec3& p) {
-    apply(c.body_a, q.anchor_a_m, -p);
-    apply(c.body_b, q.anchor_b_m, p);
+  // relative velocity of b against a at the point along direction d (0 normal, 1, 2 tangents)
+  // (a static body's velocities stay zero, so its terms vanish)
+  double speed(const ContactConstraintPoint& q, const glm::dvec3& dir, int d) const {
+    return glm::dot(dir, vb - va) + glm::dot(wb, q.arm_b[d]) - glm::dot(wa, q.arm_a[d]);
   }
-  glm::dvec3 relative_velocity(const ContactConstraint& c, const ContactConstraintPoint& q) const {
-    return point_velocity(c.body_b, q.anchor_b_m) - point_velocity(c.body_a, q.anchor_a_m);
+  // impulse lambda along direction d: b gets +, a gets -
+  void apply(const ContactConstraint& c, const ContactConstraintPoint& q, const glm::dvec3& dir, int d, double lambda) {
+    if (c.dynamic_a) {
+      va -= (c.inverse_mass_a * lambda) * dir;
+      wa -= lambda * q.spin_a[d];
+    }
+    if (c.dynamic_b) {
+      vb += (c.inverse_mass_b * lambda) * dir;
+      wb += lambda * q.spin_b[d];
+    }
   }
 };
 
-Bodies velocities(const Model& model, State& s) {
-  return {s.linear_velocity_m_per_s, s.angular_velocity_rad_per_s, s.scratch.inverse_inertia_world, model};
-}
-Bodies pseudo_velocities(const Model& model, State& s) {
-  return {s.scratch.pseudo_linear_m_per_s, s.scratch.pseudo_angular_rad_per_s, s.scratch.inverse_inertia_world, model};
-}
-
-double effective_mass(const Model& model, const State& s, const ContactConstraint& c, const glm::dvec3& ra,
-                      const glm::dvec3& rb, const glm::dvec3& dir) {
-  const glm::dvec3 rna = glm::cross(ra, dir), rnb = glm::cross(rb, dir);
-  const auto& inv_i = s.scratch.inverse_inertia_world;
-  const double k = model.bodies[c.body_a].inverse_mass_per_kg + model.bodies[c.body_b].inverse_mass_per_kg +
-                   glm::dot(rna, inv_i[c.body_a] * rna) + glm::dot(rnb, inv_i[c.body_b] * rnb);
-  return k > 0.0 ? 1.0 / k : 0.0;
-}
+const glm::dvec3& direction(const ContactConstraint& c, int d) { return d == 0 ? c.normal : c.tangent[d - 1]; }
 
 }  // namespace
 
@@ -63,36 +65,54 @@ void prepare_contacts(const Model& model, State& s) {
   StepScratch& w = s.scratch;
   for (std::size_t i = 0; i < model.body_count(); ++i)
     w.inverse_inertia_world[i] = rotate_diagonal(s.orientation[i], model.bodies[i].inverse_inertia_per_kg_m2);
-  const Bodies vel = velocities(model, s);
   const double slow = model.settings.static_friction_speed_m_per_s;
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     const ContactManifold& man = s.manifolds[m];
     ContactConstraint& c = w.constraints[m];
-    const Material& ma = model.bodies[man.body_a].material;
-    const Material& mb = model.bodies[man.body_b].material;
+    const Body& ba = model.bodies[man.body_a];
+    const Body& bb = model.bodies[man.body_b];
     c.body_a = man.body_a;
     c.body_b = man.body_b;
     c.normal = man.normal;
     tangent_basis(c.normal, c.tangent[0], c.tangent[1]);
-    c.restitution = std::max(ma.restitution, mb.restitution);
-    const double mu_s = std::sqrt(ma.static_friction * mb.static_friction);
-    const double mu_d = std::sqrt(ma.dynamic_friction * mb.dynamic_friction);
+    c.restitution = std::max(ba.material.restitution, bb.material.restitution);
+    c.inverse_mass_a = ba.inverse_mass_per_kg;
+    c.inverse_mass_b = bb.inverse_mass_per_kg;
+    c.dynamic_a = ba.motion == MotionType::dynamic;
+    c.dynamic_b = bb.motion == MotionType::dynamic;
+    const glm::dmat3& inv_ia = w.inverse_inertia_world[c.body_a];
+    const glm::dmat3& inv_ib = w.inverse_inertia_world[c.body_b];
+    const double mu_s = std::sqrt(ba.material.static_friction * bb.material.static_friction);
+    const double mu_d = std::sqrt(ba.material.dynamic_friction * bb.material.dynamic_friction);
     c.point_count = man.point_count;
+    const glm::dvec3 dv_lin = s.linear_velocity_m_per_s[c.body_b] - s.linear_velocity_m_per_s[c.body_a];
     for (std::uint32_t k = 0; k < man.point_count; ++k) {
       const ContactPoint& p = man.points[k];
       ContactConstraintPoint& q = c.points[k];
       q.anchor_a_m = p.position_m - s.position_m[c.body_a];
       q.anchor_b_m = p.position_m - s.position_m[c.body_b];
-      q.normal_mass_kg = effective_mass(model, s, c, q.anchor_a_m, q.anchor_b_m, c.normal);
-      for (int t = 0; t < 2; ++t) {
-        q.tangent_mass_kg[t] = effective_mass(model, s, c, q.anchor_a_m, q.anchor_b_m, c.tangent[t]);
-        q.tangent_impulse_n_s[t] = glm::dot(p.tangent_impulse_n_s, c.tangent[t]);
+      double mass[3];
+      for (int d = 0; d < 3; ++d) {
+        const glm::dvec3& dir = direction(c, d);
+        q.arm_a[d] = glm::cross(q.anchor_a_m, dir);
+        q.arm_b[d] = glm::cross(q.anchor_b_m, dir);
+        q.spin_a[d] = inv_ia * q.arm_a[d];
+        q.spin_b[d] = inv_ib * q.arm_b[d];
+        const double kd = c.inverse_mass_a + c.inverse_mass_b + glm::dot(q.arm_a[d], q.spin_a[d]) +
+                          glm::dot(q.arm_b[d], q.spin_b[d]);
+        mass[d] = kd > 0.0 ? 1.0 / kd : 0.0;
       }
+      q.normal_mass_kg = mass[0];
+      q.tangent_mass_kg[0] = mass[1];
+      q.tangent_mass_kg[1] = mass[2];
+      for (int t = 0; t < 2; ++t) q.tangent_impulse_n_s[t] = glm::dot(p.tangent_impulse_n_s, c.tangent[t]);
       q.normal_impulse_n_s = p.normal_impulse_n_s;
       q.position_impulse_n_s = 0.0;
       q.max_normal_impulse_n_s = 0.0;
       q.separation_m = p.separation_m;
-      const glm::dvec3 dv = vel.relative_velocity(c, q);
+      // velocities before this step's gravity and wrench (Box2D v3 order)
+      const glm::dvec3 dv = dv_lin + glm::cross(s.angular_velocity_rad_per_s[c.body_b], q.anchor_b_m) -
+                            glm::cross(s.angular_velocity_rad_per_s[c.body_a], q.anchor_a_m);
       q.relative_velocity_m_per_s = glm::dot(dv, c.normal);
       const double slip = glm::length(dv - q.relative_velocity_m_per_s * c.normal);
       q.friction = slip < slow ? mu_s : mu_d;
@@ -100,71 +120,75 @@ void prepare_contacts(const Model& model, State& s) {
   }
 }
 
-void warm_start(const Model& model, State& s) {
-  Bodies vel = velocities(model, s);
+void warm_start(const Model& /*model*/, State& s) {
+  Velocities vel = real_velocities(s);
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     const ContactConstraint& c = s.scratch.constraints[m];
+    PairVelocities pv(vel, c);
     for (std::uint32_t k = 0; k < c.point_count; ++k) {
       const ContactConstraintPoint& q = c.points[k];
-      vel.apply_pair(c, q, q.normal_impulse_n_s * c.normal + q.tangent_impulse_n_s[0] * c.tangent[0] +
-                               q.tangent_impulse_n_s[1] * c.tangent[1]);
+      pv.apply(c, q, c.normal, 0, q.normal_impulse_n_s);
+      pv.apply(c, q, c.tangent[0], 1, q.tangent_impulse_n_s[0]);
+      pv.apply(c, q, c.tangent[1], 2, q.tangent_impulse_n_s[1]);
     }
+    pv.store(vel, c);
   }
 }
 
 void solve_velocities(const Model& model, State& s) {
-  Bodies vel = velocities(model, s);
+  Velocities vel = real_velocities(s);
   const double inv_dt = 1.0 / model.settings.dt_s;
   for (int it = 0; it < model.settings.velocity_iterations; ++it) {
     for (std::size_t m = 0; m < s.manifold_count; ++m) {
       ContactConstraint& c = s.scratch.constraints[m];
+      PairVelocities pv(vel, c);
       // friction first, so non-penetration, solved last, is the most accurate
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
         ContactConstraintPoint& q = c.points[k];
-        const glm::dvec3 dv = vel.relative_velocity(c, q);
-        double t0 = q.tangent_impulse_n_s[0] - q.tangent_mass_kg[0] * glm::dot(dv, c.tangent[0]);
-        double t1 = q.tangent_impulse_n_s[1] - q.tangent_mass_kg[1] * glm::dot(dv, c.tangent[1]);
+        double t0 = q.tangent_impulse_n_s[0] - q.tangent_mass_kg[0] * pv.speed(q, c.tangent[0], 1);
+        double t1 = q.tangent_impulse_n_s[1] - q.tangent_mass_kg[1] * pv.speed(q, c.tangent[1], 2);
         const double limit = q.friction * q.normal_impulse_n_s;
-        const double len = std::sqrt(t0 * t0 + t1 * t1);
-        if (len > limit) {
-          const double scale = len > 0.0 ? limit / len : 0.0;
+        const double len2 = t0 * t0 + t1 * t1;
+        if (len2 > limit * limit) {
+          const double scale = limit / std::sqrt(len2);
           t0 *= scale, t1 *= scale;
         }
-        const double d0 = t0 - q.tangent_impulse_n_s[0], d1 = t1 - q.tangent_impulse_n_s[1];
+        pv.apply(c, q, c.tangent[0], 1, t0 - q.tangent_impulse_n_s[0]);
+        pv.apply(c, q, c.tangent[1], 2, t1 - q.tangent_impulse_n_s[1]);
         q.tangent_impulse_n_s[0] = t0, q.tangent_impulse_n_s[1] = t1;
-        vel.apply_pair(c, q, d0 * c.tangent[0] + d1 * c.tangent[1]);
       }
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
         ContactConstraintPoint& q = c.points[k];
-        const double vn = glm::dot(vel.relative_velocity(c, q), c.normal);
+        const double vn = pv.speed(q, c.normal, 0);
         // speculative: a gap may close this step but not overshoot (Catto 2013)
         const double target = q.separation_m > 0.0 ? -q.separation_m * inv_dt : 0.0;
         const double total = std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
-        const double delta = total - q.normal_impulse_n_s;
+        pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
         q.normal_impulse_n_s = total;
         q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, total);
-        vel.apply_pair(c, q, delta * c.normal);
       }
+      pv.store(vel, c);
     }
   }
 }
 
 void apply_restitution(const Model& model, State& s) {
-  Bodies vel = velocities(model, s);
+  Velocities vel = real_velocities(s);
   const double threshold = model.settings.restitution_threshold_m_per_s;
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     ContactConstraint& c = s.scratch.constraints[m];
     if (c.restitution == 0.0) continue;
+    PairVelocities pv(vel, c);
     for (std::uint32_t k = 0; k < c.point_count; ++k) {
       ContactConstraintPoint& q = c.points[k];
       if (q.relative_velocity_m_per_s > -threshold || q.max_normal_impulse_n_s == 0.0) continue;
-      const double vn = glm::dot(vel.relative_velocity(c, q), c.normal);
+      const double vn = pv.speed(q, c.normal, 0);
       const double total =
           std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn + c.restitution * q.relative_velocity_m_per_s), 0.0);
-      const double delta = total - q.normal_impulse_n_s;
+      pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
       q.normal_impulse_n_s = total;
-      vel.apply_pair(c, q, delta * c.normal);
     }
+    pv.store(vel, c);
   }
 }
 
@@ -172,22 +196,25 @@ void solve_positions(const Model& model, State& s) {
   StepScratch& w = s.scratch;
   std::fill(w.pseudo_linear_m_per_s.begin(), w.pseudo_linear_m_per_s.end(), glm::dvec3(0.0));
   std::fill(w.pseudo_angular_rad_per_s.begin(), w.pseudo_angular_rad_per_s.end(), glm::dvec3(0.0));
-  Bodies pseudo = pseudo_velocities(model, s);
+  Velocities pseudo = pseudo_velocities(s);
   const double rate = model.settings.position_correction_rate / model.settings.dt_s;
   const double slop = model.settings.penetration_slop_m;
   for (int it = 0; it < model.settings.position_iterations; ++it) {
     for (std::size_t m = 0; m < s.manifold_count; ++m) {
       ContactConstraint& c = w.constraints[m];
+      PairVelocities pv(pseudo, c);
+      bool changed = false;
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
         ContactConstraintPoint& q = c.points[k];
         const double target = rate * std::max(-q.separation_m - slop, 0.0);
         if (target == 0.0 && q.position_impulse_n_s == 0.0) continue;
-        const double vn = glm::dot(pseudo.relative_velocity(c, q), c.normal);
+        const double vn = pv.speed(q, c.normal, 0);
         const double total = std::max(q.position_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
-        const double delta = total - q.position_impulse_n_s;
+        pv.apply(c, q, c.normal, 0, total - q.position_impulse_n_s);
         q.position_impulse_n_s = total;
-        pseudo.apply_pair(c, q, delta * c.normal);
+        changed = true;
       }
+      if (changed) pv.store(pseudo, c);
     }
   }
 }

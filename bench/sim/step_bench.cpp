@@ -1,0 +1,71 @@
+// Step time of the sim scenes (tests/sim/sim_scenes.hpp, shared with the tests). Each
+// iteration is one step, timed alone; the counters give the median, p99 and p99.9 of the
+// per-step times in microseconds, since the tick budget cares about tails.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "tests/sim/sim_scenes.hpp"
+
+namespace graspsim::sim {
+namespace {
+
+void report_tails(benchmark::State& bench, std::vector<double>& us, const State& state) {
+  if (us.empty()) return;
+  std::sort(us.begin(), us.end());
+  auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]; };
+  bench.counters["median_us"] = at(0.5);
+  bench.counters["p99_us"] = at(0.99);
+  bench.counters["p999_us"] = at(0.999);
+  bench.counters["max_us"] = us.back();
+  bench.counters["manifolds"] = static_cast<double>(state.manifold_count);
+}
+
+void run_steps(benchmark::State& bench, const Model& model, State& state) {
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  for (auto _ : bench) {
+    const auto t0 = std::chrono::steady_clock::now();
+    step(model, state);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  report_tails(bench, us, state);
+}
+
+void BM_RestingBoxes(benchmark::State& bench) {
+  const Model model = scenes::resting_boxes(static_cast<int>(bench.range(0)));
+  State state = make_state(model);
+  scenes::run(model, state, 100);  // warm: contacts found, impulses settled
+  run_steps(bench, model, state);
+}
+BENCHMARK(BM_RestingBoxes)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+// A pile of 100 mixed shapes falling onto the ground: each benchmark run restarts the fall and
+// times steps 0..3000 (the drop, the impacts, the settling heap), so the numbers cover it all.
+void BM_FallingPile(benchmark::State& bench) {
+  const Model model = scenes::falling_pile(100);
+  State state = make_state(model);
+  const State start = state;
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  int steps = 0;
+  for (auto _ : bench) {
+    if (steps++ % 3000 == 0) {
+      bench.PauseTiming();
+      state = start;
+      bench.ResumeTiming();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    step(model, state);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  report_tails(bench, us, state);
+}
+BENCHMARK(BM_FallingPile)->Iterations(6000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace graspsim::sim
