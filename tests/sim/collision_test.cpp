@@ -1,6 +1,7 @@
 // Collisions: momentum conserved; restitution 1 keeps the energy, restitution 0 gives no bounce.
 #include <gtest/gtest.h>
 
+#include "tests/sim/measured.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 namespace graspsim::sim {
@@ -57,6 +58,7 @@ TEST(Collision, MomentumIsConservedForEveryPairKind) {
         touched = touched || glm::length(state.contact_force_n[1]) > 0.0;
       }
       EXPECT_TRUE(touched);
+      print_measured("collision momentum error kg m/s", glm::length(momentum(model, state) - p0));
       EXPECT_LT(glm::length(momentum(model, state) - p0), 1e-9);
     }
 }
@@ -70,6 +72,7 @@ TEST(Collision, RestitutionOneKeepsTheKineticEnergy) {
     const double e0 = kinetic_energy(model, state);
     const double closing = 1.5;
     scenes::run(model, state, 400);
+    print_measured("restitution 1 energy after / before - 1", kinetic_energy(model, state) / e0 - 1.0);
     EXPECT_NEAR(kinetic_energy(model, state), e0, 0.01 * e0);
     // head on: the separating speed equals the closing speed
     EXPECT_NEAR(state.linear_velocity_m_per_s[1].x - state.linear_velocity_m_per_s[0].x, closing, 0.01 * closing);
@@ -95,6 +98,7 @@ TEST(Collision, BallDroppedWithRestitutionOneReturnsToItsHeight) {
     if (bounced) apex = std::max(apex, state.position_m[id].z - 0.05);
   }
   ASSERT_TRUE(bounced);
+  print_measured("restitution 1 bounce apex / drop height - 1", apex / drop - 1.0);
   EXPECT_NEAR(apex, drop, 0.01 * drop);  // potential energy at the apex: within 1 %
 }
 
@@ -119,6 +123,8 @@ TEST(Collision, RestitutionZeroGivesNoBounce) {
       fastest_up = std::max(fastest_up, state.linear_velocity_m_per_s[id].z);
     }
   }
+  print_measured("restitution 0 highest rebound m", highest);
+  print_measured("restitution 0 fastest upward speed m/s", fastest_up);
   EXPECT_LT(highest, 1e-3);
   EXPECT_LT(fastest_up, 0.05);
 }

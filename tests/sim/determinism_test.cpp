@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/alloc_counter.hpp"
+#include "tests/sim/measured.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 namespace graspsim::sim {
@@ -26,6 +27,8 @@ TEST(Determinism, SameSceneSameHashAndSaveRestoreAtHalfway) {
   save_state(a, bytes);
   run_with_push(model, a, 5000, 10000);
   run_with_push(model, b, 0, 10000);
+  print_measured("hash at 10000 (run a)", static_cast<double>(hash_state(a) >> 11));
+  print_measured("hash at 10000 (run b)", static_cast<double>(hash_state(b) >> 11));
   EXPECT_EQ(hash_state(a), hash_state(b));
   EXPECT_GT(a.manifold_count, 0u);
 
@@ -61,7 +64,9 @@ TEST(Determinism, StepAllocatesNothingAfterWarmUp) {
   run_with_push(model, state, 0, 20);
   test::AllocationScope scope;
   run_with_push(model, state, 20, 1500);
-  EXPECT_EQ(scope.count(), 0u);
+  const std::size_t allocations = scope.count();
+  print_measured("allocations in 1480 steps after warm-up", static_cast<double>(allocations));
+  EXPECT_EQ(allocations, 0u);
   EXPECT_GT(state.manifold_count, 10u);
   // and neither does copying into an existing state (save/restore in the tick)
   State saved = state;

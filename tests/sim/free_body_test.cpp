@@ -1,6 +1,7 @@
 // Free fall against semi-implicit Euler's exact discrete solution; F = m a; I^-1 tau.
 #include <gtest/gtest.h>
 
+#include "tests/sim/measured.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 namespace graspsim::sim {
@@ -20,6 +21,7 @@ TEST(FreeBody, FreeFallMatchesDiscreteSemiImplicitEuler) {
   scenes::run(model, state, n);
   // v_k = v0 + k g dt; x_n = x0 + dt sum_{k=1..n} v_k = x0 + n dt v0 + g dt^2 n (n + 1) / 2
   const double z = 2.0 + n * dt * 1.5 + g * dt * dt * n * (n + 1) / 2.0;
+  print_measured("free fall |z - z_discrete| m", std::abs(state.position_m[id].z - z));
   EXPECT_NEAR(state.position_m[id].z, z, 1e-12);
   EXPECT_NEAR(state.position_m[id].x, 0.3 * n * dt, 1e-12);
   EXPECT_NEAR(state.linear_velocity_m_per_s[id].z, 1.5 + n * g * dt, 1e-12);
@@ -43,6 +45,7 @@ TEST(FreeBody, ForceGivesAccelerationFOverM) {
     step(model, state);
   }
   const glm::dvec3 a = state.linear_velocity_m_per_s[id] / (100 * model.settings.dt_s);
+  print_measured("F = m a: |a - F/m| m/s^2", glm::length(a - force / 2.5));
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], force[k] / 2.5, 1e-12);
   EXPECT_NEAR(glm::length(state.angular_velocity_rad_per_s[id]), 0.0, 1e-15);  // through the centre
 }
@@ -69,6 +72,7 @@ TEST(FreeBody, TorqueGivesAngularAccelerationInverseInertiaTau) {
   const glm::dquat q = s.pose.orientation;
   const glm::dvec3 alpha = q * ((glm::conjugate(q) * tau) / inertia);
   const glm::dvec3 w = state.angular_velocity_rad_per_s[id] / model.settings.dt_s;
+  print_measured("torque: |alpha - I^-1 tau| / |alpha|", glm::length(w - alpha) / glm::length(alpha));
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(w[k], alpha[k], 1e-9 * glm::length(alpha));
   // a force off the centre gives the same torque r x F
   State other = make_state(model);

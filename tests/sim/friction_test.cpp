@@ -2,6 +2,7 @@
 // without slipping with a = (5/7) g sin.
 #include <gtest/gtest.h>
 
+#include "tests/sim/measured.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 namespace graspsim::sim {
@@ -45,6 +46,7 @@ TEST(Incline, BoxSticksWhenTanAngleIsBelowMu) {
   scenes::run(in.model, state, 200);
   const glm::dvec3 settled = state.position_m[in.body];
   scenes::run(in.model, state, 3000);
+  print_measured("incline stick drift over 3 s m", glm::length(state.position_m[in.body] - settled));
   EXPECT_LT(glm::length(state.position_m[in.body] - settled), 1e-5);
   EXPECT_LT(std::abs(downhill_speed(in, state)), 1e-6);
 }
@@ -60,6 +62,7 @@ TEST(Incline, BoxSlidesWithCoulombAccelerationWhenTanAngleIsAboveMu) {
     scenes::run(in.model, state, 1000);
     const double a = (downhill_speed(in, state) - v0) / 1.0;
     const double expected = g * (std::sin(angle) - mu * std::cos(angle));
+    print_measured("incline slide mu=" + std::to_string(mu) + " a / g(sin - mu cos) - 1", a / expected - 1.0);
     EXPECT_GT(a, 0.0);
     EXPECT_NEAR(a, expected, 0.01 * expected);
   }
@@ -91,6 +94,7 @@ TEST(Incline, DynamicFrictionIsUsedOnceSliding) {
   scenes::run(model, state, 500);
   const double a = (glm::dot(state.linear_velocity_m_per_s[id], downhill) - v0) / 0.5;
   const double expected = g * (std::sin(angle) - 0.25 * std::cos(angle));
+  print_measured("incline mu_d slide a / g(sin - mu_d cos) - 1", a / expected - 1.0);
   EXPECT_NEAR(a, expected, 0.01 * expected);
 }
 
@@ -104,6 +108,7 @@ TEST(Incline, SphereRollsWithoutSlipping) {
   const double v1 = downhill_speed(in, state);
   const double a = (v1 - v0) / 1.0;
   const double expected = 5.0 / 7.0 * g * std::sin(angle);
+  print_measured("rolling sphere a / (5/7 g sin) - 1", a / expected - 1.0);
   EXPECT_NEAR(a, expected, 0.02 * expected);
   // rolling: the contact point is at rest, v = w x r
   const glm::dvec3 n = glm::dvec3(0.0, -std::sin(angle), std::cos(angle));

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "tests/sim/measured.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 namespace graspsim::sim {
@@ -62,6 +63,10 @@ TEST(Resting, FourShapesStayPutWithNormalForceMg) {
   for (BodyId id = 1; id <= 4; ++id) {
     SCOPED_TRACE(model.bodies[id].name);
     const double mg = model.bodies[id].mass_kg * 9.81;
+    const std::string name = "resting " + model.bodies[id].name;
+    print_measured(name + " drift m", glm::length(state.position_m[id] - start.position_m[id]));
+    print_measured(name + " rotation rad", rotation_angle(state.orientation[id], start.orientation[id]));
+    print_measured(name + " normal force / mg - 1", state.contact_force_n[id].z / mg - 1.0);
     EXPECT_LT(glm::length(state.position_m[id] - start.position_m[id]), 1e-5);
     EXPECT_LT(rotation_angle(state.orientation[id], start.orientation[id]), 1e-4);
     EXPECT_NEAR(state.contact_force_n[id].z, mg, 1e-3 * mg);
@@ -92,11 +97,36 @@ TEST(Resting, StackOfFiveBoxesStaysUp) {
   double mass_above = 0.0;
   for (BodyId id = 5; id >= 1; --id) {
     SCOPED_TRACE("box " + std::to_string(id));
+    print_measured("stack box " + std::to_string(id) + " drift m", glm::length(state.position_m[id] - start.position_m[id]));
     EXPECT_LT(glm::length(state.position_m[id] - start.position_m[id]), 1e-3);
     mass_above += model.bodies[id].mass_kg;
   }
   // the ground carries the whole stack
   EXPECT_NEAR(-state.contact_force_n[0].z, mass_above * 9.81, 1e-3 * mass_above * 9.81);
+}
+
+TEST(Resting, FallingPileSettlesWithoutTunnelling) {
+  const Model model = scenes::falling_pile(40);
+  State state = make_state(model);
+  double lowest = INFINITY;
+  for (int i = 0; i < 4000; ++i) {
+    const StepReport report = step(model, state);
+    ASSERT_EQ(report.dropped_pairs, 0u);
+    ASSERT_EQ(report.non_finite_bodies_reset, 0u);
+    if (i % 50 == 0)
+      for (BodyId id = 1; id < model.body_count(); ++id)
+        for (const glm::dvec3& v : model.bodies[id].mesh.vertices_m)
+          lowest = std::min(lowest, (state.position_m[id] + state.orientation[id] * v).z);
+  }
+  print_measured("pile lowest vertex below ground m", -lowest);
+  EXPECT_GT(lowest, -5e-3);  // speculative contacts stop falling bodies on the surface
+  // boxes and hulls come to rest (round shapes may roll: there is no rolling resistance)
+  double fastest = 0.0;
+  for (BodyId id = 1; id < model.body_count(); ++id)
+    if (model.bodies[id].kind == ShapeKind::box || model.bodies[id].kind == ShapeKind::convex_hull)
+      fastest = std::max(fastest, glm::length(state.linear_velocity_m_per_s[id]));
+  print_measured("pile fastest box or hull after 4 s m/s", fastest);
+  EXPECT_LT(fastest, 1e-2);
 }
 
 }  // namespace
