@@ -129,5 +129,49 @@ TEST(Collision, RestitutionZeroGivesNoBounce) {
   EXPECT_LT(fastest_up, 0.05);
 }
 
+TEST(Collision, PositionCorrectionAddsNoEnergy) {
+  // a box started 5 mm deep in the ground is pushed out by pseudo velocities only: it ends on
+  // the surface (within the slop) without ever gaining upward speed
+  WorldSettings world;
+  ModelBuilder builder(world);
+  builder.add_body(scenes::ground());
+  BodySettings box;
+  box.shape = BoxSettings{glm::dvec3(0.05)};
+  box.pose.position_m = glm::dvec3(0.0, 0.0, 0.045);
+  const BodyId id = builder.add_body(box);
+  const Model model = builder.build();
+  State state = make_state(model);
+  double fastest_up = 0.0, highest = -INFINITY;
+  for (int i = 0; i < 1000; ++i) {
+    step(model, state);
+    fastest_up = std::max(fastest_up, state.linear_velocity_m_per_s[id].z);
+    highest = std::max(highest, state.position_m[id].z);
+  }
+  print_measured("split impulse: fastest upward speed while pushed out m/s", fastest_up);
+  // Baumgarte feedback on the velocity would launch it at rate * depth / dt, about 1 m/s;
+  // what is left is the solver's residual
+  EXPECT_LT(fastest_up, 1e-5);
+  EXPECT_LT(highest, 0.05 + 1e-9);  // never thrown above the surface
+  EXPECT_NEAR(state.position_m[id].z, 0.05 - world.penetration_slop_m, 1e-5);
+}
+
+TEST(Collision, FullContactCacheDropsPairsAndSaysSo) {
+  WorldSettings world;
+  world.max_contact_pairs = 3;
+  ModelBuilder builder(world);
+  builder.add_body(scenes::ground());
+  for (int i = 0; i < 6; ++i) {
+    BodySettings b;
+    b.shape = SphereSettings{0.05};
+    b.pose.position_m = glm::dvec3(0.2 * i, 0.0, 0.05);
+    builder.add_body(b);
+  }
+  const Model model = builder.build();
+  State state = make_state(model);
+  const StepReport report = step(model, state);
+  EXPECT_EQ(report.manifold_count, 3u);
+  EXPECT_EQ(report.dropped_pairs, 3u);
+}
+
 }  // namespace
 }  // namespace graspsim::sim
