@@ -31,6 +31,11 @@ struct ContactConstraint {
   BodyId body_a = 0, body_b = 0;
   glm::dvec3 normal{0.0}, tangent[2] = {glm::dvec3(0.0), glm::dvec3(0.0)};
   double restitution = 0.0;
+  double rolling_friction_m = 0.0, torsional_friction_m = 0.0;
+  // angular rows about the normal (torsion) and the two tangents (rolling)
+  glm::dvec3 angular_spin_a[3], angular_spin_b[3];  ///< I^-1 axis for each body
+  double angular_mass_kg_m2[3] = {0.0, 0.0, 0.0};
+  double angular_impulse_n_m_s[3] = {0.0, 0.0, 0.0};
   double inverse_mass_a = 0.0, inverse_mass_b = 0.0;  ///< 0 for static bodies
   bool dynamic_a = false, dynamic_b = false;
   std::uint32_t point_count = 0;

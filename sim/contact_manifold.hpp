@@ -27,6 +27,8 @@ struct ContactManifold {
   glm::dvec3 normal{0.0, 0.0, 1.0};
   std::uint32_t point_count = 0;
   std::array<ContactPoint, 4> points{};
+  /// Rolling and torsional resistance: angular impulse a applied to b (world, N m s).
+  glm::dvec3 angular_impulse_n_m_s{0.0};
 
   /// Sort and match key: (a, b) packed.
   std::uint64_t key() const { return (std::uint64_t{body_a} << 32) | body_b; }

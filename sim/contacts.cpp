@@ -24,10 +24,12 @@ void update_contacts(const Model& model, State& s) {
     m.body_b = b;
     collide_bodies(model.bodies[a], s.pose(a), model.bodies[b], s.pose(b), margin, buffers, m);
     if (m.point_count == 0) continue;
+    m.angular_impulse_n_m_s = glm::dvec3(0.0);
     // the old manifolds are sorted by key too: walk them alongside
     while (old < s.manifold_count && s.manifolds[old].key() < m.key()) ++old;
     if (old < s.manifold_count && s.manifolds[old].key() == m.key()) {
       const ContactManifold& prev = s.manifolds[old];
+      m.angular_impulse_n_m_s = prev.angular_impulse_n_m_s;
       for (std::uint32_t i = 0; i < m.point_count; ++i)
         for (std::uint32_t j = 0; j < prev.point_count; ++j)
           if (prev.points[j].id == m.points[i].id) {

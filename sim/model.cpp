@@ -45,6 +45,10 @@ void check_material(const std::string& where, const Material& m) {
   if (!(std::isfinite(m.dynamic_friction) && m.dynamic_friction >= 0.0))
     fail(where, "material.dynamic_friction must be finite and >= 0");
   if (!(m.restitution >= 0.0 && m.restitution <= 1.0)) fail(where, "material.restitution must be in [0, 1]");
+  if (!(std::isfinite(m.rolling_friction_m) && m.rolling_friction_m >= 0.0))
+    fail(where, "material.rolling_friction_m must be finite and >= 0 (a length in m)");
+  if (!(std::isfinite(m.torsional_friction_m) && m.torsional_friction_m >= 0.0))
+    fail(where, "material.torsional_friction_m must be finite and >= 0 (a length in m)");
 }
 
 // Shape geometry in the shape frame, with its unit-density mass properties.

@@ -8,7 +8,10 @@
 // clamped to the disk of radius mu * normal impulse, so the friction force opposes the sliding
 // direction whatever it is. mu is mu_s while the point slides slower than
 // WorldSettings::static_friction_speed_m_per_s at the start of the step, mu_d otherwise.
-// Per pair: mu = sqrt(mu_a mu_b) (each of mu_s, mu_d), restitution = max(e_a, e_b).
+// Rolling and torsional resistance (optional) are angular rows per manifold about the
+// tangents and the normal, each clamped to coefficient * the manifold's normal impulse.
+// Per pair: mu = sqrt(mu_a mu_b) (each of mu_s, mu_d, rolling, torsional), restitution =
+// max(e_a, e_b).
 #include <algorithm>
 #include <cmath>
 
@@ -44,6 +47,12 @@ struct PairVelocities {
   double speed(const ContactConstraintPoint& q, const glm::dvec3& dir, int d) const {
     return glm::dot(dir, vb - va) + glm::dot(wb, q.arm_b[d]) - glm::dot(wa, q.arm_a[d]);
   }
+  double spin_speed(const glm::dvec3& axis) const { return glm::dot(axis, wb - wa); }
+  // angular impulse lambda about axis (I^-1 axis precomputed): b gets +, a gets -
+  void apply_angular(const ContactConstraint& c, int d, double lambda) {
+    if (c.dynamic_a) wa -= lambda * c.angular_spin_a[d];
+    if (c.dynamic_b) wb += lambda * c.angular_spin_b[d];
+  }
   // impulse lambda along direction d: b gets +, a gets -
   void apply(const ContactConstraint& c, const ContactConstraintPoint& q, const glm::dvec3& dir, int d, double lambda) {
     if (c.dynamic_a) {
@@ -58,6 +67,27 @@ struct PairVelocities {
 };
 
 const glm::dvec3& direction(const ContactConstraint& c, int d) { return d == 0 ? c.normal : c.tangent[d - 1]; }
+
+// Torsion about the normal (row 0) and rolling about the tangents (rows 1, 2, clamped as a
+// disk like the friction cone), limited by coefficient * the manifold's normal impulse.
+void solve_resistance(ContactConstraint& c, PairVelocities& pv) {
+  double normal = 0.0;
+  for (std::uint32_t k = 0; k < c.point_count; ++k) normal += c.points[k].normal_impulse_n_s;
+  double lambda[3];
+  for (int d = 0; d < 3; ++d) lambda[d] = c.angular_impulse_n_m_s[d] - c.angular_mass_kg_m2[d] * pv.spin_speed(direction(c, d));
+  const double torsion_limit = c.torsional_friction_m * normal;
+  lambda[0] = std::clamp(lambda[0], -torsion_limit, torsion_limit);
+  const double rolling_limit = c.rolling_friction_m * normal;
+  const double len2 = lambda[1] * lambda[1] + lambda[2] * lambda[2];
+  if (len2 > rolling_limit * rolling_limit) {
+    const double scale = rolling_limit / std::sqrt(len2);
+    lambda[1] *= scale, lambda[2] *= scale;
+  }
+  for (int d = 0; d < 3; ++d) {
+    pv.apply_angular(c, d, lambda[d] - c.angular_impulse_n_m_s[d]);
+    c.angular_impulse_n_m_s[d] = lambda[d];
+  }
+}
 
 }  // namespace
 
@@ -84,6 +114,16 @@ void prepare_contacts(const Model& model, State& s) {
     const glm::dmat3& inv_ib = w.inverse_inertia_world[c.body_b];
     const double mu_s = std::sqrt(ba.material.static_friction * bb.material.static_friction);
     const double mu_d = std::sqrt(ba.material.dynamic_friction * bb.material.dynamic_friction);
+    c.rolling_friction_m = std::sqrt(ba.material.rolling_friction_m * bb.material.rolling_friction_m);
+    c.torsional_friction_m = std::sqrt(ba.material.torsional_friction_m * bb.material.torsional_friction_m);
+    for (int d = 0; d < 3; ++d) {
+      const glm::dvec3& axis = direction(c, d);
+      c.angular_spin_a[d] = inv_ia * axis;
+      c.angular_spin_b[d] = inv_ib * axis;
+      const double kd = glm::dot(axis, c.angular_spin_a[d]) + glm::dot(axis, c.angular_spin_b[d]);
+      c.angular_mass_kg_m2[d] = kd > 0.0 ? 1.0 / kd : 0.0;
+      c.angular_impulse_n_m_s[d] = glm::dot(man.angular_impulse_n_m_s, axis);
+    }
     c.point_count = man.point_count;
     const glm::dvec3 dv_lin = s.linear_velocity_m_per_s[c.body_b] - s.linear_velocity_m_per_s[c.body_a];
     for (std::uint32_t k = 0; k < man.point_count; ++k) {
@@ -131,6 +171,8 @@ void warm_start(const Model& /*model*/, State& s) {
       pv.apply(c, q, c.tangent[0], 1, q.tangent_impulse_n_s[0]);
       pv.apply(c, q, c.tangent[1], 2, q.tangent_impulse_n_s[1]);
     }
+    if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0)
+      for (int d = 0; d < 3; ++d) pv.apply_angular(c, d, c.angular_impulse_n_m_s[d]);
     pv.store(vel, c);
   }
 }
@@ -142,6 +184,7 @@ void solve_velocities(const Model& model, State& s) {
     for (std::size_t m = 0; m < s.manifold_count; ++m) {
       ContactConstraint& c = s.scratch.constraints[m];
       PairVelocities pv(vel, c);
+      if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) solve_resistance(c, pv);
       // friction first, so non-penetration, solved last, is the most accurate
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
         ContactConstraintPoint& q = c.points[k];
@@ -226,6 +269,10 @@ void store_impulses(const Model& model, State& s) {
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     const ContactConstraint& c = s.scratch.constraints[m];
     ContactManifold& man = s.manifolds[m];
+    man.angular_impulse_n_m_s = c.angular_impulse_n_m_s[0] * c.normal + c.angular_impulse_n_m_s[1] * c.tangent[0] +
+                                c.angular_impulse_n_m_s[2] * c.tangent[1];
+    s.contact_torque_n_m[c.body_b] += inv_dt * man.angular_impulse_n_m_s;
+    s.contact_torque_n_m[c.body_a] -= inv_dt * man.angular_impulse_n_m_s;
     for (std::uint32_t k = 0; k < c.point_count; ++k) {
       const ContactConstraintPoint& q = c.points[k];
       ContactPoint& p = man.points[k];

@@ -76,6 +76,7 @@ void visit_fields(Sink& sink, S& state) {
     auto& m = state.manifolds[i];
     scalar(m.body_a), scalar(m.body_b), scalar(m.point_count);
     sink.bytes(&m.normal[0], 3 * sizeof(double));
+    sink.bytes(&m.angular_impulse_n_m_s[0], 3 * sizeof(double));
     if (m.point_count > 4) throw std::invalid_argument("sim::restore_state: a saved manifold has more than 4 points");
     for (std::uint32_t k = 0; k < m.point_count; ++k) {
       auto& p = m.points[k];

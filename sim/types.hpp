@@ -27,12 +27,18 @@ enum class MotionType : std::uint8_t {
   dynamic,      ///< moved by gravity, contacts and external wrenches
 };
 
-/// Surface material. Per pair, friction coefficients combine by the geometric mean
-/// sqrt(mu_a mu_b) and restitution by the maximum (the rules of Box2D and Jolt).
+/// Surface material. Per pair, friction coefficients (all four) combine by the geometric
+/// mean sqrt(c_a c_b) and restitution by the maximum (the rules of Box2D and Jolt).
 struct Material {
   double static_friction = 0.6;   ///< mu_s, used while the contact point sticks
   double dynamic_friction = 0.5;  ///< mu_d, used while it slides
   double restitution = 0.0;       ///< 0 = no bounce, 1 = elastic
+  /// Rolling resistance: the torque about the tangent axes is limited to this times the normal
+  /// force (a length, m; 0 = none, about 1e-3 m for hard surfaces).
+  double rolling_friction_m = 0.0;
+  /// Torsional (spinning) resistance: the torque about the normal is limited to this times the
+  /// normal force (m; 0 = none beyond what the Coulomb friction of a patch gives).
+  double torsional_friction_m = 0.0;
 };
 
 /// Triangle mesh in a body's frame (centre-of-mass principal frame), counter-clockwise seen

@@ -117,5 +117,53 @@ TEST(Incline, SphereRollsWithoutSlipping) {
   EXPECT_LT(glm::length(contact_velocity), 1e-3 * v1);
 }
 
+TEST(Resistance, RollingFrictionDeceleratesARollingSphere) {
+  // energy: d/dt (7/10 m v^2) = -(c m g) v / r, so a = -(5/7) c g / r
+  const double r = 0.05, c = 2e-3;
+  ModelBuilder builder;
+  const Material material{1.0, 1.0, 0.0, c, 0.0};
+  builder.add_body(scenes::ground(material));
+  BodySettings ball;
+  ball.shape = SphereSettings{r};
+  ball.material = material;
+  ball.pose.position_m = glm::dvec3(0.0, 0.0, r);
+  ball.linear_velocity_m_per_s = glm::dvec3(1.0, 0.0, 0.0);
+  ball.angular_velocity_rad_per_s = glm::dvec3(0.0, 1.0 / r, 0.0);  // rolling
+  const BodyId id = builder.add_body(ball);
+  const Model model = builder.build();
+  State state = make_state(model);
+  scenes::run(model, state, 10);
+  const double v0 = state.linear_velocity_m_per_s[id].x;
+  scenes::run(model, state, 500);
+  const double a = (state.linear_velocity_m_per_s[id].x - v0) / 0.5;
+  const double expected = -5.0 / 7.0 * c * g / r;
+  print_measured("rolling resistance a / (-(5/7) c g / r) - 1", a / expected - 1.0);
+  EXPECT_NEAR(a, expected, 0.02 * std::abs(expected));
+}
+
+TEST(Resistance, TorsionalFrictionSlowsASpinningBox) {
+  // frictionless patch, so only the torsional row acts: alpha = -c m g / I_zz
+  const double c = 5e-3, h = 0.05;
+  ModelBuilder builder;
+  const Material material{0.0, 0.0, 0.0, 0.0, c};
+  builder.add_body(scenes::ground(material));
+  BodySettings box;
+  box.shape = BoxSettings{glm::dvec3(h)};
+  box.material = material;
+  box.pose.position_m = glm::dvec3(0.0, 0.0, h);
+  box.angular_velocity_rad_per_s = glm::dvec3(0.0, 0.0, 5.0);
+  const BodyId id = builder.add_body(box);
+  const Model model = builder.build();
+  State state = make_state(model);
+  scenes::run(model, state, 10);
+  const double w0 = state.angular_velocity_rad_per_s[id].z;
+  scenes::run(model, state, 100);  // it stops after about 0.17 s
+  const double alpha = (state.angular_velocity_rad_per_s[id].z - w0) / 0.1;
+  const Body& b = model.bodies[id];
+  const double expected = -c * b.mass_kg * g / b.principal_inertia_kg_m2.z;
+  print_measured("torsional resistance alpha / (-c m g / I) - 1", alpha / expected - 1.0);
+  EXPECT_NEAR(alpha, expected, 0.02 * std::abs(expected));
+}
+
 }  // namespace
 }  // namespace graspsim::sim
