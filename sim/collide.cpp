@@ -35,6 +35,12 @@ void reduce_to_four(std::span<ContactPoint> c, std::size_t count, const glm::dve
     const double area = std::abs(glm::dot(glm::cross(c[i1].position_m - c[i0].position_m, c[i].position_m - c[i0].position_m), n));
     if (area > best) best = area, i2 = i;
   }
+  if (i2 == i0 || i2 == i1) {  // all on one line: its two ends carry the patch
+    out.points[0] = c[i0];
+    out.points[1] = c[i1];
+    out.point_count = 2;
+    return;
+  }
   // orient the triangle counter-clockwise about n so "outside an edge" has one sign
   if (glm::dot(glm::cross(c[i1].position_m - c[i0].position_m, c[i2].position_m - c[i0].position_m), n) < 0.0)
     std::swap(i1, i2);

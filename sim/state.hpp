@@ -6,6 +6,8 @@
 #include <span>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "sim/contact_constraint.hpp"
 #include "sim/contact_manifold.hpp"
 #include "sim/model.hpp"
@@ -57,6 +59,10 @@ struct State {
   }
   /// Pose of a body's principal frame.
   Pose pose(BodyId id) const { return {position_m[id], orientation[id]}; }
+  /// Velocity of the body-fixed point now at point_world_m (m/s).
+  glm::dvec3 point_velocity(BodyId id, const glm::dvec3& point_world_m) const {
+    return linear_velocity_m_per_s[id] + glm::cross(angular_velocity_rad_per_s[id], point_world_m - position_m[id]);
+  }
 };
 
 /// A state at the model's initial poses and velocities, with every buffer sized.

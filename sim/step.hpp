@@ -31,7 +31,8 @@ struct StepReport {
   std::size_t non_finite_bodies_reset = 0;  ///< bodies whose velocity went non-finite: stopped
 };
 
-/// Advances the state by one time step (model.settings.dt_s).
+/// Advances the state by one time step (model.settings.dt_s). There is no sleeping: every
+/// dynamic body is stepped every tick, so a haptic wrench acts at once.
 StepReport step(const Model& model, State& state);
 
 }  // namespace graspsim::sim

@@ -80,6 +80,38 @@ TEST(Resting, FourShapesStayPutWithNormalForceMg) {
   }
 }
 
+TEST(Resting, ShapesOnAStaticBoxTable) {
+  // a static box (not a half-space) as the table: the box-box, box-sphere, box-capsule and
+  // box-hull paths carry the weight
+  ModelBuilder builder;
+  BodySettings table;
+  table.shape = BoxSettings{glm::dvec3(1.0, 0.5, 0.05)};
+  table.motion = MotionType::static_body;
+  table.name = "table";
+  builder.add_body(table);
+  const ShapeSettings shapes[] = {BoxSettings{glm::dvec3(0.05, 0.07, 0.04)}, SphereSettings{0.05},
+                                  CapsuleSettings{0.03, 0.08}, ConvexHullSettings{truncated_sphere_points(0.06)}};
+  const double lift[] = {0.04, 0.05, 0.03, 0.03};
+  for (int i = 0; i < 4; ++i) {
+    BodySettings b;
+    b.shape = shapes[i];
+    b.pose.position_m = glm::dvec3(-0.6 + 0.4 * i, 0.0, 0.05 + lift[i]);
+    if (i == 2) b.pose.orientation = glm::angleAxis(std::numbers::pi / 2, glm::dvec3(1.0, 0.0, 0.0));
+    builder.add_body(b);
+  }
+  const Model model = builder.build();
+  State state = make_state(model);
+  const State start = state;
+  scenes::run(model, state, 3000);
+  for (BodyId id = 1; id <= 4; ++id) {
+    SCOPED_TRACE(id);
+    const double mg = model.bodies[id].mass_kg * 9.81;
+    print_measured("on static box " + std::to_string(id) + " normal force / mg - 1", state.contact_force_n[id].z / mg - 1.0);
+    EXPECT_LT(glm::length(state.position_m[id] - start.position_m[id]), 1e-5);
+    EXPECT_NEAR(state.contact_force_n[id].z, mg, 1e-3 * mg);
+  }
+}
+
 TEST(Resting, StackOfFiveBoxesStaysUp) {
   ModelBuilder builder;
   builder.add_body(scenes::ground());
