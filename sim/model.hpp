@@ -31,8 +31,8 @@ struct WorldSettings {
   double restitution_threshold_m_per_s = 0.05;
   /// A contact point sliding slower than this at the start of a step uses mu_s, else mu_d.
   double static_friction_speed_m_per_s = 1e-3;
-  /// Room for this many touching body pairs (0: 8 per body + 64). Pairs beyond are dropped
-  /// and reported by the step.
+  /// Room for this many touching body pairs (0: 8 per body + 64), and twice as many pairs of
+  /// overlapping bounds. Pairs beyond are dropped and reported by the step.
   std::size_t max_contact_pairs = 0;
 };
 

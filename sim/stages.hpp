@@ -12,7 +12,8 @@ namespace graspsim::sim {
 /// Returns the pairs dropped for lack of room.
 std::size_t find_pairs(const Model& model, State& state);
 /// Reads poses and pairs; writes the manifolds, carrying last step's impulses over by id.
-void update_contacts(const Model& model, State& state);
+/// Returns the touching pairs dropped for lack of room.
+std::size_t update_contacts(const Model& model, State& state);
 /// Reads manifolds and velocities; writes the solver rows (effective masses, friction choice).
 void prepare_contacts(const Model& model, State& state);
 /// Writes velocities: gravity, external wrench, damping (the first half of semi-implicit Euler).

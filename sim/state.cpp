@@ -115,7 +115,7 @@ State make_state(const Model& model) {
   w.bounds_max_m.resize(n);
   w.sweep_order.resize(n);
   for (std::size_t i = 0; i < n; ++i) w.sweep_order[i] = static_cast<BodyId>(i);
-  w.pairs.resize(model.max_contact_pairs);
+  w.pairs.resize(2 * model.max_contact_pairs);  // bounds may overlap without touching
   w.new_manifolds.resize(model.max_contact_pairs);
   w.constraints.resize(model.max_contact_pairs);
   w.inverse_inertia_world.resize(n);

@@ -19,7 +19,7 @@ namespace graspsim::sim {
 struct StepScratch {
   std::vector<glm::dvec3> bounds_min_m, bounds_max_m;  ///< per body, this step
   std::vector<BodyId> sweep_order;                     ///< bodies sorted by bounds_min.x
-  std::vector<std::uint64_t> pairs;                    ///< candidate pairs (a << 32 | b)
+  std::vector<std::uint64_t> pairs;                    ///< candidate pairs (a << 32 | b), 2 x room
   std::size_t pair_count = 0;
   std::vector<ContactManifold> new_manifolds;          ///< narrowphase output
   std::vector<ContactConstraint> constraints;          ///< one per live manifold

@@ -44,7 +44,7 @@ StepReport step(const Model& model, State& state) {
   // 1. broadphase: world bounds, sweep and prune, candidate pairs in id order
   report.dropped_pairs = find_pairs(model, state);
   // 2. narrowphase: manifolds of up to 4 points, warm-start impulses matched by feature id
-  update_contacts(model, state);
+  report.dropped_pairs += update_contacts(model, state);
   // 3. solver rows: anchors, effective masses, mu_s or mu_d, approach speeds
   prepare_contacts(model, state);
   // 4. velocities from gravity and the external wrench (haptic input enters here)

@@ -117,6 +117,24 @@ TEST(Incline, SphereRollsWithoutSlipping) {
   EXPECT_LT(glm::length(contact_velocity), 1e-3 * v1);
 }
 
+TEST(Incline, TallBoxTipsOnlyWhenItsCentreOfMassPassesTheEdge) {
+  // with friction enough not to slide, a box of half width w and half height h tips over the
+  // downhill edge iff tan(angle) > w / h
+  const double w = 0.05, h = 0.15, tip = std::atan(w / h);
+  for (double angle : {tip - 0.02, tip + 0.02}) {
+    SCOPED_TRACE(angle);
+    const Incline in = make_incline(angle, BoxSettings{glm::dvec3(w, w, h)}, h, 1.5);
+    State state = make_state(in.model);
+    const glm::dquat start = state.orientation[in.body];
+    scenes::run(in.model, state, 1500);
+    const glm::dquat d = glm::conjugate(start) * state.orientation[in.body];
+    const double turned = 2.0 * std::atan2(glm::length(glm::dvec3(d.x, d.y, d.z)), std::abs(d.w));
+    print_measured(std::string(angle < tip ? "below" : "above") + " tipping angle: rotation after 1.5 s rad", turned);
+    if (angle < tip) EXPECT_LT(turned, 1e-4);
+    else EXPECT_GT(turned, 0.3);
+  }
+}
+
 TEST(Resistance, RollingFrictionDeceleratesARollingSphere) {
   // energy: d/dt (7/10 m v^2) = -(c m g) v / r, so a = -(5/7) c g / r
   const double r = 0.05, c = 2e-3;

@@ -112,6 +112,36 @@ TEST(Resting, ShapesOnAStaticBoxTable) {
   }
 }
 
+TEST(Resting, TumblingBoxSettlesFlatOnAFace) {
+  ModelBuilder builder;
+  builder.add_body(scenes::ground());
+  BodySettings box;
+  const glm::dvec3 h(0.04, 0.06, 0.08);
+  box.shape = BoxSettings{h};
+  box.material.restitution = 0.3;
+  box.pose.position_m = glm::dvec3(0.0, 0.0, 0.3);
+  box.pose.orientation = glm::normalize(glm::dquat(0.9, 0.3, -0.4, 0.2));
+  box.angular_velocity_rad_per_s = glm::dvec3(3.0, -2.0, 5.0);
+  const BodyId id = builder.add_body(box);
+  const Model model = builder.build();
+  State state = make_state(model);
+  scenes::run(model, state, 4000);
+  // at rest, one axis vertical, the centre one half extent up
+  EXPECT_LT(glm::length(state.linear_velocity_m_per_s[id]), 1e-4);
+  EXPECT_LT(glm::length(state.angular_velocity_rad_per_s[id]), 1e-3);
+  double best = 0.0;
+  int axis = 0;
+  for (int k = 0; k < 3; ++k) {
+    glm::dvec3 e(0.0);
+    e[k] = 1.0;
+    const double up = std::abs((state.orientation[id] * e).z);
+    if (up > best) best = up, axis = k;
+  }
+  print_measured("tumbled box: 1 - |cos| of its most vertical axis", 1.0 - best);
+  EXPECT_GT(best, 1.0 - 1e-6);
+  EXPECT_NEAR(state.position_m[id].z, h[axis] - model.settings.penetration_slop_m, 2e-4);
+}
+
 TEST(Resting, StackOfFiveBoxesStaysUp) {
   ModelBuilder builder;
   builder.add_body(scenes::ground());
