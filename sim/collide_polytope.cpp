@@ -188,7 +188,9 @@ std::size_t collide_polytopes(const Body& a, const Pose& pa, const Body& b, cons
   const std::span<const glm::dvec3> va(A.vertices_m);
   const std::span<glm::dvec3> vb = buf.vertices.first(B.vertices_m.size());
   for (std::size_t i = 0; i < vb.size(); ++i) vb[i] = transform(rel, B.vertices_m[i]);
-  auto b_normal = [&](std::uint32_t f) { return rotate(rel.orientation, B.faces[f].normal); };
+  const std::span<glm::dvec3> nb = buf.face_normals.first(B.faces.size());
+  for (std::size_t f = 0; f < nb.size(); ++f) nb[f] = rotate(rel.orientation, B.faces[f].normal);
+  auto b_normal = [&](std::uint32_t f) { return nb[f]; };
   auto b_offset = [&](std::uint32_t f, const glm::dvec3& n) { return B.faces[f].offset_m + glm::dot(n, rel.position_m); };
 
   FaceQuery face_a, face_b;

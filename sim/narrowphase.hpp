@@ -10,6 +10,7 @@ namespace graspsim::sim {
 /// Buffers the narrowphase works in (views of StepScratch, sized at build time).
 struct NarrowphaseBuffers {
   std::span<glm::dvec3> vertices;      ///< >= largest polytope
+  std::span<glm::dvec3> face_normals;  ///< >= most faces
   std::span<glm::dvec3> clip_in, clip_out;  ///< >= 2 x largest face + 8
   std::span<std::uint32_t> clip_in_ids, clip_out_ids;
   std::span<ContactPoint> candidates;  ///< >= both of the above
