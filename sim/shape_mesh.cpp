@@ -130,14 +130,40 @@ ConvexPolytope polytope_from_convex_mesh(const TriangleMesh& mesh) {
     area[t] = glm::length(c);
     normal[t] = area[t] > 0.0 ? c / area[t] : glm::dvec3(0.0);
   }
-  // coplanar triangles of a convex mesh share one outward normal: group them by it
+  // coplanar neighbours form one face: flood-fill across shared edges while the normal stays
+  // that of the seed triangle (so a face is connected and its boundary a single loop)
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> across;  // directed edge -> triangle
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) across[{mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3]}] = t;
+  double extent = 0.0;
+  for (const glm::dvec3& v : mesh.vertices_m) extent = std::max(extent, glm::length(v));
+  const double plane_tolerance = 1e-10 * extent;
   std::vector<int> group(nt, -1);
   int groups = 0;
+  std::vector<std::size_t> stack;
   for (std::size_t t = 0; t < nt; ++t) {
     if (group[t] >= 0 || area[t] <= 0.0) continue;
     group[t] = groups;
-    for (std::size_t u = t + 1; u < nt; ++u)
-      if (group[u] < 0 && area[u] > 0.0 && glm::dot(normal[t], normal[u]) > 1.0 - 1e-9) group[u] = groups;
+    const double seed_offset = glm::dot(normal[t], mesh.vertices_m[mesh.triangles[t][0]]);
+    auto on_seed_plane = [&](std::size_t u) {
+      for (const std::uint32_t i : mesh.triangles[u])
+        if (std::abs(glm::dot(normal[t], mesh.vertices_m[i]) - seed_offset) > plane_tolerance) return false;
+      return true;
+    };
+    stack.assign(1, t);
+    while (!stack.empty()) {
+      const std::size_t u = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const auto it = across.find({mesh.triangles[u][(k + 1) % 3], mesh.triangles[u][k]});
+        if (it == across.end()) throw std::invalid_argument("convex polytope: the mesh is not closed");
+        const std::size_t v = it->second;
+        if (group[v] < 0 && area[v] > 0.0 && glm::dot(normal[t], normal[v]) > 1.0 - 1e-9 && on_seed_plane(v)) {
+          group[v] = groups;
+          stack.push_back(v);
+        }
+      }
+    }
     ++groups;
   }
   ConvexPolytope p;

@@ -97,6 +97,35 @@ TEST(MassProperties, BodiesLiveInTheirPrincipalFrame) {
   EXPECT_NEAR(glm::length(shape_world.position_m - glm::dvec3(0.0, 0.0, 1.0)), 0.0, 1e-14);
 }
 
+TEST(MassProperties, HullsOfManyPointSetsBuildValidPolytopes) {
+  // a cube sampled on a grid (many coplanar points per face) merges into 6 quads
+  std::vector<glm::dvec3> grid;
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j)
+      for (int k = 0; k <= 4; ++k)
+        if (i == 0 || i == 4 || j == 0 || j == 4 || k == 0 || k == 4) grid.emplace_back(0.05 * i, 0.05 * j, 0.05 * k);
+  ModelBuilder builder;
+  BodySettings cube;
+  cube.shape = ConvexHullSettings{grid};
+  builder.add_body(cube);
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    BodySettings blob;
+    blob.shape = ConvexHullSettings{scenes::sphere_points(200, 0.1, seed)};
+    builder.add_body(blob);
+  }
+  const Model model = builder.build();
+  EXPECT_EQ(model.bodies[0].polytope.faces.size(), 6u);
+  EXPECT_EQ(model.bodies[0].polytope.vertices_m.size(), 8u);
+  EXPECT_NEAR(model.bodies[0].mass_kg, 1000.0 * 0.2 * 0.2 * 0.2, 1e-10);
+  for (const Body& body : model.bodies) {
+    const ConvexPolytope& p = body.polytope;
+    // Euler's formula for a convex polyhedron, and every face plane holds all vertices behind it
+    EXPECT_EQ(p.vertices_m.size() + p.faces.size(), p.edges.size() + 2);
+    for (const ConvexPolytope::Face& f : p.faces)
+      for (const glm::dvec3& v : p.vertices_m) EXPECT_LE(glm::dot(f.normal, v) - f.offset_m, 1e-10);
+  }
+}
+
 TEST(MassProperties, DensityTimesVolume) {
   ModelBuilder builder;
   BodySettings s;
