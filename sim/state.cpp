@@ -76,6 +76,7 @@ void visit_fields(Sink& sink, S& state) {
     auto& m = state.manifolds[i];
     scalar(m.body_a), scalar(m.body_b), scalar(m.point_count);
     sink.bytes(&m.normal[0], 3 * sizeof(double));
+    sink.bytes(&m.angular_impulse_n_m_s[0], 3 * sizeof(double));
     if (m.point_count > 4) throw std::invalid_argument("sim::restore_state: a saved manifold has more than 4 points");
     for (std::uint32_t k = 0; k < m.point_count; ++k) {
       auto& p = m.points[k];
@@ -114,13 +115,14 @@ State make_state(const Model& model) {
   w.bounds_max_m.resize(n);
   w.sweep_order.resize(n);
   for (std::size_t i = 0; i < n; ++i) w.sweep_order[i] = static_cast<BodyId>(i);
-  w.pairs.resize(model.max_contact_pairs);
+  w.pairs.resize(2 * model.max_contact_pairs);  // bounds may overlap without touching
   w.new_manifolds.resize(model.max_contact_pairs);
   w.constraints.resize(model.max_contact_pairs);
   w.inverse_inertia_world.resize(n);
   w.pseudo_linear_m_per_s.resize(n);
   w.pseudo_angular_rad_per_s.resize(n);
   w.vertices_m.resize(std::max<std::size_t>(model.max_polytope_vertices, 8));
+  w.face_normals.resize(std::max<std::size_t>(model.max_polytope_faces, 6));
   const std::size_t clip = 2 * model.max_face_vertices + 8;
   w.clip_in_m.resize(clip);
   w.clip_out_m.resize(clip);

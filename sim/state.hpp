@@ -6,6 +6,8 @@
 #include <span>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "sim/contact_constraint.hpp"
 #include "sim/contact_manifold.hpp"
 #include "sim/model.hpp"
@@ -17,7 +19,7 @@ namespace graspsim::sim {
 struct StepScratch {
   std::vector<glm::dvec3> bounds_min_m, bounds_max_m;  ///< per body, this step
   std::vector<BodyId> sweep_order;                     ///< bodies sorted by bounds_min.x
-  std::vector<std::uint64_t> pairs;                    ///< candidate pairs (a << 32 | b)
+  std::vector<std::uint64_t> pairs;                    ///< candidate pairs (a << 32 | b), 2 x room
   std::size_t pair_count = 0;
   std::vector<ContactManifold> new_manifolds;          ///< narrowphase output
   std::vector<ContactConstraint> constraints;          ///< one per live manifold
@@ -25,6 +27,7 @@ struct StepScratch {
   std::vector<glm::dvec3> pseudo_linear_m_per_s;       ///< split-impulse velocities
   std::vector<glm::dvec3> pseudo_angular_rad_per_s;
   std::vector<glm::dvec3> vertices_m;                  ///< one polytope transformed
+  std::vector<glm::dvec3> face_normals;                ///< and its face normals
   std::vector<glm::dvec3> clip_in_m, clip_out_m;       ///< face clipping
   std::vector<std::uint32_t> clip_in_ids, clip_out_ids;
   std::vector<ContactPoint> candidates;                ///< contact points before reduction
@@ -57,6 +60,10 @@ struct State {
   }
   /// Pose of a body's principal frame.
   Pose pose(BodyId id) const { return {position_m[id], orientation[id]}; }
+  /// Velocity of the body-fixed point now at point_world_m (m/s).
+  glm::dvec3 point_velocity(BodyId id, const glm::dvec3& point_world_m) const {
+    return linear_velocity_m_per_s[id] + glm::cross(angular_velocity_rad_per_s[id], point_world_m - position_m[id]);
+  }
 };
 
 /// A state at the model's initial poses and velocities, with every buffer sized.

@@ -2,6 +2,7 @@
 // without slipping with a = (5/7) g sin.
 #include <gtest/gtest.h>
 
+#include "tests/sim/measured.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 namespace graspsim::sim {
@@ -45,6 +46,7 @@ TEST(Incline, BoxSticksWhenTanAngleIsBelowMu) {
   scenes::run(in.model, state, 200);
   const glm::dvec3 settled = state.position_m[in.body];
   scenes::run(in.model, state, 3000);
+  print_measured("incline stick drift over 3 s m", glm::length(state.position_m[in.body] - settled));
   EXPECT_LT(glm::length(state.position_m[in.body] - settled), 1e-5);
   EXPECT_LT(std::abs(downhill_speed(in, state)), 1e-6);
 }
@@ -60,6 +62,7 @@ TEST(Incline, BoxSlidesWithCoulombAccelerationWhenTanAngleIsAboveMu) {
     scenes::run(in.model, state, 1000);
     const double a = (downhill_speed(in, state) - v0) / 1.0;
     const double expected = g * (std::sin(angle) - mu * std::cos(angle));
+    print_measured("incline slide mu=" + std::to_string(mu) + " a / g(sin - mu cos) - 1", a / expected - 1.0);
     EXPECT_GT(a, 0.0);
     EXPECT_NEAR(a, expected, 0.01 * expected);
   }
@@ -91,6 +94,7 @@ TEST(Incline, DynamicFrictionIsUsedOnceSliding) {
   scenes::run(model, state, 500);
   const double a = (glm::dot(state.linear_velocity_m_per_s[id], downhill) - v0) / 0.5;
   const double expected = g * (std::sin(angle) - 0.25 * std::cos(angle));
+  print_measured("incline mu_d slide a / g(sin - mu_d cos) - 1", a / expected - 1.0);
   EXPECT_NEAR(a, expected, 0.01 * expected);
 }
 
@@ -104,12 +108,79 @@ TEST(Incline, SphereRollsWithoutSlipping) {
   const double v1 = downhill_speed(in, state);
   const double a = (v1 - v0) / 1.0;
   const double expected = 5.0 / 7.0 * g * std::sin(angle);
+  print_measured("rolling sphere a / (5/7 g sin) - 1", a / expected - 1.0);
   EXPECT_NEAR(a, expected, 0.02 * expected);
   // rolling: the contact point is at rest, v = w x r
   const glm::dvec3 n = glm::dvec3(0.0, -std::sin(angle), std::cos(angle));
   const glm::dvec3 contact_velocity = state.linear_velocity_m_per_s[in.body] +
                                       glm::cross(state.angular_velocity_rad_per_s[in.body], -r * n);
   EXPECT_LT(glm::length(contact_velocity), 1e-3 * v1);
+}
+
+TEST(Incline, TallBoxTipsOnlyWhenItsCentreOfMassPassesTheEdge) {
+  // with friction enough not to slide, a box of half width w and half height h tips over the
+  // downhill edge iff tan(angle) > w / h
+  const double w = 0.05, h = 0.15, tip = std::atan(w / h);
+  for (double angle : {tip - 0.02, tip + 0.02}) {
+    SCOPED_TRACE(angle);
+    const Incline in = make_incline(angle, BoxSettings{glm::dvec3(w, w, h)}, h, 1.5);
+    State state = make_state(in.model);
+    const glm::dquat start = state.orientation[in.body];
+    scenes::run(in.model, state, 1500);
+    const glm::dquat d = glm::conjugate(start) * state.orientation[in.body];
+    const double turned = 2.0 * std::atan2(glm::length(glm::dvec3(d.x, d.y, d.z)), std::abs(d.w));
+    print_measured(std::string(angle < tip ? "below" : "above") + " tipping angle: rotation after 1.5 s rad", turned);
+    if (angle < tip) EXPECT_LT(turned, 1e-4);
+    else EXPECT_GT(turned, 0.3);
+  }
+}
+
+TEST(Resistance, RollingFrictionDeceleratesARollingSphere) {
+  // energy: d/dt (7/10 m v^2) = -(c m g) v / r, so a = -(5/7) c g / r
+  const double r = 0.05, c = 2e-3;
+  ModelBuilder builder;
+  const Material material{1.0, 1.0, 0.0, c, 0.0};
+  builder.add_body(scenes::ground(material));
+  BodySettings ball;
+  ball.shape = SphereSettings{r};
+  ball.material = material;
+  ball.pose.position_m = glm::dvec3(0.0, 0.0, r);
+  ball.linear_velocity_m_per_s = glm::dvec3(1.0, 0.0, 0.0);
+  ball.angular_velocity_rad_per_s = glm::dvec3(0.0, 1.0 / r, 0.0);  // rolling
+  const BodyId id = builder.add_body(ball);
+  const Model model = builder.build();
+  State state = make_state(model);
+  scenes::run(model, state, 10);
+  const double v0 = state.linear_velocity_m_per_s[id].x;
+  scenes::run(model, state, 500);
+  const double a = (state.linear_velocity_m_per_s[id].x - v0) / 0.5;
+  const double expected = -5.0 / 7.0 * c * g / r;
+  print_measured("rolling resistance a / (-(5/7) c g / r) - 1", a / expected - 1.0);
+  EXPECT_NEAR(a, expected, 0.02 * std::abs(expected));
+}
+
+TEST(Resistance, TorsionalFrictionSlowsASpinningBox) {
+  // frictionless patch, so only the torsional row acts: alpha = -c m g / I_zz
+  const double c = 5e-3, h = 0.05;
+  ModelBuilder builder;
+  const Material material{0.0, 0.0, 0.0, 0.0, c};
+  builder.add_body(scenes::ground(material));
+  BodySettings box;
+  box.shape = BoxSettings{glm::dvec3(h)};
+  box.material = material;
+  box.pose.position_m = glm::dvec3(0.0, 0.0, h);
+  box.angular_velocity_rad_per_s = glm::dvec3(0.0, 0.0, 5.0);
+  const BodyId id = builder.add_body(box);
+  const Model model = builder.build();
+  State state = make_state(model);
+  scenes::run(model, state, 10);
+  const double w0 = state.angular_velocity_rad_per_s[id].z;
+  scenes::run(model, state, 100);  // it stops after about 0.17 s
+  const double alpha = (state.angular_velocity_rad_per_s[id].z - w0) / 0.1;
+  const Body& b = model.bodies[id];
+  const double expected = -c * b.mass_kg * g / b.principal_inertia_kg_m2.z;
+  print_measured("torsional resistance alpha / (-c m g / I) - 1", alpha / expected - 1.0);
+  EXPECT_NEAR(alpha, expected, 0.02 * std::abs(expected));
 }
 
 }  // namespace
