@@ -74,3 +74,40 @@ TEST(SoftFinger, TurningBodyFeelsHeldThenSlidingTorque) {
 
 }  // namespace
 }  // namespace graspsim::contact
+
+namespace graspsim::contact {
+namespace {
+
+// Limit curve (Frisoli, Barbagli, Ruffaldi et al.): with the tangential force at 60 % of
+// mu f_n, the torsional limit shrinks to sqrt(1 - 0.6^2) = 80 % of gamma f_n.
+TEST(SoftFinger, LimitCurveShrinksTheTorsionalLimit) {
+  const double mu = 0.8, depth = 0.002, k = 1000.0, a = 0.005;
+  for (const bool coupled : {false, true}) {
+    FingerSettings f = test::finger(0.0, k);
+    f.soft.patch_coefficient = a;
+    f.soft.torsional_stiffness_nm_per_rad = 0.05;
+    f.soft.limit_curve = coupled;
+    const ContactModel model(test::settings_for({box_mesh({0.05, 0.05, 0.01}, 2)}, {f}, mu, mu));
+    test::Driver d(model);
+    d.tick(glm::dvec3(0, 0, 0.02));
+    d.tick(glm::dvec3(0, 0, 0.01 - depth));
+    // stuck at the top centre; the device moves sideways to 60 % of the cone
+    const glm::dvec3 device(0.6 * mu * depth, 0.0, 0.01 - depth);
+    d.tick(device);
+    ASSERT_FALSE(d.record().slipping);
+    const double fn = k * depth;
+    const double full = 2.0 / 3.0 * mu * a * fn;
+    double last = 0.0;
+    for (int i = 1; i <= 400; ++i) {  // the body turns about z, through the proxy
+      d.poses[0].orientation = glm::angleAxis(5e-4 * i, glm::dvec3(0, 0, 1));
+      d.tick(device);
+      ASSERT_FALSE(d.record().slipping);
+      last = d.record().torsion_torque_nm;
+    }
+    EXPECT_TRUE(d.record().torsion_slipping);
+    EXPECT_NEAR(-last, coupled ? 0.8 * full : full, 1e-6 * full) << (coupled ? "coupled" : "independent");
+  }
+}
+
+}  // namespace
+}  // namespace graspsim::contact
