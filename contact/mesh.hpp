@@ -1,0 +1,18 @@
+#pragma once
+// A triangle mesh in its body's frame (the centre-of-mass frame), double precision. Concave and
+// open meshes are allowed: haptic contact uses the real surface, dynamics the hull.
+#include <string_view>
+
+#include "sim/types.hpp"
+
+namespace graspsim::contact {
+
+/// sim's mesh type: vertices_m and triangles indexing them, in the body (centre-of-mass) frame.
+using TriangleMesh = sim::TriangleMesh;
+
+/// Throws std::invalid_argument naming `where` if the mesh is empty, has an index out of range,
+/// a non-finite vertex, a degenerate (zero-area) triangle, or more triangles than Embree's 32-bit
+/// primitive ids allow.
+void validate_mesh(const TriangleMesh& mesh, std::string_view where);
+
+}  // namespace graspsim::contact

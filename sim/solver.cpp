@@ -1,0 +1,291 @@
+// Contact solver: sequential impulses with accumulated clamping and warm starting (Catto 2005,
+// 2014), speculative contacts (Catto 2013), restitution as a separate pass after the velocity
+// iterations (Box2D v3), and split impulses for position correction (Catto 2006; Bullet's
+// split impulse): penetration is removed by pseudo velocities that move the bodies but are
+// then thrown away, so correction adds no kinetic energy.
+//
+// Friction is a circular cone: the two tangent impulses are solved together and their vector
+// clamped to the disk of radius mu * normal impulse, so the friction force opposes the sliding
+// direction whatever it is. mu is mu_s while the point slides slower than
+// WorldSettings::static_friction_speed_m_per_s at the start of the step, mu_d otherwise.
+// Rolling and torsional resistance (optional) are angular rows per manifold about the
+// tangents and the normal, each clamped to coefficient * the manifold's normal impulse.
+// Per pair: mu = sqrt(mu_a mu_b) (each of mu_s, mu_d, rolling, torsional), restitution =
+// max(e_a, e_b).
+#include <algorithm>
+#include <cmath>
+
+#include "sim/math.hpp"
+#include "sim/stages.hpp"
+
+namespace graspsim::sim {
+namespace {
+
+// Velocities the solver works on: the real ones, or the split-impulse pseudo velocities.
+struct Velocities {
+  glm::dvec3* v;
+  glm::dvec3* w;
+};
+
+Velocities real_velocities(State& s) { return {s.linear_velocity_m_per_s.data(), s.angular_velocity_rad_per_s.data()}; }
+Velocities pseudo_velocities(State& s) {
+  return {s.scratch.pseudo_linear_m_per_s.data(), s.scratch.pseudo_angular_rad_per_s.data()};
+}
+
+// The two bodies of one manifold, held in registers while its points are solved.
+struct PairVelocities {
+  glm::dvec3 va, wa, vb, wb;
+
+  PairVelocities(const Velocities& vel, const ContactConstraint& c)
+      : va(vel.v[c.body_a]), wa(vel.w[c.body_a]), vb(vel.v[c.body_b]), wb(vel.w[c.body_b]) {}
+  void store(Velocities& vel, const ContactConstraint& c) const {
+    if (c.dynamic_a) vel.v[c.body_a] = va, vel.w[c.body_a] = wa;
+    if (c.dynamic_b) vel.v[c.body_b] = vb, vel.w[c.body_b] = wb;
+  }
+  // relative velocity of b against a at the point along direction d (0 normal, 1, 2 tangents)
+  // (a static body's velocities stay zero, so its terms vanish)
+  double speed(const ContactConstraintPoint& q, const glm::dvec3& dir, int d) const {
+    return glm::dot(dir, vb - va) + glm::dot(wb, q.arm_b[d]) - glm::dot(wa, q.arm_a[d]);
+  }
+  double spin_speed(const glm::dvec3& axis) const { return glm::dot(axis, wb - wa); }
+  // angular impulse lambda about axis (I^-1 axis precomputed): b gets +, a gets -
+  void apply_angular(const ContactConstraint& c, int d, double lambda) {
+    if (c.dynamic_a) wa -= lambda * c.angular_spin_a[d];
+    if (c.dynamic_b) wb += lambda * c.angular_spin_b[d];
+  }
+  // impulse lambda along direction d: b gets +, a gets -
+  void apply(const ContactConstraint& c, const ContactConstraintPoint& q, const glm::dvec3& dir, int d, double lambda) {
+    if (c.dynamic_a) {
+      va -= (c.inverse_mass_a * lambda) * dir;
+      wa -= lambda * q.spin_a[d];
+    }
+    if (c.dynamic_b) {
+      vb += (c.inverse_mass_b * lambda) * dir;
+      wb += lambda * q.spin_b[d];
+    }
+  }
+};
+
+const glm::dvec3& direction(const ContactConstraint& c, int d) { return d == 0 ? c.normal : c.tangent[d - 1]; }
+
+// Torsion about the normal (row 0) and rolling about the tangents (rows 1, 2, clamped as a
+// disk like the friction cone), limited by coefficient * the manifold's normal impulse.
+void solve_resistance(ContactConstraint& c, PairVelocities& pv) {
+  double normal = 0.0;
+  for (std::uint32_t k = 0; k < c.point_count; ++k) normal += c.points[k].normal_impulse_n_s;
+  double lambda[3];
+  for (int d = 0; d < 3; ++d) lambda[d] = c.angular_impulse_n_m_s[d] - c.angular_mass_kg_m2[d] * pv.spin_speed(direction(c, d));
+  const double torsion_limit = c.torsional_friction_m * normal;
+  lambda[0] = std::clamp(lambda[0], -torsion_limit, torsion_limit);
+  const double rolling_limit = c.rolling_friction_m * normal;
+  const double len2 = lambda[1] * lambda[1] + lambda[2] * lambda[2];
+  if (len2 > rolling_limit * rolling_limit) {
+    const double scale = rolling_limit / std::sqrt(len2);
+    lambda[1] *= scale, lambda[2] *= scale;
+  }
+  for (int d = 0; d < 3; ++d) {
+    pv.apply_angular(c, d, lambda[d] - c.angular_impulse_n_m_s[d]);
+    c.angular_impulse_n_m_s[d] = lambda[d];
+  }
+}
+
+}  // namespace
+
+void prepare_contacts(const Model& model, State& s) {
+  StepScratch& w = s.scratch;
+  for (std::size_t i = 0; i < model.body_count(); ++i)
+    w.inverse_inertia_world[i] = rotate_diagonal(s.orientation[i], model.bodies[i].inverse_inertia_per_kg_m2);
+  const double slow = model.settings.static_friction_speed_m_per_s;
+  for (std::size_t m = 0; m < s.manifold_count; ++m) {
+    const ContactManifold& man = s.manifolds[m];
+    ContactConstraint& c = w.constraints[m];
+    const Body& ba = model.bodies[man.body_a];
+    const Body& bb = model.bodies[man.body_b];
+    c.body_a = man.body_a;
+    c.body_b = man.body_b;
+    c.normal = man.normal;
+    tangent_basis(c.normal, c.tangent[0], c.tangent[1]);
+    c.restitution = std::max(ba.material.restitution, bb.material.restitution);
+    c.inverse_mass_a = ba.inverse_mass_per_kg;
+    c.inverse_mass_b = bb.inverse_mass_per_kg;
+    c.dynamic_a = ba.motion == MotionType::dynamic;
+    c.dynamic_b = bb.motion == MotionType::dynamic;
+    const glm::dmat3& inv_ia = w.inverse_inertia_world[c.body_a];
+    const glm::dmat3& inv_ib = w.inverse_inertia_world[c.body_b];
+    const double mu_s = std::sqrt(ba.material.static_friction * bb.material.static_friction);
+    const double mu_d = std::sqrt(ba.material.dynamic_friction * bb.material.dynamic_friction);
+    c.rolling_friction_m = std::sqrt(ba.material.rolling_friction_m * bb.material.rolling_friction_m);
+    c.torsional_friction_m = std::sqrt(ba.material.torsional_friction_m * bb.material.torsional_friction_m);
+    for (int d = 0; d < 3; ++d) {
+      const glm::dvec3& axis = direction(c, d);
+      c.angular_spin_a[d] = inv_ia * axis;
+      c.angular_spin_b[d] = inv_ib * axis;
+      const double kd = glm::dot(axis, c.angular_spin_a[d]) + glm::dot(axis, c.angular_spin_b[d]);
+      c.angular_mass_kg_m2[d] = kd > 0.0 ? 1.0 / kd : 0.0;
+      c.angular_impulse_n_m_s[d] = glm::dot(man.angular_impulse_n_m_s, axis);
+    }
+    c.point_count = man.point_count;
+    const glm::dvec3 dv_lin = s.linear_velocity_m_per_s[c.body_b] - s.linear_velocity_m_per_s[c.body_a];
+    for (std::uint32_t k = 0; k < man.point_count; ++k) {
+      const ContactPoint& p = man.points[k];
+      ContactConstraintPoint& q = c.points[k];
+      q.anchor_a_m = p.position_m - s.position_m[c.body_a];
+      q.anchor_b_m = p.position_m - s.position_m[c.body_b];
+      double mass[3];
+      for (int d = 0; d < 3; ++d) {
+        const glm::dvec3& dir = direction(c, d);
+        q.arm_a[d] = glm::cross(q.anchor_a_m, dir);
+        q.arm_b[d] = glm::cross(q.anchor_b_m, dir);
+        q.spin_a[d] = inv_ia * q.arm_a[d];
+        q.spin_b[d] = inv_ib * q.arm_b[d];
+        const double kd = c.inverse_mass_a + c.inverse_mass_b + glm::dot(q.arm_a[d], q.spin_a[d]) +
+                          glm::dot(q.arm_b[d], q.spin_b[d]);
+        mass[d] = kd > 0.0 ? 1.0 / kd : 0.0;
+      }
+      q.normal_mass_kg = mass[0];
+      q.tangent_mass_kg[0] = mass[1];
+      q.tangent_mass_kg[1] = mass[2];
+      for (int t = 0; t < 2; ++t) q.tangent_impulse_n_s[t] = glm::dot(p.tangent_impulse_n_s, c.tangent[t]);
+      q.normal_impulse_n_s = p.normal_impulse_n_s;
+      q.position_impulse_n_s = 0.0;
+      q.max_normal_impulse_n_s = 0.0;
+      q.separation_m = p.separation_m;
+      // velocities before this step's gravity and wrench (Box2D v3 order)
+      const glm::dvec3 dv = dv_lin + glm::cross(s.angular_velocity_rad_per_s[c.body_b], q.anchor_b_m) -
+                            glm::cross(s.angular_velocity_rad_per_s[c.body_a], q.anchor_a_m);
+      q.relative_velocity_m_per_s = glm::dot(dv, c.normal);
+      const double slip = glm::length(dv - q.relative_velocity_m_per_s * c.normal);
+      q.friction = slip < slow ? mu_s : mu_d;
+    }
+  }
+}
+
+void warm_start(const Model& /*model*/, State& s) {
+  Velocities vel = real_velocities(s);
+  for (std::size_t m = 0; m < s.manifold_count; ++m) {
+    const ContactConstraint& c = s.scratch.constraints[m];
+    PairVelocities pv(vel, c);
+    for (std::uint32_t k = 0; k < c.point_count; ++k) {
+      const ContactConstraintPoint& q = c.points[k];
+      pv.apply(c, q, c.normal, 0, q.normal_impulse_n_s);
+      pv.apply(c, q, c.tangent[0], 1, q.tangent_impulse_n_s[0]);
+      pv.apply(c, q, c.tangent[1], 2, q.tangent_impulse_n_s[1]);
+    }
+    if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0)
+      for (int d = 0; d < 3; ++d) pv.apply_angular(c, d, c.angular_impulse_n_m_s[d]);
+    pv.store(vel, c);
+  }
+}
+
+void solve_velocities(const Model& model, State& s) {
+  Velocities vel = real_velocities(s);
+  const double inv_dt = 1.0 / model.settings.dt_s;
+  for (int it = 0; it < model.settings.velocity_iterations; ++it) {
+    for (std::size_t m = 0; m < s.manifold_count; ++m) {
+      ContactConstraint& c = s.scratch.constraints[m];
+      PairVelocities pv(vel, c);
+      if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) solve_resistance(c, pv);
+      // friction first, so non-penetration, solved last, is the most accurate
+      for (std::uint32_t k = 0; k < c.point_count; ++k) {
+        ContactConstraintPoint& q = c.points[k];
+        double t0 = q.tangent_impulse_n_s[0] - q.tangent_mass_kg[0] * pv.speed(q, c.tangent[0], 1);
+        double t1 = q.tangent_impulse_n_s[1] - q.tangent_mass_kg[1] * pv.speed(q, c.tangent[1], 2);
+        const double limit = q.friction * q.normal_impulse_n_s;
+        const double len2 = t0 * t0 + t1 * t1;
+        if (len2 > limit * limit) {
+          const double scale = limit / std::sqrt(len2);
+          t0 *= scale, t1 *= scale;
+        }
+        pv.apply(c, q, c.tangent[0], 1, t0 - q.tangent_impulse_n_s[0]);
+        pv.apply(c, q, c.tangent[1], 2, t1 - q.tangent_impulse_n_s[1]);
+        q.tangent_impulse_n_s[0] = t0, q.tangent_impulse_n_s[1] = t1;
+      }
+      for (std::uint32_t k = 0; k < c.point_count; ++k) {
+        ContactConstraintPoint& q = c.points[k];
+        const double vn = pv.speed(q, c.normal, 0);
+        // speculative: a gap may close this step but not overshoot (Catto 2013)
+        const double target = q.separation_m > 0.0 ? -q.separation_m * inv_dt : 0.0;
+        const double total = std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
+        pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
+        q.normal_impulse_n_s = total;
+        q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, total);
+      }
+      pv.store(vel, c);
+    }
+  }
+}
+
+void apply_restitution(const Model& model, State& s) {
+  Velocities vel = real_velocities(s);
+  const double threshold = model.settings.restitution_threshold_m_per_s;
+  for (std::size_t m = 0; m < s.manifold_count; ++m) {
+    ContactConstraint& c = s.scratch.constraints[m];
+    if (c.restitution == 0.0) continue;
+    PairVelocities pv(vel, c);
+    for (std::uint32_t k = 0; k < c.point_count; ++k) {
+      ContactConstraintPoint& q = c.points[k];
+      if (q.relative_velocity_m_per_s > -threshold || q.max_normal_impulse_n_s == 0.0) continue;
+      const double vn = pv.speed(q, c.normal, 0);
+      const double total =
+          std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn + c.restitution * q.relative_velocity_m_per_s), 0.0);
+      pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
+      q.normal_impulse_n_s = total;
+    }
+    pv.store(vel, c);
+  }
+}
+
+void solve_positions(const Model& model, State& s) {
+  StepScratch& w = s.scratch;
+  std::fill(w.pseudo_linear_m_per_s.begin(), w.pseudo_linear_m_per_s.end(), glm::dvec3(0.0));
+  std::fill(w.pseudo_angular_rad_per_s.begin(), w.pseudo_angular_rad_per_s.end(), glm::dvec3(0.0));
+  Velocities pseudo = pseudo_velocities(s);
+  const double rate = model.settings.position_correction_rate / model.settings.dt_s;
+  const double slop = model.settings.penetration_slop_m;
+  for (int it = 0; it < model.settings.position_iterations; ++it) {
+    for (std::size_t m = 0; m < s.manifold_count; ++m) {
+      ContactConstraint& c = w.constraints[m];
+      PairVelocities pv(pseudo, c);
+      bool changed = false;
+      for (std::uint32_t k = 0; k < c.point_count; ++k) {
+        ContactConstraintPoint& q = c.points[k];
+        const double target = rate * std::max(-q.separation_m - slop, 0.0);
+        if (target == 0.0 && q.position_impulse_n_s == 0.0) continue;
+        const double vn = pv.speed(q, c.normal, 0);
+        const double total = std::max(q.position_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
+        pv.apply(c, q, c.normal, 0, total - q.position_impulse_n_s);
+        q.position_impulse_n_s = total;
+        changed = true;
+      }
+      if (changed) pv.store(pseudo, c);
+    }
+  }
+}
+
+void store_impulses(const Model& model, State& s) {
+  const double inv_dt = 1.0 / model.settings.dt_s;
+  std::fill(s.contact_force_n.begin(), s.contact_force_n.end(), glm::dvec3(0.0));
+  std::fill(s.contact_torque_n_m.begin(), s.contact_torque_n_m.end(), glm::dvec3(0.0));
+  for (std::size_t m = 0; m < s.manifold_count; ++m) {
+    const ContactConstraint& c = s.scratch.constraints[m];
+    ContactManifold& man = s.manifolds[m];
+    man.angular_impulse_n_m_s = c.angular_impulse_n_m_s[0] * c.normal + c.angular_impulse_n_m_s[1] * c.tangent[0] +
+                                c.angular_impulse_n_m_s[2] * c.tangent[1];
+    s.contact_torque_n_m[c.body_b] += inv_dt * man.angular_impulse_n_m_s;
+    s.contact_torque_n_m[c.body_a] -= inv_dt * man.angular_impulse_n_m_s;
+    for (std::uint32_t k = 0; k < c.point_count; ++k) {
+      const ContactConstraintPoint& q = c.points[k];
+      ContactPoint& p = man.points[k];
+      p.normal_impulse_n_s = q.normal_impulse_n_s;
+      p.tangent_impulse_n_s = q.tangent_impulse_n_s[0] * c.tangent[0] + q.tangent_impulse_n_s[1] * c.tangent[1];
+      p.position_impulse_n_s = q.position_impulse_n_s;
+      const glm::dvec3 force = inv_dt * (p.normal_impulse_n_s * c.normal + p.tangent_impulse_n_s);
+      s.contact_force_n[c.body_b] += force;
+      s.contact_torque_n_m[c.body_b] += glm::cross(q.anchor_b_m, force);
+      s.contact_force_n[c.body_a] -= force;
+      s.contact_torque_n_m[c.body_a] -= glm::cross(q.anchor_a_m, force);
+    }
+  }
+}
+
+}  // namespace graspsim::sim
