@@ -1,8 +1,193 @@
-// graspsim devices ...: the haptic devices' command line (issue 5). Filled in with haptics/.
+// graspsim devices ...: the haptic devices' command line (issue 5).
+//   graspsim devices [--json] [--option KEY=VALUE]...      backends and what is connected
+//   graspsim devices probe NAME [--seconds S] [--home] [--json] [--option KEY=VALUE]...
+//                                                          read a device: its rate and range
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "haptics/loop.hpp"
+#include "haptics/registry.hpp"
 #include "scenes/cli.hpp"
 
 namespace graspsim::cli {
-void add_devices_commands(CLI::App& app) { app.add_subcommand("devices", "haptic devices"); }
+namespace {
+
+using haptics::DeviceOptions;
+
+struct DevicesArgs {
+  bool json = false;
+  std::vector<std::string> options;
+  std::string name;
+  double seconds = 2.0;
+  bool home = false;
+};
+
+DeviceOptions parse_options(const std::vector<std::string>& raw) {
+  DeviceOptions out;
+  for (const std::string& kv : raw) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw CliError("--option '" + kv + "' is not KEY=VALUE (e.g. --option file=session.gslog)");
+    out[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return out;
+}
+
+void list_devices(const DevicesArgs& args) {
+  const haptics::Registry registry = haptics::default_registry();
+  const DeviceOptions options = parse_options(args.options);
+  nlohmann::json backends = nlohmann::json::array();
+  nlohmann::json devices = nlohmann::json::array();
+  for (const haptics::Backend& b : registry.backends()) {
+    nlohmann::json entry{{"name", b.name}, {"description", b.description}, {"available", true}};
+    try {
+      for (const haptics::DeviceInfo& d : b.enumerate(options))
+        devices.push_back({{"name", d.name}, {"backend", d.backend}, {"description", d.description}});
+    } catch (const std::exception& e) {
+      entry["available"] = false;
+      entry["error"] = e.what();
+    }
+    backends.push_back(entry);
+  }
+  if (args.json) {
+    std::cout << nlohmann::json{{"backends", backends}, {"devices", devices}}.dump(2) << "\n";
+    return;
+  }
+  std::cout << "backends:\n";
+  for (const auto& b : backends) {
+    std::printf("  %-11s %-12s %s\n", b["name"].get<std::string>().c_str(),
+                b["available"].get<bool>() ? "available" : "unavailable",
+                b["available"].get<bool>() ? b["description"].get<std::string>().c_str()
+                                           : b["error"].get<std::string>().c_str());
+  }
+  std::cout << "devices:\n";
+  if (devices.empty()) std::cout << "  (none)\n";
+  for (const auto& d : devices)
+    std::printf("  %-14s %s\n", d["name"].get<std::string>().c_str(),
+                d["description"].get<std::string>().c_str());
+}
+
+// What a probe saw, gathered in the tick (no allocation there).
+struct ProbeTally {
+  std::uint64_t fresh_samples = 0;  // ticks whose sample had a new sequence number
+  std::uint64_t last_sequence = std::numeric_limits<std::uint64_t>::max();
+  haptics::Vec3 min_m{INFINITY, INFINITY, INFINITY}, max_m{-INFINITY, -INFINITY, -INFINITY};
+  haptics::Vec3 min_rad{INFINITY, INFINITY, INFINITY}, max_rad{-INFINITY, -INFINITY, -INFINITY};
+  std::uint32_t buttons_seen = 0;
+  haptics::DeviceStatus status = haptics::DeviceStatus::not_open;
+};
+
+void probe_device(const DevicesArgs& args) {
+  if (!(std::isfinite(args.seconds) && args.seconds > 0.0 && args.seconds <= 3600.0))
+    throw CliError("--seconds must be in (0, 3600]");
+  const haptics::Registry registry = haptics::default_registry();
+  std::unique_ptr<haptics::Device> device;
+  try {
+    device = registry.create(args.name, parse_options(args.options));
+    device->open();
+    if (args.home) device->home();
+  } catch (const haptics::DeviceError& e) {
+    throw CliError(e.what());
+  }
+  haptics::LoopConfig config;
+  config.print_warnings = false;  // reported below, once
+  // the probe only ever commands zero force: a scheduling hiccup of a shared machine need not
+  // end it (a real session keeps the 5 ms default)
+  config.safety.watchdog_timeout_s = 0.05;
+  haptics::HapticLoop loop({device.get()}, config);
+  ProbeTally tally;
+  const haptics::LoopReport report =
+      loop.run_for(args.seconds, [&tally](const haptics::TickInput& in, std::span<haptics::DeviceCommand>) {
+        const haptics::DeviceSample& s = in.samples[0];
+        tally.status = s.status;
+        if (s.sequence == tally.last_sequence) return;
+        tally.last_sequence = s.sequence;
+        ++tally.fresh_samples;
+        for (int a = 0; a < 3; ++a) {
+          tally.min_m[a] = std::min(tally.min_m[a], s.position_m[a]);
+          tally.max_m[a] = std::max(tally.max_m[a], s.position_m[a]);
+          tally.min_rad[a] = std::min(tally.min_rad[a], s.rotation_rad[a]);
+          tally.max_rad[a] = std::max(tally.max_rad[a], s.rotation_rad[a]);
+        }
+        tally.buttons_seen |= s.buttons;
+      });
+  device->close();
+  const haptics::LoopStats& st = report.stats;
+  // fresh samples per second over the same span as the loop's rate (first to last tick)
+  const double sample_rate_hz =
+      st.elapsed_s > 0.0 && tally.fresh_samples > 1 ? static_cast<double>(tally.fresh_samples - 1) / st.elapsed_s : 0.0;
+  if (args.json) {
+    nlohmann::json j{{"device", args.name},
+                     {"seconds", args.seconds},
+                     {"stop", std::string(haptics::to_string(report.reason))},
+                     {"message", report.message},
+                     {"ticks", report.ticks},
+                     {"loop_rate_hz", st.rate_hz()},
+                     {"sample_rate_hz", sample_rate_hz},
+                     {"jitter_p99_s", st.latency_quantile_s(0.99)},
+                     {"jitter_worst_s", st.worst_latency_s},
+                     {"missed_deadlines", st.missed_deadlines},
+                     {"status", std::string(haptics::to_string(tally.status))},
+                     {"buttons_seen", tally.buttons_seen},
+                     {"realtime_warning", report.realtime.warning}};
+    if (tally.fresh_samples > 0) {
+      j["position_min_m"] = tally.min_m;
+      j["position_max_m"] = tally.max_m;
+      j["rotation_min_rad"] = tally.min_rad;
+      j["rotation_max_rad"] = tally.max_rad;
+    }
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s: %.1f samples/s over %.2f s (loop %.1f Hz, %llu ticks, jitter p99 %.0f us, worst %.0f us, "
+                "%llu missed deadlines)\n",
+                args.name.c_str(), sample_rate_hz, st.elapsed_s, st.rate_hz(),
+                static_cast<unsigned long long>(report.ticks), st.latency_quantile_s(0.99) * 1e6,
+                st.worst_latency_s * 1e6, static_cast<unsigned long long>(st.missed_deadlines));
+    if (tally.fresh_samples > 0) {
+      const char* axes = "xyz";
+      for (int a = 0; a < 3; ++a)
+        std::printf("  %c [%+.4f, %+.4f] m\n", axes[a], tally.min_m[a], tally.max_m[a]);
+      if (tally.min_rad != haptics::Vec3{0, 0, 0} || tally.max_rad != haptics::Vec3{0, 0, 0})
+        for (int a = 0; a < 3; ++a)
+          std::printf("  r%c [%+.4f, %+.4f] rad\n", axes[a], tally.min_rad[a], tally.max_rad[a]);
+    }
+    std::printf("  buttons seen 0x%x, status %s\n", tally.buttons_seen,
+                std::string(haptics::to_string(tally.status)).c_str());
+    if (!report.realtime.warning.empty())
+      std::fprintf(stderr, "graspsim: warning: %s\n", report.realtime.warning.c_str());
+  }
+  if (report.reason != haptics::StopReason::requested) throw CliError(args.name + ": " + report.message);
+}
+
+}  // namespace
+
+void add_devices_commands(CLI::App& app) {
+  auto args = std::make_shared<DevicesArgs>();
+  CLI::App* devices = app.add_subcommand(
+      "devices", "haptic devices: list the backends and what is connected, or probe one");
+  devices->add_flag("--json", args->json, "print JSON");
+  devices->add_option("--option", args->options,
+                      "backend option KEY=VALUE, e.g. file=session.gslog (replay), "
+                      "firmware=PATH (falcon), trajectory=press (scripted); repeatable");
+  CLI::App* probe = devices->add_subcommand("probe", "read a device for a while: its sample rate and range");
+  probe->add_option("name", args->name, "device name, e.g. falcon:0, scripted:0 (see `graspsim devices`)")
+      ->required();
+  probe->add_option("--seconds", args->seconds, "how long to read (default 2)");
+  probe->add_flag("--home", args->home, "home the device first (the Falcon needs the handle moved out and in)");
+  probe->add_flag("--json", args->json, "print JSON");
+  probe->add_option("--option", args->options, "backend option KEY=VALUE; repeatable");
+  probe->callback([args] { probe_device(*args); });
+  devices->callback([args, probe] {
+    if (!probe->parsed()) list_devices(*args);
+  });
+}
+
 }  // namespace graspsim::cli

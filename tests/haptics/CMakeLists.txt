@@ -10,6 +10,15 @@ graspsim_add_test(NAME haptics_tests LABEL haptics
     test_trajectory.cpp
   LIBS graspsim::haptics)
 
+# `graspsim devices`, run as a user runs it.
+if(TARGET graspsim)
+  graspsim_add_test(NAME haptics_cli_tests LABEL haptics
+    SOURCES test_cli.cpp
+    LIBS graspsim::haptics nlohmann_json::nlohmann_json)
+  target_compile_definitions(haptics_cli_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
+  add_dependencies(haptics_cli_tests graspsim)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hw/CMakeLists.txt)
   add_subdirectory(hw)
 endif()

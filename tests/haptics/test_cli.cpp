@@ -1,0 +1,105 @@
+// graspsim devices [--json] and graspsim devices probe, run as a user runs them.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+#include "haptics/recorder.hpp"
+#include "haptics/scripted.hpp"
+
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+};
+
+CliRun run_graspsim(const std::string& args, bool with_stderr = false) {
+  const std::string cmd = std::string(GRASPSIM_EXE) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  CliRun r;
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace
+
+TEST(DevicesCli, ListsBackendsAndDevices) {
+  const CliRun r = run_graspsim("devices");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("backends:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scripted:0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("operator:0"), std::string::npos) << r.out;
+}
+
+TEST(DevicesCli, JsonNamesEveryBackend) {
+  const CliRun r = run_graspsim("devices --json");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  std::vector<std::string> names;
+  for (const auto& b : j["backends"]) names.push_back(b["name"]);
+  ASSERT_GE(names.size(), 3u);
+  EXPECT_EQ(names[0], "scripted");
+  EXPECT_EQ(names[1], "operator");
+  EXPECT_EQ(names[2], "replay");
+  EXPECT_EQ(j["devices"][0]["name"], "scripted:0");
+  EXPECT_TRUE(j["backends"][0]["available"].get<bool>());
+}
+
+TEST(DevicesCli, ProbeReportsTheRangeOfAKnownTrajectory) {
+  // the built-in square spans +-20 mm in x and y; 1.2 s covers its first side and a bit
+  const CliRun r = run_graspsim("devices probe scripted:0 --seconds 1.2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["stop"], "requested");
+  EXPECT_EQ(j["ticks"], 1200);
+  EXPECT_NEAR(j["position_min_m"][0].get<double>(), -0.02, 1e-12);
+  EXPECT_NEAR(j["position_max_m"][0].get<double>(), 0.02, 1e-12);
+  EXPECT_NEAR(j["position_min_m"][1].get<double>(), -0.02, 1e-12);
+  EXPECT_NEAR(j["position_max_m"][1].get<double>(), -0.02 + 0.04 * 0.199, 1e-4);
+  EXPECT_GT(j["sample_rate_hz"].get<double>(), 0.0);
+  EXPECT_EQ(j["status"], "ok");
+}
+
+TEST(DevicesCli, ProbeAReplayedLogAndAFileTrajectory) {
+  const std::string log = ::testing::TempDir() + "cli.gslog";
+  {
+    graspsim::haptics::SessionHeader h;
+    h.device_names = {"falcon:0"};
+    h.device_limits = {graspsim::haptics::virtual_device_limits()};
+    graspsim::haptics::SessionRecorder rec(log, h);
+  }
+  const CliRun listed = run_graspsim("devices --option file=" + log);
+  EXPECT_NE(listed.out.find("replay:0"), std::string::npos) << listed.out;
+  const std::string csv = ::testing::TempDir() + "cli_traj.csv";
+  std::FILE* f = std::fopen(csv.c_str(), "w");
+  std::fputs("t,x,y,z,buttons\n0,0,0,0.01,0\n0.1,0,0,0.03,4\n", f);
+  std::fclose(f);
+  const CliRun r = run_graspsim("devices probe scripted:1 --seconds 0.3 --option trajectory=" + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("z [+0.0100, +0.0300] m"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("buttons seen 0x4"), std::string::npos) << r.out;
+}
+
+TEST(DevicesCli, UserErrorsAreOneClearLineAndExit2) {
+  CliRun r = run_graspsim("devices probe phantom:0", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("graspsim: error: no backend 'phantom'"), std::string::npos) << r.out;
+  r = run_graspsim("devices probe scripted:0 --seconds -1", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("--seconds must be in (0, 3600]"), std::string::npos) << r.out;
+  r = run_graspsim("devices probe replay:0", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("option file=PATH"), std::string::npos) << r.out;
+  r = run_graspsim("devices --option nonsense", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("is not KEY=VALUE"), std::string::npos) << r.out;
+}
