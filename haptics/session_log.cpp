@@ -69,6 +69,16 @@ std::uint32_t crc32(std::span<const std::byte> bytes) {
   return c ^ 0xFFFFFFFFu;
 }
 
+SessionHeader make_session_header(std::span<Device* const> devices, double period_s) {
+  SessionHeader h;
+  h.period_s = period_s;
+  for (Device* d : devices) {
+    h.device_names.push_back(d->name());
+    h.device_limits.push_back(d->limits());
+  }
+  return h;
+}
+
 std::size_t session_record_bytes(std::size_t devices) {
   return kTickBytes + devices * kDeviceBytes + 4;
 }

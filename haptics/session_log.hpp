@@ -52,6 +52,9 @@ struct SessionLog {
   const DeviceCommand& command(std::size_t t, std::size_t d) const { return commands[t * devices() + d]; }
 };
 
+// The header naming these devices, with their limits, for a loop at `period_s`.
+SessionHeader make_session_header(std::span<Device* const> devices, double period_s = 0.001);
+
 // Bytes of one record on disk (payload and CRC) for `devices` devices.
 std::size_t session_record_bytes(std::size_t devices);
 

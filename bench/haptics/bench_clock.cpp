@@ -28,11 +28,7 @@ void BM_Clock1kHz10s(benchmark::State& state) {
     VirtualOperator b("operator:1", Trajectory::builtin("square"));
     a.open();
     b.open();
-    SessionHeader h;
-    h.device_names = {a.name(), b.name()};
-    h.device_limits = {a.limits(), b.limits()};
-    const std::string path = "/tmp/graspsim_bench_clock.gslog";
-    SessionRecorder rec(path, h);
+    SessionRecorder rec("/tmp/graspsim_bench_clock.gslog", make_session_header(std::vector<Device*>{&a, &b}));
     LoopConfig config;
     config.safety.watchdog_timeout_s = 1.0;  // measure the clock, do not stop on a hiccup
     HapticLoop loop({&a, &b}, config);
@@ -60,10 +56,8 @@ void BM_OfflineTick(benchmark::State& state) {
   VirtualOperator b("operator:1", Trajectory::builtin("square"));
   a.open();
   b.open();
-  SessionHeader h;
-  h.device_names = {a.name(), b.name()};
-  h.device_limits = {a.limits(), b.limits()};
-  SessionRecorder rec("/tmp/graspsim_bench_tick.gslog", h, RecorderConfig{1 << 16, 0.01});
+  SessionRecorder rec("/tmp/graspsim_bench_tick.gslog", make_session_header(std::vector<Device*>{&a, &b}),
+                      RecorderConfig{1 << 16, 0.01});
   LoopConfig config;
   HapticLoop loop({&a, &b}, config);
   loop.set_recorder(&rec);

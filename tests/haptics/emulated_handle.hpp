@@ -6,6 +6,7 @@
 #include <string>
 
 #include "haptics/device.hpp"
+#include "haptics/scripted.hpp"
 
 namespace graspsim::haptics::test {
 
@@ -26,14 +27,7 @@ class EmulatedHandle final : public Device {
   explicit EmulatedHandle(Vec3 start_m = {0, 0, 0}) : start_(start_m) {}
 
   const std::string& name() const override { return name_; }
-  DeviceLimits limits() const override {
-    DeviceLimits l;
-    l.peak_force_n = 8.0;
-    l.stiffness_n_per_m = 3000.0;
-    l.damping_ns_per_m = 20.0;
-    l.workspace_radius_m = 0.04;
-    return l;
-  }
+  DeviceLimits limits() const override { return virtual_device_limits(); }
   void open() override {
     x_ = start_;
     v_ = {0, 0, 0};

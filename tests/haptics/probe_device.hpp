@@ -9,6 +9,7 @@
 
 #include "haptics/clock.hpp"
 #include "haptics/device.hpp"
+#include "haptics/scripted.hpp"
 
 namespace graspsim::haptics::test {
 
@@ -23,14 +24,7 @@ class ProbeDevice final : public Device {
       : name_(std::move(name)), vanish_after_(vanish_after_reads), writes_(200000) {}
 
   const std::string& name() const override { return name_; }
-  DeviceLimits limits() const override {
-    DeviceLimits l;
-    l.peak_force_n = 8.0;
-    l.stiffness_n_per_m = 3000.0;
-    l.damping_ns_per_m = 20.0;
-    l.workspace_radius_m = 0.04;
-    return l;
-  }
+  DeviceLimits limits() const override { return virtual_device_limits(); }
   void open() override { open_ = true; }
   void close() override { open_ = false; }
   DeviceStatus read(DeviceSample& out) override {

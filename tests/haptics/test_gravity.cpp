@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "emulated_handle.hpp"
+#include "loop_config.hpp"
 #include "haptics/gravity.hpp"
 #include "haptics/loop.hpp"
 
@@ -14,9 +15,7 @@ using graspsim::haptics::test::EmulatedHandle;
 namespace {
 
 LoopConfig offline_config() {
-  LoopConfig c;
-  c.lock_memory = false;
-  c.print_warnings = false;
+  LoopConfig c = graspsim::haptics::test::quiet_loop_config();
   c.safety.ramp_in_s = 0.05;
   return c;
 }

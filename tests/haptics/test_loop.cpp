@@ -11,6 +11,7 @@
 #include "haptics/operator.hpp"
 #include "haptics/recorder.hpp"
 #include "haptics/session_log.hpp"
+#include "loop_config.hpp"
 #include "probe_device.hpp"
 #include "tests/support/alloc_counter.hpp"
 
@@ -21,24 +22,11 @@ using graspsim::haptics::test::ProbeDevice;
 namespace {
 
 LoopConfig test_config() {
-  LoopConfig c;
-  c.lock_memory = false;
-  c.print_warnings = false;
+  LoopConfig c = graspsim::haptics::test::quiet_loop_config();
   c.safety.ramp_in_s = 0.02;
-  // these machines are shared and virtual: a scheduling hiccup must not trip the watchdog in
-  // tests about something else (the watchdog test sets the 5 ms default back)
-  c.safety.watchdog_timeout_s = 0.2;
   return c;
 }
 
-SessionHeader header_for(const std::vector<Device*>& devices) {
-  SessionHeader h;
-  for (Device* d : devices) {
-    h.device_names.push_back(d->name());
-    h.device_limits.push_back(d->limits());
-  }
-  return h;
-}
 
 }  // namespace
 
@@ -99,7 +87,7 @@ TEST(HapticLoop, VanishingDeviceGetsZeroLastAClearErrorAndAnIntactLog) {
   b.open();
   const std::string path = ::testing::TempDir() + "vanish.gslog";
   {
-    SessionRecorder rec(path, header_for({&a, &b}));
+    SessionRecorder rec(path, make_session_header(std::vector<Device*>{&a, &b}));
     HapticLoop loop({&a, &b}, test_config());
     loop.set_recorder(&rec);
     const LoopReport r = loop.run_for(2.0, [](const TickInput&, std::span<DeviceCommand> out) {
@@ -198,7 +186,7 @@ TEST(HapticLoop, TheTickAllocatesNothingAfterWarmUp) {
   a.open();
   b.open();
   const std::string path = ::testing::TempDir() + "alloc.gslog";
-  SessionRecorder rec(path, header_for({&a, &b}));
+  SessionRecorder rec(path, make_session_header(std::vector<Device*>{&a, &b}));
   HapticLoop loop({&a, &b}, test_config());
   loop.set_gravity_compensation(0, GravityModel{});
   loop.set_recorder(&rec);

@@ -20,6 +20,7 @@
 #include "haptics/replay.hpp"
 #include "haptics/scripted.hpp"
 #include "haptics/session_log.hpp"
+#include "loop_config.hpp"
 
 using namespace graspsim::haptics;
 
@@ -62,12 +63,9 @@ void record_ticks(SessionRecorder& rec, std::uint64_t n) {
 }
 
 LoopConfig quiet_config() {
-  LoopConfig c;
-  c.lock_memory = false;
-  c.print_warnings = false;
+  LoopConfig c = graspsim::haptics::test::quiet_loop_config();
   c.handle_signals = false;
   c.safety.ramp_in_s = 0.1;
-  c.safety.watchdog_timeout_s = 0.2;  // shared machines: no spurious trips in these tests
   c.safety.max_force_rate_n_per_s = 100.0;
   return c;
 }
@@ -185,10 +183,7 @@ TEST(Replay, ARecordedRealTimeSessionReplaysWithBitIdenticalCommands) {
   a.open();
   b.open();
   {
-    SessionHeader h;
-    h.device_names = {a.name(), b.name()};
-    h.device_limits = {a.limits(), b.limits()};
-    SessionRecorder rec(path, h);
+    SessionRecorder rec(path, make_session_header(std::vector<Device*>{&a, &b}));
     HapticLoop loop({&a, &b}, quiet_config());
     loop.set_recorder(&rec);
     const LoopReport r = loop.run_for(2.0, wall_tick);
@@ -234,10 +229,7 @@ TEST(SessionLog, SigkillLeavesALogReadableToWithin100msOfTheKill) {
     try {
     ScriptedDevice dev("scripted:0", Trajectory::builtin("square"));
     dev.open();
-    SessionHeader h;
-    h.device_names = {dev.name()};
-    h.device_limits = {dev.limits()};
-    SessionRecorder rec(path, h);
+    SessionRecorder rec(path, make_session_header(std::vector<Device*>{&dev}));
     HapticLoop loop({&dev}, quiet_config());
     loop.set_recorder(&rec);
     loop.start([shared](const TickInput& in, std::span<DeviceCommand> out) {
