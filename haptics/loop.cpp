@@ -2,6 +2,7 @@
 #include "haptics/loop.hpp"
 
 #include <sched.h>
+#include <time.h>
 #include <signal.h>
 
 #include <cmath>
@@ -250,7 +251,10 @@ void HapticLoop::trip(StopReason reason) {
     int expected = io_idle;
     if (io_state_.compare_exchange_weak(expected, io_tripped, std::memory_order_acq_rel)) break;
     if (expected == io_tripped) return;  // the loop has finished and zeroed them itself
-    sched_yield();
+    // sleep, not sched_yield: at a higher SCHED_FIFO priority than the loop, a yield would
+    // never let the loop finish its transfer on a shared core
+    const timespec pause{0, 20'000};
+    nanosleep(&pause, nullptr);
   }
   for (Device* d : devices_) d->write(DeviceCommand{});
   watchdog_zero_ns_.store(monotonic_ns(), std::memory_order_release);

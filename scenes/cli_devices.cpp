@@ -1,20 +1,24 @@
 // graspsim devices ...: the haptic devices' command line (issue 5).
 //   graspsim devices [--json] [--option KEY=VALUE]...      backends and what is connected
-//   graspsim devices probe NAME [--seconds S] [--home] [--json] [--option KEY=VALUE]...
+//   graspsim devices probe NAME [--seconds S] [--home] [--record LOG] [--json] [--option K=V]...
 //                                                          read a device: its rate and range
+//   graspsim devices csv LOG [--out FILE]                  a session log as CSV
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "haptics/loop.hpp"
+#include "haptics/recorder.hpp"
 #include "haptics/registry.hpp"
+#include "haptics/session_log.hpp"
 #include "scenes/cli.hpp"
 
 namespace graspsim::cli {
@@ -28,6 +32,9 @@ struct DevicesArgs {
   std::string name;
   double seconds = 2.0;
   bool home = false;
+  std::string record;  // session log path, or empty
+  std::string log;     // csv: the log to export
+  std::string out;     // csv: the output file, or empty for stdout
 };
 
 DeviceOptions parse_options(const std::vector<std::string>& raw) {
@@ -101,8 +108,19 @@ void probe_device(const DevicesArgs& args) {
   config.print_warnings = false;  // reported below, once
   // the probe only ever commands zero force: a scheduling hiccup of a shared machine need not
   // end it (a real session keeps the 5 ms default)
-  config.safety.watchdog_timeout_s = 0.05;
+  config.safety.watchdog_timeout_s = 0.5;
   haptics::HapticLoop loop({device.get()}, config);
+  std::unique_ptr<haptics::SessionRecorder> recorder;
+  if (!args.record.empty()) {
+    try {
+      haptics::Device* const devices[] = {device.get()};
+      recorder = std::make_unique<haptics::SessionRecorder>(args.record,
+                                                            haptics::make_session_header(devices, config.period_s));
+    } catch (const std::invalid_argument& e) {
+      throw CliError(e.what());
+    }
+    loop.set_recorder(recorder.get());
+  }
   ProbeTally tally;
   const haptics::LoopReport report =
       loop.run_for(args.seconds, [&tally](const haptics::TickInput& in, std::span<haptics::DeviceCommand>) {
@@ -120,6 +138,7 @@ void probe_device(const DevicesArgs& args) {
         tally.buttons_seen |= s.buttons;
       });
   device->close();
+  if (recorder) recorder->close();
   const haptics::LoopStats& st = report.stats;
   // fresh samples per second over the same span as the loop's rate (first to last tick)
   const double sample_rate_hz =
@@ -167,6 +186,26 @@ void probe_device(const DevicesArgs& args) {
   if (report.reason != haptics::StopReason::requested) throw CliError(args.name + ": " + report.message);
 }
 
+void export_csv(const DevicesArgs& args) {
+  haptics::SessionLog log;
+  try {
+    log = haptics::read_session_log(args.log);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(e.what());
+  }
+  if (log.trailing_bytes > 0)
+    std::fprintf(stderr, "graspsim: warning: %s: %zu bytes after tick %zu are a torn record (the run was "
+                 "killed?); exported up to there\n",
+                 args.log.c_str(), log.trailing_bytes, log.ticks());
+  if (args.out.empty()) {
+    haptics::write_session_csv(log, std::cout);
+    return;
+  }
+  std::ofstream out(args.out);
+  if (!out) throw CliError(args.out + ": cannot create the CSV file; check the folder exists and is writable");
+  haptics::write_session_csv(log, out);
+}
+
 }  // namespace
 
 void add_devices_commands(CLI::App& app) {
@@ -184,9 +223,14 @@ void add_devices_commands(CLI::App& app) {
   probe->add_flag("--home", args->home, "home the device first (the Falcon needs the handle moved out and in)");
   probe->add_flag("--json", args->json, "print JSON");
   probe->add_option("--option", args->options, "backend option KEY=VALUE; repeatable");
+  probe->add_option("--record", args->record, "record the probe as a session log (replay it with replay:0)");
   probe->callback([args] { probe_device(*args); });
-  devices->callback([args, probe] {
-    if (!probe->parsed()) list_devices(*args);
+  CLI::App* csv = devices->add_subcommand("csv", "export a session log as CSV, one row per tick and device");
+  csv->add_option("log", args->log, "the session log (.gslog)")->required();
+  csv->add_option("--out", args->out, "write to this file instead of standard output");
+  csv->callback([args] { export_csv(*args); });
+  devices->callback([args, probe, csv] {
+    if (!probe->parsed() && !csv->parsed()) list_devices(*args);
   });
 }
 

@@ -103,3 +103,25 @@ TEST(DevicesCli, UserErrorsAreOneClearLineAndExit2) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("is not KEY=VALUE"), std::string::npos) << r.out;
 }
+
+TEST(DevicesCli, ProbeRecordsASessionThatReplaysAndExportsAsCsv) {
+  const std::string log = ::testing::TempDir() + "cli_probe.gslog";
+  CliRun r = run_graspsim("devices probe scripted:0 --seconds 0.25 --option trajectory=press --record " + log);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  r = run_graspsim("devices probe replay:0 --seconds 0.2 --json --option file=" + log);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["position_max_m"][2].get<double>(), 0.02, 1e-12);  // press starts 20 mm up
+  const std::string csv = ::testing::TempDir() + "cli_probe.csv";
+  r = run_graspsim("devices csv " + log + " --out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::FILE* f = std::fopen(csv.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  int lines = 0;
+  for (int c; (c = std::fgetc(f)) != EOF;) lines += c == '\n';
+  std::fclose(f);
+  EXPECT_EQ(lines, 1 + 250 + 1);  // header, 250 ticks, the closing record
+  r = run_graspsim("devices csv /no/such.gslog", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("cannot open the session log"), std::string::npos) << r.out;
+}
