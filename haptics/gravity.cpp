@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -99,6 +100,7 @@ GravityCalibration::GravityCalibration(const GravityCalibrationConfig& config,
       kd_(config.kd_ns_per_m > 0.0 ? config.kd_ns_per_m : 0.5 * limits.damping_ns_per_m),
       ki_(config.ki_n_per_m_s > 0.0 ? config.ki_n_per_m_s : 10.0 * kp_),
       dt_s_(dt_s),
+      integral_limit_n_(limits.peak_force_n > 0.0 ? limits.peak_force_n : INFINITY),
       move_ticks_(static_cast<std::uint64_t>(std::llround(config.move_s / dt_s))),
       settle_ticks_(static_cast<std::uint64_t>(std::llround(config.settle_s / dt_s))),
       average_ticks_(static_cast<std::uint64_t>(std::llround(config.average_s / dt_s))) {
@@ -142,7 +144,9 @@ DeviceCommand GravityCalibration::tick(const DeviceSample& sample) {
     const double target = from_[a] + (to[a] - from_[a]) * shape;
     const double target_v = (to[a] - from_[a]) * rate;
     const double error = target - sample.position_m[a];
-    integral_[a] += error * dt_s_;
+    // anti-windup: while the safety clamps, the integral must not grow past what it can send
+    const double bound = integral_limit_n_ / ki_;
+    integral_[a] = std::clamp(integral_[a] + error * dt_s_, -bound, bound);
     out.force_n[a] = kp_ * error + kd_ * (target_v - sample.velocity_m_per_s[a]) + ki_ * integral_[a];
   }
   // average the holding force once the integral has settled

@@ -83,6 +83,7 @@ class GravityCalibration {
   std::vector<Vec3> forces_, positions_;
   Vec3 centre_{0, 0, 0};
   double kp_, kd_, ki_, dt_s_;
+  double integral_limit_n_;  // anti-windup: |ki * integral| stays within the device's peak
   std::uint64_t move_ticks_, settle_ticks_, average_ticks_;
   std::size_t point_ = 0;
   std::uint64_t phase_tick_ = 0;  // ticks since this point's move began
