@@ -3,6 +3,8 @@
 //   graspsim devices probe NAME [--seconds S] [--home] [--record LOG] [--json] [--option K=V]...
 //                                                          read a device: its rate and range
 //   graspsim devices csv LOG [--out FILE]                  a session log as CSV
+//   graspsim devices calibrate NAME --out FILE [--offline] [--home] [--option K=V]...
+//                                                          gravity compensation (Formaglio 2008)
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -11,10 +13,12 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "haptics/gravity.hpp"
 #include "haptics/loop.hpp"
 #include "haptics/recorder.hpp"
 #include "haptics/registry.hpp"
@@ -34,8 +38,24 @@ struct DevicesArgs {
   bool home = false;
   std::string record;  // session log path, or empty
   std::string log;     // csv: the log to export
-  std::string out;     // csv: the output file, or empty for stdout
+  std::string out;     // csv: the output file, or empty for stdout; calibrate: the model
+  std::string gravity; // probe: a calibration to apply
+  bool offline = false;
 };
+
+DeviceOptions parse_options(const std::vector<std::string>& raw);
+
+std::unique_ptr<haptics::Device> open_device(const DevicesArgs& args) {
+  const haptics::Registry registry = haptics::default_registry();
+  try {
+    std::unique_ptr<haptics::Device> device = registry.create(args.name, parse_options(args.options));
+    device->open();
+    if (args.home) device->home();
+    return device;
+  } catch (const haptics::DeviceError& e) {
+    throw CliError(e.what());
+  }
+}
 
 DeviceOptions parse_options(const std::vector<std::string>& raw) {
   DeviceOptions out;
@@ -82,6 +102,18 @@ void list_devices(const DevicesArgs& args) {
                 d["description"].get<std::string>().c_str());
 }
 
+haptics::GravityModel read_gravity(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CliError(path + ": cannot open the gravity calibration (make one with `graspsim devices calibrate`)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return haptics::GravityModel::from_text(text.str(), path);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(e.what());
+  }
+}
+
 // What a probe saw, gathered in the tick (no allocation there).
 struct ProbeTally {
   std::uint64_t fresh_samples = 0;  // ticks whose sample had a new sequence number
@@ -95,21 +127,14 @@ struct ProbeTally {
 void probe_device(const DevicesArgs& args) {
   if (!(std::isfinite(args.seconds) && args.seconds > 0.0 && args.seconds <= 3600.0))
     throw CliError("--seconds must be in (0, 3600]");
-  const haptics::Registry registry = haptics::default_registry();
-  std::unique_ptr<haptics::Device> device;
-  try {
-    device = registry.create(args.name, parse_options(args.options));
-    device->open();
-    if (args.home) device->home();
-  } catch (const haptics::DeviceError& e) {
-    throw CliError(e.what());
-  }
+  std::unique_ptr<haptics::Device> device = open_device(args);
   haptics::LoopConfig config;
   config.print_warnings = false;  // reported below, once
   // the probe only ever commands zero force: a scheduling hiccup of a shared machine need not
   // end it (a real session keeps the 5 ms default)
   config.safety.watchdog_timeout_s = 0.5;
   haptics::HapticLoop loop({device.get()}, config);
+  if (!args.gravity.empty()) loop.set_gravity_compensation(0, read_gravity(args.gravity));
   std::unique_ptr<haptics::SessionRecorder> recorder;
   if (!args.record.empty()) {
     try {
@@ -206,6 +231,57 @@ void export_csv(const DevicesArgs& args) {
   haptics::write_session_csv(log, out);
 }
 
+// Holds the handle at a grid of workspace points, fits the gravity model, saves it. Offline
+// runs (virtual devices only: their time is their own) go as fast as the machine allows.
+void calibrate_device(const DevicesArgs& args) {
+  if (args.offline) {
+    const std::string backend = haptics::parse_device_name(args.name).backend;
+    if (backend != "scripted" && backend != "operator" && backend != "replay")
+      throw CliError(args.name + ": --offline is for virtual devices (scripted, operator, replay); a real "
+                     "device runs on the 1 kHz clock, drop --offline");
+  }
+  std::unique_ptr<haptics::Device> device = open_device(args);
+  haptics::LoopConfig config;
+  haptics::HapticLoop loop({device.get()}, config);
+  const haptics::GravityCalibrationConfig cal_config;
+  std::unique_ptr<haptics::GravityCalibration> cal;
+  try {
+    cal = std::make_unique<haptics::GravityCalibration>(cal_config, device->limits(), config.period_s);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(args.name + ": " + e.what());
+  }
+  const double per_point_s = cal_config.move_s + cal_config.settle_s + cal_config.average_s;
+  const auto ticks = static_cast<std::uint64_t>(
+      std::ceil((static_cast<double>(cal->points().size()) * per_point_s + config.safety.ramp_in_s) / config.period_s));
+  haptics::GravityCalibration& c = *cal;
+  const auto tick = [&c, &loop](const haptics::TickInput& in, std::span<haptics::DeviceCommand> out) {
+    out[0] = c.tick(in.samples[0]);
+    if (c.done()) loop.request_stop();
+  };
+  if (!args.offline)
+    std::fprintf(stderr, "graspsim: calibrating %s: %zu points, about %.0f s; let go of the handle\n",
+                 args.name.c_str(), cal->points().size(), static_cast<double>(ticks) * config.period_s);
+  const haptics::LoopReport report = args.offline ? loop.run_offline(ticks, tick) : loop.run_for(static_cast<double>(ticks) * config.period_s, tick);
+  device->close();
+  if (!cal->done())
+    throw CliError(args.name + ": calibration stopped after " + std::to_string(cal->points_done()) + " of " +
+                   std::to_string(cal->points().size()) + " points: " + report.message);
+  haptics::GravityModel model;
+  try {
+    model = cal->model();
+  } catch (const std::invalid_argument& e) {
+    throw CliError(args.name + ": " + e.what());
+  }
+  std::ofstream out(args.out);
+  if (!out || !(out << model.to_text()))
+    throw CliError(args.out + ": cannot write the gravity calibration; check the folder exists and is writable");
+  const haptics::Vec3 centre = model.force(device->limits().workspace_center_m);
+  std::printf("%s: %zu points, fit residual %.3g N rms; holding force at the workspace centre (%+.4f, %+.4f, "
+              "%+.4f) N; saved to %s\n",
+              args.name.c_str(), cal->points_done(), model.residual_rms_n(), centre[0], centre[1], centre[2],
+              args.out.c_str());
+}
+
 }  // namespace
 
 void add_devices_commands(CLI::App& app) {
@@ -224,13 +300,22 @@ void add_devices_commands(CLI::App& app) {
   probe->add_flag("--json", args->json, "print JSON");
   probe->add_option("--option", args->options, "backend option KEY=VALUE; repeatable");
   probe->add_option("--record", args->record, "record the probe as a session log (replay it with replay:0)");
+  probe->add_option("--gravity", args->gravity, "apply this gravity calibration (from `devices calibrate`)");
   probe->callback([args] { probe_device(*args); });
   CLI::App* csv = devices->add_subcommand("csv", "export a session log as CSV, one row per tick and device");
   csv->add_option("log", args->log, "the session log (.gslog)")->required();
   csv->add_option("--out", args->out, "write to this file instead of standard output");
   csv->callback([args] { export_csv(*args); });
-  devices->callback([args, probe, csv] {
-    if (!probe->parsed() && !csv->parsed()) list_devices(*args);
+  CLI::App* calibrate = devices->add_subcommand(
+      "calibrate", "gravity compensation: hold the handle at workspace points, fit, save (Formaglio et al. 2008)");
+  calibrate->add_option("name", args->name, "device name, e.g. falcon:0")->required();
+  calibrate->add_option("--out", args->out, "where to save the calibration")->required();
+  calibrate->add_flag("--offline", args->offline, "as fast as possible (virtual devices only)");
+  calibrate->add_flag("--home", args->home, "home the device first");
+  calibrate->add_option("--option", args->options, "backend option KEY=VALUE; repeatable");
+  calibrate->callback([args] { calibrate_device(*args); });
+  devices->callback([args, probe, csv, calibrate] {
+    if (!probe->parsed() && !csv->parsed() && !calibrate->parsed()) list_devices(*args);
   });
 }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "haptics/gravity.hpp"
 #include "haptics/recorder.hpp"
 #include "haptics/scripted.hpp"
 
@@ -124,4 +125,32 @@ TEST(DevicesCli, ProbeRecordsASessionThatReplaysAndExportsAsCsv) {
   r = run_graspsim("devices csv /no/such.gslog", true);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("cannot open the session log"), std::string::npos) << r.out;
+}
+
+TEST(DevicesCli, CalibratesAVirtualFingerToItsSpring) {
+  // the force that holds the operator's finger at p against its intent (the origin) is
+  // k p = 200 N/m * p: the fitted model must be that line
+  const std::string model = ::testing::TempDir() + "cli_gravity.txt";
+  CliRun r = run_graspsim("devices calibrate operator:0 --offline --option trajectory=still --out " + model);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("27 points"), std::string::npos) << r.out;
+  std::FILE* f = std::fopen(model.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::string text;
+  for (int c; (c = std::fgetc(f)) != EOF;) text.push_back(static_cast<char>(c));
+  std::fclose(f);
+  const auto m = graspsim::haptics::GravityModel::from_text(text, model);
+  const auto got = m.force({0.01, -0.015, 0.005});
+  EXPECT_NEAR(got[0], 2.0, 0.01);
+  EXPECT_NEAR(got[1], -3.0, 0.01);
+  EXPECT_NEAR(got[2], 1.0, 0.01);
+  // applied in a probe it is accepted; a bad file is a clear error
+  r = run_graspsim("devices probe scripted:0 --seconds 0.1 --gravity " + model);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  r = run_graspsim("devices probe scripted:0 --seconds 0.1 --gravity /no/such.txt", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("cannot open the gravity calibration"), std::string::npos) << r.out;
+  r = run_graspsim("devices calibrate falcon:0 --offline --out " + model, true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("--offline is for virtual devices"), std::string::npos) << r.out;
 }
