@@ -25,5 +25,10 @@ target_link_libraries(graspsim_haptics
   PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
 if(TARGET graspsim_haptics_hw)
   target_link_libraries(graspsim_haptics PUBLIC graspsim::haptics_hw)
-  target_compile_definitions(graspsim_haptics PRIVATE GRASPSIM_HAVE_HW)
+  # registry.cpp registers the hardware backends through hw/register.hpp
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hw/register.hpp)
+    target_compile_definitions(graspsim_haptics PRIVATE GRASPSIM_HAVE_HW)
+  else()
+    message(WARNING "haptics/hw has no register.hpp: the Falcon and SpaceMouse backends are built but not registered")
+  endif()
 endif()
