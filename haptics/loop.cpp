@@ -50,8 +50,8 @@ HapticLoop::HapticLoop(std::vector<Device*> devices, LoopConfig config)
     throw std::invalid_argument("haptic loop: period_s must be in (0, 1) s; 0.001 is 1 kHz");
   if (!(std::isfinite(config.safety.watchdog_timeout_s) && config.safety.watchdog_timeout_s > 0.0))
     throw std::invalid_argument("haptic loop: the watchdog timeout must be positive (default 5 ms)");
-  if (!(config.watchdog_poll_s > 0.0 && config.watchdog_poll_s < config.safety.watchdog_timeout_s))
-    throw std::invalid_argument("haptic loop: the watchdog must poll faster than its timeout");
+  if (!(config.watchdog_poll_s > 0.0 && 4.0 * config.watchdog_poll_s <= config.safety.watchdog_timeout_s))
+    throw std::invalid_argument("haptic loop: the watchdog must poll at least 4 times per timeout");
   period_ns_ = std::llround(config.period_s * 1e9);
   for (Device* d : devices_) {
     if (d == nullptr) throw std::invalid_argument("haptic loop: a device is null");
@@ -265,7 +265,9 @@ void HapticLoop::watchdog_main() {
   RealtimeSetup own;  // same permission as the loop's; the loop reports it
   set_thread_realtime(own, config_.realtime_priority, config_.priority + 1);
   const std::int64_t poll_ns = std::llround(config_.watchdog_poll_s * 1e9);
-  const std::int64_t timeout_ns = std::llround(config_.safety.watchdog_timeout_s * 1e9);
+  // the timeout bounds when zero force is on the devices, so trip two polls early: one poll
+  // of detection delay and one of margin for this thread's own wake-up latency
+  const std::int64_t trip_after_ns = std::llround(config_.safety.watchdog_timeout_s * 1e9) - 2 * poll_ns;
   std::int64_t next = monotonic_ns();
   while (!loop_done_.load(std::memory_order_acquire)) {
     next += poll_ns;
@@ -279,7 +281,7 @@ void HapticLoop::watchdog_main() {
       break;
     }
     const std::int64_t now = monotonic_ns();
-    if (now - last_command_ns_.load(std::memory_order_acquire) > timeout_ns) {
+    if (now - last_command_ns_.load(std::memory_order_acquire) > trip_after_ns) {
       trip(StopReason::watchdog);
       break;
     }
@@ -338,8 +340,8 @@ LoopReport HapticLoop::wait() {
     case StopReason::watchdog: {
       const std::int64_t zero_ns = watchdog_zero_ns_.load();
       r.watchdog_zero_after_s = static_cast<double>(zero_ns - last_command_ns_.load()) * 1e-9;
-      r.message = "watchdog: no fresh command for more than " +
-                  milliseconds(config_.safety.watchdog_timeout_s) + " (the tick stalled); " +
+      r.message = "watchdog: no fresh command within the " +
+                  milliseconds(config_.safety.watchdog_timeout_s) + " bound (the tick stalled); " +
                   zero + " " + milliseconds(r.watchdog_zero_after_s) + " after the last command";
       break;
     }

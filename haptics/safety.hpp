@@ -18,7 +18,9 @@ struct SafetyConfig {
   // The force is scaled linearly from 0 to 1 over this time after start (no kick on start-up);
   // 0 turns the ramp off.
   double ramp_in_s = 0.5;
-  // No fresh command within this time trips the watchdog: zero force, then the loop stops.
+  // Zero force is on every device at most this long after the last fresh command when the
+  // tick stalls: the watchdog trips two polls earlier (LoopConfig::watchdog_poll_s), then the
+  // loop stops.
   double watchdog_timeout_s = 0.005;
 };
 

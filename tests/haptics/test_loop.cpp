@@ -53,7 +53,7 @@ double stalled_run_ms() {
   });
   const LoopReport r = loop.wait();
   EXPECT_EQ(r.reason, StopReason::watchdog) << r.message;
-  EXPECT_NE(r.message.find("watchdog: no fresh command for more than 5.000 ms"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("watchdog: no fresh command within the 5.000 ms bound"), std::string::npos) << r.message;
   for (ProbeDevice* d : {&a, &b}) {
     EXPECT_GT(d->write_count(), 0u);
     if (d->write_count() > 0) {
@@ -74,10 +74,12 @@ double stalled_run_ms() {
     std::size_t first_zero = d->write_count() - 1;
     while (first_zero > 0 && is_zero(d->write_at(first_zero - 1).force_n)) --first_zero;
     const double after_ms = static_cast<double>(d->write_at(first_zero).time_ns - stall_ns.load()) * 1e-6;
-    std::printf("[ measured ] %s: zero force %.3f ms after the stall began (%.3f ms after the last command)\n",
-                d->name().c_str(), after_ms, r.watchdog_zero_after_s * 1e3);
+    const double after_last_ms =
+        static_cast<double>(d->write_at(first_zero).time_ns - d->write_at(first_zero - 1).time_ns) * 1e-6;
+    std::printf("[ measured ] %s: zero force %.3f ms after the stall began, %.3f ms after the last command\n",
+                d->name().c_str(), after_ms, after_last_ms);
     EXPECT_GT(after_ms, 0.0);
-    worst_ms = std::max(worst_ms, after_ms);
+    worst_ms = std::max({worst_ms, after_ms, after_last_ms});
   }
   return worst_ms;
 }
