@@ -32,7 +32,8 @@ double LoopStats::latency_quantile_s(double q) const {
   std::uint64_t seen = 0;
   for (int i = 0; i < histogram_bins; ++i) {
     seen += latency_histogram[i];
-    if (seen >= std::max<std::uint64_t>(want, 1)) return (i + 1) * histogram_bin_s;
+    if (seen >= std::max<std::uint64_t>(want, 1))
+      return i + 1 < histogram_bins ? (i + 1) * histogram_bin_s : worst_latency_s;
   }
   return worst_latency_s;
 }

@@ -14,7 +14,7 @@ namespace graspsim::haptics {
 std::int64_t monotonic_ns();
 
 struct LoopStats {
-  static constexpr int histogram_bins = 2000;         // 1 us bins up to 2 ms ...
+  static constexpr int histogram_bins = 10000;        // 1 us bins up to 10 ms ...
   static constexpr double histogram_bin_s = 1e-6;     // ... the last bin holds everything later
   std::uint64_t ticks = 0;
   std::uint64_t missed_deadlines = 0;  // deadlines that passed without their tick (skipped)
@@ -24,7 +24,8 @@ struct LoopStats {
   std::array<std::uint64_t, histogram_bins> latency_histogram{};
 
   double rate_hz() const { return elapsed_s > 0.0 ? static_cast<double>(ticks - 1) / elapsed_s : 0.0; }
-  // Upper edge of the histogram bin holding quantile q (0..1) of the wake-up latency.
+  // Upper edge of the histogram bin holding quantile q (0..1) of the wake-up latency; the
+  // worst case when that is the last (open-ended) bin.
   double latency_quantile_s(double q) const;
 };
 

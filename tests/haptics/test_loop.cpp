@@ -239,3 +239,18 @@ TEST(HapticLoop, RealTimeStatisticsCountEveryTick) {
               static_cast<unsigned long long>(r.stats.missed_deadlines),
               r.realtime.warning.empty() ? "real-time ok" : r.realtime.warning.c_str());
 }
+
+TEST(LoopStats, QuantilesComeFromTheHistogram) {
+  LoopStats s;
+  s.latency_histogram[9] = 90;    // 90 ticks woke 9-10 us late
+  s.latency_histogram[99] = 9;    // 9 ticks 99-100 us late
+  s.latency_histogram[LoopStats::histogram_bins - 1] = 1;  // one past the histogram's end
+  s.worst_latency_s = 0.025;
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.5), 10e-6);
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.9), 10e-6);
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.99), 100e-6);
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.999), 0.025);  // the open-ended bin: the worst case
+  s.ticks = 1001;
+  s.elapsed_s = 1.0;
+  EXPECT_DOUBLE_EQ(s.rate_hz(), 1000.0);
+}
