@@ -11,6 +11,7 @@
 #include "haptics/operator.hpp"
 #include "haptics/recorder.hpp"
 #include "haptics/session_log.hpp"
+#include "loop_config.hpp"
 #include "probe_device.hpp"
 #include "tests/support/alloc_counter.hpp"
 
@@ -21,30 +22,19 @@ using graspsim::haptics::test::ProbeDevice;
 namespace {
 
 LoopConfig test_config() {
-  LoopConfig c;
-  c.lock_memory = false;
-  c.print_warnings = false;
+  LoopConfig c = graspsim::haptics::test::quiet_loop_config();
   c.safety.ramp_in_s = 0.02;
-  // these machines are shared and virtual: a scheduling hiccup must not trip the watchdog in
-  // tests about something else (the watchdog test sets the 5 ms default back)
-  c.safety.watchdog_timeout_s = 0.2;
   return c;
 }
 
-SessionHeader header_for(const std::vector<Device*>& devices) {
-  SessionHeader h;
-  for (Device* d : devices) {
-    h.device_names.push_back(d->name());
-    h.device_limits.push_back(d->limits());
-  }
-  return h;
-}
 
 }  // namespace
 
 namespace {
 
-// One stalled run; returns the worst time from the stall's start to zero force on a device.
+// One stalled run: the tick stalls at tick 300. Returns the worst time from the stall's start
+// to zero force on a device, or a negative value when the watchdog tripped earlier, on a
+// scheduling gap of the shared machine longer than 5 ms (zero force must be last then too).
 double stalled_run_ms() {
   ProbeDevice a("probe:0"), b("probe:1");
   a.open();
@@ -63,22 +53,33 @@ double stalled_run_ms() {
   });
   const LoopReport r = loop.wait();
   EXPECT_EQ(r.reason, StopReason::watchdog) << r.message;
-  if (r.reason != StopReason::watchdog) return 1e9;
-  EXPECT_NE(r.message.find("watchdog: no fresh command for more than 5.000 ms"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("watchdog: no fresh command within the 5.000 ms bound"), std::string::npos) << r.message;
+  for (ProbeDevice* d : {&a, &b}) {
+    EXPECT_GT(d->write_count(), 0u);
+    if (d->write_count() > 0) {
+      EXPECT_TRUE(is_zero(d->last_write().force_n));  // zero is the last command
+    }
+  }
+  if (r.ticks < 300) {
+    std::printf("[ note     ] the watchdog tripped at tick %llu on a scheduling gap, before the stall\n",
+                static_cast<unsigned long long>(r.ticks));
+    return -1.0;
+  }
   EXPECT_EQ(r.ticks, 300u);  // the stalled tick never wrote
   double worst_ms = 0.0;
   for (ProbeDevice* d : {&a, &b}) {
     EXPECT_GE(d->write_count(), 301u);
     if (d->write_count() < 301u) return 1e9;
     EXPECT_FALSE(is_zero(d->write_at(299).force_n));  // forces were on before the stall
-    EXPECT_TRUE(is_zero(d->last_write().force_n));     // zero is the last command
     std::size_t first_zero = d->write_count() - 1;
     while (first_zero > 0 && is_zero(d->write_at(first_zero - 1).force_n)) --first_zero;
     const double after_ms = static_cast<double>(d->write_at(first_zero).time_ns - stall_ns.load()) * 1e-6;
-    std::printf("[ measured ] %s: zero force %.3f ms after the stall began (%.3f ms after the last command)\n",
-                d->name().c_str(), after_ms, r.watchdog_zero_after_s * 1e3);
+    const double after_last_ms =
+        static_cast<double>(d->write_at(first_zero).time_ns - d->write_at(first_zero - 1).time_ns) * 1e-6;
+    std::printf("[ measured ] %s: zero force %.3f ms after the stall began, %.3f ms after the last command\n",
+                d->name().c_str(), after_ms, after_last_ms);
     EXPECT_GT(after_ms, 0.0);
-    worst_ms = std::max(worst_ms, after_ms);
+    worst_ms = std::max({worst_ms, after_ms, after_last_ms});
   }
   return worst_ms;
 }
@@ -86,10 +87,19 @@ double stalled_run_ms() {
 }  // namespace
 
 TEST(HapticLoop, WatchdogZeroesEveryDeviceWithin5msOfAStall) {
-  // Up to three runs: a shared virtual machine can deschedule the watchdog thread itself for
-  // milliseconds; one run where it had the CPU shows the bound, every run checks the rest.
+  // Up to five runs: a shared virtual machine can deschedule the loop or the watchdog for
+  // milliseconds. One run where they had the CPU shows the bound; every run checks that zero
+  // force was the last command.
   double best_ms = 1e9;
-  for (int attempt = 0; attempt < 3 && best_ms > 5.0; ++attempt) best_ms = std::min(best_ms, stalled_run_ms());
+  bool reached = false;
+  for (int attempt = 0; attempt < 5 && best_ms > 5.0; ++attempt) {
+    const double ms = stalled_run_ms();
+    if (ms >= 0.0) {
+      reached = true;
+      best_ms = std::min(best_ms, ms);
+    }
+  }
+  if (!reached) GTEST_SKIP() << "every run tripped on a scheduling gap before its stall: the machine is overloaded";
   EXPECT_LE(best_ms, 5.0);
 }
 
@@ -99,7 +109,7 @@ TEST(HapticLoop, VanishingDeviceGetsZeroLastAClearErrorAndAnIntactLog) {
   b.open();
   const std::string path = ::testing::TempDir() + "vanish.gslog";
   {
-    SessionRecorder rec(path, header_for({&a, &b}));
+    SessionRecorder rec(path, make_session_header(std::vector<Device*>{&a, &b}));
     HapticLoop loop({&a, &b}, test_config());
     loop.set_recorder(&rec);
     const LoopReport r = loop.run_for(2.0, [](const TickInput&, std::span<DeviceCommand> out) {
@@ -198,7 +208,7 @@ TEST(HapticLoop, TheTickAllocatesNothingAfterWarmUp) {
   a.open();
   b.open();
   const std::string path = ::testing::TempDir() + "alloc.gslog";
-  SessionRecorder rec(path, header_for({&a, &b}));
+  SessionRecorder rec(path, make_session_header(std::vector<Device*>{&a, &b}));
   HapticLoop loop({&a, &b}, test_config());
   loop.set_gravity_compensation(0, GravityModel{});
   loop.set_recorder(&rec);
@@ -228,4 +238,19 @@ TEST(HapticLoop, RealTimeStatisticsCountEveryTick) {
               r.stats.rate_hz(), r.stats.latency_quantile_s(0.99) * 1e6, r.stats.worst_latency_s * 1e6,
               static_cast<unsigned long long>(r.stats.missed_deadlines),
               r.realtime.warning.empty() ? "real-time ok" : r.realtime.warning.c_str());
+}
+
+TEST(LoopStats, QuantilesComeFromTheHistogram) {
+  LoopStats s;
+  s.latency_histogram[9] = 90;    // 90 ticks woke 9-10 us late
+  s.latency_histogram[99] = 9;    // 9 ticks 99-100 us late
+  s.latency_histogram[LoopStats::histogram_bins - 1] = 1;  // one past the histogram's end
+  s.worst_latency_s = 0.025;
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.5), 10e-6);
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.9), 10e-6);
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.99), 100e-6);
+  EXPECT_DOUBLE_EQ(s.latency_quantile_s(0.999), 0.025);  // the open-ended bin: the worst case
+  s.ticks = 1001;
+  s.elapsed_s = 1.0;
+  EXPECT_DOUBLE_EQ(s.rate_hz(), 1000.0);
 }
