@@ -135,6 +135,45 @@ TEST(Incline, TallBoxTipsOnlyWhenItsCentreOfMassPassesTheEdge) {
   }
 }
 
+TEST(PushedBox, HoldsBelowStaticFrictionAndSlidesWithFMinusMuDOverM) {
+  // a haptic push through the centre of mass: F < mu_s m g holds; F > mu_s m g breaks it
+  // loose and it slides against mu_d with a = (F - mu_d m g) / m
+  const Material material{0.6, 0.4, 0.0};
+  for (double ratio : {0.9, 1.2}) {
+    SCOPED_TRACE(ratio);
+    ModelBuilder builder;
+    builder.add_body(scenes::ground(material));
+    BodySettings box;
+    box.shape = BoxSettings{glm::dvec3(0.05, 0.05, 0.02)};
+    box.material = material;
+    box.pose.position_m = glm::dvec3(0.0, 0.0, 0.02);
+    const BodyId id = builder.add_body(box);
+    const Model model = builder.build();
+    State state = make_state(model);
+    const double m = model.bodies[id].mass_kg;
+    const double force = ratio * 0.6 * m * g;
+    auto push = [&](int steps) {
+      for (int i = 0; i < steps; ++i) {
+        apply_force(model, state, id, glm::dvec3(force, 0.0, 0.0));
+        step(model, state);
+      }
+    };
+    push(100);
+    const double x0 = state.position_m[id].x, v0 = state.linear_velocity_m_per_s[id].x;
+    push(500);
+    if (ratio < 1.0) {
+      print_measured("pushed at 0.9 mu_s m g: drift over 0.5 s m", std::abs(state.position_m[id].x - x0));
+      EXPECT_LT(std::abs(state.position_m[id].x - x0), 1e-6);
+      EXPECT_NEAR(state.contact_force_n[id].x, -force, 1e-6 * force);  // friction balances the push
+    } else {
+      const double a = (state.linear_velocity_m_per_s[id].x - v0) / 0.5;
+      const double expected = (force - 0.4 * m * g) / m;
+      print_measured("pushed at 1.2 mu_s m g: a / ((F - mu_d m g) / m) - 1", a / expected - 1.0);
+      EXPECT_NEAR(a, expected, 0.01 * expected);
+    }
+  }
+}
+
 TEST(Resistance, RollingFrictionDeceleratesARollingSphere) {
   // energy: d/dt (7/10 m v^2) = -(c m g) v / r, so a = -(5/7) c g / r
   const double r = 0.05, c = 2e-3;
