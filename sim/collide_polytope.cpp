@@ -152,9 +152,10 @@ struct EdgeQuery {
 };
 
 // Do the arcs ab and cd of two Gauss maps cross? (a, b: normals of edge A's faces; c, d: the
-// negated normals of edge B's faces.) Only crossing pairs give a Minkowski-difference face.
-bool is_minkowski_face(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d) {
-  const glm::dvec3 bxa = glm::cross(b, a), dxc = glm::cross(d, c);
+// negated normals of edge B's faces; bxa = b x a, dxc = d x c precomputed.) Only crossing
+// pairs give a face of the Minkowski difference.
+bool is_minkowski_face(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& bxa, const glm::dvec3& c,
+                       const glm::dvec3& d, const glm::dvec3& dxc) {
   const double cba = glm::dot(c, bxa), dba = glm::dot(d, bxa), adc = glm::dot(a, dxc), bdc = glm::dot(b, dxc);
   return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
 }
@@ -209,14 +210,22 @@ std::size_t collide_polytopes(const Body& a, const Pose& pa, const Body& b, cons
     if (s > margin) return 0;
     if (s > face_b.separation) face_b = {s, f};
   }
+  // b's edge arcs once per pair: c, d and d x c
+  const std::span<glm::dvec3> arcs = buf.edge_arcs.first(3 * B.edges.size());
+  for (std::size_t j = 0; j < B.edges.size(); ++j) {
+    arcs[3 * j] = -nb[B.edges[j].face0];
+    arcs[3 * j + 1] = -nb[B.edges[j].face1];
+    arcs[3 * j + 2] = glm::cross(arcs[3 * j + 1], arcs[3 * j]);
+  }
   EdgeQuery edge;
   for (std::uint32_t i = 0; i < A.edges.size(); ++i) {
     const auto& ea = A.edges[i];
     const glm::dvec3 pa0 = va[ea.v0], da = va[ea.v1] - pa0;
     const glm::dvec3 na0 = A.faces[ea.face0].normal, na1 = A.faces[ea.face1].normal;
+    const glm::dvec3 bxa = glm::cross(na1, na0);
     for (std::uint32_t j = 0; j < B.edges.size(); ++j) {
       const auto& eb = B.edges[j];
-      if (!is_minkowski_face(na0, na1, -b_normal(eb.face0), -b_normal(eb.face1))) continue;
+      if (!is_minkowski_face(na0, na1, bxa, arcs[3 * j], arcs[3 * j + 1], arcs[3 * j + 2])) continue;
       const glm::dvec3 pb0 = vb[eb.v0], db = vb[eb.v1] - pb0;
       glm::dvec3 axis = glm::cross(da, db);
       const double len = glm::length(axis);

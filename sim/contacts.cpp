@@ -9,7 +9,7 @@ namespace graspsim::sim {
 
 std::size_t update_contacts(const Model& model, State& s) {
   StepScratch& w = s.scratch;
-  const NarrowphaseBuffers buffers{w.vertices_m, w.face_normals, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates};
+  const NarrowphaseBuffers buffers{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates};
   const double dt = model.settings.dt_s;
   const double spec = model.settings.speculative_distance_m;
   std::size_t count = 0, old = 0, dropped = 0;

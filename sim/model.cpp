@@ -176,6 +176,7 @@ Model ModelBuilder::build() const {
     const Body& b = m.bodies[id];
     m.max_polytope_vertices = std::max(m.max_polytope_vertices, b.polytope.vertices_m.size());
     m.max_polytope_faces = std::max(m.max_polytope_faces, b.polytope.faces.size());
+    m.max_polytope_edges = std::max(m.max_polytope_edges, b.polytope.edges.size());
     for (const ConvexPolytope::Face& f : b.polytope.faces) m.max_face_vertices = std::max<std::size_t>(m.max_face_vertices, f.count);
     if (b.kind == ShapeKind::half_space) m.half_spaces.push_back(id);
   }

@@ -88,6 +88,7 @@ struct Model {
   std::size_t max_polytope_vertices = 0;  ///< largest polytope, sizes the step's scratch
   std::size_t max_face_vertices = 0;      ///< largest polytope face
   std::size_t max_polytope_faces = 0;     ///< most faces of one polytope
+  std::size_t max_polytope_edges = 0;     ///< most edges of one polytope
   std::vector<BodyId> half_spaces;        ///< the half-space bodies, in id order
 
   std::size_t body_count() const { return bodies.size(); }

@@ -11,6 +11,7 @@ namespace graspsim::sim {
 struct NarrowphaseBuffers {
   std::span<glm::dvec3> vertices;      ///< >= largest polytope
   std::span<glm::dvec3> face_normals;  ///< >= most faces
+  std::span<glm::dvec3> edge_arcs;     ///< >= 3 x most edges
   std::span<glm::dvec3> clip_in, clip_out;  ///< >= 2 x largest face + 8
   std::span<std::uint32_t> clip_in_ids, clip_out_ids;
   std::span<ContactPoint> candidates;  ///< >= both of the above

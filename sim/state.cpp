@@ -123,6 +123,7 @@ State make_state(const Model& model) {
   w.pseudo_angular_rad_per_s.resize(n);
   w.vertices_m.resize(std::max<std::size_t>(model.max_polytope_vertices, 8));
   w.face_normals.resize(std::max<std::size_t>(model.max_polytope_faces, 6));
+  w.edge_arcs.resize(3 * std::max<std::size_t>(model.max_polytope_edges, 12));
   const std::size_t clip = 2 * model.max_face_vertices + 8;
   w.clip_in_m.resize(clip);
   w.clip_out_m.resize(clip);

@@ -28,6 +28,7 @@ struct StepScratch {
   std::vector<glm::dvec3> pseudo_angular_rad_per_s;
   std::vector<glm::dvec3> vertices_m;                  ///< one polytope transformed
   std::vector<glm::dvec3> face_normals;                ///< and its face normals
+  std::vector<glm::dvec3> edge_arcs;                   ///< and its edges' Gauss-map arcs (3 each)
   std::vector<glm::dvec3> clip_in_m, clip_out_m;       ///< face clipping
   std::vector<std::uint32_t> clip_in_ids, clip_out_ids;
   std::vector<ContactPoint> candidates;                ///< contact points before reduction
