@@ -39,16 +39,18 @@ Incline make_incline(double angle, const ShapeSettings& shape, double height, do
 double downhill_speed(const Incline& in, const State& s) { return glm::dot(s.linear_velocity_m_per_s[in.body], in.downhill); }
 
 TEST(Incline, BoxSticksWhenTanAngleIsBelowMu) {
-  const double mu = 0.5;
-  const Incline in = make_incline(std::atan(mu - 0.011), BoxSettings{glm::dvec3(0.05, 0.05, 0.03)}, 0.03, mu);
-  ASSERT_GT(glm::dot(in.downhill, glm::dvec3(0.0, 0.0, -1.0)), 0.0);
-  State state = make_state(in.model);
-  scenes::run(in.model, state, 200);
-  const glm::dvec3 settled = state.position_m[in.body];
-  scenes::run(in.model, state, 3000);
-  print_measured("incline stick drift over 3 s m", glm::length(state.position_m[in.body] - settled));
-  EXPECT_LT(glm::length(state.position_m[in.body] - settled), 1e-5);
-  EXPECT_LT(std::abs(downhill_speed(in, state)), 1e-6);
+  for (double mu : {0.2, 0.5, 0.8}) {
+    SCOPED_TRACE(mu);
+    const Incline in = make_incline(std::atan(mu - 0.011), BoxSettings{glm::dvec3(0.05, 0.05, 0.03)}, 0.03, mu);
+    ASSERT_GT(glm::dot(in.downhill, glm::dvec3(0.0, 0.0, -1.0)), 0.0);
+    State state = make_state(in.model);
+    const glm::dvec3 start = state.position_m[in.body];
+    scenes::run(in.model, state, 3000);
+    print_measured("incline stick mu=" + std::to_string(mu) + " drift over 3 s m",
+                   glm::length(state.position_m[in.body] - start));
+    EXPECT_LT(glm::length(state.position_m[in.body] - start), 1e-5);
+    EXPECT_LT(std::abs(downhill_speed(in, state)), 1e-6);
+  }
 }
 
 TEST(Incline, BoxSlidesWithCoulombAccelerationWhenTanAngleIsAboveMu) {
