@@ -178,5 +178,45 @@ TEST(Narrowphase, SpeculativeMarginFindsPointsBeforeTouching) {
   EXPECT_EQ(collide(HalfSpaceSettings{}, at(0, 0, 0), BoxSettings{glm::dvec3(0.1)}, at(0, 0, 0.103), 0.002).manifold.point_count, 0u);
 }
 
+TEST(Narrowphase, RandomOverlapsOfEveryPairKindGiveFiniteUnitNormalsAndAtMostFourPoints) {
+  const ShapeSettings shapes[] = {SphereSettings{0.05}, BoxSettings{glm::dvec3(0.03, 0.05, 0.07)},
+                                  CapsuleSettings{0.03, 0.05}, ConvexHullSettings{scenes::sphere_points(16, 0.06, 9)}};
+  ModelBuilder builder;
+  for (const ShapeSettings& s : shapes) {
+    BodySettings b;
+    b.shape = s;
+    builder.add_body(b);
+  }
+  const Model model = builder.build();
+  State state = make_state(model);
+  StepScratch& w = state.scratch;
+  const NarrowphaseBuffers buf{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates};
+  scenes::Random rng(42);
+  auto random_pose = [&](double spread) {
+    return Pose{spread * glm::dvec3(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5),
+                glm::normalize(glm::dquat(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5))};
+  };
+  int touching = 0;
+  for (BodyId a = 0; a < 4; ++a)
+    for (BodyId b = 0; b < 4; ++b)
+      for (int trial = 0; trial < 300; ++trial) {
+        // from deep overlap (centres together) to apart
+        const double spread = trial < 20 ? 1e-9 : 0.25;
+        const Pose pa = random_pose(spread), pb = random_pose(spread);
+        ContactManifold m;
+        collide_bodies(model.bodies[a], pa, model.bodies[b], pb, 0.002, buf, m);
+        ASSERT_LE(m.point_count, 4u);
+        if (m.point_count == 0) continue;
+        ++touching;
+        ASSERT_NEAR(glm::length(m.normal), 1.0, 1e-9) << a << " " << b << " " << trial;
+        for (std::uint32_t k = 0; k < m.point_count; ++k) {
+          ASSERT_TRUE(std::isfinite(m.points[k].separation_m));
+          ASSERT_LE(m.points[k].separation_m, 0.002 + 1e-12);
+          ASSERT_TRUE(std::isfinite(m.points[k].position_m.x + m.points[k].position_m.y + m.points[k].position_m.z));
+        }
+      }
+  EXPECT_GT(touching, 1000);
+}
+
 }  // namespace
 }  // namespace graspsim::sim
