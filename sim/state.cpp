@@ -89,6 +89,30 @@ void visit_fields(Sink& sink, S& state) {
 
 }  // namespace
 
+void StepScratch::resize_like(const StepScratch& o) {
+  auto size = [](auto& mine, const auto& theirs) {
+    if (mine.size() != theirs.size()) mine.resize(theirs.size());
+  };
+  size(bounds_min_m, o.bounds_min_m);
+  size(bounds_max_m, o.bounds_max_m);
+  sweep_order = o.sweep_order;  // must stay a permutation of the bodies
+  size(pairs, o.pairs);
+  pair_count = 0;
+  size(new_manifolds, o.new_manifolds);
+  size(constraints, o.constraints);
+  size(inverse_inertia_world, o.inverse_inertia_world);
+  size(pseudo_linear_m_per_s, o.pseudo_linear_m_per_s);
+  size(pseudo_angular_rad_per_s, o.pseudo_angular_rad_per_s);
+  size(vertices_m, o.vertices_m);
+  size(face_normals, o.face_normals);
+  size(edge_arcs, o.edge_arcs);
+  size(clip_in_m, o.clip_in_m);
+  size(clip_out_m, o.clip_out_m);
+  size(clip_in_ids, o.clip_in_ids);
+  size(clip_out_ids, o.clip_out_ids);
+  size(candidates, o.candidates);
+}
+
 State make_state(const Model& model) {
   const std::size_t n = model.body_count();
   State s;

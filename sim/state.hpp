@@ -15,8 +15,19 @@
 namespace graspsim::sim {
 
 /// Buffers the step works in, sized when the state is made so the step never allocates.
-/// Rebuilt from the hashed state every step, so neither hashed nor serialised.
+/// Rebuilt from the hashed state every step, so neither hashed nor serialised, and copying
+/// a State copies only their sizes (a copy is a save, and should be cheap).
 struct StepScratch {
+  StepScratch() = default;
+  StepScratch(const StepScratch& other) { resize_like(other); }
+  StepScratch& operator=(const StepScratch& other) {
+    resize_like(other);
+    return *this;
+  }
+  StepScratch(StepScratch&&) = default;
+  StepScratch& operator=(StepScratch&&) = default;
+  ~StepScratch() = default;
+
   std::vector<glm::dvec3> bounds_min_m, bounds_max_m;  ///< per body, this step
   std::vector<BodyId> sweep_order;                     ///< bodies sorted by bounds_min.x
   std::vector<std::uint64_t> pairs;                    ///< candidate pairs (a << 32 | b), 2 x room
@@ -32,6 +43,9 @@ struct StepScratch {
   std::vector<glm::dvec3> clip_in_m, clip_out_m;       ///< face clipping
   std::vector<std::uint32_t> clip_in_ids, clip_out_ids;
   std::vector<ContactPoint> candidates;                ///< contact points before reduction
+
+ private:
+  void resize_like(const StepScratch& other);  // a new member must be added there too
 };
 
 /// Mutable simulation state for one Model. Arrays are indexed by BodyId.
