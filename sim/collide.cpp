@@ -12,28 +12,33 @@ bool is_polytope(ShapeKind k) { return k == ShapeKind::box || k == ShapeKind::co
 // Keeps the deepest point, the one farthest from it, the one making the largest triangle with
 // those two, and the one farthest outside that triangle: the patch's area is kept and the
 // deepest penetration is always resolved (the rule of Bullet and Jolt's manifold reduction).
+// Near-ties (within rounding) go to the earlier candidate, so a resting patch keeps the same
+// points, and their warm-start impulses, from step to step.
 void reduce_to_four(std::span<ContactPoint> c, std::size_t count, const glm::dvec3& n, ContactManifold& out) {
   if (count <= 4) {
     for (std::size_t i = 0; i < count; ++i) out.points[i] = c[i];
     out.point_count = static_cast<std::uint32_t>(count);
     return;
   }
+  const double tie = 1e-9;  // relative to the patch size
+  double size = 0.0;
+  for (std::size_t i = 1; i < count; ++i) size = std::max(size, glm::length(c[i].position_m - c[0].position_m));
   std::size_t i0 = 0;
   for (std::size_t i = 1; i < count; ++i)
-    if (c[i].separation_m < c[i0].separation_m) i0 = i;
+    if (c[i].separation_m < c[i0].separation_m - tie * size) i0 = i;
   auto planar = [&](const glm::dvec3& d) { return d - glm::dot(d, n) * n; };
   std::size_t i1 = i0;
   double best = -1.0;
   for (std::size_t i = 0; i < count; ++i) {
     const glm::dvec3 d = planar(c[i].position_m - c[i0].position_m);
     const double d2 = glm::dot(d, d);
-    if (d2 > best) best = d2, i1 = i;
+    if (d2 > best + tie * size * size) best = d2, i1 = i;
   }
   std::size_t i2 = i0;
   best = -1.0;
   for (std::size_t i = 0; i < count; ++i) {
     const double area = std::abs(glm::dot(glm::cross(c[i1].position_m - c[i0].position_m, c[i].position_m - c[i0].position_m), n));
-    if (area > best) best = area, i2 = i;
+    if (area > best + tie * size * size) best = area, i2 = i;
   }
   if (i2 == i0 || i2 == i1) {  // all on one line: its two ends carry the patch
     out.points[0] = c[i0];
@@ -52,7 +57,7 @@ void reduce_to_four(std::span<ContactPoint> c, std::size_t count, const glm::dve
       const glm::dvec3& p = c[tri[e]].position_m;
       const glm::dvec3& q = c[tri[(e + 1) % 3]].position_m;
       const double outside = -glm::dot(glm::cross(q - p, c[i].position_m - p), n);
-      if (outside > best) best = outside, i3 = i;
+      if (outside > best + tie * size * size) best = outside, i3 = i;
     }
   }
   out.points[0] = c[i0];
