@@ -35,6 +35,12 @@ set(GRASPSIM_INCLUDE_ROOT ${PROJECT_SOURCE_DIR})
 # Data files (hand synergies, DH tables) are found relative to this at run time.
 set(GRASPSIM_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 
+# CTest before the modules: CGAL's CMake files declare option(BUILD_TESTING ... OFF), which
+# would otherwise win on a fresh configure and silently build no tests.
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+endif()
+
 # Layers, lowest first (DESIGN.md): each folder links only the ones above it here.
 add_subdirectory(sim)
 add_subdirectory(contact)
@@ -43,7 +49,6 @@ add_subdirectory(haptics)
 add_subdirectory(scenes)
 
 if(PROJECT_IS_TOP_LEVEL)
-  include(CTest)
   if(BUILD_TESTING)
     find_package(GTest CONFIG REQUIRED)
     add_subdirectory(tests)

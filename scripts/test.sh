@@ -13,8 +13,8 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1:verify_asan_link_order=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export GRASPSIM_SANITIZED=1
-  ctest --test-dir "$here/build-asan" --output-on-failure -j "$(nproc)" "$@"
+  ctest --test-dir "$here/build-asan" --output-on-failure --no-tests=error -j "$(nproc)" "$@"
 else
   "$here/scripts/setup.sh" "$here/build" -DGRASPSIM_WERROR=ON
-  ctest --test-dir "$here/build" --output-on-failure -j "$(nproc)" "$@"
+  ctest --test-dir "$here/build" --output-on-failure --no-tests=error -j "$(nproc)" "$@"
 fi
