@@ -6,6 +6,7 @@ add_library(graspsim_avatar STATIC
   skeleton.cpp
   synergies.cpp
   hand_model.cpp
+  range_qp.cpp
   controller.cpp
   evaluation.cpp
   hand_mesh.cpp)

@@ -1,85 +1,14 @@
 // Synergy controller (seed paper section 3, eq. 4-5); see controller.hpp for the law and why.
 #include "avatar/controller.hpp"
 
-#include <Eigen/Cholesky>
+#include "avatar/range_qp.hpp"
 
 #include <cmath>
 
 namespace graspsim::avatar {
 namespace {
 
-constexpr double kRateEpsilon = 1e-15;    // rad of joint motion per unit step: "not moving"
-constexpr double kStepEpsilon = 1e-14;    // z step too small to matter
-
 bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
-// The damped step k_sigma mu (P G P + mu I)^-1 P sigma, P projecting out the first `met`
-// columns of `basis` (the normals of the ranges met): the paper's step re-solved among the
-// synergy directions that keep every range met where it is. With no range met, P = I.
-bool damped_step(const HandModel& model, const SynergySquare& gram, const SynergyVector& sigma,
-                 const SynergySquare& basis, int met, SynergyVector& dz) {
-  const ControllerGains& g = model.gains;
-  const int n = model.synergy_count;
-  SynergySquare a = gram;
-  SynergyVector rhs = sigma;
-  if (met > 0) {
-    SynergySquare p = SynergySquare::Identity(n, n);
-    p.noalias() -= basis.leftCols(met) * basis.leftCols(met).transpose();
-    const SynergySquare gp = gram * p;
-    a.noalias() = p * gp;
-    rhs.noalias() = p * sigma;
-  }
-  a.diagonal().array() += g.damping_m2_per_rad2;
-  const Eigen::LLT<SynergySquare> llt(a);
-  dz = llt.solve(rhs);
-  dz *= g.synergy_gain_rad_per_nm * g.damping_m2_per_rad2;
-  return llt.info() == Eigen::Success && dz.allFinite();
-}
-
-// Moves z inside {lo <= q_m + S z <= hi} (see header): takes the damped step up to the first
-// range it meets, then re-solves the rest of the step among the directions that stay on the
-// ranges met. Returns the number of ranges met, or -1 if a step was not finite; keeps
-// q = q_m + S z.
-int constrained_step(const HandModel& model, const SynergySquare& gram, const SynergyVector& sigma, SynergyVector& z,
-                     JointVector& q) {
-  const int n = model.synergy_count;
-  const auto& s = model.synergies;
-  SynergySquare basis(n, n);  // orthonormal normals of the ranges met, in its first `met` columns
-  SynergyVector dz(n);
-  int met = 0;
-  double remaining = 1.0;  // fraction of this tick's step still to take
-  for (int pass = 0; pass <= n; ++pass) {
-    if (!damped_step(model, gram, sigma, basis, met, dz)) return -1;
-    dz *= remaining;
-    if (dz.norm() < kStepEpsilon) break;
-    const JointVector rate = s * dz;
-    double t = 1.0;
-    int blocking = -1;
-    for (int j = 0; j < kJointCount; ++j) {
-      double tj = 1.0;
-      if (rate[j] > kRateEpsilon) tj = (model.limits.upper_rad[j] - q[j]) / rate[j];
-      else if (rate[j] < -kRateEpsilon) tj = (model.limits.lower_rad[j] - q[j]) / rate[j];
-      else continue;
-      tj = std::max(tj, 0.0);
-      if (tj < t) {
-        t = tj;
-        blocking = j;
-      }
-    }
-    z += t * dz;
-    q = model.mean_rad + s * z;
-    if (blocking < 0 || met == n) break;
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSynergies, 1> normal = s.row(blocking).transpose();
-    for (int b = 0; b < met; ++b) normal -= basis.col(b).dot(normal) * basis.col(b);
-    const double len = normal.norm();
-    if (len < 1e-12) break;
-    basis.col(met++) = normal / len;
-    remaining *= (1.0 - t);
-  }
-  // Round-off only (<= 1e-12 rad): the shown posture is never outside its range.
-  clamp_to_limits(model, q);
-  return met;
-}
 
 }  // namespace
 
@@ -136,18 +65,32 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
     gram.noalias() += js.transpose() * js;
   }
 
-  // the posture spring: a weak pull toward the mean that acts where the fingertips leave z free
-  sigma.noalias() -= g.posture_stiffness_nm_per_rad * state.z;
-  // dz = k_sigma (I + G/mu)^-1 sigma = k_sigma mu (G + mu I)^-1 sigma, within the ranges
-  const SynergyVector z_before = state.z;
-  const JointVector q_before = state.q;
+  // dz = k_sigma M^-1 sigma, M = I + G/mu, restricted to the ranges: the QP
+  //   min 0.5 (dz - dz_des)^T M (dz - dz_des), M dz_des = c = k_sigma sigma,
+  // on lo <= q + S dz <= hi (range_qp.hpp), warm-started from the last tick's active ranges
+  SynergySquare metric = gram / g.damping_m2_per_rad2;
+  metric.diagonal().array() += 1.0;
+  const Eigen::LLT<SynergySquare> metric_llt(metric);
+  if (metric_llt.info() != Eigen::Success) return {UpdateStatus::kNumericalFailure, 0};
+  // the posture spring, a weak pull toward the mean filtered twice by M^-1 = mu (G + mu I)^-1 so
+  // that it acts only where the fingertips leave z free: along an eigendirection of G where the
+  // tips move by sqrt(g_i) m/rad it keeps (mu / (g_i + mu))^2 of its strength (1 in the null space
+  // of J S, 0.25 at 1 mm/rad, under 0.004 from 4 mm/rad on), so it no longer holds a tip off a
+  // target along a weakly coupled synergy (with one filter, 2 of 500 near-boundary n_z = 6
+  // targets stayed 0.5-0.65 mm off; with the bare -kappa z, 4 stayed up to 0.77 mm off)
+  sigma.noalias() -= g.posture_stiffness_nm_per_rad * metric_llt.solve(metric_llt.solve(state.z));
+  const SynergyVector c = g.synergy_gain_rad_per_nm * sigma;
+  SynergyVector dz(n);
+  RangeSet working = state.active_ranges;
+  const RangeStepResult step = range_constrained_step(model, state.q, metric, metric_llt, c, working, dz);
+  if (!step.ok) return {UpdateStatus::kNumericalFailure, 0};
+  state.z += dz;
+  state.q = model.mean_rad + model.synergies * state.z;
+  // round-off only (<= 1e-12 rad): the shown posture is never outside its range
+  clamp_to_limits(model, state.q);
+  state.active_ranges = working;
   UpdateResult result;
-  result.ranges_met = constrained_step(model, gram, sigma, state.z, state.q);
-  if (result.ranges_met < 0) {
-    state.z = z_before;
-    state.q = q_before;
-    return {UpdateStatus::kNumericalFailure, 0};
-  }
+  result.ranges_met = step.active;
   // eq. 5: the wrist follows the mean spring force
   state.wrist_m += g.wrist_gain_m_per_n * (force_sum / static_cast<double>(active));
   return result;

@@ -1,7 +1,7 @@
 #pragma once
 // The synergy controller of the seed paper (section 3, eq. 4-5), one 1 kHz tick per call:
 //   F_f   = k_vc (x_f - x_hat_f)                virtual spring on each haptic fingertip
-//   sigma = S_bar^T J^T F - kappa z              synergy-space generalised force (kappa: a
+//   sigma = S_bar^T J^T F - kappa M^-2 z         synergy-space generalised force (kappa: a
 //                                                weak posture spring, see ControllerGains)
 //   dz    = k_sigma (I + S_bar^T J^T J S_bar / mu)^-1 sigma
 //   z    <- z + dz, restricted to the joint ranges (no wind-up), q = q_m + S z
@@ -13,11 +13,17 @@
 // it a descent direction built from the paper's sigma, equals the paper's step where G << mu, and
 // bounds the loop gain by k_sigma k_vc mu (a damped least-squares step, Wampler 1986) elsewhere.
 //
-// Joint ranges: z always stays inside the polytope {z : lo <= q_m + S z <= hi}. A step that would
-// leave it is cut at the first range it meets, and its remainder slides along the ranges met
-// (projected onto their null space), so the shown q = q_m + S z holds exactly, z never winds up
-// beyond what is shown, and the hand leaves a range as soon as the spring pulls it back.
+// Joint ranges: z always stays inside the convex polytope P = {z : lo <= q_m + S z <= hi}. Each
+// tick takes the step of P nearest, in the metric M = I + G/mu, to the damped step above: the QP
+//   min_dz 0.5 (dz - dz_des)^T M (dz - dz_des)  s.t.  z + dz in P,
+// solved exactly by a primal active-set method warm-started from the last tick's active ranges
+// (range_qp.hpp; Nocedal & Wright 2006, Algorithm 16.3). It is a projected damped Gauss-Newton
+// step: the shown q = q_m + S z holds exactly, z never winds up beyond what is shown, a range is
+// released as soon as its Lagrange multiplier says the step points back into P (the spring pulls
+// the hand away from it), and at vertices where several ranges meet the step still slides along
+// every feasible direction.
 #include <array>
+#include <cstdint>
 
 #include "avatar/hand_model.hpp"
 
@@ -38,6 +44,9 @@ struct HandState {
   SynergyVector z;                         ///< synergy coordinates (n_z)
   JointVector q = JointVector::Zero();     ///< shown posture q_m + S z (rad)
   Vec3 wrist_m = Vec3::Zero();             ///< P_w, palm origin in the world (m)
+  /// Joint range bounds holding the last step (bit 2 j: joint j's lower bound, 2 j + 1: its
+  /// upper), the warm start of the next tick's active-set solve; 0 at the mean posture.
+  std::uint64_t active_ranges = 0;
 };
 
 /// The mean posture (z = 0) with the palm at `wrist_m`.
@@ -53,7 +62,7 @@ enum class UpdateStatus {
 /// What one tick did.
 struct UpdateResult {
   UpdateStatus status = UpdateStatus::kOk;
-  int ranges_met = 0;  ///< joint ranges that cut this tick's step
+  int ranges_met = 0;  ///< joint range bounds holding this tick's step (the QP's active set)
 };
 
 /// One controller tick. Allocates nothing.

@@ -21,10 +21,11 @@ struct ControllerGains {
   /// mu, damping of the step (m^2/rad^2): below it the step is the paper's k_sigma * sigma.
   double damping_m2_per_rad2 = 1.0e-6;
   /// kappa, posture spring (N m per unit of z) pulling z toward 0 (the mean posture): sigma
-  /// becomes S_bar^T J^T F - kappa z. Through the damped step it relaxes, by k_sigma kappa =
-  /// 10 % per tick, the synergy directions the fingertips do not constrain (n_z > 3 x haptic
-  /// fingers), keeping the redundant hand natural and away from its ranges; where fingertips
-  /// constrain z it costs at most kappa |z| / (k_vc |J S|), about 0.05 mm.
+  /// becomes S_bar^T J^T F - kappa M^-2 z, M = I + G/mu (controller.cpp). Through the damped
+  /// step it relaxes, by k_sigma kappa = 10 % per tick, the synergy directions the fingertips do
+  /// not constrain (n_z > 3 x haptic fingers), keeping the redundant hand natural and away from
+  /// its ranges; the M^-2 filter fades it out along directions the fingertips constrain, so it
+  /// does not hold a tip off its target.
   double posture_stiffness_nm_per_rad = 1.0e-4;
   /// k_w, wrist gain of eq. 5 (m of wrist motion per N per tick); 0 keeps the palm still.
   double wrist_gain_m_per_n = 0.0;

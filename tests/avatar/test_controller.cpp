@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "tests/avatar/test_support.hpp"
 #include "tests/support/alloc_counter.hpp"
@@ -13,7 +12,6 @@ namespace graspsim::avatar {
 namespace {
 
 constexpr double kTolM = 0.5e-3;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 double max_error(const HandModel& m, const HandState& s, const FingerTargets& t) {
   double e = 0.0;
@@ -30,23 +28,36 @@ double worst_range_violation(const HandModel& m, const JointVector& q) {
   return v;
 }
 
-// A reachable target: the tips of q_m + S z*, every moving joint at least 5 deg inside its
-// range (targets on a range's edge are the evaluate command's business, see the report).
-bool reachable_posture(const HandModel& m, std::mt19937_64& rng, JointVector& q) {
-  std::uniform_real_distribution<double> u(-0.7, 0.7);
-  SynergyVector z(m.synergy_count);
-  for (int i = 0; i < m.synergy_count; ++i) z[i] = u(rng);
-  q = synergy_posture(m, z);
+// The largest t with q_m + S (t d) inside every range: the distance along d from the mean to the
+// boundary of the polytope P = {z : lo <= q_m + S z <= hi}.
+double distance_to_boundary(const HandModel& m, const SynergyVector& d) {
+  const JointVector rate = m.synergies * d;
+  double t = INFINITY;
   for (int j = 0; j < kJointCount; ++j) {
-    if (m.synergies.row(j).norm() == 0.0) continue;
-    if (q[j] < m.limits.lower_rad[j] + 5 * kDeg || q[j] > m.limits.upper_rad[j] - 5 * kDeg) return false;
+    if (rate[j] > 0.0) t = std::min(t, (m.limits.upper_rad[j] - m.mean_rad[j]) / rate[j]);
+    if (rate[j] < 0.0) t = std::min(t, (m.limits.lower_rad[j] - m.mean_rad[j]) / rate[j]);
   }
-  return true;
+  return t;
 }
 
-bool reachable_target(const HandModel& m, std::mt19937_64& rng, FingerTargets& out) {
+// A reachable target: the tips of q_m + S z*, z* anywhere in P (ranges' edges included): a
+// random direction from the mean, scaled to a random fraction of the distance to the boundary,
+// uniform in [lowest_fraction, 1].
+bool reachable_posture(const HandModel& m, std::mt19937_64& rng, JointVector& q, double lowest_fraction = 0.0) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> fraction(lowest_fraction, 1.0);
+  SynergyVector d(m.synergy_count);
+  for (int i = 0; i < m.synergy_count; ++i) d[i] = normal(rng);
+  if (d.norm() == 0.0) return false;
+  d.normalize();
+  const SynergyVector z = fraction(rng) * distance_to_boundary(m, d) * d;
+  q = synergy_posture(m, z);
+  return worst_range_violation(m, q) <= 1e-12;
+}
+
+bool reachable_target(const HandModel& m, std::mt19937_64& rng, FingerTargets& out, double lowest_fraction = 0.0) {
   JointVector q;
-  if (!reachable_posture(m, rng, q)) return false;
+  if (!reachable_posture(m, rng, q, lowest_fraction)) return false;
   out = FingerTargets::pinch(fingertip(m, Finger::kThumb, q), fingertip(m, Finger::kIndex, q));
   return true;
 }
@@ -89,9 +100,11 @@ TEST_P(AvatarReachable, TrackedUnderHalfMillimetreWithin200TicksWithoutOvershoot
     std::mt19937_64 rng(1000 + static_cast<unsigned>(n_z));
     int tried = 0, worst_tick = 0;
     double worst_overshoot = 0.0, mean_start = 0.0;
-    while (tried < 40) {
+    // half anywhere in P, half near its boundary (where the ranges and the tracking interact)
+    constexpr int kTargets = 200;
+    while (tried < kTargets) {
       FingerTargets t;
-      if (!reachable_target(m, rng, t)) continue;
+      if (!reachable_target(m, rng, t, tried % 2 == 0 ? 0.0 : 0.9)) continue;
       ++tried;
       HandState s = mean_state(m);
       const Track r = track(m, t, s, 300);
@@ -100,18 +113,16 @@ TEST_P(AvatarReachable, TrackedUnderHalfMillimetreWithin200TicksWithoutOvershoot
       EXPECT_LE(r.overshoot_m, kTolM) << "n_z " << n_z << " target " << tried;
       worst_tick = std::max(worst_tick, r.converged_tick);
       worst_overshoot = std::max(worst_overshoot, r.overshoot_m);
-      mean_start += r.start_error_m / 40.0;
+      mean_start += r.start_error_m / kTargets;
     }
-    std::printf("%s n_z=%d: 40 targets, mean start error %.1f mm, worst converged tick %d, worst overshoot %.3f mm\n",
-                std::string(side_name(side)).c_str(), n_z, mean_start * 1e3, worst_tick, worst_overshoot * 1e3);
+    std::printf("%s n_z=%d: %d targets, mean start error %.1f mm, worst converged tick %d, worst overshoot %.3f mm\n",
+                std::string(side_name(side)).c_str(), n_z, kTargets, mean_start * 1e3, worst_tick, worst_overshoot * 1e3);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Synergies, AvatarReachable, ::testing::Values(2, 3, 6));
 
 TEST(AvatarController, UnreachableTargetsStayFiniteInRangeAndRecover) {
-  // Recovery is asserted for the n_z of the reachable acceptance (2, 3, 6); with 15 synergies
-  // the hand stays finite and in range, but can settle on a range short of a returned target.
   for (int n_z : {2, 3, 6, 15}) {
     const HandModel m = test::model(Side::kRight, n_z);
     std::mt19937_64 rng(77);
@@ -138,7 +149,6 @@ TEST(AvatarController, UnreachableTargetsStayFiniteInRangeAndRecover) {
     const Track back = track(m, reach, s, 400);
     std::printf("n_z=%d unreachable: max range violation %.3g rad; back in reach: converged at tick %d\n", n_z, worst,
                 back.converged_tick);
-    if (n_z == 15) continue;
     EXPECT_GT(back.converged_tick, 0) << "n_z " << n_z << " final error " << max_error(m, s, reach);
     EXPECT_LE(back.converged_tick, 200) << "n_z " << n_z;
   }
