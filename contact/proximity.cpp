@@ -23,6 +23,9 @@ struct ProximityModel::Impl {
   // per mesh, per triangle: a bounding sphere, to reject most candidates before the exact test
   std::vector<std::vector<glm::dvec3>> tri_centre;
   std::vector<std::vector<double>> tri_radius_m;
+  // per mesh, per triangle: the unit face normal (zero if degenerate); with the bounding sphere
+  // it bounds the triangle by a disc, a much tighter reject than the sphere alone
+  std::vector<std::vector<glm::dvec3>> tri_normal;
 };
 
 struct ProximityScene::Impl {
@@ -35,6 +38,12 @@ namespace {
 // is lost, then decide in double. Queries run in the body frame, so the scale is the mesh's.
 double float_margin_m(const glm::dvec3& p_body, double bound_radius_m) {
   return 1e-7 + 1e-6 * (std::abs(p_body.x) + std::abs(p_body.y) + std::abs(p_body.z) + bound_radius_m);
+}
+
+// Slack of the gather's prefilter: its arithmetic rounds at ~1e-16 of these lengths.
+double prefilter_tolerance_m(const glm::dvec3& a_body, const glm::dvec3& b_body, double radius_m, double bound_radius_m) {
+  return 1e-12 * (std::abs(a_body.x) + std::abs(a_body.y) + std::abs(a_body.z) + std::abs(b_body.x) +
+                  std::abs(b_body.y) + std::abs(b_body.z) + radius_m + 2.0 * bound_radius_m) + 1e-15;
 }
 
 void check_device(RTCDevice device, const char* what) {
@@ -57,20 +66,52 @@ struct GatherContext {
   const ProximityModel* model;
   const glm::dvec3* tri_centre;
   const double* tri_radius_m;
+  const glm::dvec3* tri_normal;
   std::uint32_t body;
   glm::dvec3 a_body, b_body;
   double radius_m;
+  glm::dvec3 segment;   // b_body - a_body
+  double tolerance_m;   // slack of the prefilter, far above its rounding
+
   Candidate* out;
   std::size_t count, capacity;
   bool overflow;
 };
 
+// Rejects triangle t if it is surely farther than the query radius from the segment, by a lower
+// bound on the distance to the disc (centre, unit normal n, bounding radius rho) that holds it:
+// split every offset into its height over the disc's plane and its part in the plane; the height
+// is at least the smallest |height| on the segment (0 if it crosses the plane), the in-plane part
+// at least the in-plane distance from the centre to the projected segment, less rho. The disc
+// lies inside the triangle's bounding sphere, so this rejects everything the sphere would and,
+// over a curved surface, also the many triangles whose spheres reach the query but whose planes
+// tilt away from it. A zero n (degenerate triangle) leaves the sphere bound. Only a prefilter:
+// the tolerance (far above rounding) keeps it from rejecting what the exact test would keep.
+bool surely_beyond(const GatherContext& ctx, std::uint32_t t) {
+  const glm::dvec3& n = ctx.tri_normal[t];
+  const double rho = ctx.tri_radius_m[t];
+  const double reach = ctx.radius_m + ctx.tolerance_m;
+  const glm::dvec3 u = ctx.a_body - ctx.tri_centre[t];
+  const double hu = glm::dot(u, n);
+  const double hv = glm::dot(ctx.segment, n);
+  const double hw = hu + hv;
+  const double h = (hu > 0.0 && hw > 0.0) || (hu < 0.0 && hw < 0.0) ? std::min(std::abs(hu), std::abs(hw)) : 0.0;
+  if (h > reach) return true;
+  const glm::dvec3 up = u - n * hu;
+  const glm::dvec3 vp = ctx.segment - n * hv;
+  const double vv = glm::dot(vp, vp);
+  const double s = vv > 0.0 ? std::clamp(-glm::dot(up, vp) / vv, 0.0, 1.0) : 0.0;
+  const glm::dvec3 w = up + vp * s;
+  const double in_plane2 = glm::dot(w, w);
+  if (in_plane2 <= rho * rho) return false;
+  const double lateral = std::sqrt(in_plane2) - rho;
+  return h * h + lateral * lateral > reach * reach;
+}
+
 bool gather_callback(RTCPointQueryFunctionArguments* args) {
   auto& ctx = *static_cast<GatherContext*>(args->userPtr);
   const std::uint32_t t = args->primID;
-  if (point_segment_distance(ctx.tri_centre[t], ctx.a_body, ctx.b_body) > ctx.radius_m + ctx.tri_radius_m[t]) {
-    return false;
-  }
+  if (surely_beyond(ctx, t)) return false;
   glm::dvec3 a, b, c;
   ctx.model->triangle_in_body(ctx.body, t, a, b, c);
   // the distance from the midpoint bounds the segment's: |d_seg - d_mid| <= half its length,
@@ -166,6 +207,7 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
     impl_->bound_radius_m.push_back(radius);
     std::vector<glm::dvec3> tc(mesh.triangles.size());
     std::vector<double> tr(mesh.triangles.size());
+    std::vector<glm::dvec3> tn(mesh.triangles.size(), glm::dvec3(0.0));
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       const glm::dvec3& a = mesh.vertices_m[mesh.triangles[t][0]];
       const glm::dvec3& b = mesh.vertices_m[mesh.triangles[t][1]];
@@ -173,9 +215,13 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
       tc[t] = (a + b + c) / 3.0;
       // widened by a relative hair so rounding never rejects a touching triangle
       tr[t] = std::max({glm::length(a - tc[t]), glm::length(b - tc[t]), glm::length(c - tc[t])}) * (1.0 + 1e-12) + 1e-15;
+      const glm::dvec3 cr = glm::cross(b - a, c - a);
+      const double area2 = glm::length(cr);
+      if (area2 > 0.0 && std::isfinite(area2)) tn[t] = cr / area2;
     }
     impl_->tri_centre.push_back(std::move(tc));
     impl_->tri_radius_m.push_back(std::move(tr));
+    impl_->tri_normal.push_back(std::move(tn));
   }
 }
 
@@ -214,7 +260,7 @@ void ProximityScene::set_poses(std::span<const BodyPose> poses) {
 
 bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m) {
   const auto& mi = model_.impl();
-  GatherContext ctx{&model_, nullptr, nullptr, kNoBody, {}, {}, radius_m, candidates_.data(), 0, candidates_.size(), false};
+  GatherContext ctx{&model_, nullptr, nullptr, nullptr, kNoBody, {}, {}, radius_m, {}, 0.0, candidates_.data(), 0, candidates_.size(), false};
   for (std::uint32_t body = 0; body < poses_.size(); ++body) {
     const std::uint32_t mesh = model_.mesh_index_of(body);
     if (mesh == kNoMesh) continue;
@@ -226,8 +272,11 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     ctx.body = body;
     ctx.tri_centre = mi.tri_centre[mesh].data();
     ctx.tri_radius_m = mi.tri_radius_m[mesh].data();
+    ctx.tri_normal = mi.tri_normal[mesh].data();
     ctx.a_body = a_body;
     ctx.b_body = b_body;
+    ctx.segment = b_body - a_body;
+    ctx.tolerance_m = prefilter_tolerance_m(a_body, b_body, radius_m, mi.bound_radius_m[mesh]);
     const glm::dvec3 centre = (a_body + b_body) * 0.5;
     RTCPointQuery query;
     query.x = static_cast<float>(centre.x);
@@ -284,8 +333,10 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
       rtcIntersect1(mi.mesh_scenes[mesh], &ictx, &rh);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
       const double t_float = from + static_cast<double>(rh.ray.tfar) / len;
-      GatherContext ctx{&model_, mi.tri_centre[mesh].data(), mi.tri_radius_m[mesh].data(), body,
-                        org + dir * (t_float - from), org + dir * (t_float - from), margin, candidates_.data(), 0,
+      GatherContext ctx{&model_, mi.tri_centre[mesh].data(), mi.tri_radius_m[mesh].data(),
+                        mi.tri_normal[mesh].data(), body,
+                        org + dir * (t_float - from), org + dir * (t_float - from), margin, glm::dvec3(0.0),
+                        prefilter_tolerance_m(org, org, margin, mi.bound_radius_m[mesh]), candidates_.data(), 0,
                         candidates_.size(), false};
       const glm::dvec3 p = ctx.a_body;
       RTCPointQuery query{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), 0.0f,
