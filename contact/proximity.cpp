@@ -289,8 +289,13 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     rtcInitPointQueryContext(&qctx);
     rtcPointQuery(mi.mesh_scenes[mesh], &query, &qctx, gather_callback, &ctx);
   }
-  candidate_count_ = ctx.count;
-  std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(candidate_count_), candidate_less);
+  std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
+  // a high-quality BVH splits large triangles into several leaves, so Embree can report one
+  // triangle more than once: keep each (body, triangle) once
+  const auto same = [](const Candidate& x, const Candidate& y) { return x.body == y.body && x.triangle == y.triangle; };
+  candidate_count_ = static_cast<std::size_t>(
+      std::unique(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), same) -
+      candidates_.begin());
   return !ctx.overflow;
 }
 

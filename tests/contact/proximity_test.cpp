@@ -83,6 +83,46 @@ TEST(Proximity, GatherFindsExactlyTheTrianglesNearASegment) {
   }
 }
 
+// The gather's disc prefilter (face plane + bounding radius) must reject nothing the exact test
+// keeps: on a fine sphere, swept-finger segments grazing the surface at about r (the band where
+// the bound is tightest) gather exactly the brute-force set, in (body, triangle) order, each
+// triangle once (Embree's spatial splits put one triangle in several leaves).
+TEST(Proximity, GatherNearACurvedSurfaceMatchesBruteForce) {
+  const double sphere_r = 0.05;
+  const double radius = 0.005;
+  ProximityModel model{{sphere_mesh(sphere_r, 60, 120)}, {0}};
+  ProximityScene scene{model};
+  const std::vector<BodyPose> poses{{{0.01, -0.02, 0.003}, glm::angleAxis(0.7, glm::normalize(glm::dvec3(1, -2, 1)))}};
+  scene.set_poses(poses);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::size_t total = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const glm::dvec3 dir = glm::normalize(glm::dvec3(uni(rng), uni(rng), uni(rng)));
+    const glm::dvec3 a_body = dir * (sphere_r + radius + 2e-4 * uni(rng));
+    const glm::dvec3 step = trial % 4 == 0 ? glm::dvec3(0.0)
+                                           : glm::dvec3(uni(rng), uni(rng), uni(rng)) * (1e-4 * (trial % 4));
+    const glm::dvec3 a = to_world(poses[0], a_body);
+    const glm::dvec3 b = to_world(poses[0], a_body + step);
+    ASSERT_TRUE(scene.gather(a, b, radius));
+    std::vector<std::uint32_t> expected;
+    const TriangleMesh* mesh = model.body_mesh(0);
+    for (std::uint32_t t = 0; t < mesh->triangles.size(); ++t) {
+      glm::dvec3 p, q, r;
+      model.triangle_in_body(0, t, p, q, r);
+      const glm::dvec3 pa = to_body(poses[0], a), pb = to_body(poses[0], b);
+      const double d = pa == pb ? glm::length(pa - closest_point_on_triangle(pa, p, q, r).point)
+                                : segment_triangle_distance(pa, pb, p, q, r);
+      if (d <= radius) expected.push_back(t);
+    }
+    const auto got = scene.gathered();
+    ASSERT_EQ(got.size(), expected.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].triangle, expected[i]) << "trial " << trial;
+    total += got.size();
+  }
+  EXPECT_GT(total, 40u);  // the segments really graze the surface
+}
+
 TEST(Proximity, SegmentCastHitsTheMovedBoxFace) {
   World w;
   // straight down onto the sphere body at (0.2, 0, 0.05), radius 0.04 (vertex at the pole is
