@@ -177,7 +177,9 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
   if (impl_->device == nullptr) throw std::runtime_error("contact: could not create an Embree device");
   for (const TriangleMesh& mesh : meshes_) {
     RTCScene scene = rtcNewScene(impl_->device);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    // no spatial splits (HIGH would add them): they help rays, but a point query then visits a
+    // split triangle once per leaf it sits in, and the gathers are most of the tick
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
     RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                           3 * sizeof(float), mesh.vertices_m.size()));
