@@ -5,6 +5,7 @@ add_library(graspsim_contact STATIC
   mesh.cpp
   triangle_queries.cpp
   proximity.cpp
+  surface_bvh.cpp
   material.cpp
   friction_cone.cpp
   soft_finger.cpp

@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "contact/surface_bvh.hpp"
 #include "contact/triangle_queries.hpp"
 #include "sim/closest_points.hpp"
 
@@ -17,15 +18,10 @@ namespace graspsim::contact {
 
 struct ProximityModel::Impl {
   RTCDevice device = nullptr;
-  std::vector<RTCScene> mesh_scenes;     // one bottom-level BVH per mesh
+  std::vector<RTCScene> mesh_scenes;     // one Embree BVH per mesh: segment casts, closest points
+  std::vector<SurfaceBvh> gather_bvh;    // one per mesh: the gathers (surface_bvh.hpp says why)
   std::vector<glm::dvec3> bound_centre;  // per mesh, body frame
   std::vector<double> bound_radius_m;    // per mesh
-  // per mesh, per triangle: a bounding sphere, to reject most candidates before the exact test
-  std::vector<std::vector<glm::dvec3>> tri_centre;
-  std::vector<std::vector<double>> tri_radius_m;
-  // per mesh, per triangle: the unit face normal (zero if degenerate); with the bounding sphere
-  // it bounds the triangle by a disc, a much tighter reject than the sphere alone
-  std::vector<std::vector<glm::dvec3>> tri_normal;
 };
 
 struct ProximityScene::Impl {
@@ -64,54 +60,22 @@ double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, const gl
 
 struct GatherContext {
   const ProximityModel* model;
-  const glm::dvec3* tri_centre;
-  const double* tri_radius_m;
-  const glm::dvec3* tri_normal;
+  const SurfaceBvh* bvh;
   std::uint32_t body;
   glm::dvec3 a_body, b_body;
   double radius_m;
-  glm::dvec3 segment;   // b_body - a_body
-  double tolerance_m;   // slack of the prefilter, far above its rounding
+  SegmentReach reach;  // the query with the prefilter's slack, far above its rounding
 
   Candidate* out;
   std::size_t count, capacity;
   bool overflow;
 };
 
-// Rejects triangle t if it is surely farther than the query radius from the segment, by a lower
-// bound on the distance to the disc (centre, unit normal n, bounding radius rho) that holds it:
-// split every offset into its height over the disc's plane and its part in the plane; the height
-// is at least the smallest |height| on the segment (0 if it crosses the plane), the in-plane part
-// at least the in-plane distance from the centre to the projected segment, less rho. The disc
-// lies inside the triangle's bounding sphere, so this rejects everything the sphere would and,
-// over a curved surface, also the many triangles whose spheres reach the query but whose planes
-// tilt away from it. A zero n (degenerate triangle) leaves the sphere bound. Only a prefilter:
-// the tolerance (far above rounding) keeps it from rejecting what the exact test would keep.
-bool surely_beyond(const GatherContext& ctx, std::uint32_t t) {
-  const glm::dvec3& n = ctx.tri_normal[t];
-  const double rho = ctx.tri_radius_m[t];
-  const double reach = ctx.radius_m + ctx.tolerance_m;
-  const glm::dvec3 u = ctx.a_body - ctx.tri_centre[t];
-  const double hu = glm::dot(u, n);
-  const double hv = glm::dot(ctx.segment, n);
-  const double hw = hu + hv;
-  const double h = (hu > 0.0 && hw > 0.0) || (hu < 0.0 && hw < 0.0) ? std::min(std::abs(hu), std::abs(hw)) : 0.0;
-  if (h > reach) return true;
-  const glm::dvec3 up = u - n * hu;
-  const glm::dvec3 vp = ctx.segment - n * hv;
-  const double vv = glm::dot(vp, vp);
-  const double s = vv > 0.0 ? std::clamp(-glm::dot(up, vp) / vv, 0.0, 1.0) : 0.0;
-  const glm::dvec3 w = up + vp * s;
-  const double in_plane2 = glm::dot(w, w);
-  if (in_plane2 <= rho * rho) return false;
-  const double lateral = std::sqrt(in_plane2) - rho;
-  return h * h + lateral * lateral > reach * reach;
-}
-
-bool gather_callback(RTCPointQueryFunctionArguments* args) {
-  auto& ctx = *static_cast<GatherContext*>(args->userPtr);
-  const std::uint32_t t = args->primID;
-  if (surely_beyond(ctx, t)) return false;
+// One slot the hierarchy could not rule out: its own disc (face plane and bounding radius) is a
+// prefilter, then the exact double distance decides.
+void gather_slot(GatherContext& ctx, std::uint32_t slot) {
+  if (surely_beyond(ctx.reach, ctx.bvh->triangle_disc(slot))) return;
+  const std::uint32_t t = ctx.bvh->triangle(slot);
   glm::dvec3 a, b, c;
   ctx.model->triangle_in_body(ctx.body, t, a, b, c);
   // the distance from the midpoint bounds the segment's: |d_seg - d_mid| <= half its length,
@@ -119,15 +83,20 @@ bool gather_callback(RTCPointQueryFunctionArguments* args) {
   const glm::dvec3 mid = (ctx.a_body + ctx.b_body) * 0.5;
   const double d_mid = glm::length(mid - closest_point_on_triangle(mid, a, b, c).point);
   const double half = 0.5 * glm::length(ctx.b_body - ctx.a_body);
-  if (d_mid - half > ctx.radius_m) return false;
+  if (d_mid - half > ctx.radius_m) return;
   const double d = half == 0.0 ? d_mid : segment_triangle_distance(ctx.a_body, ctx.b_body, a, b, c);
-  if (d > ctx.radius_m) return false;
+  if (d > ctx.radius_m) return;
   if (ctx.count == ctx.capacity) {
     ctx.overflow = true;
-    return false;
+    return;
   }
-  ctx.out[ctx.count++] = Candidate{ctx.body, args->primID, d};
-  return false;
+  ctx.out[ctx.count++] = Candidate{ctx.body, t, d};
+}
+
+void gather_body(GatherContext& ctx, double bound_radius_m) {
+  ctx.reach = make_segment_reach(ctx.a_body, ctx.b_body, ctx.radius_m,
+                                 prefilter_tolerance_m(ctx.a_body, ctx.b_body, ctx.radius_m, bound_radius_m));
+  ctx.bvh->visit(ctx.reach, [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); });
 }
 
 struct ClosestContext {
@@ -207,23 +176,7 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
     for (const glm::dvec3& p : mesh.vertices_m) radius = std::max(radius, glm::length(p - centre));
     impl_->bound_centre.push_back(centre);
     impl_->bound_radius_m.push_back(radius);
-    std::vector<glm::dvec3> tc(mesh.triangles.size());
-    std::vector<double> tr(mesh.triangles.size());
-    std::vector<glm::dvec3> tn(mesh.triangles.size(), glm::dvec3(0.0));
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-      const glm::dvec3& a = mesh.vertices_m[mesh.triangles[t][0]];
-      const glm::dvec3& b = mesh.vertices_m[mesh.triangles[t][1]];
-      const glm::dvec3& c = mesh.vertices_m[mesh.triangles[t][2]];
-      tc[t] = (a + b + c) / 3.0;
-      // widened by a relative hair so rounding never rejects a touching triangle
-      tr[t] = std::max({glm::length(a - tc[t]), glm::length(b - tc[t]), glm::length(c - tc[t])}) * (1.0 + 1e-12) + 1e-15;
-      const glm::dvec3 cr = glm::cross(b - a, c - a);
-      const double area2 = glm::length(cr);
-      if (area2 > 0.0 && std::isfinite(area2)) tn[t] = cr / area2;
-    }
-    impl_->tri_centre.push_back(std::move(tc));
-    impl_->tri_radius_m.push_back(std::move(tr));
-    impl_->tri_normal.push_back(std::move(tn));
+    impl_->gather_bvh.emplace_back(impl_->device, mesh);
   }
 }
 
@@ -262,7 +215,7 @@ void ProximityScene::set_poses(std::span<const BodyPose> poses) {
 
 bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m) {
   const auto& mi = model_.impl();
-  GatherContext ctx{&model_, nullptr, nullptr, nullptr, kNoBody, {}, {}, radius_m, {}, 0.0, candidates_.data(), 0, candidates_.size(), false};
+  GatherContext ctx{&model_, nullptr, kNoBody, {}, {}, radius_m, {}, candidates_.data(), 0, candidates_.size(), false};
   for (std::uint32_t body = 0; body < poses_.size(); ++body) {
     const std::uint32_t mesh = model_.mesh_index_of(body);
     if (mesh == kNoMesh) continue;
@@ -270,30 +223,15 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     const glm::dvec3 a_body = impl_->world_to_body[body] * (a - poses_[body].position_m);
     const glm::dvec3 b_body = impl_->world_to_body[body] * (b - poses_[body].position_m);
     if (point_segment_distance(mi.bound_centre[mesh], a_body, b_body) > mi.bound_radius_m[mesh] + radius_m) continue;
-    // bottom level: Embree's BVH of the mesh, in the body frame
+    // bottom level: the mesh's gather hierarchy, in the body frame
     ctx.body = body;
-    ctx.tri_centre = mi.tri_centre[mesh].data();
-    ctx.tri_radius_m = mi.tri_radius_m[mesh].data();
-    ctx.tri_normal = mi.tri_normal[mesh].data();
+    ctx.bvh = &mi.gather_bvh[mesh];
     ctx.a_body = a_body;
     ctx.b_body = b_body;
-    ctx.segment = b_body - a_body;
-    ctx.tolerance_m = prefilter_tolerance_m(a_body, b_body, radius_m, mi.bound_radius_m[mesh]);
-    const glm::dvec3 centre = (a_body + b_body) * 0.5;
-    RTCPointQuery query;
-    query.x = static_cast<float>(centre.x);
-    query.y = static_cast<float>(centre.y);
-    query.z = static_cast<float>(centre.z);
-    query.time = 0.0f;
-    query.radius = static_cast<float>(glm::length(b_body - a_body) * 0.5 + radius_m +
-                                      float_margin_m(centre, mi.bound_radius_m[mesh]));
-    RTCPointQueryContext qctx;
-    rtcInitPointQueryContext(&qctx);
-    rtcPointQuery(mi.mesh_scenes[mesh], &query, &qctx, gather_callback, &ctx);
+    gather_body(ctx, mi.bound_radius_m[mesh]);
   }
   std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
-  // a high-quality BVH splits large triangles into several leaves, so Embree can report one
-  // triangle more than once: keep each (body, triangle) once
+  // each triangle sits in one leaf, but keep each (body, triangle) once whatever the hierarchy
   const auto same = [](const Candidate& x, const Candidate& y) { return x.body == y.body && x.triangle == y.triangle; };
   candidate_count_ = static_cast<std::size_t>(
       std::unique(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), same) -
@@ -340,17 +278,10 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
       rtcIntersect1(mi.mesh_scenes[mesh], &ictx, &rh);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
       const double t_float = from + static_cast<double>(rh.ray.tfar) / len;
-      GatherContext ctx{&model_, mi.tri_centre[mesh].data(), mi.tri_radius_m[mesh].data(),
-                        mi.tri_normal[mesh].data(), body,
-                        org + dir * (t_float - from), org + dir * (t_float - from), margin, glm::dvec3(0.0),
-                        prefilter_tolerance_m(org, org, margin, mi.bound_radius_m[mesh]), candidates_.data(), 0,
+      const glm::dvec3 p = org + dir * (t_float - from);
+      GatherContext ctx{&model_, &mi.gather_bvh[mesh], body, p, p, margin, {}, candidates_.data(), 0,
                         candidates_.size(), false};
-      const glm::dvec3 p = ctx.a_body;
-      RTCPointQuery query{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), 0.0f,
-                          static_cast<float>(2.0 * margin)};
-      RTCPointQueryContext qctx;
-      rtcInitPointQueryContext(&qctx);
-      rtcPointQuery(mi.mesh_scenes[mesh], &query, &qctx, gather_callback, &ctx);
+      gather_body(ctx, mi.bound_radius_m[mesh]);
       std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
       bool found = false;
       for (std::size_t i = 0; i < ctx.count; ++i) {

@@ -1,0 +1,136 @@
+#pragma once
+// The hierarchy the proxies' gathers walk: Embree's SAH builder (rtcBuildBVH) makes the tree, and
+// each node is bounded by its box and by a disc slab hugging its triangles (a centre, the unit
+// mean normal, an in-plane radius and a half thickness along the normal).
+//
+// Why not Embree's own point query: it culls by axis-aligned boxes, and a leaf's box over a
+// surface tilted to the axes is as thick as the leaf is wide. A finger proxy of radius r resting
+// at height r then reaches every leaf within sqrt(r * thickness) of its contact point: for a 5 mm
+// finger on a million-triangle sphere, about 70 triangles a gather for the 1 or 2 it touches, and
+// the count grows with the mesh's resolution. A disc slab over a smooth patch is only its sagitta
+// thick, so the same query visits the leaves under the contact point and few others. Internal to
+// contact/ (proximity.cpp and its tests).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include "contact/mesh.hpp"
+
+struct RTCDeviceTy;
+
+namespace graspsim::contact {
+
+/// A bound on a set of points: every point y satisfies y = centre + normal * eta + w with
+/// |eta| <= half_thickness_m and w perpendicular to normal, |w| <= radius_m. A zero normal
+/// makes it the sphere of radius radius_m about centre.
+struct DiscBound {
+  glm::dvec3 centre{0.0};
+  glm::dvec3 normal{0.0};
+  double radius_m = 0.0;
+  double half_thickness_m = 0.0;
+};
+
+/// The segment [a, b] thickened by reach_m, with a slack for rounding; what a gather asks for.
+struct SegmentReach {
+  glm::dvec3 a{0.0};
+  glm::dvec3 segment{0.0};  // b - a
+  glm::dvec3 lo{0.0}, hi{0.0};  // the segment's box, widened by reach and slack
+  double reach_m = 0.0;     // query radius plus slack
+};
+
+inline SegmentReach make_segment_reach(const glm::dvec3& a, const glm::dvec3& b, double radius_m, double slack_m) {
+  SegmentReach q;
+  q.a = a;
+  q.segment = b - a;
+  q.reach_m = radius_m + slack_m;
+  q.lo = glm::min(a, b) - glm::dvec3(q.reach_m);
+  q.hi = glm::max(a, b) + glm::dvec3(q.reach_m);
+  return q;
+}
+
+/// True if every point of the bound is surely farther than q.reach_m from the segment. Splits
+/// each offset into its height over the disc's plane and its part in the plane: the height is at
+/// least the smallest |height| of the segment less the half thickness (0 where it crosses the
+/// slab), the in-plane part at least the in-plane distance from the centre to the projected
+/// segment less the radius. Each is minimised on its own, so the sum of their squares is a lower
+/// bound on the squared distance.
+inline bool surely_beyond(const SegmentReach& q, const DiscBound& d) {
+  const glm::dvec3 u = q.a - d.centre;
+  const double hu = glm::dot(u, d.normal);
+  const double hv = glm::dot(q.segment, d.normal);
+  const double hw = hu + hv;
+  const double h_min =
+      (hu > 0.0 && hw > 0.0) || (hu < 0.0 && hw < 0.0) ? std::min(std::abs(hu), std::abs(hw)) : 0.0;
+  const double h = std::max(0.0, h_min - d.half_thickness_m);
+  if (h > q.reach_m) return true;
+  const glm::dvec3 up = u - d.normal * hu;
+  const glm::dvec3 vp = q.segment - d.normal * hv;
+  const double vv = glm::dot(vp, vp);
+  const double s = vv > 0.0 ? std::clamp(-glm::dot(up, vp) / vv, 0.0, 1.0) : 0.0;
+  const glm::dvec3 w = up + vp * s;
+  const double in_plane2 = glm::dot(w, w);
+  if (in_plane2 <= d.radius_m * d.radius_m) return false;
+  const double lateral = std::sqrt(in_plane2) - d.radius_m;
+  return h * h + lateral * lateral > q.reach_m * q.reach_m;
+}
+
+class SurfaceBvh {
+ public:
+  /// Deepest tree the traversal's fixed stack allows; the build asks Embree for no deeper.
+  static constexpr unsigned kMaxDepth = 60;
+  static constexpr unsigned kMaxLeafSize = 4;
+
+  struct Node {
+    glm::dvec3 lo{0.0}, hi{0.0};  // box of the node's vertices
+    DiscBound disc;
+    std::uint32_t first = 0;  // leaf: first slot; inner: index of the second child (the first is next)
+    std::uint32_t count = 0;  // leaf: number of slots (> 0); inner: 0
+  };
+
+  /// Builds the tree over every triangle of mesh with Embree's builder on device; throws
+  /// std::runtime_error if Embree fails or the tree is deeper than kMaxDepth.
+  SurfaceBvh(RTCDeviceTy* device, const TriangleMesh& mesh);
+
+  /// Calls on_slot(slot) for the slots of every leaf that q may reach (a superset of the triangles
+  /// within q.reach_m of the segment). Allocates nothing.
+  template <class OnSlot>
+  void visit(const SegmentReach& q, OnSlot&& on_slot) const {
+    std::array<std::uint32_t, kMaxDepth + 1> stack;
+    std::size_t top = 0;
+    std::uint32_t n = 0;
+    while (true) {
+      const Node& node = nodes_[n];
+      const bool reached = node.lo.x <= q.hi.x && node.hi.x >= q.lo.x && node.lo.y <= q.hi.y && node.hi.y >= q.lo.y &&
+                           node.lo.z <= q.hi.z && node.hi.z >= q.lo.z && !surely_beyond(q, node.disc);
+      if (reached && node.count == 0) {
+        stack[top++] = node.first;
+        n = n + 1;
+        continue;
+      }
+      if (reached) {
+        for (std::uint32_t s = node.first; s < node.first + node.count; ++s) on_slot(s);
+      }
+      if (top == 0) return;
+      n = stack[--top];
+    }
+  }
+
+  std::uint32_t triangle(std::uint32_t slot) const { return triangle_[slot]; }
+  /// The triangle's own disc: its plane (zero half thickness) and bounding radius about its centroid.
+  const DiscBound& triangle_disc(std::uint32_t slot) const { return triangle_disc_[slot]; }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  unsigned depth() const { return depth_; }
+
+ private:
+  std::vector<Node> nodes_;                  // depth first, root at 0
+  std::vector<std::uint32_t> triangle_;      // slot -> mesh triangle, leaf by leaf
+  std::vector<DiscBound> triangle_disc_;     // per slot
+  unsigned depth_ = 0;
+};
+
+}  // namespace graspsim::contact
