@@ -306,57 +306,42 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
   return result;
 }
 
-bool ProximityScene::sphere_cast_window(const glm::dvec3& start, const glm::dvec3& motion, double radius_m,
-                                        CastHit& hit) {
-  if (!gather(start, start + motion, radius_m)) return false;
-  for (const Candidate& c : gathered()) {
-    glm::dvec3 a, b, cc;
-    model_.triangle_in_body(c.body, c.triangle, a, b, cc);
-    const BodyPose& pose = poses_[c.body];
-    const glm::dmat3& w2b = impl_->world_to_body[c.body];
-    const double t = sweep_sphere_triangle(w2b * (start - pose.position_m), w2b * motion, radius_m, a, b, cc);
-    if (t >= 0.0 && (!hit.hit() || t < hit.fraction)) {  // sorted candidates: ties keep the lowest id
-      hit.fraction = t;
-      hit.body = c.body;
-      hit.triangle = c.triangle;
-    }
-  }
-  return true;
-}
-
 CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m) {
+  const auto& mi = model_.impl();
   const glm::dvec3 motion = end - start;
-  const double len = glm::length(motion);
-  // windows grow geometrically from 50 um so a short move (or a move that touches at once,
-  // the usual case for a resting or sliding proxy) gathers few triangles and a long one
-  // gathers a few times; a ball of radius r + w/2 over a surface covers about pi r w of it
-  double window = 5e-5;
-  double done = 0.0;
   CastHit hit;
-  while (true) {
-    const double piece = std::min(window, len - done);
-    const glm::dvec3 from = start + (len > 0.0 ? motion * (done / len) : glm::dvec3(0.0));
-    const glm::dvec3 step = len > 0.0 ? motion * (piece / len) : glm::dvec3(0.0);
-    CastHit local;
-    if (!sphere_cast_window(from, step, radius_m, local)) {
-      if (piece > 1e-7) {
-        window = piece * 0.25;  // too many triangles near a long window: shorten it
-        continue;
+  // one near-first walk per body, the segment cut back to each hit found: what lies beyond the
+  // first contact is never examined, however long the motion
+  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+    const std::uint32_t mesh = model_.mesh_index_of(body);
+    if (mesh == kNoMesh) continue;
+    const glm::dmat3& w2b = impl_->world_to_body[body];
+    const glm::dvec3 s = w2b * (start - poses_[body].position_m);
+    const glm::dvec3 m = w2b * motion;
+    const double limit = hit.hit() ? hit.fraction : 1.0;
+    if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + radius_m) continue;
+    const SurfaceBvh& bvh = mi.gather_bvh[mesh];
+    const double slack = prefilter_tolerance_m(s, s + m, radius_m, mi.bound_radius_m[mesh]);
+    SegmentReach q = make_segment_reach(s, s + m * limit, radius_m, slack);
+    bvh.visit<true>(q, [&](std::uint32_t slot) {
+      if (surely_beyond(q, bvh.triangle_disc(slot))) return;
+      const std::uint32_t tri = bvh.triangle(slot);
+      glm::dvec3 a, b, c;
+      model_.triangle_in_body(body, tri, a, b, c);
+      const double t = sweep_sphere_triangle(s, m, radius_m, a, b, c);
+      if (t < 0.0) return;
+      // the first contact, ties to the lowest (body, triangle): independent of the walk's order
+      if (hit.hit() && (t > hit.fraction ||
+                        (t == hit.fraction && !candidate_less({body, tri, 0.0}, {hit.body, hit.triangle, 0.0})))) {
+        return;
       }
-      hit.fraction = len > 0.0 ? done / len : 0.0;  // cannot tell: stop here, never pass through
-      hit.body = kNoBody;
-      hit.point_m = from;
-      return hit;
-    }
-    if (local.hit()) {
-      hit = local;
-      hit.fraction = len > 0.0 ? (done + local.fraction * piece) / len : 0.0;
-      break;
-    }
-    done += piece;
-    if (done >= len) return hit;
-    window *= 2.0;
+      hit.fraction = t;
+      hit.body = body;
+      hit.triangle = tri;
+      q = make_segment_reach(s, s + m * t, radius_m, slack);
+    });
   }
+  if (!hit.hit()) return hit;
   // the touching point and normal, exactly, from the hit triangle
   const glm::dvec3 centre = start + motion * hit.fraction;
   glm::dvec3 a, b, c;

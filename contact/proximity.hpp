@@ -91,8 +91,8 @@ class ProximityScene {
   CastHit segment_cast(const glm::dvec3& start, const glm::dvec3& end);
 
   /// First contact of a sphere of radius_m swept from start to end. A sphere already touching a
-  /// triangle hits it at fraction 0 only if the motion approaches it. Long motions are searched
-  /// in windows so each gather stays small.
+  /// triangle hits it at fraction 0 only if the motion approaches it. Allocates nothing, whatever
+  /// the length of the motion.
   CastHit sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m);
 
   /// Closest surface point to p within max_distance_m (fraction 0 in the result, distance in
@@ -104,8 +104,6 @@ class ProximityScene {
   struct Impl;
 
  private:
-  bool sphere_cast_window(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, CastHit& hit);
-
   const ProximityModel& model_;
   std::unique_ptr<Impl> impl_;
   std::vector<BodyPose> poses_;

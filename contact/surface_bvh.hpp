@@ -97,8 +97,11 @@ class SurfaceBvh {
   SurfaceBvh(RTCDeviceTy* device, const TriangleMesh& mesh);
 
   /// Calls on_slot(slot) for the slots of every leaf that q may reach (a superset of the triangles
-  /// within q.reach_m of the segment). Allocates nothing.
-  template <class OnSlot>
+  /// within q.reach_m of the segment). on_slot may shrink q (a cast that found a hit shortens its
+  /// segment): every node is tested when it is reached, against q as it is then. With kNearFirst
+  /// the child whose box is nearer the segment's start is entered first, so a cast finds its
+  /// first hit early and prunes the rest. Allocates nothing.
+  template <bool kNearFirst = false, class OnSlot>
   void visit(const SegmentReach& q, OnSlot&& on_slot) const {
     std::array<std::uint32_t, kMaxDepth + 1> stack;
     std::size_t top = 0;
@@ -108,8 +111,12 @@ class SurfaceBvh {
       const bool reached = node.lo.x <= q.hi.x && node.hi.x >= q.lo.x && node.lo.y <= q.hi.y && node.hi.y >= q.lo.y &&
                            node.lo.z <= q.hi.z && node.hi.z >= q.lo.z && !surely_beyond(q, node.disc);
       if (reached && node.count == 0) {
-        stack[top++] = node.first;
-        n = n + 1;
+        std::uint32_t near = n + 1, far = node.first;
+        if constexpr (kNearFirst) {
+          if (box_distance2(q.a, nodes_[far]) < box_distance2(q.a, nodes_[near])) std::swap(near, far);
+        }
+        stack[top++] = far;
+        n = near;
         continue;
       }
       if (reached) {
@@ -127,6 +134,11 @@ class SurfaceBvh {
   unsigned depth() const { return depth_; }
 
  private:
+  static double box_distance2(const glm::dvec3& p, const Node& node) {
+    const glm::dvec3 d = glm::max(glm::max(node.lo - p, p - node.hi), glm::dvec3(0.0));
+    return glm::dot(d, d);
+  }
+
   std::vector<Node> nodes_;                  // depth first, root at 0
   std::vector<std::uint32_t> triangle_;      // slot -> mesh triangle, leaf by leaf
   std::vector<DiscBound> triangle_disc_;     // per slot

@@ -19,13 +19,20 @@ constexpr double kApproachTolerance = 1e-7;
 // outside the radius would otherwise "hit" at t = slack / (rounding-sized approach rate).
 constexpr double kTouchSlack = 1e-12;
 
-// Smallest root in [0, 1] of alpha t^2 + 2 beta t + gamma = 0 (gamma > 0: starts outside).
-double first_root(double alpha, double beta, double gamma) {
+// First t in [0, 1] at which |d0 + m t| = sqrt(r2), from a start outside. The closest approach
+// is formed as a vector rather than through the discriminant beta^2 - alpha gamma, which cancels
+// catastrophically for a thin radius over a long motion (a 1e-10 m skin across 12 mm lost the
+// edge a segment passed exactly through).
+double first_contact(const glm::dvec3& d0, const glm::dvec3& m, double r2) {
+  const double alpha = glm::dot(m, m);
+  const double beta = glm::dot(d0, m);
   if (alpha <= 0.0 || beta >= 0.0) return -1.0;  // not approaching
-  const double disc = beta * beta - alpha * gamma;
-  if (disc < 0.0) return -1.0;
-  // stable form of (-beta - sqrt(disc)) / alpha
-  const double t = gamma / (-beta + std::sqrt(disc));
+  const glm::dvec3 closest = d0 - m * (beta / alpha);
+  const double h2 = glm::dot(closest, closest);
+  if (h2 > r2) return -1.0;
+  // alpha (r2 - h2) is the discriminant; gamma / (-beta + sqrt) the stable smaller root
+  const double gamma = glm::dot(d0, d0) - r2;
+  const double t = gamma / (-beta + std::sqrt(alpha * (r2 - h2)));
   return t <= 1.0 ? t : -1.0;
 }
 
@@ -123,7 +130,7 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
     const glm::dvec3 d0 = start - p0;
     const glm::dvec3 u = d0 - e * (glm::dot(d0, e) / ee);
     const glm::dvec3 w = motion - e * (glm::dot(motion, e) / ee);
-    const double t = first_root(glm::dot(w, w), glm::dot(u, w), glm::dot(u, u) - r2);
+    const double t = first_contact(u, w, r2);
     if (t >= 0.0) {
       const double s = glm::dot(start + motion * t - p0, e) / ee;
       if (s >= 0.0 && s <= 1.0) consider(t);
@@ -133,7 +140,7 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
   // vertices
   for (const glm::dvec3& v : verts) {
     const glm::dvec3 d0 = start - v;
-    consider(first_root(glm::dot(motion, motion), glm::dot(d0, motion), glm::dot(d0, d0) - r2));
+    consider(first_contact(d0, motion, r2));
   }
   return best;
 }
