@@ -44,9 +44,10 @@ bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.
 
 // The planes a sphere at x touches: every triangle within reach_m, as unit normals; parallel
 // planes merge (the first by body and triangle id wins), the nearest kMaxConstraints are kept.
-void collect_constraints(ProximityScene& scene, const glm::dvec3& x, double reach_m, ConstraintSet& out) {
+void collect_constraints(ProximityScene& scene, std::size_t finger, const glm::dvec3& x, double reach_m,
+                         ConstraintSet& out) {
   out.count = 0;
-  scene.gather(x, x, reach_m);  // on overflow the gathered ones are still the right kind
+  scene.gather(x, x, reach_m, finger);  // on overflow the gathered ones are still the right kind
   const ProximityModel& model = scene.model();
   for (const Candidate& c : scene.gathered()) {
     glm::dvec3 a, b, cc;
@@ -141,7 +142,7 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
   out.visit(x);
   bool settled = false;
   for (int pass = 0; pass <= kMaxPasses && !settled; ++pass) {
-    collect_constraints(scene, x, reach, cs);
+    collect_constraints(scene, finger, x, reach, cs);
     const bool last = pass == kMaxPasses;  // out of passes: only describe where the proxy is
     // a body moved into the sphere (or rounding ate the skin): push out along the deepest normal
     std::size_t deepest = cs.count;
@@ -154,7 +155,7 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
     if (deepest < cs.count && push_outs < kMaxPushOuts && !last) {
       ++push_outs;
       const glm::dvec3 out_to = x + cs.items[deepest].normal * (radius - cs.items[deepest].distance_m);
-      const CastHit block = scene.sphere_cast(x, out_to, fs.radius_m);
+      const CastHit block = scene.sphere_cast(x, out_to, fs.radius_m, finger, reach);
       x = block.hit() ? x + (out_to - x) * block.fraction : out_to;
       out.visit(x);
       --pass;
@@ -187,7 +188,8 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
       out.body = kNoBody;
     }
     if (target == x || last) break;
-    const CastHit hit = scene.sphere_cast(x, target, radius);
+    // it keeps what the next pass's constraints will need where it stops
+    const CastHit hit = scene.sphere_cast(x, target, radius, finger, reach);
     if (!hit.hit()) {
       x = target;
       out.visit(x);
@@ -215,7 +217,8 @@ void add_wrench(std::span<BodyWrench> wrenches, const ProximityScene& scene, std
 
 }  // namespace
 
-ContactState::ContactState(const ContactModel& model) : proxies(model.finger_count()), scene(model.proximity()) {}
+ContactState::ContactState(const ContactModel& model)
+    : proxies(model.finger_count()), scene(model.proximity(), 1u << 14, model.finger_count()) {}
 
 void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
   ProxyState& ps = proxies[i];

@@ -24,8 +24,38 @@ struct ProximityModel::Impl {
   std::vector<double> bound_radius_m;    // per mesh
 };
 
+// A frontier of one body's hierarchy kept for one querying proxy: the subtrees a ball about the
+// proxy (in the body frame, so it rides with the body) reaches. Queries inside the ball start
+// there and skip the levels above, which every query near the proxy would pass through; they
+// find the same triangles, so the answers do not depend on what a cache holds.
+struct Frontier {
+  glm::dvec3 centre{0.0};
+  double radius_m = -1.0;  // < 0: never built
+  std::uint32_t count = 0;
+  bool usable = false;     // false: the ball's frontier did not fit; walk from the root
+};
+
+// What the last sphere cast kept for the point gather that usually follows it (see sphere_cast):
+// every triangle that may lie within reach_m of the segment [a, b] where it stopped, in the
+// first `count` candidates.
+struct KeptCast {
+  bool valid = false;
+  std::size_t cache = kNoCache;
+  glm::dvec3 a{0.0}, b{0.0};
+  double reach_m = 0.0;
+  std::size_t count = 0;
+};
+
+// Beyond the reach a cast is asked to keep: a gather at the point where the cast stopped, with
+// that reach, then lies inside what it kept despite the rounding of the stop point.
+constexpr double kKeepMargin = 1e-9;
+
 struct ProximityScene::Impl {
   std::vector<glm::dmat3> world_to_body;  // conjugate rotation of each pose, as a matrix
+  KeptCast kept;
+  std::vector<Frontier> frontier;         // [cache * bodies + body]
+  std::vector<std::uint32_t> frontier_nodes;  // kFrontierCapacity per frontier
+  std::size_t caches = 0;
 };
 
 namespace {
@@ -93,10 +123,40 @@ void gather_slot(GatherContext& ctx, std::uint32_t slot) {
   ctx.out[ctx.count++] = Candidate{ctx.body, t, d};
 }
 
-void gather_body(GatherContext& ctx, double bound_radius_m) {
-  ctx.reach = make_segment_reach(ctx.a_body, ctx.b_body, ctx.radius_m,
-                                 prefilter_tolerance_m(ctx.a_body, ctx.b_body, ctx.radius_m, bound_radius_m));
-  ctx.bvh->visit(ctx.reach, [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); });
+constexpr std::size_t kFrontierCapacity = 32;
+// How far beyond a query a frontier's ball reaches: a proxy moving less than this between
+// rebuilds keeps using it (0.1 m/s is 10 ticks).
+constexpr double kFrontierMargin = 2.5e-4;
+
+// Walks bvh for q, whose segment is [a, b] with reach q.reach_m, through frontier f (with its
+// node storage) when f holds q, else from the root, rebuilding f about a short query first.
+template <bool kNearFirst, class OnSlot>
+void walk(const SurfaceBvh& bvh, Frontier* f, std::uint32_t* nodes, const SegmentReach& q, const glm::dvec3& a,
+          const glm::dvec3& b, double slack_m, OnSlot&& on_slot) {
+  if (f == nullptr) return bvh.visit<kNearFirst>(q, on_slot);
+  const auto inside = [&] {
+    return f->radius_m >= 0.0 &&
+           std::max(glm::length(a - f->centre), glm::length(b - f->centre)) + q.reach_m <= f->radius_m;
+  };
+  if (!inside()) {
+    const double half = 0.5 * glm::length(b - a);
+    if (half > kFrontierMargin) return bvh.visit<kNearFirst>(q, on_slot);  // a long motion: leave f be
+    f->centre = (a + b) * 0.5;
+    f->radius_m = half + q.reach_m + kFrontierMargin;
+    const std::size_t n = bvh.frontier(make_segment_reach(f->centre, f->centre, f->radius_m, slack_m), nodes,
+                                       kFrontierCapacity);
+    f->usable = n <= kFrontierCapacity;
+    f->count = f->usable ? static_cast<std::uint32_t>(n) : 0u;
+  }
+  if (!f->usable) return bvh.visit<kNearFirst>(q, on_slot);
+  bvh.visit<kNearFirst>(nodes, f->count, q, on_slot);
+}
+
+void gather_body(GatherContext& ctx, double bound_radius_m, Frontier* f, std::uint32_t* nodes) {
+  const double slack = prefilter_tolerance_m(ctx.a_body, ctx.b_body, ctx.radius_m, bound_radius_m);
+  ctx.reach = make_segment_reach(ctx.a_body, ctx.b_body, ctx.radius_m, slack);
+  walk<false>(*ctx.bvh, f, nodes, ctx.reach, ctx.a_body, ctx.b_body, slack,
+              [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); });
 }
 
 struct ClosestContext {
@@ -199,22 +259,52 @@ void ProximityModel::triangle_in_body(std::uint32_t body, std::uint32_t triangle
   c = mesh.vertices_m[tri[2]];
 }
 
-ProximityScene::ProximityScene(const ProximityModel& model, std::size_t candidate_capacity)
+ProximityScene::ProximityScene(const ProximityModel& model, std::size_t candidate_capacity, std::size_t caches)
     : model_(model), impl_(std::make_unique<Impl>()), poses_(model.body_count()), candidates_(candidate_capacity) {
   impl_->world_to_body.assign(model.body_count(), glm::dmat3(1.0));
+  impl_->caches = caches;
+  impl_->frontier.resize(caches * model.body_count());
+  impl_->frontier_nodes.resize(caches * model.body_count() * kFrontierCapacity);
+}
+
+std::pair<Frontier*, std::uint32_t*> ProximityScene::frontier_of(std::size_t cache, std::uint32_t body) {
+  if (cache >= impl_->caches) return {nullptr, nullptr};
+  const std::size_t i = cache * poses_.size() + body;
+  return {&impl_->frontier[i], impl_->frontier_nodes.data() + i * kFrontierCapacity};
 }
 
 ProximityScene::~ProximityScene() = default;
 
 void ProximityScene::set_poses(std::span<const BodyPose> poses) {
+  impl_->kept.valid = false;
   for (std::uint32_t b = 0; b < poses_.size() && b < poses.size(); ++b) {
     poses_[b] = poses[b];
     impl_->world_to_body[b] = glm::transpose(glm::mat3_cast(poses[b].orientation));
   }
 }
 
-bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m) {
+bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m, std::size_t cache) {
   const auto& mi = model_.impl();
+  KeptCast& kept = impl_->kept;
+  if (kept.valid && cache != kNoCache && cache == kept.cache && a == b &&
+      point_segment_distance(a, kept.a, kept.b) + radius_m <= kept.reach_m) {
+    // every triangle within radius_m of a is among those the cast kept: decide them exactly, as
+    // gather_slot would (same expressions, so the same bits)
+    kept.valid = false;
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < kept.count; ++i) {
+      const Candidate c = candidates_[i];
+      const glm::dvec3 p = impl_->world_to_body[c.body] * (a - poses_[c.body].position_m);
+      glm::dvec3 ta, tb, tc;
+      model_.triangle_in_body(c.body, c.triangle, ta, tb, tc);
+      const double d = glm::length(p - closest_point_on_triangle(p, ta, tb, tc).point);
+      if (d <= radius_m) candidates_[out++] = Candidate{c.body, c.triangle, d};
+    }
+    std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(out), candidate_less);
+    candidate_count_ = out;
+    return true;
+  }
+  kept.valid = false;
   GatherContext ctx{&model_, nullptr, kNoBody, {}, {}, radius_m, {}, candidates_.data(), 0, candidates_.size(), false};
   for (std::uint32_t body = 0; body < poses_.size(); ++body) {
     const std::uint32_t mesh = model_.mesh_index_of(body);
@@ -228,7 +318,8 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     ctx.bvh = &mi.gather_bvh[mesh];
     ctx.a_body = a_body;
     ctx.b_body = b_body;
-    gather_body(ctx, mi.bound_radius_m[mesh]);
+    const auto [f, nodes] = frontier_of(cache, body);
+    gather_body(ctx, mi.bound_radius_m[mesh], f, nodes);
   }
   std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
   // each triangle sits in one leaf, but keep each (body, triangle) once whatever the hierarchy
@@ -241,6 +332,7 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
 
 CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& end) {
   const auto& mi = model_.impl();
+  impl_->kept.valid = false;  // its refinement reuses the candidates
   CastHit result;
   const glm::dvec3 d = end - start;
   if (!(glm::length(d) > 0.0)) return result;
@@ -281,7 +373,7 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
       const glm::dvec3 p = org + dir * (t_float - from);
       GatherContext ctx{&model_, &mi.gather_bvh[mesh], body, p, p, margin, {}, candidates_.data(), 0,
                         candidates_.size(), false};
-      gather_body(ctx, mi.bound_radius_m[mesh]);
+      gather_body(ctx, mi.bound_radius_m[mesh], nullptr, nullptr);
       std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
       bool found = false;
       for (std::size_t i = 0; i < ctx.count; ++i) {
@@ -306,10 +398,17 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
   return result;
 }
 
-CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m) {
+CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m, std::size_t cache,
+                                    double keep_m) {
   const auto& mi = model_.impl();
   const glm::dvec3 motion = end - start;
   CastHit hit;
+  // the walk's reach: the sphere, or what the following gather will ask for if that is more
+  const bool keep = keep_m > 0.0 && cache != kNoCache;
+  const double reach = keep ? std::max(radius_m, keep_m + kKeepMargin) : radius_m;
+  std::size_t kept = 0;
+  bool kept_fits = keep;
+  impl_->kept.valid = false;
   // one near-first walk per body, the segment cut back to each hit found: what lies beyond the
   // first contact is never examined, however long the motion
   for (std::uint32_t body = 0; body < poses_.size(); ++body) {
@@ -319,13 +418,22 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
     const glm::dvec3 s = w2b * (start - poses_[body].position_m);
     const glm::dvec3 m = w2b * motion;
     const double limit = hit.hit() ? hit.fraction : 1.0;
-    if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + radius_m) continue;
+    if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + reach) continue;
     const SurfaceBvh& bvh = mi.gather_bvh[mesh];
-    const double slack = prefilter_tolerance_m(s, s + m, radius_m, mi.bound_radius_m[mesh]);
-    SegmentReach q = make_segment_reach(s, s + m * limit, radius_m, slack);
-    bvh.visit<true>(q, [&](std::uint32_t slot) {
+    const double slack = prefilter_tolerance_m(s, s + m, reach, mi.bound_radius_m[mesh]);
+    SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
+    const auto [f, nodes] = frontier_of(cache, body);
+    walk<true>(bvh, f, nodes, q, s, s + m * limit, slack, [&](std::uint32_t slot) {
       if (surely_beyond(q, bvh.triangle_disc(slot))) return;
       const std::uint32_t tri = bvh.triangle(slot);
+      // the segment only shrinks, so whatever may touch its final extent is met here
+      if (kept_fits) {
+        if (kept < candidates_.size()) {
+          candidates_[kept++] = Candidate{body, tri, 0.0};
+        } else {
+          kept_fits = false;
+        }
+      }
       glm::dvec3 a, b, c;
       model_.triangle_in_body(body, tri, a, b, c);
       const double t = sweep_sphere_triangle(s, m, radius_m, a, b, c);
@@ -338,8 +446,12 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
       hit.fraction = t;
       hit.body = body;
       hit.triangle = tri;
-      q = make_segment_reach(s, s + m * t, radius_m, slack);
+      q = make_segment_reach(s, s + m * t, reach, slack);
     });
+  }
+  if (kept_fits) {
+    candidate_count_ = 0;  // the candidates now hold what was kept, not a gather
+    impl_->kept = KeptCast{true, cache, start, start + motion * (hit.hit() ? hit.fraction : 1.0), reach, kept};
   }
   if (!hit.hit()) return hit;
   // the touching point and normal, exactly, from the hit triangle

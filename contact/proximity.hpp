@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -24,6 +25,8 @@ namespace graspsim::contact {
 
 inline constexpr std::uint32_t kNoBody = 0xffffffffu;
 inline constexpr std::uint32_t kNoMesh = 0xffffffffu;
+/// Query without a frontier cache (see ProximityScene).
+inline constexpr std::size_t kNoCache = static_cast<std::size_t>(-1);
 
 /// A triangle of a body, with a distance that depends on the query.
 struct Candidate {
@@ -42,6 +45,8 @@ struct CastHit {
   glm::dvec3 normal{0.0};
   bool hit() const { return fraction >= 0.0; }
 };
+
+struct Frontier;  // proximity.cpp
 
 /// Constant part: the meshes and their bottom-level BVHs. Build at scene-load time.
 class ProximityModel {
@@ -71,8 +76,12 @@ class ProximityModel {
 /// Mutable part: the body poses (the top level) and the query scratch. Sized at construction.
 class ProximityScene {
  public:
-  /// candidate_capacity bounds one gather; a gather that would exceed it is split.
-  explicit ProximityScene(const ProximityModel& model, std::size_t candidate_capacity = 1u << 14);
+  /// candidate_capacity bounds one gather; a gather that would exceed it is split. caches: how
+  /// many querying proxies keep a frontier per body (queries name theirs with `cache`): a proxy's
+  /// queries near its last ones then skip the hierarchy's upper levels. Answers are the same
+  /// with or without a cache.
+  explicit ProximityScene(const ProximityModel& model, std::size_t candidate_capacity = 1u << 14,
+                          std::size_t caches = 0);
   ~ProximityScene();
   ProximityScene(const ProximityScene&) = delete;
   ProximityScene& operator=(const ProximityScene&) = delete;
@@ -84,7 +93,7 @@ class ProximityScene {
 
   /// Every triangle within radius_m of the segment [a, b] (exact, double), sorted by
   /// (body, triangle), into the scene's scratch; returns false if it did not fit.
-  bool gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m);
+  bool gather(const glm::dvec3& a, const glm::dvec3& b, double radius_m, std::size_t cache = kNoCache);
   std::span<const Candidate> gathered() const { return {candidates_.data(), candidate_count_}; }
 
   /// First hit of the segment from start to end (two-sided triangles).
@@ -93,7 +102,12 @@ class ProximityScene {
   /// First contact of a sphere of radius_m swept from start to end. A sphere already touching a
   /// triangle hits it at fraction 0 only if the motion approaches it. Allocates nothing, whatever
   /// the length of the motion.
-  CastHit sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m);
+  ///
+  /// keep_m > 0 (with a cache): the cast also keeps every triangle within keep_m of where it
+  /// stops, and the next point gather of the same cache at that point (poses unchanged, reach
+  /// at most keep_m) is answered from them, with the same result as a fresh one.
+  CastHit sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m, std::size_t cache = kNoCache,
+                      double keep_m = 0.0);
 
   /// Closest surface point to p within max_distance_m (fraction 0 in the result, distance in
   /// point_m - p); no hit if nothing is that close.
@@ -104,6 +118,7 @@ class ProximityScene {
   struct Impl;
 
  private:
+  std::pair<Frontier*, std::uint32_t*> frontier_of(std::size_t cache, std::uint32_t body);
   const ProximityModel& model_;
   std::unique_ptr<Impl> impl_;
   std::vector<BodyPose> poses_;

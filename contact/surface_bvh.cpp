@@ -165,6 +165,7 @@ SurfaceBvh::SurfaceBvh(RTCDeviceTy* device, const TriangleMesh& mesh) {
     }
     node.lo = lo;
     node.hi = hi;
+    node.size = range[i][1] - range[i][0];
     DiscBound& d = node.disc;
     d.centre = (lo + hi) * 0.5;
     const double mean = glm::length(normal_sum);

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -59,7 +60,7 @@ inline SegmentReach make_segment_reach(const glm::dvec3& a, const glm::dvec3& b,
 /// slab), the in-plane part at least the in-plane distance from the centre to the projected
 /// segment less the radius. Each is minimised on its own, so the sum of their squares is a lower
 /// bound on the squared distance.
-inline bool surely_beyond(const SegmentReach& q, const DiscBound& d) {
+inline double lower_bound2(const SegmentReach& q, const DiscBound& d) {
   const glm::dvec3 u = q.a - d.centre;
   const double hu = glm::dot(u, d.normal);
   const double hv = glm::dot(q.segment, d.normal);
@@ -67,16 +68,20 @@ inline bool surely_beyond(const SegmentReach& q, const DiscBound& d) {
   const double h_min =
       (hu > 0.0 && hw > 0.0) || (hu < 0.0 && hw < 0.0) ? std::min(std::abs(hu), std::abs(hw)) : 0.0;
   const double h = std::max(0.0, h_min - d.half_thickness_m);
-  if (h > q.reach_m) return true;
+  if (h > q.reach_m) return h * h;  // already beyond: skip the in-plane part
   const glm::dvec3 up = u - d.normal * hu;
   const glm::dvec3 vp = q.segment - d.normal * hv;
   const double vv = glm::dot(vp, vp);
   const double s = vv > 0.0 ? std::clamp(-glm::dot(up, vp) / vv, 0.0, 1.0) : 0.0;
   const glm::dvec3 w = up + vp * s;
   const double in_plane2 = glm::dot(w, w);
-  if (in_plane2 <= d.radius_m * d.radius_m) return false;
+  if (in_plane2 <= d.radius_m * d.radius_m) return h * h;
   const double lateral = std::sqrt(in_plane2) - d.radius_m;
-  return h * h + lateral * lateral > q.reach_m * q.reach_m;
+  return h * h + lateral * lateral;
+}
+
+inline bool surely_beyond(const SegmentReach& q, const DiscBound& d) {
+  return lower_bound2(q, d) > q.reach_m * q.reach_m;
 }
 
 class SurfaceBvh {
@@ -84,12 +89,15 @@ class SurfaceBvh {
   /// Deepest tree the traversal's fixed stack allows; the build asks Embree for no deeper.
   static constexpr unsigned kMaxDepth = 60;
   static constexpr unsigned kMaxLeafSize = 4;
+  /// A frontier stops at subtrees of at most this many triangles (see frontier()).
+  static constexpr std::uint32_t kFrontierSubtree = 256;
 
   struct Node {
     glm::dvec3 lo{0.0}, hi{0.0};  // box of the node's vertices
     DiscBound disc;
     std::uint32_t first = 0;  // leaf: first slot; inner: index of the second child (the first is next)
     std::uint32_t count = 0;  // leaf: number of slots (> 0); inner: 0
+    std::uint32_t size = 0;   // slots in the subtree
   };
 
   /// Builds the tree over every triangle of mesh with Embree's builder on device; throws
@@ -103,26 +111,37 @@ class SurfaceBvh {
   /// first hit early and prunes the rest. Allocates nothing.
   template <bool kNearFirst = false, class OnSlot>
   void visit(const SegmentReach& q, OnSlot&& on_slot) const {
+    visit_subtree<kNearFirst>(0, q, on_slot);
+  }
+
+  /// visit() over the subtrees rooted at roots only: the answer of visit() whenever roots is a
+  /// frontier of a query that contains q.
+  template <bool kNearFirst = false, class OnSlot>
+  void visit(const std::uint32_t* roots, std::size_t root_count, const SegmentReach& q, OnSlot&& on_slot) const {
+    for (std::size_t i = 0; i < root_count; ++i) visit_subtree<kNearFirst>(roots[i], q, on_slot);
+  }
+
+  /// The frontier of q: the nodes q reaches whose subtree holds at most kFrontierSubtree
+  /// triangles (or whose parent is bigger), in depth-first order, into out. Every triangle that
+  /// any query contained in q could reach lies under one of them, since such a triangle is
+  /// within q's reach and so is every node above it. Returns the count, or capacity + 1 if they
+  /// do not fit.
+  std::size_t frontier(const SegmentReach& q, std::uint32_t* out, std::size_t capacity) const {
     std::array<std::uint32_t, kMaxDepth + 1> stack;
-    std::size_t top = 0;
+    std::size_t top = 0, count = 0;
     std::uint32_t n = 0;
     while (true) {
       const Node& node = nodes_[n];
-      const bool reached = node.lo.x <= q.hi.x && node.hi.x >= q.lo.x && node.lo.y <= q.hi.y && node.hi.y >= q.lo.y &&
-                           node.lo.z <= q.hi.z && node.hi.z >= q.lo.z && !surely_beyond(q, node.disc);
-      if (reached && node.count == 0) {
-        std::uint32_t near = n + 1, far = node.first;
-        if constexpr (kNearFirst) {
-          if (box_distance2(q.a, nodes_[far]) < box_distance2(q.a, nodes_[near])) std::swap(near, far);
+      if (reaches(q, node)) {
+        if (node.count == 0 && node.size > kFrontierSubtree) {
+          stack[top++] = node.first;
+          n = n + 1;
+          continue;
         }
-        stack[top++] = far;
-        n = near;
-        continue;
+        if (count == capacity) return capacity + 1;
+        out[count++] = n;
       }
-      if (reached) {
-        for (std::uint32_t s = node.first; s < node.first + node.count; ++s) on_slot(s);
-      }
-      if (top == 0) return;
+      if (top == 0) return count;
       n = stack[--top];
     }
   }
@@ -134,9 +153,50 @@ class SurfaceBvh {
   unsigned depth() const { return depth_; }
 
  private:
-  static double box_distance2(const glm::dvec3& p, const Node& node) {
-    const glm::dvec3 d = glm::max(glm::max(node.lo - p, p - node.hi), glm::dvec3(0.0));
-    return glm::dot(d, d);
+  // The squared lower bound on the distance from q to the node, +inf if its box is out of reach.
+  static double node_bound2(const SegmentReach& q, const Node& node) {
+    const bool in_box = node.lo.x <= q.hi.x && node.hi.x >= q.lo.x && node.lo.y <= q.hi.y && node.hi.y >= q.lo.y &&
+                        node.lo.z <= q.hi.z && node.hi.z >= q.lo.z;
+    return in_box ? lower_bound2(q, node.disc) : std::numeric_limits<double>::infinity();
+  }
+  static bool reaches(const SegmentReach& q, const Node& node) { return node_bound2(q, node) <= q.reach_m * q.reach_m; }
+
+  // Children are tested from their parent, so only reached nodes are entered or stacked. With
+  // kNearFirst the child with the smaller bound goes first, and a stacked node is tested again
+  // when it comes off the stack, because on_slot may have shrunk q since.
+  template <bool kNearFirst, class OnSlot>
+  void visit_subtree(std::uint32_t root, const SegmentReach& q, OnSlot& on_slot) const {
+    if (!reaches(q, nodes_[root])) return;
+    std::array<std::uint32_t, kMaxDepth + 1> stack;
+    std::size_t top = 0;
+    std::uint32_t n = root;
+    while (true) {
+      const Node& node = nodes_[n];
+      if (node.count == 0) {
+        const double r2 = q.reach_m * q.reach_m;
+        std::uint32_t near = n + 1, far = node.first;
+        double b_near = node_bound2(q, nodes_[near]), b_far = node_bound2(q, nodes_[far]);
+        if (kNearFirst && b_far < b_near) {
+          std::swap(near, far);
+          std::swap(b_near, b_far);
+        }
+        if (b_near <= r2) {
+          if (b_far <= r2) stack[top++] = far;
+          n = near;
+          continue;
+        }
+        if (b_far <= r2) {
+          n = far;
+          continue;
+        }
+      } else {
+        for (std::uint32_t s = node.first; s < node.first + node.count; ++s) on_slot(s);
+      }
+      do {
+        if (top == 0) return;
+        n = stack[--top];
+      } while (kNearFirst && !reaches(q, nodes_[n]));
+    }
   }
 
   std::vector<Node> nodes_;                  // depth first, root at 0
