@@ -76,6 +76,8 @@ inline double lower_bound2(const SegmentReach& q, const DiscBound& d) {
   const glm::dvec3 w = up + vp * s;
   const double in_plane2 = glm::dot(w, w);
   if (in_plane2 <= d.radius_m * d.radius_m) return h * h;
+  const double far = d.radius_m + q.reach_m;
+  if (in_plane2 > far * far) return std::numeric_limits<double>::infinity();  // beyond in the plane alone: no sqrt
   const double lateral = std::sqrt(in_plane2) - d.radius_m;
   return h * h + lateral * lateral;
 }
@@ -161,6 +163,16 @@ class SurfaceBvh {
   }
   static bool reaches(const SegmentReach& q, const Node& node) { return node_bound2(q, node) <= q.reach_m * q.reach_m; }
 
+  // Whether a cast should enter node x before node y: the one whose centre lies nearer the
+  // start. The first contact is usually close to where the sphere starts (a sliding proxy
+  // touches at once; a motion into a surface hits right below), and the cut-back segment then
+  // prunes the rest; the distance bounds cannot tell apart the many nodes a motion into a
+  // surface reaches at distance zero.
+  static bool enters_first(const SegmentReach& q, const Node& x, const Node& y) {
+    const glm::dvec3 dx = x.disc.centre - q.a, dy = y.disc.centre - q.a;
+    return glm::dot(dx, dx) < glm::dot(dy, dy);
+  }
+
   // Children are tested from their parent, so only reached nodes are entered or stacked. With
   // kNearFirst the child with the smaller bound goes first, and a stacked node is tested again
   // when it comes off the stack, because on_slot may have shrunk q since.
@@ -176,7 +188,7 @@ class SurfaceBvh {
         const double r2 = q.reach_m * q.reach_m;
         std::uint32_t near = n + 1, far = node.first;
         double b_near = node_bound2(q, nodes_[near]), b_far = node_bound2(q, nodes_[far]);
-        if (kNearFirst && b_far < b_near) {
+        if (kNearFirst && (b_near > r2 || (b_far <= r2 && enters_first(q, nodes_[far], nodes_[near])))) {
           std::swap(near, far);
           std::swap(b_near, b_far);
         }

@@ -99,6 +99,15 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
     if (!contact_normal(start, now, a, b, c, n)) return glm::dot(motion, motion) > 0.0 ? 0.0 : -1.0;
     return glm::dot(n, motion) < -kApproachTolerance * glm::length(motion) ? 0.0 : -1.0;
   }
+  // The distance to a convex set is convex along the motion, so it stays above its tangent at
+  // t = 0: if that line stays beyond the radius over [0, 1] the sphere cannot touch (most
+  // triangles near a sliding proxy are ruled out here, before the face, edge and vertex roots).
+  // The margin keeps this from ruling out what the exact roots below would find.
+  const double d0 = std::sqrt(glm::dot(away, away));
+  const double slope = glm::dot(away, motion) / d0;
+  const double margin = 1e-12 * (std::abs(start.x) + std::abs(start.y) + std::abs(start.z) + glm::length(motion) +
+                                 glm::length(a - start) + radius_m);
+  if (d0 + std::min(slope, 0.0) > radius_m + margin) return -1.0;
   double best = -1.0;
   const auto consider = [&best](double t) {
     if (t >= 0.0 && (best < 0.0 || t < best)) best = t;
