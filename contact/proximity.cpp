@@ -446,7 +446,7 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
       hit.fraction = t;
       hit.body = body;
       hit.triangle = tri;
-      q = make_segment_reach(s, s + m * t, reach, slack);
+      cut_at(q, s + m * t);
     });
   }
   if (kept_fits) {

@@ -42,6 +42,8 @@ struct SegmentReach {
   glm::dvec3 segment{0.0};  // b - a
   glm::dvec3 lo{0.0}, hi{0.0};  // the segment's box, widened by reach and slack
   double reach_m = 0.0;     // query radius plus slack
+  std::uint32_t cuts = 0;   // how often cut_at() shortened it
+  bool point = false;       // a == b: the bound needs no projection of the segment
 };
 
 inline SegmentReach make_segment_reach(const glm::dvec3& a, const glm::dvec3& b, double radius_m, double slack_m) {
@@ -51,7 +53,19 @@ inline SegmentReach make_segment_reach(const glm::dvec3& a, const glm::dvec3& b,
   q.reach_m = radius_m + slack_m;
   q.lo = glm::min(a, b) - glm::dvec3(q.reach_m);
   q.hi = glm::max(a, b) + glm::dvec3(q.reach_m);
+  q.point = a == b;
   return q;
+}
+
+/// Shortens q to [a, end] (a cast that found a hit), keeping its reach.
+inline void cut_at(SegmentReach& q, const glm::dvec3& end) {
+  const double reach = q.reach_m;
+  const std::uint32_t cuts = q.cuts + 1;
+  q.segment = end - q.a;
+  q.lo = glm::min(q.a, end) - glm::dvec3(reach);
+  q.hi = glm::max(q.a, end) + glm::dvec3(reach);
+  q.cuts = cuts;
+  q.point = false;
 }
 
 /// True if every point of the bound is surely farther than q.reach_m from the segment. Splits
@@ -62,6 +76,18 @@ inline SegmentReach make_segment_reach(const glm::dvec3& a, const glm::dvec3& b,
 /// bound on the squared distance.
 inline double lower_bound2(const SegmentReach& q, const DiscBound& d) {
   const glm::dvec3 u = q.a - d.centre;
+  if (q.point) {  // the same bound for a segment of length zero, without projecting it
+    const double hu = glm::dot(u, d.normal);
+    const double h = std::max(0.0, std::abs(hu) - d.half_thickness_m);
+    if (h > q.reach_m) return h * h;
+    const glm::dvec3 w = u - d.normal * hu;
+    const double in_plane2 = glm::dot(w, w);
+    if (in_plane2 <= d.radius_m * d.radius_m) return h * h;
+    const double far = d.radius_m + q.reach_m;
+    if (in_plane2 > far * far) return std::numeric_limits<double>::infinity();
+    const double lateral = std::sqrt(in_plane2) - d.radius_m;
+    return h * h + lateral * lateral;
+  }
   const double hu = glm::dot(u, d.normal);
   const double hv = glm::dot(q.segment, d.normal);
   const double hw = hu + hv;
@@ -174,12 +200,14 @@ class SurfaceBvh {
   }
 
   // Children are tested from their parent, so only reached nodes are entered or stacked. With
-  // kNearFirst the child with the smaller bound goes first, and a stacked node is tested again
-  // when it comes off the stack, because on_slot may have shrunk q since.
+  // kNearFirst the child nearer the start goes first.
   template <bool kNearFirst, class OnSlot>
   void visit_subtree(std::uint32_t root, const SegmentReach& q, OnSlot& on_slot) const {
     if (!reaches(q, nodes_[root])) return;
-    std::array<std::uint32_t, kMaxDepth + 1> stack;
+    struct Entry {
+      std::uint32_t node, cuts;  // q.cuts when it was tested
+    };
+    std::array<Entry, kMaxDepth + 1> stack;
     std::size_t top = 0;
     std::uint32_t n = root;
     while (true) {
@@ -193,7 +221,7 @@ class SurfaceBvh {
           std::swap(b_near, b_far);
         }
         if (b_near <= r2) {
-          if (b_far <= r2) stack[top++] = far;
+          if (b_far <= r2) stack[top++] = Entry{far, q.cuts};
           n = near;
           continue;
         }
@@ -204,10 +232,13 @@ class SurfaceBvh {
       } else {
         for (std::uint32_t s = node.first; s < node.first + node.count; ++s) on_slot(s);
       }
-      do {
+      // a stacked node is tested again only if q was cut since
+      while (true) {
         if (top == 0) return;
-        n = stack[--top];
-      } while (kNearFirst && !reaches(q, nodes_[n]));
+        const Entry e = stack[--top];
+        n = e.node;
+        if (e.cuts == q.cuts || reaches(q, nodes_[n])) break;
+      }
     }
   }
 
