@@ -141,6 +141,9 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
   int push_outs = 0;
   out.visit(x);
   bool settled = false;
+  // the last contact normal, this tick's or the last tick's: where to look first when the proxy
+  // has lifted off a surface it slid over
+  glm::dvec3 last_normal = ps.record.in_contact ? ps.record.normal : glm::dvec3(0.0);
   for (int pass = 0; pass <= kMaxPasses && !settled; ++pass) {
     collect_constraints(scene, finger, x, reach, cs);
     const bool last = pass == kMaxPasses;  // out of passes: only describe where the proxy is
@@ -188,8 +191,16 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
       out.body = kNoBody;
     }
     if (target == x || last) break;
+    // a proxy that slid off a facet floats at most kSlideGap above the next one: look there
+    // first (a few micrometres of a motion millimetres long)
+    double first_window = 0.0;
+    if (cs.count == 0 && target != x) {
+      const double down = -glm::dot(last_normal, glm::normalize(target - x));
+      if (down > 0.05) first_window = 4.0 * (kSlideGap + reach - fs.radius_m) / down;
+    }
+    if (out.in_contact) last_normal = out.normal;
     // it keeps what the next pass's constraints will need where it stops
-    const CastHit hit = scene.sphere_cast(x, target, radius, finger, reach);
+    const CastHit hit = scene.sphere_cast(x, target, radius, finger, reach, first_window);
     if (!hit.hit()) {
       x = target;
       out.visit(x);

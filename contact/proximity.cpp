@@ -399,7 +399,7 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
 }
 
 CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m, std::size_t cache,
-                                    double keep_m) {
+                                    double keep_m, double first_window_m) {
   const auto& mi = model_.impl();
   const glm::dvec3 motion = end - start;
   CastHit hit;
@@ -409,45 +409,55 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
   std::size_t kept = 0;
   bool kept_fits = keep;
   impl_->kept.valid = false;
-  // one near-first walk per body, the segment cut back to each hit found: what lies beyond the
-  // first contact is never examined, however long the motion
-  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
-    const std::uint32_t mesh = model_.mesh_index_of(body);
-    if (mesh == kNoMesh) continue;
-    const glm::dmat3& w2b = impl_->world_to_body[body];
-    const glm::dvec3 s = w2b * (start - poses_[body].position_m);
-    const glm::dvec3 m = w2b * motion;
-    const double limit = hit.hit() ? hit.fraction : 1.0;
-    if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + reach) continue;
-    const SurfaceBvh& bvh = mi.gather_bvh[mesh];
-    const double slack = prefilter_tolerance_m(s, s + m, reach, mi.bound_radius_m[mesh]);
-    SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
-    const auto [f, nodes] = frontier_of(cache, body);
-    walk<true>(bvh, f, nodes, q, s, s + m * limit, slack, [&](std::uint32_t slot) {
-      if (surely_beyond(q, bvh.triangle_disc(slot))) return;
-      const std::uint32_t tri = bvh.triangle(slot);
-      // the segment only shrinks, so whatever may touch its final extent is met here
-      if (kept_fits) {
-        if (kept < candidates_.size()) {
-          candidates_[kept++] = Candidate{body, tri, 0.0};
-        } else {
-          kept_fits = false;
+  // With a first window, the walk covers only that stretch of the motion at first, and the rest
+  // only if nothing is hit in it. Hits beyond the window are not taken from that walk (a nearer
+  // one might lie outside its reach), so the answer is the single walk's.
+  const double len = glm::length(motion);
+  const double first_end = first_window_m > 0.0 && first_window_m < 0.5 * len ? first_window_m / len : 1.0;
+  for (double window_end = first_end;; window_end = 1.0) {
+    kept = 0;
+    kept_fits = keep;
+    // one near-first walk per body, the segment cut back to each hit found: what lies beyond
+    // the first contact is not examined
+    for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+      const std::uint32_t mesh = model_.mesh_index_of(body);
+      if (mesh == kNoMesh) continue;
+      const glm::dmat3& w2b = impl_->world_to_body[body];
+      const glm::dvec3 s = w2b * (start - poses_[body].position_m);
+      const glm::dvec3 m = w2b * motion;
+      const double limit = hit.hit() ? hit.fraction : window_end;
+      if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + reach) continue;
+      const SurfaceBvh& bvh = mi.gather_bvh[mesh];
+      const double slack = prefilter_tolerance_m(s, s + m, reach, mi.bound_radius_m[mesh]);
+      SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
+      const auto [f, nodes] = frontier_of(cache, body);
+      walk<true>(bvh, f, nodes, q, s, s + m * limit, slack, [&](std::uint32_t slot) {
+        if (surely_beyond(q, bvh.triangle_disc(slot))) return;
+        const std::uint32_t tri = bvh.triangle(slot);
+        // the segment only shrinks, so whatever may touch its final extent is met here
+        if (kept_fits) {
+          if (kept < candidates_.size()) {
+            candidates_[kept++] = Candidate{body, tri, 0.0};
+          } else {
+            kept_fits = false;
+          }
         }
-      }
-      glm::dvec3 a, b, c;
-      model_.triangle_in_body(body, tri, a, b, c);
-      const double t = sweep_sphere_triangle(s, m, radius_m, a, b, c);
-      if (t < 0.0) return;
-      // the first contact, ties to the lowest (body, triangle): independent of the walk's order
-      if (hit.hit() && (t > hit.fraction ||
-                        (t == hit.fraction && !candidate_less({body, tri, 0.0}, {hit.body, hit.triangle, 0.0})))) {
-        return;
-      }
-      hit.fraction = t;
-      hit.body = body;
-      hit.triangle = tri;
-      cut_at(q, s + m * t);
-    });
+        glm::dvec3 a, b, c;
+        model_.triangle_in_body(body, tri, a, b, c);
+        const double t = sweep_sphere_triangle(s, m, radius_m, a, b, c);
+        if (t < 0.0 || t > window_end) return;
+        // the first contact, ties to the lowest (body, triangle): independent of the walk's order
+        if (hit.hit() && (t > hit.fraction ||
+                          (t == hit.fraction && !candidate_less({body, tri, 0.0}, {hit.body, hit.triangle, 0.0})))) {
+          return;
+        }
+        hit.fraction = t;
+        hit.body = body;
+        hit.triangle = tri;
+        cut_at(q, s + m * t);
+      });
+    }
+    if (hit.hit() || window_end == 1.0) break;
   }
   if (kept_fits) {
     candidate_count_ = 0;  // the candidates now hold what was kept, not a gather

@@ -151,6 +151,19 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
     const glm::dvec3 d0 = start - v;
     consider(first_contact(d0, motion, r2));
   }
+  // A first touch at which the motion is tangential (a sphere sliding in a plane reaching the
+  // coplanar triangle next to it, or skimming an edge) is a graze, not a hit: the distance is
+  // convex along the motion and its slope there is zero, so it never drops below the radius
+  // by more than the same approach tolerance as above. Taking it as a hit would stop a slide at
+  // every edge between coplanar triangles.
+  if (best > 0.0) {
+    const glm::dvec3 at = start + motion * best;
+    glm::dvec3 n(0.0);
+    if (contact_normal(at, closest_point_on_triangle(at, a, b, c), a, b, c, n) &&
+        glm::dot(n, motion) >= -kApproachTolerance * glm::length(motion)) {
+      return -1.0;
+    }
+  }
   return best;
 }
 

@@ -22,9 +22,10 @@ bool contact_normal(const glm::dvec3& p, const ClosestOnTriangle& closest, const
                     const glm::dvec3& c, glm::dvec3& normal_out);
 
 /// Sweep a sphere of radius `radius_m` from `start` along `motion` (t in [0, 1]). Returns the
-/// first t at which it touches the triangle, or a negative number if it does not. A sphere that
-/// already overlaps the triangle at t = 0 hits at t = 0 only if the motion brings it closer
-/// (by more than a rounding tolerance); moving tangentially or away is free.
+/// first t at which it touches the triangle, or a negative number if it does not. A touch counts
+/// only if the motion brings the sphere closer there (by more than a rounding tolerance): a
+/// sphere already overlapping the triangle at t = 0 moving tangentially or away is free, and so
+/// is a later touch that only grazes.
 double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, const glm::dvec3& a,
                              const glm::dvec3& b, const glm::dvec3& c);
 
