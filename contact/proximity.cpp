@@ -245,6 +245,8 @@ ProximityModel::~ProximityModel() {
   if (impl_->device != nullptr) rtcReleaseDevice(impl_->device);
 }
 
+const SurfaceBvh& ProximityModel::gather_hierarchy(std::uint32_t mesh) const { return impl_->gather_bvh.at(mesh); }
+
 const TriangleMesh* ProximityModel::body_mesh(std::uint32_t body) const {
   if (body >= body_mesh_.size() || body_mesh_[body] == kNoMesh) return nullptr;
   return &meshes_[body_mesh_[body]];

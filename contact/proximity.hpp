@@ -47,6 +47,7 @@ struct CastHit {
 };
 
 struct Frontier;  // proximity.cpp
+class SurfaceBvh;  // surface_bvh.hpp
 
 /// Constant part: the meshes and their bottom-level BVHs. Build at scene-load time.
 class ProximityModel {
@@ -63,6 +64,9 @@ class ProximityModel {
   std::uint32_t mesh_index_of(std::uint32_t body) const { return body_mesh_[body]; }
   void triangle_in_body(std::uint32_t body, std::uint32_t triangle, glm::dvec3& a, glm::dvec3& b,
                         glm::dvec3& c) const;
+
+  /// The gather hierarchy of mesh m (surface_bvh.hpp; for tests and diagnostics).
+  const SurfaceBvh& gather_hierarchy(std::uint32_t mesh) const;
 
   struct Impl;
   const Impl& impl() const { return *impl_; }

@@ -2,6 +2,7 @@ graspsim_add_test(NAME contact_tests LABEL contact
   SOURCES
     triangle_queries_test.cpp
     proximity_test.cpp
+    surface_bvh_test.cpp
     proxy_surface_test.cpp
     friction_cone_test.cpp
     soft_finger_test.cpp

@@ -92,6 +92,39 @@ TEST(TriangleQueries, TouchingSphereMovesTangentiallyButNotInwards) {
   EXPECT_EQ(sweep_sphere_triangle(start, {0.0, 0.0, -0.1}, 0.1, a, b, c), 0.0);  // into
 }
 
+// A 1e-10 m skin swept 13 mm past an edge, 5e-11 m outside the triangle: only the edge is touched,
+// where the centre is 1e-10 m from the edge line. Through the discriminant beta^2 - alpha gamma
+// (both about 2.4e-8, their difference 1.3e-24) this was lost to rounding.
+TEST(TriangleQueries, ThinSphereOnALongMotionFindsTheEdgeItSkims) {
+  const glm::dvec3 a(-0.01, 0.0, 0.0), b(0.01, 0.0, 0.0), c(0.0, 0.01, 0.0);
+  const double r = 1e-10, y = -5e-11;
+  const glm::dvec3 start(0.003, y, 0.012), motion(0.0, 0.0, -0.013);
+  const double z_touch = std::sqrt(r * r - y * y);  // centre's height when 1e-10 m from the edge
+  const double expected = (0.012 - z_touch) / 0.013;
+  const double t = sweep_sphere_triangle(start, motion, r, a, b, c);
+  std::printf("thin sphere over an edge: t = %.17g, expected %.17g\n", t, expected);
+  ASSERT_GE(t, 0.0);
+  EXPECT_NEAR(t, expected, 1e-12);
+}
+
+// A sphere sliding in the plane it touches reaches the coplanar triangle next to the one it is
+// on: a graze, not a hit (it would stop every slide at every shared edge); the same motion tilted
+// into the plane by 1e-3 is a hit where the sphere reaches the plane, and one tilted away is free.
+TEST(TriangleQueries, GrazingTheNextCoplanarTriangleIsNotAHit) {
+  // two triangles of the square [0, 1]^2 at z = 0, sharing the edge x = 1 - y ... here x = 0.5
+  const glm::dvec3 p(0.5, 0.0, 0.0), q(1.0, 0.0, 0.0), s(0.5, 1.0, 0.0);
+  const double r = 0.05;
+  const glm::dvec3 start(0.3, 0.5, r + 1e-13);  // over the neighbour at x < 0.5, touching its plane
+  EXPECT_LT(sweep_sphere_triangle(start, {0.4, 0.0, 0.0}, r, p, q, s), 0.0);
+  const double t_in = sweep_sphere_triangle(start, {0.4, 0.0, -4e-4}, r, p, q, s);
+  EXPECT_GT(t_in, 0.0);
+  EXPECT_LT(t_in, 1.0);
+  EXPECT_LT(sweep_sphere_triangle(start, {0.4, 0.0, 4e-4}, r, p, q, s), 0.0);
+  // the edge of a triangle that is not coplanar is hit when the motion approaches it
+  const glm::dvec3 up(0.5, 0.0, 0.0), up2(0.5, 1.0, 0.0), up3(1.0, 0.5, 0.1);  // tilted up from x = 0.5
+  EXPECT_GE(sweep_sphere_triangle(start, {0.4, 0.0, 0.0}, r, up, up3, up2), 0.0);
+}
+
 TEST(TriangleQueries, SegmentDistanceAndIntersection) {
   const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_DOUBLE_EQ(segment_triangle_intersection({0.2, 0.2, 1.0}, {0, 0, -2.0}, a, b, c), 0.5);

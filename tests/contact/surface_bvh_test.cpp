@@ -1,0 +1,298 @@
+// The gather hierarchy (surface_bvh.hpp) and the casts and gathers that walk it, against brute
+// force over every triangle: bounds that hold every vertex, walks that miss nothing, frontiers,
+// first windows and kept casts that change no answer.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "contact/primitive_meshes.hpp"
+#include "contact/proximity.hpp"
+#include "contact/surface_bvh.hpp"
+#include "contact/triangle_queries.hpp"
+
+namespace graspsim::contact {
+namespace {
+
+// Triangles in a 4 cm cube in every orientation: no surface, overlaps, slivers.
+TriangleMesh triangle_soup(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.02, 0.02), s(-0.004, 0.004);
+  TriangleMesh m;
+  for (int i = 0; i < count; ++i) {
+    const glm::dvec3 c(u(rng), u(rng), u(rng));
+    const auto k = static_cast<std::uint32_t>(m.vertices_m.size());
+    for (int j = 0; j < 3; ++j) m.vertices_m.push_back(c + glm::dvec3(s(rng), s(rng), s(rng)));
+    m.triangles.push_back({k, k + 1, k + 2});
+  }
+  return m;
+}
+
+// A fine sphere (convex, curved), a subdivided box (flat faces, edges, corners; concave seen
+// from inside) and a soup.
+std::vector<TriangleMesh> test_meshes() {
+  return {sphere_mesh(0.02, 40, 80), box_mesh({0.03, 0.02, 0.01}, 6), triangle_soup(2000, 11)};
+}
+
+// Brute force: every triangle of mesh within radius of the segment [a, b], by the exact test.
+std::vector<std::uint32_t> near_triangles(const TriangleMesh& mesh, const glm::dvec3& a, const glm::dvec3& b,
+                                          double radius) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const glm::dvec3& p = mesh.vertices_m[mesh.triangles[t][0]];
+    const glm::dvec3& q = mesh.vertices_m[mesh.triangles[t][1]];
+    const glm::dvec3& r = mesh.vertices_m[mesh.triangles[t][2]];
+    const double d = a == b ? glm::length(a - closest_point_on_triangle(a, p, q, r).point)
+                            : segment_triangle_distance(a, b, p, q, r);
+    if (d <= radius) out.push_back(t);
+  }
+  return out;
+}
+
+// A random query near a mesh's surface: a vertex pushed out along a random direction by up to
+// twice the radius, and a motion of up to 3 mm (zero for a quarter of them).
+struct Query {
+  glm::dvec3 a, b;
+  double radius;
+};
+Query random_query(const TriangleMesh& mesh, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  const double radii[] = {1e-10, 1e-3, 5e-3};
+  const double radius = radii[rng() % 3];
+  const glm::dvec3& v = mesh.vertices_m[rng() % mesh.vertices_m.size()];
+  const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+  const glm::dvec3 a = v + dir * (2.0 * radius * pos(rng));
+  const glm::dvec3 step = rng() % 4 == 0 ? glm::dvec3(0.0) : glm::dvec3(u(rng), u(rng), u(rng)) * 3e-3;
+  return {a, a + step, radius};
+}
+
+// Every node's box and disc slab hold every vertex under it (the bound of a point inside is
+// exactly zero), each triangle sits in exactly one leaf, and the tree fits the walk's stack.
+TEST(SurfaceBvh, BoundsHoldEveryVertexOfTheirSubtree) {
+  const std::vector<TriangleMesh> meshes = test_meshes();
+  const ProximityModel model(meshes, {0, 1, 2});
+  for (std::uint32_t m = 0; m < meshes.size(); ++m) {
+    const TriangleMesh& mesh = meshes[m];
+    const SurfaceBvh& bvh = model.gather_hierarchy(m);
+    const auto& nodes = bvh.nodes();
+    EXPECT_LE(bvh.depth(), SurfaceBvh::kMaxDepth);
+    std::vector<std::array<std::uint32_t, 2>> range(nodes.size());
+    std::vector<int> seen(mesh.triangles.size(), 0);
+    const auto fill = [&](auto&& self, std::uint32_t n) -> std::array<std::uint32_t, 2> {
+      const SurfaceBvh::Node& node = nodes[n];
+      if (node.count > 0) {
+        EXPECT_LE(node.count, SurfaceBvh::kMaxLeafSize);
+        range[n] = {node.first, node.first + node.count};
+        for (std::uint32_t s = node.first; s < node.first + node.count; ++s) ++seen[bvh.triangle(s)];
+      } else {
+        const auto l = self(self, n + 1), r = self(self, node.first);  // first child follows its parent
+        EXPECT_EQ(l[1], r[0]);
+        range[n] = {l[0], r[1]};
+      }
+      EXPECT_EQ(range[n][1] - range[n][0], node.size);
+      return range[n];
+    };
+    fill(fill, 0);
+    for (int c : seen) ASSERT_EQ(c, 1);
+    std::size_t checked = 0;
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+      const SurfaceBvh::Node& node = nodes[n];
+      for (std::uint32_t s = range[n][0]; s < range[n][1]; ++s) {
+        for (int k = 0; k < 3; ++k) {
+          const glm::dvec3& v = mesh.vertices_m[mesh.triangles[bvh.triangle(s)][k]];
+          const SegmentReach q = make_segment_reach(v, v, 0.0, 0.0);
+          ASSERT_EQ(lower_bound2(q, node.disc), 0.0) << "mesh " << m << " node " << n;
+          ASSERT_TRUE(v.x >= node.lo.x && v.y >= node.lo.y && v.z >= node.lo.z && v.x <= node.hi.x &&
+                      v.y <= node.hi.y && v.z <= node.hi.z);
+          ++checked;
+        }
+      }
+    }
+    EXPECT_GE(checked, 3 * mesh.triangles.size());
+    // a leaf of coplanar triangles is a slab as thin as rounding: the bound is the geometry's
+    std::size_t flat = 0;
+    double thickest = 0.0;
+    for (const SurfaceBvh::Node& node : nodes) {
+      if (node.count == 0) continue;
+      const auto normal_of = [&](std::uint32_t slot) {
+        const auto& t = mesh.triangles[bvh.triangle(slot)];
+        return glm::normalize(glm::cross(mesh.vertices_m[t[1]] - mesh.vertices_m[t[0]],
+                                         mesh.vertices_m[t[2]] - mesh.vertices_m[t[0]]));
+      };
+      bool coplanar = true;
+      for (std::uint32_t s = node.first + 1; s < node.first + node.count; ++s) {
+        coplanar = coplanar && glm::dot(normal_of(s), normal_of(node.first)) > 1.0 - 1e-12;
+      }
+      if (!coplanar) continue;
+      ++flat;
+      thickest = std::max(thickest, node.disc.half_thickness_m);
+    }
+    if (m == 1) {
+      std::printf("box: %zu coplanar leaves, thickest slab %.3g m\n", flat, thickest);
+      EXPECT_GT(flat, 100u);
+      EXPECT_LT(thickest, 1e-14);
+    }
+  }
+}
+
+// Walks from the root, and from any frontier of a ball that contains the query, reach every
+// triangle within the query's radius (the bounds only ever rule out what is farther).
+TEST(SurfaceBvh, WalksAndFrontiersReachEveryNearTriangle) {
+  const std::vector<TriangleMesh> meshes = test_meshes();
+  const ProximityModel model(meshes, {0, 1, 2});
+  std::mt19937 rng(5);
+  std::size_t near_total = 0, visited_total = 0;
+  for (std::uint32_t m = 0; m < meshes.size(); ++m) {
+    const SurfaceBvh& bvh = model.gather_hierarchy(m);
+    for (int trial = 0; trial < 300; ++trial) {
+      const Query qy = random_query(meshes[m], rng);
+      const std::vector<std::uint32_t> expected = near_triangles(meshes[m], qy.a, qy.b, qy.radius);
+      const SegmentReach q = make_segment_reach(qy.a, qy.b, qy.radius, 1e-15);
+      std::vector<std::uint32_t> root, from_frontier;
+      bvh.visit(q, [&](std::uint32_t s) { root.push_back(bvh.triangle(s)); });
+      // a frontier of a ball 1 mm beyond the query, as a proxy's cache holds
+      const glm::dvec3 c = (qy.a + qy.b) * 0.5;
+      const double big = 0.5 * glm::length(qy.b - qy.a) + qy.radius + 1e-3;
+      std::uint32_t frontier[64];
+      const std::size_t n = bvh.frontier(make_segment_reach(c, c, big, 1e-15), frontier, 64);
+      ASSERT_LE(n, 64u);
+      bvh.visit(frontier, n, q, [&](std::uint32_t s) { from_frontier.push_back(bvh.triangle(s)); });
+      std::sort(root.begin(), root.end());
+      std::sort(from_frontier.begin(), from_frontier.end());
+      ASSERT_TRUE(std::adjacent_find(root.begin(), root.end()) == root.end());  // each slot once
+      ASSERT_TRUE(std::includes(root.begin(), root.end(), expected.begin(), expected.end()))
+          << "mesh " << m << " trial " << trial;
+      ASSERT_TRUE(std::includes(from_frontier.begin(), from_frontier.end(), expected.begin(), expected.end()))
+          << "mesh " << m << " trial " << trial;
+      near_total += expected.size();
+      visited_total += root.size();
+    }
+  }
+  std::printf("walks: %zu triangles within reach, %zu visited\n", near_total, visited_total);
+  EXPECT_GT(near_total, 500u);
+}
+
+// The world of proximity_test.cpp: bodies sharing a mesh, one without, rotated and moved.
+struct World {
+  std::vector<TriangleMesh> meshes{box_mesh({0.03, 0.02, 0.01}, 4), sphere_mesh(0.02, 40, 80)};
+  std::vector<std::uint32_t> body_mesh{0, kNoMesh, 1, 0};
+  ProximityModel model{meshes, body_mesh};
+  std::vector<BodyPose> poses{
+      {{0.0, 0.0, 0.0}, glm::angleAxis(0.3, glm::normalize(glm::dvec3(1, 2, 3)))},
+      {{9.0, 9.0, 9.0}, {1, 0, 0, 0}},
+      {{0.045, 0.0, 0.01}, glm::angleAxis(-1.1, glm::normalize(glm::dvec3(0, 1, 1)))},
+      {{-0.035, 0.02, 0.0}, glm::angleAxis(2.0, glm::dvec3(0, 0, 1))}};
+
+  // brute force: the first touch over every triangle of every body, ties to the lowest id
+  CastHit brute_cast(const glm::dvec3& start, const glm::dvec3& end, double radius) const {
+    CastHit best;
+    for (std::uint32_t b = 0; b < poses.size(); ++b) {
+      const TriangleMesh* mesh = model.body_mesh(b);
+      if (mesh == nullptr) continue;
+      // into the body frame exactly as the scene does, so that the fractions compare to the bit
+      const glm::dmat3 w2b = glm::transpose(glm::mat3_cast(poses[b].orientation));
+      const glm::dvec3 s = w2b * (start - poses[b].position_m);
+      const glm::dvec3 m = w2b * (end - start);
+      for (std::uint32_t t = 0; t < mesh->triangles.size(); ++t) {
+        glm::dvec3 p, q, r;
+        model.triangle_in_body(b, t, p, q, r);
+        const double f = sweep_sphere_triangle(s, m, radius, p, q, r);
+        if (f >= 0.0 && (!best.hit() || f < best.fraction)) {
+          best.fraction = f;
+          best.body = b;
+          best.triangle = t;
+        }
+      }
+    }
+    return best;
+  }
+};
+
+// Casts from just outside the bodies, short and long, thin and fat: the first touch is the brute
+// force's, to the bit, with or without a frontier cache, with or without a first window.
+TEST(SurfaceBvh, SphereCastsMatchBruteForce) {
+  World w;
+  ProximityScene plain(w.model), cached(w.model, 1u << 14, 1);
+  plain.set_poses(w.poses);
+  cached.set_poses(w.poses);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  int hits = 0, windows = 0;
+  glm::dvec3 start(0.0, 0.0, 0.03);
+  for (int trial = 0; trial < 1500; ++trial) {
+    const double radii[] = {1e-10, 1e-3, 5e-3};
+    const double radius = radii[trial % 3];
+    // a random walk near the bodies, so the cache sees nearby and far queries
+    if (trial % 50 == 0) start = glm::dvec3(u(rng) * 0.06, u(rng) * 0.04, u(rng) * 0.04);
+    const double lengths[] = {1e-4, 1e-3, 2e-2};
+    // two in three aimed at a body, the others anywhere
+    const BodyPose& aim = w.poses[std::array<int, 3>{0, 2, 3}[rng() % 3]];
+    const glm::dvec3 towards = trial % 3 == 0 ? glm::dvec3(u(rng), u(rng), u(rng))
+                                              : aim.position_m + glm::dvec3(u(rng), u(rng), u(rng)) * 0.02 - start;
+    const glm::dvec3 motion = glm::normalize(towards) * lengths[rng() % 3];
+    const glm::dvec3 end = start + motion;
+    const CastHit want = w.brute_cast(start, end, radius);
+    const CastHit a = plain.sphere_cast(start, end, radius);
+    const double window = rng() % 2 == 0 ? 1e-4 * pos(rng) : 0.0;
+    windows += window > 0.0;
+    const CastHit b = cached.sphere_cast(start, end, radius, 0, radius + 1e-10, window);
+    ASSERT_EQ(a.hit(), want.hit()) << "trial " << trial;
+    ASSERT_EQ(b.hit(), want.hit()) << "trial " << trial;
+    if (want.hit()) {
+      ++hits;
+      ASSERT_EQ(a.fraction, want.fraction) << "trial " << trial;
+      ASSERT_EQ(a.body, want.body);
+      ASSERT_EQ(a.triangle, want.triangle);
+      ASSERT_EQ(b.fraction, want.fraction) << "trial " << trial;
+      ASSERT_EQ(b.body, want.body);
+      ASSERT_EQ(b.triangle, want.triangle);
+    }
+    // move on to where a proxy would stop (or a bit further, into free space)
+    start = want.hit() ? start + motion * want.fraction : end;
+  }
+  std::printf("casts: %d of 1500 hit, %d with a first window\n", hits, windows);
+  EXPECT_GT(hits, 300);
+}
+
+// A point gather right after a cast, at the point where it stopped, is answered from what the
+// cast kept: the same triangles and distances, bit for bit, as a fresh gather.
+TEST(SurfaceBvh, GatherAfterACastMatchesAFreshGather) {
+  World w;
+  ProximityScene fresh(w.model), cached(w.model, 1u << 14, 1);
+  fresh.set_poses(w.poses);
+  cached.set_poses(w.poses);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t compared = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const double radius = trial % 2 == 0 ? 1e-10 : 5e-3;
+    const double reach = radius + 1e-10;
+    const glm::dvec3 start(u(rng) * 0.06, u(rng) * 0.04, u(rng) * 0.04);
+    const glm::dvec3 end = start + glm::normalize(glm::dvec3(u(rng), u(rng), u(rng))) * 0.01;
+    const CastHit hit = cached.sphere_cast(start, end, radius, 0, reach);
+    const glm::dvec3 stop = hit.hit() ? start + (end - start) * hit.fraction : end;
+    ASSERT_TRUE(cached.gather(stop, stop, reach, 0));
+    ASSERT_TRUE(fresh.gather(stop, stop, reach));
+    const auto x = cached.gathered(), y = fresh.gathered();
+    ASSERT_EQ(x.size(), y.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      ASSERT_EQ(x[i].body, y[i].body);
+      ASSERT_EQ(x[i].triangle, y[i].triangle);
+      ASSERT_EQ(x[i].distance_m, y[i].distance_m);
+    }
+    compared += x.size();
+  }
+  std::printf("kept gathers: %zu triangles compared\n", compared);
+  EXPECT_GT(compared, 100u);
+}
+
+}  // namespace
+}  // namespace graspsim::contact
