@@ -54,7 +54,8 @@ ContactModelSettings ContactModel::validated(ContactModelSettings s) {
                 finite_nonnegative(fs.soft.torsional_damping_nms_per_rad),
             where + "torsional stiffness and damping must be >= 0");
   }
-  require(std::isfinite(s.skin_m) && s.skin_m > 0.0 && s.skin_m < 1e-4, "skin_m must be in (0, 1e-4) m");
+  // a graze may sink 4e-11 m (triangle_queries.cpp): the skin must be thicker than that
+  require(std::isfinite(s.skin_m) && s.skin_m >= 1e-10 && s.skin_m < 1e-4, "skin_m must be in [1e-10, 1e-4) m");
   return s;
 }
 

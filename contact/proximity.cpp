@@ -314,7 +314,10 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     // top level: the body's bounding sphere, in double
     const glm::dvec3 a_body = impl_->world_to_body[body] * (a - poses_[body].position_m);
     const glm::dvec3 b_body = impl_->world_to_body[body] * (b - poses_[body].position_m);
-    if (point_segment_distance(mi.bound_centre[mesh], a_body, b_body) > mi.bound_radius_m[mesh] + radius_m) continue;
+    const double slack = prefilter_tolerance_m(a_body, b_body, radius_m, mi.bound_radius_m[mesh]);
+    if (point_segment_distance(mi.bound_centre[mesh], a_body, b_body) > mi.bound_radius_m[mesh] + radius_m + slack) {
+      continue;
+    }
     // bottom level: the mesh's gather hierarchy, in the body frame
     ctx.body = body;
     ctx.bvh = &mi.gather_bvh[mesh];
@@ -406,11 +409,14 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
   const glm::dvec3 motion = end - start;
   CastHit hit;
   // the walk's reach: the sphere, or what the following gather will ask for if that is more
+  // (at least as far as the sweep counts a sphere as touching)
   const bool keep = keep_m > 0.0 && cache != kNoCache;
-  const double reach = keep ? std::max(radius_m, keep_m + kKeepMargin) : radius_m;
+  const double touch = radius_m + kSweepTouchSlack;
+  const double reach = keep ? std::max(touch, keep_m + kKeepMargin) : touch;
   std::size_t kept = 0;
   bool kept_fits = keep;
   impl_->kept.valid = false;
+  if (keep) candidate_count_ = 0;  // the candidates are about to hold what the cast keeps
   // With a first window, the walk covers only that stretch of the motion at first, and the rest
   // only if nothing is hit in it. Hits beyond the window are not taken from that walk (a nearer
   // one might lie outside its reach), so the answer is the single walk's.
@@ -428,9 +434,11 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
       const glm::dvec3 s = w2b * (start - poses_[body].position_m);
       const glm::dvec3 m = w2b * motion;
       const double limit = hit.hit() ? hit.fraction : window_end;
-      if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + reach) continue;
-      const SurfaceBvh& bvh = mi.gather_bvh[mesh];
       const double slack = prefilter_tolerance_m(s, s + m, reach, mi.bound_radius_m[mesh]);
+      if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + reach + slack) {
+        continue;
+      }
+      const SurfaceBvh& bvh = mi.gather_bvh[mesh];
       SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
       const auto [f, nodes] = frontier_of(cache, body);
       walk<true>(bvh, f, nodes, q, s, s + m * limit, slack, [&](std::uint32_t slot) {

@@ -1,15 +1,17 @@
 #pragma once
-// The proximity world on Embree 3: one triangle BVH per mesh, built once (ProximityModel), shared
-// by every body that uses the mesh, and a top level over the bodies at this tick's poses
-// (ProximityScene).
+// The proximity world: per mesh, built once (ProximityModel) and shared by every body using it,
+// an Embree 3 BVH (segment casts, closest points) and a gather hierarchy built by Embree's
+// builder with tighter bounds (gathers and sphere casts; surface_bvh.hpp says why); a top level
+// over the bodies at this tick's poses (ProximityScene).
 //
 // The top level is ours, not an Embree instance scene: Embree 3.13's rtcCommitScene allocates
 // on the heap at every commit (a std::string in its builder, caught by the allocation test),
 // which the 1 kHz tick must not do, and a grasp scene has tens of bodies, for which a list of
 // bounding spheres tested in double is cheaper than rebuilding a top-level BVH. Queries are
-// carried into each body's frame in double, so Embree's single precision only ever sees body-
-// local coordinates. Embree only proposes candidates; every answer is refined in double from the
-// mesh (triangle_queries.hpp), and ties are broken by (body, triangle) id.
+// carried into each body's frame in double, so single precision only ever sees body-local
+// coordinates. Every answer is decided in double from the mesh (triangle_queries.hpp), and ties
+// are broken by (body, triangle) id, so answers do not depend on the order of a walk or on what
+// the per-proxy caches hold.
 #include <cstdint>
 #include <memory>
 #include <span>

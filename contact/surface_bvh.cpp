@@ -143,9 +143,14 @@ SurfaceBvh::SurfaceBvh(RTCDeviceTy* device, const TriangleMesh& mesh) {
     d.radius_m = widen(std::max({glm::length(a - d.centre), glm::length(b - d.centre), glm::length(c - d.centre)}), scale);
     const glm::dvec3 cr = glm::cross(b - a, c - a);
     const double len = glm::length(cr);
-    // the plane is exact up to rounding, which the queries' slack covers; a degenerate triangle
-    // keeps its bounding sphere
-    if (len > 0.0 && std::isfinite(len)) d.normal = cr / len;
+    // the computed plane of a sliver is off by rounding over its sine, so the slab is as thick as
+    // its vertices are off it (a degenerate triangle keeps its bounding sphere)
+    if (len > 0.0 && std::isfinite(len)) {
+      d.normal = cr / len;
+      const double off = std::max({std::abs(glm::dot(a - d.centre, d.normal)), std::abs(glm::dot(b - d.centre, d.normal)),
+                                   std::abs(glm::dot(c - d.centre, d.normal))});
+      d.half_thickness_m = widen(off, scale);
+    }
   }
 
   // each node's box and disc slab, from the vertices of its slots

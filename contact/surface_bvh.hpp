@@ -175,7 +175,8 @@ class SurfaceBvh {
   }
 
   std::uint32_t triangle(std::uint32_t slot) const { return triangle_[slot]; }
-  /// The triangle's own disc: its plane (zero half thickness) and bounding radius about its centroid.
+  /// The triangle's own disc: its plane (as thick as its vertices lie off the computed plane)
+  /// and its bounding radius about the centroid.
   const DiscBound& triangle_disc(std::uint32_t slot) const { return triangle_disc_[slot]; }
   const std::vector<Node>& nodes() const { return nodes_; }
   unsigned depth() const { return depth_; }

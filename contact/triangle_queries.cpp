@@ -10,14 +10,22 @@
 namespace graspsim::contact {
 namespace {
 
-// Relative tolerance on the approach rate of an already-touching sphere: below it the motion
-// counts as tangential (rounding of a projection onto the contact plane and of the frame
-// change, and planes merged within 4.5e-8 rad by the proxy). A 0.1 mm move approaches by at
-// most 1e-11 m, inside the 1e-10 m skin; the next tick restores the skin.
+// When a touching sphere's motion counts as tangential rather than approaching: its approach
+// rate is below kApproachTolerance of the motion (rounding of a projection onto the contact
+// plane and of the frame change, and planes merged within 4.5e-8 rad by the proxy) and it
+// would sink at most kMaxGrazeDepth over the rest of the motion. The depth cap keeps a long
+// motion from sinking by the rate times its length: 4e-11 m is under half the thinnest skin the
+// contact model accepts (1e-10 m), so a graze never eats the skin; the next tick restores it.
+// Planes merged by the proxy can then be slid along for up to 0.9 mm a tick.
 constexpr double kApproachTolerance = 1e-7;
-// A sphere this close to touching counts as touching: a nearly tangential move from a hair
-// outside the radius would otherwise "hit" at t = slack / (rounding-sized approach rate).
-constexpr double kTouchSlack = 1e-12;
+constexpr double kMaxGrazeDepth = 4e-11;
+
+// The approach over the rest of the motion (-n . motion per unit t, times what is left of t)
+// is small enough to call the touch a graze.
+bool grazes(const glm::dvec3& n, const glm::dvec3& motion, double remaining) {
+  const double approach = -glm::dot(n, motion);
+  return approach <= kApproachTolerance * glm::length(motion) && approach * remaining <= kMaxGrazeDepth;
+}
 
 // First t in [0, 1] at which |d0 + m t| = sqrt(r2), from a start outside. The closest approach
 // is formed as a vector rather than through the discriminant beta^2 - alpha gamma, which cancels
@@ -89,7 +97,7 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
   const double r2 = radius_m * radius_m;
   const ClosestOnTriangle now = closest_point_on_triangle(start, a, b, c);
   const glm::dvec3 away = start - now.point;
-  const double touching = radius_m + kTouchSlack;
+  const double touching = radius_m + kSweepTouchSlack;
   if (glm::dot(away, away) <= touching * touching) {
     // already touching: the distance to a convex set is convex along a line, so the sign of
     // its derivative at t = 0 decides whether the motion ever gets closer. The direction is
@@ -97,7 +105,7 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
     // 5 cm coordinates is only good to 1e-7)
     glm::dvec3 n(0.0);
     if (!contact_normal(start, now, a, b, c, n)) return glm::dot(motion, motion) > 0.0 ? 0.0 : -1.0;
-    return glm::dot(n, motion) < -kApproachTolerance * glm::length(motion) ? 0.0 : -1.0;
+    return grazes(n, motion, 1.0) ? -1.0 : 0.0;
   }
   // The distance to a convex set is convex along the motion, so it stays above its tangent at
   // t = 0: if that line stays beyond the radius over [0, 1] the sphere cannot touch (most
@@ -152,15 +160,14 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
     consider(first_contact(d0, motion, r2));
   }
   // A first touch at which the motion is tangential (a sphere sliding in a plane reaching the
-  // coplanar triangle next to it, or skimming an edge) is a graze, not a hit: the distance is
-  // convex along the motion and its slope there is zero, so it never drops below the radius
-  // by more than the same approach tolerance as above. Taking it as a hit would stop a slide at
-  // every edge between coplanar triangles.
+  // coplanar triangle next to it) is a graze, not a hit, by the same rule as a start that
+  // touches: the distance is convex along the motion, so it sinks below the radius by at most
+  // the approach rate at the touch times what is left of the motion. Taking it as a hit would
+  // stop a slide at every edge between coplanar triangles.
   if (best > 0.0) {
     const glm::dvec3 at = start + motion * best;
     glm::dvec3 n(0.0);
-    if (contact_normal(at, closest_point_on_triangle(at, a, b, c), a, b, c, n) &&
-        glm::dot(n, motion) >= -kApproachTolerance * glm::length(motion)) {
+    if (contact_normal(at, closest_point_on_triangle(at, a, b, c), a, b, c, n) && grazes(n, motion, 1.0 - best)) {
       return -1.0;
     }
   }

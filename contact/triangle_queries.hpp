@@ -21,11 +21,16 @@ ClosestOnTriangle closest_point_on_triangle(const glm::dvec3& p, const glm::dvec
 bool contact_normal(const glm::dvec3& p, const ClosestOnTriangle& closest, const glm::dvec3& a, const glm::dvec3& b,
                     const glm::dvec3& c, glm::dvec3& normal_out);
 
+/// A sphere within this much of its radius from a triangle counts as touching it: a nearly
+/// tangential move from a hair outside would otherwise "hit" at t = slack / (rounding-sized
+/// approach rate). A search for what a sweep may touch must reach this far beyond the radius.
+inline constexpr double kSweepTouchSlack = 1e-12;
+
 /// Sweep a sphere of radius `radius_m` from `start` along `motion` (t in [0, 1]). Returns the
 /// first t at which it touches the triangle, or a negative number if it does not. A touch counts
-/// only if the motion brings the sphere closer there (by more than a rounding tolerance): a
-/// sphere already overlapping the triangle at t = 0 moving tangentially or away is free, and so
-/// is a later touch that only grazes.
+/// only if the motion brings the sphere closer there, by more than a rounding tolerance and by
+/// more than 4e-11 m over the rest of the motion: a sphere already touching the triangle at
+/// t = 0 moving tangentially or away is free, and so is a later touch that only grazes.
 double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, const glm::dvec3& a,
                              const glm::dvec3& b, const glm::dvec3& c);
 

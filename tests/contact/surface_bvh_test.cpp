@@ -294,5 +294,58 @@ TEST(SurfaceBvh, GatherAfterACastMatchesAFreshGather) {
   EXPECT_GT(compared, 100u);
 }
 
+// Slivers: the computed plane of a 5 mm triangle 1e-9 to 1e-14 m high is off by rounding over
+// its sine, up to nanometres at 5 cm coordinates. A gather whose radius is exactly the distance
+// still finds it, because the triangle's own disc is as thick as its vertices lie off that plane.
+TEST(SurfaceBvh, GathersFindSliversAtExactlyTheirDistance) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int total = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    TriangleMesh m;
+    const glm::dvec3 c(0.05 + 0.01 * u(rng), 0.03 * u(rng), 0.04 * u(rng));
+    const glm::dvec3 e = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+    const glm::dvec3 p = glm::normalize(glm::cross(e, glm::dvec3(u(rng), u(rng), u(rng))));
+    const double h = std::pow(10.0, -9.0 - 5.0 * (u(rng) + 1.0) / 2.0);
+    m.vertices_m = {c - e * 0.0025, c + e * 0.0025, c + e * (0.001 * u(rng)) + p * h};
+    m.triangles = {{0, 1, 2}};
+    const glm::dvec3 cr = glm::cross(m.vertices_m[1] - m.vertices_m[0], m.vertices_m[2] - m.vertices_m[0]);
+    if (!(glm::dot(cr, cr) > 0.0)) continue;
+    const ProximityModel model({m}, {0});
+    ProximityScene scene(model);
+    const BodyPose pose{{0, 0, 0}, {1, 0, 0, 0}};
+    scene.set_poses({&pose, 1});
+    for (int k = 0; k < 20; ++k) {
+      const glm::dvec3 q = c + e * (0.002 * u(rng)) + glm::normalize(glm::dvec3(u(rng), u(rng), u(rng))) * 1e-3;
+      const double d =
+          glm::length(q - closest_point_on_triangle(q, m.vertices_m[0], m.vertices_m[1], m.vertices_m[2]).point);
+      ASSERT_TRUE(scene.gather(q, q, d));
+      ASSERT_EQ(scene.gathered().size(), 1u) << "trial " << trial << " height " << h;
+      ++total;
+    }
+  }
+  EXPECT_GT(total, 9000);
+}
+
+// The sweep counts a sphere within 1e-12 m of its radius as touching, and a cast's walk reaches
+// that far: a start 5e-13 m outside a face moving into it is a touch at t = 0, with or without a
+// cache, as for the brute force.
+TEST(SurfaceBvh, CastsFindATouchWithinTheTouchSlack) {
+  const TriangleMesh box = box_mesh({0.01, 0.01, 0.01}, 1);
+  const ProximityModel model({box}, {0});
+  ProximityScene scene(model, 1u << 14, 1);
+  const BodyPose pose{{0, 0, 0}, {1, 0, 0, 0}};
+  scene.set_poses({&pose, 1});
+  const double r = 1e-3;
+  const glm::dvec3 start(0.002, 0.003, 0.01 + r + 5e-13), end = start + glm::dvec3(0, 0, -1e-13);
+  const CastHit plain = scene.sphere_cast(start, end, r);
+  const CastHit kept = scene.sphere_cast(start, end, r, 0, r + 1e-10);
+  ASSERT_TRUE(plain.hit());
+  ASSERT_TRUE(kept.hit());
+  EXPECT_EQ(plain.fraction, 0.0);
+  EXPECT_EQ(kept.fraction, 0.0);
+  EXPECT_EQ(plain.triangle, kept.triangle);
+}
+
 }  // namespace
 }  // namespace graspsim::contact

@@ -125,6 +125,24 @@ TEST(TriangleQueries, GrazingTheNextCoplanarTriangleIsNotAHit) {
   EXPECT_GE(sweep_sphere_triangle(start, {0.4, 0.0, 0.0}, r, up, up3, up2), 0.0);
 }
 
+// A graze may sink only 4e-11 m, however long the motion: a 20 mm slide 2e-10 m above a plane
+// that rises by 5e-8 rad (inside the band the proxy merges as parallel) reaches it with a slope
+// of 5e-8 of the motion, which over the rest of the slide would sink 1e-9 m: that is a hit.
+TEST(TriangleQueries, ALongSlideOntoAGentleRiseIsAHit) {
+  const double slope = 5e-8;
+  const glm::dvec3 b0(0.001, -0.01, 0.0), b1(0.05, -0.01, slope * 0.049), b2(0.001, 0.01, 0.0);
+  for (const double r : {1e-10, 5e-3}) {
+    const glm::dvec3 start(0.0, 0.0, r + 2e-10), motion(0.02, 0.0, 0.0);
+    const double t = sweep_sphere_triangle(start, motion, r, b0, b1, b2);
+    ASSERT_GT(t, 0.0) << "r " << r;
+    ASSERT_LT(t, 1.0);
+    const glm::dvec3 n = glm::normalize(glm::cross(b1 - b0, b2 - b0));
+    const double clearance = glm::dot(start + motion * t - b0, n) * (n.z > 0 ? 1.0 : -1.0) - r;
+    std::printf("gentle rise, r = %g m: hit at t = %.6f, clearance %.2e m\n", r, t, clearance);
+    EXPECT_GT(clearance, -1e-12);
+  }
+}
+
 TEST(TriangleQueries, SegmentDistanceAndIntersection) {
   const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_DOUBLE_EQ(segment_triangle_intersection({0.2, 0.2, 1.0}, {0, 0, -2.0}, a, b, c), 0.5);
