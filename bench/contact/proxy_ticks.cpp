@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
+#include "bench/contact/sphere_scene.hpp"
 #include "contact/contact_state.hpp"
-#include "contact/primitive_meshes.hpp"
 
 namespace graspsim::contact {
 
@@ -38,32 +38,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "proxy_ticks: MESH must be 0, 1 or 2, RADIUS_MM >= 0, TICKS > 0\n");
     return 2;
   }
-  // the benchmark's scene: a 5 cm sphere, mu = 0.3, the device circling at 0.1 m/s, 2 mm deep
-  const double sphere_r = 0.05;
-  const int rings = index == 0 ? 16 : index == 1 ? 158 : 500;
-  ContactModelSettings s;
-  s.meshes = {sphere_mesh(sphere_r, rings, 2 * rings)};
-  s.body_mesh = {0};
-  s.body_material = {0};
-  s.materials = {Material{0.3, 0.3}};
-  FingerSettings f;
-  f.radius_m = radius;
-  f.stiffness_n_per_m = 1000.0;
-  f.damping_ns_per_m = 1.0;
-  f.soft.patch_coefficient = 0.005;
-  f.soft.torsional_stiffness_nm_per_rad = 0.05;
-  s.fingers = {f};
-  const ContactModel model(s);
+  const ContactModel model(sphere_bench::sphere_scene(index, radius));
   ContactState state(model);
   const std::vector<BodyPose> poses(1);
   std::vector<BodyWrench> wrenches(1);
-  const double orbit = sphere_r + radius - 0.002, tilt = 0.013;
-  const auto device_at = [&](long t) {
-    const double phi = 0.1 * 1e-3 * static_cast<double>(t) / orbit;
-    return glm::dvec3(orbit * std::cos(tilt) * std::cos(phi), orbit * std::cos(tilt) * std::sin(phi),
-                      orbit * std::sin(tilt));
-  };
-  state.place_proxy(0, device_at(0) * ((sphere_r + radius + 0.01) / orbit));
+  const auto device_at = [&](long t) { return sphere_bench::device_at(t, radius, true); };
+  state.place_proxy(0, sphere_bench::proxy_start(radius, true));
   for (long t = 0; t < 200; ++t) {  // reach the surface and start sliding, as the benchmark does
     const glm::dvec3 d = device_at(t);
     update(model, poses, std::span(&d, 1), 1e-3, state, wrenches);

@@ -10,36 +10,16 @@
 #include <memory>
 #include <vector>
 
+#include "bench/contact/sphere_scene.hpp"
 #include "contact/contact_state.hpp"
-#include "contact/primitive_meshes.hpp"
 
 namespace graspsim::contact {
 namespace {
 
-constexpr double kSphereRadius = 0.05;
-
-// rings chosen for about 1k, 100k, 1M triangles (4 rings (rings - 1)): 960, 99,228, 998,000
-int rings_for(int index) { return index == 0 ? 16 : index == 1 ? 158 : 500; }
-
 const ContactModel& model_for(int index, double radius_m) {
   static std::unique_ptr<ContactModel> cache[3][2];
   const int r = radius_m > 0.0 ? 1 : 0;
-  if (!cache[index][r]) {
-    ContactModelSettings s;
-    const int rings = rings_for(index);
-    s.meshes = {sphere_mesh(kSphereRadius, rings, 2 * rings)};
-    s.body_mesh = {0};
-    s.body_material = {0};
-    s.materials = {Material{0.3, 0.3}};
-    FingerSettings f;
-    f.radius_m = radius_m;
-    f.stiffness_n_per_m = 1000.0;
-    f.damping_ns_per_m = 1.0;
-    f.soft.patch_coefficient = 0.005;
-    f.soft.torsional_stiffness_nm_per_rad = 0.05;
-    s.fingers = {f};
-    cache[index][r] = std::make_unique<ContactModel>(s);
-  }
+  if (!cache[index][r]) cache[index][r] = std::make_unique<ContactModel>(sphere_bench::sphere_scene(index, radius_m));
   return *cache[index][r];
 }
 
@@ -50,16 +30,8 @@ void proxy_update(benchmark::State& bench, bool sliding) {
   ContactState state(model);
   const std::vector<BodyPose> poses(1);
   std::vector<BodyWrench> wrenches(1);
-  // the device point 2 mm inside the surface (the finger centre 2 mm closer than touching),
-  // slightly off the vertex rings so it rests on a facet
-  const double orbit = kSphereRadius + radius - 0.002;
-  const double tilt = 0.013;
-  const auto device_at = [&](long tick) {
-    const double phi = sliding ? 0.1 * 1e-3 * static_cast<double>(tick) / orbit : 0.0123;
-    return glm::dvec3(orbit * std::cos(tilt) * std::cos(phi), orbit * std::cos(tilt) * std::sin(phi),
-                      orbit * std::sin(tilt));
-  };
-  state.place_proxy(0, device_at(0) * ((kSphereRadius + radius + 0.01) / orbit));
+  const auto device_at = [&](long tick) { return sphere_bench::device_at(tick, radius, sliding); };
+  state.place_proxy(0, sphere_bench::proxy_start(radius, sliding));
   long tick = 0;
   const auto one = [&] {
     for (BodyWrench& w : wrenches) w = BodyWrench{};
