@@ -108,7 +108,7 @@ bool still_touching(const ProximityScene& scene, const ConstraintSet& cs, const 
     glm::dvec3 a, b, c;
     scene.model().triangle_in_body(cs.items[k].body, cs.items[k].triangle, a, b, c);
     const glm::dvec3 p = to_body(scene.pose(cs.items[k].body), x);
-    if (glm::length(p - closest_point_on_triangle(p, a, b, c).point) <= reach_m) return true;
+    if (point_triangle_distance(p, a, b, c) <= reach_m) return true;
   }
   return false;
 }

@@ -111,7 +111,7 @@ void gather_slot(GatherContext& ctx, std::uint32_t slot) {
   // the distance from the midpoint bounds the segment's: |d_seg - d_mid| <= half its length,
   // so the exact segment test only runs where the bound cannot decide
   const glm::dvec3 mid = (ctx.a_body + ctx.b_body) * 0.5;
-  const double d_mid = glm::length(mid - closest_point_on_triangle(mid, a, b, c).point);
+  const double d_mid = point_triangle_distance(mid, a, b, c);
   const double half = 0.5 * glm::length(ctx.b_body - ctx.a_body);
   if (d_mid - half > ctx.radius_m) return;
   const double d = half == 0.0 ? d_mid : segment_triangle_distance(ctx.a_body, ctx.b_body, a, b, c);
@@ -134,11 +134,9 @@ template <bool kNearFirst, class OnSlot>
 void walk(const SurfaceBvh& bvh, Frontier* f, std::uint32_t* nodes, const SegmentReach& q, const glm::dvec3& a,
           const glm::dvec3& b, double slack_m, OnSlot&& on_slot) {
   if (f == nullptr) return bvh.visit<kNearFirst>(q, on_slot);
-  const auto inside = [&] {
-    return f->radius_m >= 0.0 &&
-           std::max(glm::length(a - f->centre), glm::length(b - f->centre)) + q.reach_m <= f->radius_m;
-  };
-  if (!inside()) {
+  const bool inside = f->radius_m >= 0.0 &&
+                      std::max(glm::length(a - f->centre), glm::length(b - f->centre)) + q.reach_m <= f->radius_m;
+  if (!inside) {
     const double half = 0.5 * glm::length(b - a);
     if (half > kFrontierMargin) return bvh.visit<kNearFirst>(q, on_slot);  // a long motion: leave f be
     f->centre = (a + b) * 0.5;
@@ -152,8 +150,14 @@ void walk(const SurfaceBvh& bvh, Frontier* f, std::uint32_t* nodes, const Segmen
   bvh.visit<kNearFirst>(nodes, f->count, q, on_slot);
 }
 
-void gather_body(GatherContext& ctx, double bound_radius_m, Frontier* f, std::uint32_t* nodes) {
-  const double slack = prefilter_tolerance_m(ctx.a_body, ctx.b_body, ctx.radius_m, bound_radius_m);
+// Top level: whether a body's bounding sphere (mesh's, in the body frame) is surely beyond reach
+// of the segment [a, b] in its frame.
+bool beyond_body(const ProximityModel::Impl& mi, std::uint32_t mesh, const glm::dvec3& a, const glm::dvec3& b,
+                 double reach_m, double slack_m) {
+  return point_segment_distance(mi.bound_centre[mesh], a, b) > mi.bound_radius_m[mesh] + reach_m + slack_m;
+}
+
+void gather_body(GatherContext& ctx, double slack, Frontier* f, std::uint32_t* nodes) {
   ctx.reach = make_segment_reach(ctx.a_body, ctx.b_body, ctx.radius_m, slack);
   walk<false>(*ctx.bvh, f, nodes, ctx.reach, ctx.a_body, ctx.b_body, slack,
               [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); });
@@ -299,7 +303,7 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
       const glm::dvec3 p = impl_->world_to_body[c.body] * (a - poses_[c.body].position_m);
       glm::dvec3 ta, tb, tc;
       model_.triangle_in_body(c.body, c.triangle, ta, tb, tc);
-      const double d = glm::length(p - closest_point_on_triangle(p, ta, tb, tc).point);
+      const double d = point_triangle_distance(p, ta, tb, tc);
       if (d <= radius_m) candidates_[out++] = Candidate{c.body, c.triangle, d};
     }
     std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(out), candidate_less);
@@ -315,16 +319,14 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     const glm::dvec3 a_body = impl_->world_to_body[body] * (a - poses_[body].position_m);
     const glm::dvec3 b_body = impl_->world_to_body[body] * (b - poses_[body].position_m);
     const double slack = prefilter_tolerance_m(a_body, b_body, radius_m, mi.bound_radius_m[mesh]);
-    if (point_segment_distance(mi.bound_centre[mesh], a_body, b_body) > mi.bound_radius_m[mesh] + radius_m + slack) {
-      continue;
-    }
+    if (beyond_body(mi, mesh, a_body, b_body, radius_m, slack)) continue;
     // bottom level: the mesh's gather hierarchy, in the body frame
     ctx.body = body;
     ctx.bvh = &mi.gather_bvh[mesh];
     ctx.a_body = a_body;
     ctx.b_body = b_body;
     const auto [f, nodes] = frontier_of(cache, body);
-    gather_body(ctx, mi.bound_radius_m[mesh], f, nodes);
+    gather_body(ctx, slack, f, nodes);
   }
   std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
   // each triangle sits in one leaf, but keep each (body, triangle) once whatever the hierarchy
@@ -378,7 +380,7 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
       const glm::dvec3 p = org + dir * (t_float - from);
       GatherContext ctx{&model_, &mi.gather_bvh[mesh], body, p, p, margin, {}, candidates_.data(), 0,
                         candidates_.size(), false};
-      gather_body(ctx, mi.bound_radius_m[mesh], nullptr, nullptr);
+      gather_body(ctx, prefilter_tolerance_m(p, p, margin, mi.bound_radius_m[mesh]), nullptr, nullptr);
       std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
       bool found = false;
       for (std::size_t i = 0; i < ctx.count; ++i) {
@@ -414,7 +416,7 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
   const double touch = radius_m + kSweepTouchSlack;
   const double reach = keep ? std::max(touch, keep_m + kKeepMargin) : touch;
   std::size_t kept = 0;
-  bool kept_fits = keep;
+  bool kept_fits = false;
   impl_->kept.valid = false;
   if (keep) candidate_count_ = 0;  // the candidates are about to hold what the cast keeps
   // With a first window, the walk covers only that stretch of the motion at first, and the rest
@@ -435,9 +437,7 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
       const glm::dvec3 m = w2b * motion;
       const double limit = hit.hit() ? hit.fraction : window_end;
       const double slack = prefilter_tolerance_m(s, s + m, reach, mi.bound_radius_m[mesh]);
-      if (point_segment_distance(mi.bound_centre[mesh], s, s + m * limit) > mi.bound_radius_m[mesh] + reach + slack) {
-        continue;
-      }
+      if (beyond_body(mi, mesh, s, s + m * limit, reach, slack)) continue;
       const SurfaceBvh& bvh = mi.gather_bvh[mesh];
       SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
       const auto [f, nodes] = frontier_of(cache, body);
@@ -470,7 +470,6 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
     if (hit.hit() || window_end == 1.0) break;
   }
   if (kept_fits) {
-    candidate_count_ = 0;  // the candidates now hold what was kept, not a gather
     impl_->kept = KeptCast{true, cache, start, start + motion * (hit.hit() ? hit.fraction : 1.0), reach, kept};
   }
   if (!hit.hit()) return hit;

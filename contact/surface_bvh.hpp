@@ -74,21 +74,25 @@ inline void cut_at(SegmentReach& q, const glm::dvec3& end) {
 /// slab), the in-plane part at least the in-plane distance from the centre to the projected
 /// segment less the radius. Each is minimised on its own, so the sum of their squares is a lower
 /// bound on the squared distance.
+// The bound from a height h (already within reach) and a squared in-plane offset: the in-plane
+// part counts only beyond the disc's radius.
+inline double combine_bound2(double h, double in_plane2, const DiscBound& d, double reach_m) {
+  if (in_plane2 <= d.radius_m * d.radius_m) return h * h;
+  const double far = d.radius_m + reach_m;
+  if (in_plane2 > far * far) return std::numeric_limits<double>::infinity();  // beyond in the plane alone: no sqrt
+  const double lateral = std::sqrt(in_plane2) - d.radius_m;
+  return h * h + lateral * lateral;
+}
+
 inline double lower_bound2(const SegmentReach& q, const DiscBound& d) {
   const glm::dvec3 u = q.a - d.centre;
+  const double hu = glm::dot(u, d.normal);
   if (q.point) {  // the same bound for a segment of length zero, without projecting it
-    const double hu = glm::dot(u, d.normal);
     const double h = std::max(0.0, std::abs(hu) - d.half_thickness_m);
     if (h > q.reach_m) return h * h;
     const glm::dvec3 w = u - d.normal * hu;
-    const double in_plane2 = glm::dot(w, w);
-    if (in_plane2 <= d.radius_m * d.radius_m) return h * h;
-    const double far = d.radius_m + q.reach_m;
-    if (in_plane2 > far * far) return std::numeric_limits<double>::infinity();
-    const double lateral = std::sqrt(in_plane2) - d.radius_m;
-    return h * h + lateral * lateral;
+    return combine_bound2(h, glm::dot(w, w), d, q.reach_m);
   }
-  const double hu = glm::dot(u, d.normal);
   const double hv = glm::dot(q.segment, d.normal);
   const double hw = hu + hv;
   const double h_min =
@@ -100,12 +104,7 @@ inline double lower_bound2(const SegmentReach& q, const DiscBound& d) {
   const double vv = glm::dot(vp, vp);
   const double s = vv > 0.0 ? std::clamp(-glm::dot(up, vp) / vv, 0.0, 1.0) : 0.0;
   const glm::dvec3 w = up + vp * s;
-  const double in_plane2 = glm::dot(w, w);
-  if (in_plane2 <= d.radius_m * d.radius_m) return h * h;
-  const double far = d.radius_m + q.reach_m;
-  if (in_plane2 > far * far) return std::numeric_limits<double>::infinity();  // beyond in the plane alone: no sqrt
-  const double lateral = std::sqrt(in_plane2) - d.radius_m;
-  return h * h + lateral * lateral;
+  return combine_bound2(h, glm::dot(w, w), d, q.reach_m);
 }
 
 inline bool surely_beyond(const SegmentReach& q, const DiscBound& d) {
@@ -135,8 +134,8 @@ class SurfaceBvh {
   /// Calls on_slot(slot) for the slots of every leaf that q may reach (a superset of the triangles
   /// within q.reach_m of the segment). on_slot may shrink q (a cast that found a hit shortens its
   /// segment): every node is tested when it is reached, against q as it is then. With kNearFirst
-  /// the child whose box is nearer the segment's start is entered first, so a cast finds its
-  /// first hit early and prunes the rest. Allocates nothing.
+  /// the child whose centre is nearer the segment's start is entered first (enters_first), so a
+  /// cast finds its first hit early and prunes the rest. Allocates nothing.
   template <bool kNearFirst = false, class OnSlot>
   void visit(const SegmentReach& q, OnSlot&& on_slot) const {
     visit_subtree<kNearFirst>(0, q, on_slot);

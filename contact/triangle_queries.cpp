@@ -177,8 +177,8 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
 double segment_triangle_distance(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
                                  const glm::dvec3& c) {
   if (segment_triangle_intersection(p, q - p, a, b, c) >= 0.0) return 0.0;
-  double best = glm::length(p - closest_point_on_triangle(p, a, b, c).point);
-  best = std::min(best, glm::length(q - closest_point_on_triangle(q, a, b, c).point));
+  double best = point_triangle_distance(p, a, b, c);
+  best = std::min(best, point_triangle_distance(q, a, b, c));
   const glm::dvec3 verts[3] = {a, b, c};
   for (int i = 0; i < 3; ++i) {
     double s = 0.0, t = 0.0;

@@ -2,6 +2,7 @@
 // Exact double-precision queries against one triangle: closest point and the time of first
 // contact of a moving sphere (Ericson 2005, Real-Time Collision Detection, 5.1.5 and 5.5.7).
 // Embree finds candidate triangles in single precision; these decide.
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 namespace graspsim::contact {
@@ -14,6 +15,12 @@ struct ClosestOnTriangle {
 };
 ClosestOnTriangle closest_point_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
                                             const glm::dvec3& c);
+
+/// Distance from p to the triangle (a, b, c): |p - closest point|.
+inline double point_triangle_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                      const glm::dvec3& c) {
+  return glm::length(p - closest_point_on_triangle(p, a, b, c).point);
+}
 
 /// Unit normal of the constraint that the triangle puts on a sphere centred at p: from the
 /// closest point towards p (the signed face normal on the face interior). Returns false if p is

@@ -191,6 +191,15 @@ struct World {
       {{0.045, 0.0, 0.01}, glm::angleAxis(-1.1, glm::normalize(glm::dvec3(0, 1, 1)))},
       {{-0.035, 0.02, 0.0}, glm::angleAxis(2.0, glm::dvec3(0, 0, 1))}};
 
+  // two scenes at the world's poses, without and with a frontier cache (number 0)
+  struct Scenes {
+    ProximityScene plain, cached;
+    explicit Scenes(const World& w) : plain(w.model), cached(w.model, 1u << 14, 1) {
+      plain.set_poses(w.poses);
+      cached.set_poses(w.poses);
+    }
+  };
+
   // brute force: the first touch over every triangle of every body, ties to the lowest id
   CastHit brute_cast(const glm::dvec3& start, const glm::dvec3& end, double radius) const {
     CastHit best;
@@ -220,9 +229,8 @@ struct World {
 // force's, to the bit, with or without a frontier cache, with or without a first window.
 TEST(SurfaceBvh, SphereCastsMatchBruteForce) {
   World w;
-  ProximityScene plain(w.model), cached(w.model, 1u << 14, 1);
-  plain.set_poses(w.poses);
-  cached.set_poses(w.poses);
+  World::Scenes scenes(w);
+  ProximityScene &plain = scenes.plain, &cached = scenes.cached;
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
   int hits = 0, windows = 0;
@@ -266,9 +274,8 @@ TEST(SurfaceBvh, SphereCastsMatchBruteForce) {
 // cast kept: the same triangles and distances, bit for bit, as a fresh gather.
 TEST(SurfaceBvh, GatherAfterACastMatchesAFreshGather) {
   World w;
-  ProximityScene fresh(w.model), cached(w.model, 1u << 14, 1);
-  fresh.set_poses(w.poses);
-  cached.set_poses(w.poses);
+  World::Scenes scenes(w);
+  ProximityScene &fresh = scenes.plain, &cached = scenes.cached;
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::size_t compared = 0;
