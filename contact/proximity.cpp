@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -24,15 +25,42 @@ struct ProximityModel::Impl {
   std::vector<double> bound_radius_m;    // per mesh
 };
 
-// A frontier of one body's hierarchy kept for one querying proxy: the subtrees a ball about the
-// proxy (in the body frame, so it rides with the body) reaches. Queries inside the ball start
-// there and skip the levels above, which every query near the proxy would pass through; they
-// find the same triangles, so the answers do not depend on what a cache holds.
-struct Frontier {
-  glm::dvec3 centre{0.0};
-  double radius_m = -1.0;  // < 0: never built
-  std::uint32_t count = 0;
-  bool usable = false;     // false: the ball's frontier did not fit; walk from the root
+constexpr std::size_t kFrontierCapacity = 32;
+constexpr std::size_t kNeighbourhoodCapacity = 64;
+
+// What one querying proxy keeps of one body, in the body frame (so it rides with the body).
+// Neither changes an answer: each lists a superset of what the queries it serves could reach,
+// and every answer is decided exactly and ordered by id.
+struct BodyCache {
+  // The frontier of a ball about the proxy: the subtrees the ball reaches. Queries inside the
+  // ball start there and skip the levels above, which every query near the proxy would pass
+  // through.
+  struct {
+    glm::dvec3 centre{0.0};
+    double radius_m = -1.0;  // < 0: never built
+    std::uint32_t count = 0;
+    bool usable = false;     // false: the ball's frontier did not fit; walk from the root
+  } frontier;
+  std::array<std::uint32_t, kFrontierCapacity> frontier_nodes;
+
+  // The neighbourhood: every slot whose triangle may lie within radius_m of the segment [a, b],
+  // listed. A query whose reach lies inside it needs only those slots, in place of a walk: a
+  // sliding proxy makes three or four queries a tick along the way it goes, and at a million
+  // triangles each walk would pass some sixty nodes to the same handful of leaves. It is built
+  // around the query that left the last one, stretched the way the proxy went since then
+  // (see serve_from_neighbourhood), so a proxy sliding steadily keeps one for several ticks.
+  struct {
+    glm::dvec3 a{0.0}, b{0.0};
+    double radius_m = -1.0;  // < 0: none
+    glm::dvec3 origin{0.0};  // where the query that built it started
+    bool origin_set = false;
+    std::uint32_t count = 0;
+    bool usable = false;     // false: its slots did not fit; queries inside it walk
+  } near;
+  std::array<std::uint32_t, kNeighbourhoodCapacity> near_slots;
+  std::array<double, kNeighbourhoodCapacity> near_bound;  // lower bound on the slot's distance from [a, b]
+
+  ProximityScene::CacheStats stats;
 };
 
 // What the last sphere cast kept for the point gather that usually follows it (see sphere_cast):
@@ -53,8 +81,7 @@ constexpr double kKeepMargin = 1e-9;
 struct ProximityScene::Impl {
   std::vector<glm::dmat3> world_to_body;  // conjugate rotation of each pose, as a matrix
   KeptCast kept;
-  std::vector<Frontier> frontier;         // [cache * bodies + body]
-  std::vector<std::uint32_t> frontier_nodes;  // kFrontierCapacity per frontier
+  std::vector<BodyCache> body_caches;     // [cache * bodies + body]
   std::size_t caches = 0;
 };
 
@@ -123,31 +150,112 @@ void gather_slot(GatherContext& ctx, std::uint32_t slot) {
   ctx.out[ctx.count++] = Candidate{ctx.body, t, d};
 }
 
-constexpr std::size_t kFrontierCapacity = 32;
 // How far beyond a query a frontier's ball reaches: a proxy moving less than this between
 // rebuilds keeps using it (0.1 m/s is 10 ticks).
 constexpr double kFrontierMargin = 2.5e-4;
 
-// Walks bvh for q, whose segment is [a, b] with reach q.reach_m, through frontier f (with its
-// node storage) when f holds q, else from the root, rebuilding f about a short query first.
+// Walks bvh for q, whose segment is [a, b] with reach q.reach_m, through the frontier of cache c
+// when it holds q, else from the root, rebuilding the frontier about a short query first.
 template <bool kNearFirst, class OnSlot>
-void walk(const SurfaceBvh& bvh, Frontier* f, std::uint32_t* nodes, const SegmentReach& q, const glm::dvec3& a,
-          const glm::dvec3& b, double slack_m, OnSlot&& on_slot) {
-  if (f == nullptr) return bvh.visit<kNearFirst>(q, on_slot);
-  const bool inside = f->radius_m >= 0.0 &&
-                      std::max(glm::length(a - f->centre), glm::length(b - f->centre)) + q.reach_m <= f->radius_m;
+void walk(const SurfaceBvh& bvh, BodyCache* c, const SegmentReach& q, const glm::dvec3& a, const glm::dvec3& b,
+          double slack_m, OnSlot&& on_slot) {
+  if (c == nullptr) return bvh.visit<kNearFirst>(q, on_slot);
+  auto& f = c->frontier;
+  const bool inside = f.radius_m >= 0.0 &&
+                      std::max(glm::length(a - f.centre), glm::length(b - f.centre)) + q.reach_m <= f.radius_m;
   if (!inside) {
     const double half = 0.5 * glm::length(b - a);
     if (half > kFrontierMargin) return bvh.visit<kNearFirst>(q, on_slot);  // a long motion: leave f be
-    f->centre = (a + b) * 0.5;
-    f->radius_m = half + q.reach_m + kFrontierMargin;
-    const std::size_t n = bvh.frontier(make_segment_reach(f->centre, f->centre, f->radius_m, slack_m), nodes,
-                                       kFrontierCapacity);
-    f->usable = n <= kFrontierCapacity;
-    f->count = f->usable ? static_cast<std::uint32_t>(n) : 0u;
+    f.centre = (a + b) * 0.5;
+    f.radius_m = half + q.reach_m + kFrontierMargin;
+    const std::size_t n = bvh.frontier(make_segment_reach(f.centre, f.centre, f.radius_m, slack_m),
+                                       c->frontier_nodes.data(), kFrontierCapacity);
+    f.usable = n <= kFrontierCapacity;
+    f.count = f.usable ? static_cast<std::uint32_t>(n) : 0u;
   }
-  if (!f->usable) return bvh.visit<kNearFirst>(q, on_slot);
-  bvh.visit<kNearFirst>(nodes, f->count, q, on_slot);
+  if (!f.usable) return bvh.visit<kNearFirst>(q, on_slot);
+  bvh.visit<kNearFirst>(c->frontier_nodes.data(), f.count, q, on_slot);
+}
+
+// The neighbourhood reaches this far beyond the reach of the query it is built about: room for
+// the way a slide turns and for the first micrometres of a drop back onto the surface.
+constexpr double kNeighbourhoodMargin = 1e-5;
+// It is stretched by the way the proxy went since the last one was built, up to this much: a
+// steady slide at 0.1 m/s rebuilds it every five ticks.
+constexpr double kNeighbourhoodMaxStretch = 5e-4;
+// Queries longer than this (a drop from high above, a push out) walk and leave it be.
+constexpr double kNeighbourhoodMaxQuery = 1e-3;
+
+// Calls on_slot for every slot of the neighbourhood of c if it holds q (both ends of q's segment
+// [a, b] within its radius less q's reach of its segment: the distance to a segment is convex
+// along a line, so the whole of q then lies inside), rebuilding it about a short query that left
+// it; false if the query must walk. The slots were gathered by a walk with the neighbourhood's
+// own reach and rounding slack, so they include every triangle within reach of q.
+template <class OnSlot>
+bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const SegmentReach& q, const glm::dvec3& a,
+                              const glm::dvec3& b, double bound_radius_m, OnSlot&& on_slot) {
+  auto& nb = c.near;
+  double off = 0.0;  // how far q's segment strays from the neighbourhood's
+  const auto holds = [&] {
+    if (nb.radius_m < 0.0) return false;
+    off = std::max(point_segment_distance(a, nb.a, nb.b), point_segment_distance(b, nb.a, nb.b));
+    return off + q.reach_m <= nb.radius_m;
+  };
+  if (!holds()) {
+    if (glm::length(b - a) > kNeighbourhoodMaxQuery) {
+      ++c.stats.walks;
+      return false;
+    }
+    // the way the proxy went since the last build, along the query if it is a motion (so that
+    // the query stays on the neighbourhood's segment), at most kNeighbourhoodMaxStretch
+    glm::dvec3 stretch = nb.origin_set ? a - nb.origin : glm::dvec3(0.0);
+    if (a != b) {
+      const glm::dvec3 u = glm::normalize(b - a);
+      stretch = u * std::max(0.0, glm::dot(stretch, u));
+    }
+    const double len = glm::length(stretch);
+    if (!std::isfinite(len)) {
+      stretch = glm::dvec3(0.0);
+    } else if (len > kNeighbourhoodMaxStretch) {
+      stretch *= kNeighbourhoodMaxStretch / len;
+    }
+    nb.origin = a;
+    nb.origin_set = true;
+    ++c.stats.builds;
+    // without the stretch if that does not fit (a mesh so fine that the stretch holds too many)
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      nb.a = a;
+      nb.b = b + stretch;
+      nb.radius_m = q.reach_m + kNeighbourhoodMargin;
+      const double slack = prefilter_tolerance_m(nb.a, nb.b, nb.radius_m, bound_radius_m);
+      const SegmentReach wide = make_segment_reach(nb.a, nb.b, nb.radius_m, slack);
+      std::uint32_t n = 0;
+      walk<false>(bvh, &c, wide, nb.a, nb.b, slack, [&](std::uint32_t slot) {
+        const double lb2 = lower_bound2(wide, bvh.triangle_disc(slot));
+        if (lb2 > wide.reach_m * wide.reach_m) return;
+        if (n < kNeighbourhoodCapacity) {
+          c.near_slots[n] = slot;
+          c.near_bound[n] = std::sqrt(lb2);
+        }
+        ++n;
+      });
+      nb.usable = n <= kNeighbourhoodCapacity;
+      nb.count = nb.usable ? n : 0u;
+      if (nb.usable || stretch == glm::dvec3(0.0)) break;
+      stretch = glm::dvec3(0.0);
+    }
+  }
+  if (!nb.usable || !holds()) {
+    ++c.stats.walks;
+    return false;
+  }
+  ++c.stats.served;
+  // a slot at least reach + off from the neighbourhood's segment is beyond reach of q
+  const double skip = q.reach_m + off;
+  for (std::uint32_t i = 0; i < nb.count; ++i) {
+    if (c.near_bound[i] <= skip) on_slot(c.near_slots[i]);
+  }
+  return true;
 }
 
 // Top level: whether a body's bounding sphere (mesh's, in the body frame) is surely beyond reach
@@ -157,10 +265,13 @@ bool beyond_body(const ProximityModel::Impl& mi, std::uint32_t mesh, const glm::
   return point_segment_distance(mi.bound_centre[mesh], a, b) > mi.bound_radius_m[mesh] + reach_m + slack_m;
 }
 
-void gather_body(GatherContext& ctx, double slack, Frontier* f, std::uint32_t* nodes) {
+void gather_body(GatherContext& ctx, double slack, BodyCache* c, double bound_radius_m) {
   ctx.reach = make_segment_reach(ctx.a_body, ctx.b_body, ctx.radius_m, slack);
-  walk<false>(*ctx.bvh, f, nodes, ctx.reach, ctx.a_body, ctx.b_body, slack,
-              [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); });
+  const auto on_slot = [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); };
+  if (c != nullptr && serve_from_neighbourhood(*ctx.bvh, *c, ctx.reach, ctx.a_body, ctx.b_body, bound_radius_m, on_slot)) {
+    return;
+  }
+  walk<false>(*ctx.bvh, c, ctx.reach, ctx.a_body, ctx.b_body, slack, on_slot);
 }
 
 struct ClosestContext {
@@ -269,14 +380,23 @@ ProximityScene::ProximityScene(const ProximityModel& model, std::size_t candidat
     : model_(model), impl_(std::make_unique<Impl>()), poses_(model.body_count()), candidates_(candidate_capacity) {
   impl_->world_to_body.assign(model.body_count(), glm::dmat3(1.0));
   impl_->caches = caches;
-  impl_->frontier.resize(caches * model.body_count());
-  impl_->frontier_nodes.resize(caches * model.body_count() * kFrontierCapacity);
+  impl_->body_caches.resize(caches * model.body_count());
 }
 
-std::pair<Frontier*, std::uint32_t*> ProximityScene::frontier_of(std::size_t cache, std::uint32_t body) {
-  if (cache >= impl_->caches) return {nullptr, nullptr};
-  const std::size_t i = cache * poses_.size() + body;
-  return {&impl_->frontier[i], impl_->frontier_nodes.data() + i * kFrontierCapacity};
+ProximityScene::CacheStats ProximityScene::cache_stats(std::size_t cache) const {
+  CacheStats sum;
+  for (std::uint32_t body = 0; cache < impl_->caches && body < poses_.size(); ++body) {
+    const CacheStats& s = impl_->body_caches[cache * poses_.size() + body].stats;
+    sum.walks += s.walks;
+    sum.served += s.served;
+    sum.builds += s.builds;
+  }
+  return sum;
+}
+
+BodyCache* ProximityScene::cache_of(std::size_t cache, std::uint32_t body) {
+  if (cache >= impl_->caches) return nullptr;
+  return &impl_->body_caches[cache * poses_.size() + body];
 }
 
 ProximityScene::~ProximityScene() = default;
@@ -325,8 +445,7 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     ctx.bvh = &mi.gather_bvh[mesh];
     ctx.a_body = a_body;
     ctx.b_body = b_body;
-    const auto [f, nodes] = frontier_of(cache, body);
-    gather_body(ctx, slack, f, nodes);
+    gather_body(ctx, slack, cache_of(cache, body), mi.bound_radius_m[mesh]);
   }
   std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
   // each triangle sits in one leaf, but keep each (body, triangle) once whatever the hierarchy
@@ -380,7 +499,7 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
       const glm::dvec3 p = org + dir * (t_float - from);
       GatherContext ctx{&model_, &mi.gather_bvh[mesh], body, p, p, margin, {}, candidates_.data(), 0,
                         candidates_.size(), false};
-      gather_body(ctx, prefilter_tolerance_m(p, p, margin, mi.bound_radius_m[mesh]), nullptr, nullptr);
+      gather_body(ctx, prefilter_tolerance_m(p, p, margin, mi.bound_radius_m[mesh]), nullptr, 0.0);
       std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
       bool found = false;
       for (std::size_t i = 0; i < ctx.count; ++i) {
@@ -440,8 +559,8 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
       if (beyond_body(mi, mesh, s, s + m * limit, reach, slack)) continue;
       const SurfaceBvh& bvh = mi.gather_bvh[mesh];
       SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
-      const auto [f, nodes] = frontier_of(cache, body);
-      walk<true>(bvh, f, nodes, q, s, s + m * limit, slack, [&](std::uint32_t slot) {
+      BodyCache* bc = cache_of(cache, body);
+      const auto on_slot = [&](std::uint32_t slot) {
         if (surely_beyond(q, bvh.triangle_disc(slot))) return;
         const std::uint32_t tri = bvh.triangle(slot);
         // the segment only shrinks, so whatever may touch its final extent is met here
@@ -465,7 +584,11 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
         hit.body = body;
         hit.triangle = tri;
         cut_at(q, s + m * t);
-      });
+      };
+      const glm::dvec3 e = s + m * limit;
+      if (bc == nullptr || !serve_from_neighbourhood(bvh, *bc, q, s, e, mi.bound_radius_m[mesh], on_slot)) {
+        walk<true>(bvh, bc, q, s, e, slack, on_slot);
+      }
     }
     if (hit.hit() || window_end == 1.0) break;
   }

@@ -48,7 +48,7 @@ struct CastHit {
   bool hit() const { return fraction >= 0.0; }
 };
 
-struct Frontier;  // proximity.cpp
+struct BodyCache;  // proximity.cpp
 class SurfaceBvh;  // surface_bvh.hpp
 
 /// Constant part: the meshes and their bottom-level BVHs. Build at scene-load time.
@@ -125,10 +125,18 @@ class ProximityScene {
 
   const ProximityModel& model() const { return model_; }
 
+  /// How the queries of one cache were answered, for diagnostics and tests: from a neighbourhood
+  /// (a list of the triangles about the proxy, proximity.cpp), by a walk of the hierarchy, and how
+  /// often a neighbourhood was built. Zero for a query without a cache.
+  struct CacheStats {
+    std::uint64_t served = 0, walks = 0, builds = 0;
+  };
+  CacheStats cache_stats(std::size_t cache) const;
+
   struct Impl;
 
  private:
-  std::pair<Frontier*, std::uint32_t*> frontier_of(std::size_t cache, std::uint32_t body);
+  BodyCache* cache_of(std::size_t cache, std::uint32_t body);
   const ProximityModel& model_;
   std::unique_ptr<Impl> impl_;
   std::vector<BodyPose> poses_;

@@ -301,6 +301,113 @@ TEST(SurfaceBvh, GatherAfterACastMatchesAFreshGather) {
   EXPECT_GT(compared, 100u);
 }
 
+// A proxy's queries: short casts around a body (over the sphere's facets, over the box's faces,
+// edges and corners), each followed by a gather where it stopped, with turns, reversals, pauses
+// and drops with a first window. With a cache most are answered from its neighbourhood, not by a
+// walk; every answer is the uncached scene's, to the bit (that scene matches brute force above).
+TEST(SurfaceBvh, ProxyQueriesFromTheNeighbourhoodMatchAWalk) {
+  World w;
+  World::Scenes scenes(w);
+  ProximityScene &plain = scenes.plain, &cached = scenes.cached;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t gathered = 0;
+  int hits = 0;
+  for (const std::uint32_t body : {2u, 0u}) {
+    const BodyPose& pose = w.poses[body];
+    for (const double radius : {1e-10, 1e-3, 5e-3}) {
+      const double reach = radius + 1e-10;
+      glm::dvec3 axis = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+      // from 5 cm out, dropped onto the body
+      const glm::dvec3 far = pose.position_m + glm::normalize(glm::cross(axis, glm::dvec3(0.3, 1.0, 0.2))) * 0.05;
+      const CastHit land = plain.sphere_cast(far, pose.position_m, radius);
+      ASSERT_TRUE(land.hit());
+      glm::dvec3 x = far + (pose.position_m - far) * land.fraction;
+      double speed = 1e-4;
+      for (int step = 0; step < 500; ++step) {
+        if (step % 97 == 0) axis = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));  // a sharp turn
+        if (step % 61 == 0) axis = -axis;                                                 // back the way it came
+        speed = step % 41 < 3 ? 0.0 : 1e-4 * (1.0 + 0.5 * u(rng));                       // pauses, uneven pace
+        const glm::dvec3 out = glm::normalize(x - pose.position_m);
+        glm::dvec3 motion = glm::cross(axis, out) * speed - out * 1e-6;  // around the body, pressing in
+        double window = 0.0;
+        if (step % 7 == 3) {  // lifted off and dropping back: a long motion searched near its start first
+          x += out * 1e-6;
+          motion = -out * 2e-3;
+          window = 5e-6;
+        }
+        const glm::dvec3 end = x + motion;
+        const CastHit want = plain.sphere_cast(x, end, radius);
+        const CastHit got = cached.sphere_cast(x, end, radius, 0, reach, window);
+        ASSERT_EQ(got.hit(), want.hit()) << "body " << body << " radius " << radius << " step " << step;
+        if (want.hit()) {
+          ++hits;
+          ASSERT_EQ(got.fraction, want.fraction) << "step " << step;
+          ASSERT_EQ(got.triangle, want.triangle);
+          ASSERT_EQ(got.body, want.body);
+        }
+        x = want.hit() ? x + motion * want.fraction : end;
+        ASSERT_TRUE(cached.gather(x, x, reach, 0));
+        ASSERT_TRUE(plain.gather(x, x, reach));
+        const auto g = cached.gathered(), h = plain.gathered();
+        ASSERT_EQ(g.size(), h.size()) << "body " << body << " radius " << radius << " step " << step;
+        for (std::size_t i = 0; i < g.size(); ++i) {
+          ASSERT_EQ(g[i].body, h[i].body);
+          ASSERT_EQ(g[i].triangle, h[i].triangle);
+          ASSERT_EQ(g[i].distance_m, h[i].distance_m);
+        }
+        gathered += g.size();
+      }
+    }
+  }
+  const ProximityScene::CacheStats stats = cached.cache_stats(0);
+  std::printf("proxy queries: %d hits, %zu gathered; %llu from a neighbourhood, %llu walks, %llu builds\n", hits,
+              gathered, static_cast<unsigned long long>(stats.served), static_cast<unsigned long long>(stats.walks),
+              static_cast<unsigned long long>(stats.builds));
+  EXPECT_GT(hits, 2000);
+  EXPECT_GT(gathered, 2000u);
+  EXPECT_EQ(plain.cache_stats(0).served + plain.cache_stats(0).walks, 0u);
+  // most are answered from a neighbourhood, and a neighbourhood answers several
+  EXPECT_GT(stats.served, 3 * stats.walks);
+  EXPECT_GT(stats.served, 2 * stats.builds);
+}
+
+// Where more triangles lie about the proxy than a neighbourhood holds (a stack of 200 copies of
+// one facet, as a mesh with duplicated faces has), queries walk the hierarchy instead, and
+// every answer is still the uncached one.
+TEST(SurfaceBvh, QueriesWalkWhereANeighbourhoodDoesNotFit) {
+  TriangleMesh stack;
+  stack.vertices_m = {{-0.01, -0.01, 0.0}, {0.01, -0.01, 0.0}, {0.0, 0.01, 0.0}};
+  for (int i = 0; i < 200; ++i) stack.triangles.push_back({0, 1, 2});
+  const ProximityModel model({stack}, {0});
+  ProximityScene plain(model), cached(model, 1u << 14, 1);
+  const BodyPose pose{{0, 0, 0}, {1, 0, 0, 0}};
+  plain.set_poses({&pose, 1});
+  cached.set_poses({&pose, 1});
+  const double radius = 1e-3, reach = radius + 1e-10;
+  glm::dvec3 x(0.0, -0.002, radius + 1e-6);
+  for (int step = 0; step < 50; ++step) {
+    const glm::dvec3 end = x + glm::dvec3(1e-4, 0.0, -2e-6);
+    const CastHit want = plain.sphere_cast(x, end, radius);
+    const CastHit got = cached.sphere_cast(x, end, radius, 0, reach);
+    ASSERT_TRUE(want.hit());
+    ASSERT_EQ(got.fraction, want.fraction);
+    ASSERT_EQ(got.triangle, want.triangle);
+    x = x + (end - x) * want.fraction;
+    ASSERT_TRUE(plain.gather(x, x, reach));
+    ASSERT_TRUE(cached.gather(x + glm::dvec3(0.0, 1e-7, 0.0), x + glm::dvec3(0.0, 1e-7, 0.0), reach, 0));
+    const auto g = cached.gathered();
+    ASSERT_TRUE(plain.gather(x + glm::dvec3(0.0, 1e-7, 0.0), x + glm::dvec3(0.0, 1e-7, 0.0), reach));
+    const auto h = plain.gathered();
+    ASSERT_EQ(g.size(), 200u);
+    ASSERT_EQ(h.size(), 200u);
+    for (std::size_t i = 0; i < g.size(); ++i) ASSERT_EQ(g[i].distance_m, h[i].distance_m);
+  }
+  const ProximityScene::CacheStats stats = cached.cache_stats(0);
+  EXPECT_EQ(stats.served, 0u);
+  EXPECT_GE(stats.walks, 100u);
+}
+
 // Slivers: the computed plane of a 5 mm triangle 1e-9 to 1e-14 m high is off by rounding over
 // its sine, up to nanometres at 5 cm coordinates. A gather whose radius is exactly the distance
 // still finds it, because the triangle's own disc is as thick as its vertices lie off that plane.
