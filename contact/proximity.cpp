@@ -59,6 +59,8 @@ struct BodyCache {
   } near;
   std::array<std::uint32_t, kNeighbourhoodCapacity> near_slots;
   std::array<double, kNeighbourhoodCapacity> near_bound;  // lower bound on the slot's distance from [a, b]
+  // where along [a, b] (as a fraction of it) a point within radius_m of the slot can lie
+  std::array<double, kNeighbourhoodCapacity> near_from, near_to;
 
   ProximityScene::CacheStats stats;
 };
@@ -196,9 +198,12 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
                               const glm::dvec3& b, double bound_radius_m, OnSlot&& on_slot) {
   auto& nb = c.near;
   double off = 0.0;  // how far q's segment strays from the neighbourhood's
+  double ta = 0.0, tb = 0.0;  // where its ends are nearest along the neighbourhood's segment
   const auto holds = [&] {
     if (nb.radius_m < 0.0) return false;
-    off = std::max(point_segment_distance(a, nb.a, nb.b), point_segment_distance(b, nb.a, nb.b));
+    ta = sim::closest_on_segment(a, nb.a, nb.b);
+    tb = sim::closest_on_segment(b, nb.a, nb.b);
+    off = std::max(glm::length(a - (nb.a + (nb.b - nb.a) * ta)), glm::length(b - (nb.a + (nb.b - nb.a) * tb)));
     return off + q.reach_m <= nb.radius_m;
   };
   if (!holds()) {
@@ -241,6 +246,23 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
       });
       nb.usable = n <= kNeighbourhoodCapacity;
       nb.count = nb.usable ? n : 0u;
+      // a point of [a, b] within radius_m of a slot lies within radius_m + the slot's bounding
+      // radius of its disc's centre, and so does its projection onto [a, b]; not for a segment
+      // under a micrometre, whose fractions would be too large to round well
+      const glm::dvec3 d = nb.b - nb.a;
+      const double dd = glm::dot(d, d);
+      for (std::uint32_t i = 0; i < nb.count; ++i) {
+        const DiscBound& disc = bvh.triangle_disc(c.near_slots[i]);
+        if (dd >= 1e-12) {
+          const double t = glm::dot(disc.centre - nb.a, d) / dd;
+          const double half = (nb.radius_m + disc.radius_m + disc.half_thickness_m) / std::sqrt(dd);
+          c.near_from[i] = t - half;
+          c.near_to[i] = t + half;
+        } else {
+          c.near_from[i] = -std::numeric_limits<double>::infinity();
+          c.near_to[i] = std::numeric_limits<double>::infinity();
+        }
+      }
       if (nb.usable || stretch == glm::dvec3(0.0)) break;
       stretch = glm::dvec3(0.0);
     }
@@ -250,10 +272,14 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
     return false;
   }
   ++c.stats.served;
-  // a slot at least reach + off from the neighbourhood's segment is beyond reach of q
+  // A point within reach of q is within reach + off of the point of the neighbourhood's
+  // segment nearest to q there, which lies between ta and tb (the projection onto a segment is
+  // monotone along a line): a slot at least reach + off from the segment, or near it only away
+  // from [ta, tb], is beyond reach of q. A little slack for the rounding of ta and tb.
   const double skip = q.reach_m + off;
+  const double from = std::min(ta, tb) - 1e-9, to = std::max(ta, tb) + 1e-9;
   for (std::uint32_t i = 0; i < nb.count; ++i) {
-    if (c.near_bound[i] <= skip) on_slot(c.near_slots[i]);
+    if (c.near_bound[i] <= skip && c.near_from[i] <= to && c.near_to[i] >= from) on_slot(c.near_slots[i]);
   }
   return true;
 }
