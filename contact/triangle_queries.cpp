@@ -191,20 +191,21 @@ double segment_triangle_distance(const glm::dvec3& p, const glm::dvec3& q, const
 
 double segment_triangle_intersection(const glm::dvec3& p, const glm::dvec3& d, const glm::dvec3& a,
                                      const glm::dvec3& b, const glm::dvec3& c) {
-  const glm::dvec3 e1 = b - a;
-  const glm::dvec3 e2 = c - a;
-  const glm::dvec3 h = glm::cross(d, e2);
-  const double det = glm::dot(e1, h);
-  if (det == 0.0) return -1.0;  // parallel: a coplanar segment is caught by the edge distances
-  const double inv = 1.0 / det;
-  const glm::dvec3 s = p - a;
-  const double u = glm::dot(s, h) * inv;
-  if (u < 0.0 || u > 1.0) return -1.0;
-  const glm::dvec3 qv = glm::cross(s, e1);
-  const double v = glm::dot(d, qv) * inv;
-  if (v < 0.0 || u + v > 1.0) return -1.0;
-  const double t = glm::dot(e2, qv) * inv;
-  return (t >= 0.0 && t <= 1.0) ? t : -1.0;
+  // Where the segment crosses the triangle's plane, from the signed heights of its ends, then
+  // whether that point is inside. The crossing is always a point of the segment: a segment lying
+  // in the plane up to rounding (heights of either sign at the rounding level) gives a point
+  // inside only if the segment really passes over the triangle. (Moller-Trumbore's determinant is
+  // then rounding-sized, and its u, v came out as garbage that passed: 1.5 mm read as 0.) A
+  // segment exactly in the plane is left to the edge distances.
+  const glm::dvec3 n = glm::cross(b - a, c - a);
+  const double s0 = glm::dot(n, p - a);
+  const double s1 = glm::dot(n, p + d - a);
+  if ((s0 > 0.0 && s1 > 0.0) || (s0 < 0.0 && s1 < 0.0) || s0 == s1) return -1.0;
+  const double t = s0 / (s0 - s1);
+  const glm::dvec3 x = p + d * t;
+  const bool inside = glm::dot(glm::cross(b - a, x - a), n) >= 0.0 && glm::dot(glm::cross(c - b, x - b), n) >= 0.0 &&
+                      glm::dot(glm::cross(a - c, x - c), n) >= 0.0;
+  return inside ? t : -1.0;
 }
 
 }  // namespace graspsim::contact

@@ -45,8 +45,8 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
 double segment_triangle_distance(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
                                  const glm::dvec3& c);
 
-/// Segment [p, p + d] against the triangle (Moeller & Trumbore 1997), two-sided: t in [0, 1]
-/// or negative if it misses.
+/// Segment [p, p + d] against the triangle, two-sided: t in [0, 1] where it crosses the
+/// triangle, or negative if it misses (or lies in its plane).
 double segment_triangle_intersection(const glm::dvec3& p, const glm::dvec3& d, const glm::dvec3& a,
                                      const glm::dvec3& b, const glm::dvec3& c);
 

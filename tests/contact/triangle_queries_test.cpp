@@ -151,5 +151,24 @@ TEST(TriangleQueries, SegmentDistanceAndIntersection) {
   EXPECT_DOUBLE_EQ(segment_triangle_distance({2.0, -1.0, 0.0}, {2.0, 1.0, 0.0}, a, b, c), 1.0);
 }
 
+// A segment in a triangle's plane up to rounding, 1.5 mm beside it, in random orientations: the
+// distance is 1.5 mm (an intersection test whose determinant was rounding-sized once read 0 in
+// 74 of 10,000); one in the plane passing over it is at distance 0.
+TEST(TriangleQueries, ASegmentInTheTrianglesPlaneIsNotAnIntersection) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 10000; ++i) {
+    const glm::dvec3 e = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+    const glm::dvec3 f = glm::normalize(glm::cross(e, glm::dvec3(u(rng), u(rng), u(rng))));
+    const glm::dvec3 o = random_point(rng, 0.01);
+    const glm::dvec3 p = o - e * 1e-3, q = o + e * 1e-3;
+    const glm::dvec3 a = o + f * 1.5e-3 - e * 4e-3, b = o + f * 1.5e-3 + e * 4e-3, c = o + f * 2.5e-3;
+    ASSERT_LT(segment_triangle_intersection(p, q - p, a, b, c), 0.0) << "trial " << i;
+    ASSERT_NEAR(segment_triangle_distance(p, q, a, b, c), 1.5e-3, 1e-12) << "trial " << i;
+    const glm::dvec3 over = f * 2e-3;  // the same segment moved into the triangle
+    ASSERT_LT(segment_triangle_distance(p + over, q + over, a, b, c), 1e-12) << "trial " << i;
+  }
+}
+
 }  // namespace
 }  // namespace graspsim::contact
