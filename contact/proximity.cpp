@@ -56,6 +56,8 @@ struct BodyCache {
     bool origin_set = false;
     std::uint32_t count = 0;
     bool usable = false;     // false: its slots did not fit; queries inside it walk
+    bool wanted = true;      // the last query reached a slot: build one about the next that leaves
+    bool overflowed = false; // the last build did not fit
   } near;
   std::array<std::uint32_t, kNeighbourhoodCapacity> near_slots;
   std::array<double, kNeighbourhoodCapacity> near_bound;  // lower bound on the slot's distance from [a, b]
@@ -187,12 +189,67 @@ constexpr double kNeighbourhoodMargin = 1e-5;
 constexpr double kNeighbourhoodMaxStretch = 5e-4;
 // Queries longer than this (a drop from high above, a push out) walk and leave it be.
 constexpr double kNeighbourhoodMaxQuery = 1e-3;
+// Where one did not fit (a mesh finer than a 64-slot neighbourhood), queries within this of it
+// walk without trying again, and the next try is without the stretch.
+constexpr double kNeighbourhoodBackOff = 1e-3;
 
-// Calls on_slot for every slot of the neighbourhood of c if it holds q (both ends of q's segment
-// [a, b] within its radius less q's reach of its segment: the distance to a segment is convex
-// along a line, so the whole of q then lies inside), rebuilding it about a short query that left
-// it; false if the query must walk. The slots were gathered by a walk with the neighbourhood's
-// own reach and rounding slack, so they include every triangle within reach of q.
+// Lists in c's neighbourhood every slot that may lie within reach of [a, b] (radius_m plus the
+// rounding slack); stops the walk as soon as more than fit. False if they do not fit.
+bool build_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const glm::dvec3& a, const glm::dvec3& b,
+                         double radius_m, double bound_radius_m) {
+  auto& nb = c.near;
+  nb.a = a;
+  nb.b = b;
+  nb.radius_m = radius_m;
+  const double slack = prefilter_tolerance_m(a, b, radius_m, bound_radius_m);
+  SegmentReach wide = make_segment_reach(a, b, radius_m, slack);
+  std::uint32_t n = 0;
+  walk<false>(bvh, &c, wide, a, b, slack, [&](std::uint32_t slot) {
+    if (n > kNeighbourhoodCapacity) return;
+    const double lb2 = lower_bound2(wide, bvh.triangle_disc(slot));
+    if (lb2 > wide.reach_m * wide.reach_m) return;
+    if (n == kNeighbourhoodCapacity) {
+      // one too many: an empty box reaches no node, and the cut makes the walk test the nodes it
+      // has stacked again, so it ends here
+      ++n;
+      wide.lo = glm::dvec3(std::numeric_limits<double>::infinity());
+      wide.hi = glm::dvec3(-std::numeric_limits<double>::infinity());
+      ++wide.cuts;
+      return;
+    }
+    c.near_slots[n] = slot;
+    c.near_bound[n] = std::sqrt(lb2);
+    ++n;
+  });
+  nb.usable = n <= kNeighbourhoodCapacity;
+  nb.count = nb.usable ? n : 0u;
+  // a point of [a, b] within radius_m of a slot lies within radius_m + the slot's bounding radius
+  // of its disc's centre, and so does its projection onto [a, b]; not for a segment under a
+  // micrometre, whose fractions would be too large to round well
+  const glm::dvec3 d = b - a;
+  const double dd = glm::dot(d, d);
+  for (std::uint32_t i = 0; i < nb.count; ++i) {
+    const DiscBound& disc = bvh.triangle_disc(c.near_slots[i]);
+    if (dd >= 1e-12) {
+      const double t = glm::dot(disc.centre - a, d) / dd;
+      const double half = (radius_m + disc.radius_m + disc.half_thickness_m) / std::sqrt(dd);
+      c.near_from[i] = t - half;
+      c.near_to[i] = t + half;
+    } else {
+      c.near_from[i] = -std::numeric_limits<double>::infinity();
+      c.near_to[i] = std::numeric_limits<double>::infinity();
+    }
+  }
+  return nb.usable;
+}
+
+// Calls on_slot for every slot of the neighbourhood of c that q may reach if the neighbourhood
+// holds q (both ends of q's segment [a, b] within its radius less q's reach of its segment: the
+// distance to a segment is convex along a line, so the whole of q then lies inside), building a
+// new one about a short query that left the last; false if the query must walk. The slots were
+// listed by a walk with the neighbourhood's own reach and rounding slack, so they include every
+// triangle within reach of q. No neighbourhood is built while the proxy's queries reach nothing
+// (it floats clear of the surface, where a walk ends at the top levels).
 template <class OnSlot>
 bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const SegmentReach& q, const glm::dvec3& a,
                               const glm::dvec3& b, double bound_radius_m, OnSlot&& on_slot) {
@@ -207,7 +264,7 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
     return off + q.reach_m <= nb.radius_m;
   };
   if (!holds()) {
-    if (glm::length(b - a) > kNeighbourhoodMaxQuery) {
+    if (!nb.wanted || glm::length(b - a) > kNeighbourhoodMaxQuery) {
       ++c.stats.walks;
       return false;
     }
@@ -227,45 +284,13 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
     nb.origin = a;
     nb.origin_set = true;
     ++c.stats.builds;
-    // without the stretch if that does not fit (a mesh so fine that the stretch holds too many)
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      nb.a = a;
-      nb.b = b + stretch;
-      nb.radius_m = q.reach_m + kNeighbourhoodMargin;
-      const double slack = prefilter_tolerance_m(nb.a, nb.b, nb.radius_m, bound_radius_m);
-      const SegmentReach wide = make_segment_reach(nb.a, nb.b, nb.radius_m, slack);
-      std::uint32_t n = 0;
-      walk<false>(bvh, &c, wide, nb.a, nb.b, slack, [&](std::uint32_t slot) {
-        const double lb2 = lower_bound2(wide, bvh.triangle_disc(slot));
-        if (lb2 > wide.reach_m * wide.reach_m) return;
-        if (n < kNeighbourhoodCapacity) {
-          c.near_slots[n] = slot;
-          c.near_bound[n] = std::sqrt(lb2);
-        }
-        ++n;
-      });
-      nb.usable = n <= kNeighbourhoodCapacity;
-      nb.count = nb.usable ? n : 0u;
-      // a point of [a, b] within radius_m of a slot lies within radius_m + the slot's bounding
-      // radius of its disc's centre, and so does its projection onto [a, b]; not for a segment
-      // under a micrometre, whose fractions would be too large to round well
-      const glm::dvec3 d = nb.b - nb.a;
-      const double dd = glm::dot(d, d);
-      for (std::uint32_t i = 0; i < nb.count; ++i) {
-        const DiscBound& disc = bvh.triangle_disc(c.near_slots[i]);
-        if (dd >= 1e-12) {
-          const double t = glm::dot(disc.centre - nb.a, d) / dd;
-          const double half = (nb.radius_m + disc.radius_m + disc.half_thickness_m) / std::sqrt(dd);
-          c.near_from[i] = t - half;
-          c.near_to[i] = t + half;
-        } else {
-          c.near_from[i] = -std::numeric_limits<double>::infinity();
-          c.near_to[i] = std::numeric_limits<double>::infinity();
-        }
-      }
-      if (nb.usable || stretch == glm::dvec3(0.0)) break;
-      stretch = glm::dvec3(0.0);
-    }
+    const double radius = q.reach_m + kNeighbourhoodMargin;
+    // without the stretch if that does not fit (or the last did not); if that does not either (a
+    // mesh so fine that more than 64 slots lie about the query), walk until clear of it
+    if (nb.overflowed) stretch = glm::dvec3(0.0);
+    nb.overflowed = !build_neighbourhood(bvh, c, a, b + stretch, radius, bound_radius_m) &&
+                    (stretch == glm::dvec3(0.0) || !build_neighbourhood(bvh, c, a, b, radius, bound_radius_m));
+    if (nb.overflowed) nb.radius_m = q.reach_m + kNeighbourhoodBackOff;
   }
   if (!nb.usable || !holds()) {
     ++c.stats.walks;
@@ -275,13 +300,34 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
   // A point within reach of q is within reach + off of the point of the neighbourhood's
   // segment nearest to q there, which lies between ta and tb (the projection onto a segment is
   // monotone along a line): a slot at least reach + off from the segment, or near it only away
-  // from [ta, tb], is beyond reach of q. A little slack for the rounding of ta and tb.
+  // from [ta, tb], is beyond reach of q. The 1e-9 only absorbs the rounding of the fractions
+  // where it is small; where it is not (a segment of a micrometre at 10 m), the slack in q's
+  // reach, which bounds triangles within q's radius, is thousands of times larger.
   const double skip = q.reach_m + off;
   const double from = std::min(ta, tb) - 1e-9, to = std::max(ta, tb) + 1e-9;
+  bool any = false;
   for (std::uint32_t i = 0; i < nb.count; ++i) {
-    if (c.near_bound[i] <= skip && c.near_from[i] <= to && c.near_to[i] >= from) on_slot(c.near_slots[i]);
+    if (c.near_bound[i] <= skip && c.near_from[i] <= to && c.near_to[i] >= from) {
+      any = true;
+      on_slot(c.near_slots[i]);
+    }
   }
+  nb.wanted = any;
   return true;
+}
+
+// The slots q may reach, for on_slot: from c's neighbourhood where it serves q, else by a walk
+// (which tells the neighbourhood whether the proxy is near anything).
+template <bool kNearFirst, class OnSlot>
+void find_slots(const SurfaceBvh& bvh, BodyCache* c, const SegmentReach& q, const glm::dvec3& a, const glm::dvec3& b,
+                double slack_m, double bound_radius_m, OnSlot&& on_slot) {
+  if (c != nullptr && serve_from_neighbourhood(bvh, *c, q, a, b, bound_radius_m, on_slot)) return;
+  bool any = false;
+  walk<kNearFirst>(bvh, c, q, a, b, slack_m, [&](std::uint32_t slot) {
+    any = true;
+    on_slot(slot);
+  });
+  if (c != nullptr) c->near.wanted = any;
 }
 
 // Top level: whether a body's bounding sphere (mesh's, in the body frame) is surely beyond reach
@@ -293,11 +339,8 @@ bool beyond_body(const ProximityModel::Impl& mi, std::uint32_t mesh, const glm::
 
 void gather_body(GatherContext& ctx, double slack, BodyCache* c, double bound_radius_m) {
   ctx.reach = make_segment_reach(ctx.a_body, ctx.b_body, ctx.radius_m, slack);
-  const auto on_slot = [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); };
-  if (c != nullptr && serve_from_neighbourhood(*ctx.bvh, *c, ctx.reach, ctx.a_body, ctx.b_body, bound_radius_m, on_slot)) {
-    return;
-  }
-  walk<false>(*ctx.bvh, c, ctx.reach, ctx.a_body, ctx.b_body, slack, on_slot);
+  find_slots<false>(*ctx.bvh, c, ctx.reach, ctx.a_body, ctx.b_body, slack, bound_radius_m,
+                    [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); });
 }
 
 struct ClosestContext {
@@ -555,6 +598,10 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
   const auto& mi = model_.impl();
   const glm::dvec3 motion = end - start;
   CastHit hit;
+  if (!(radius_m >= 0.0)) {  // no sphere (a caller's bug): no hit, with or without a cache
+    impl_->kept.valid = false;
+    return hit;
+  }
   // the walk's reach: the sphere, or what the following gather will ask for if that is more
   // (at least as far as the sweep counts a sphere as touching)
   const bool keep = keep_m > 0.0 && cache != kNoCache;
@@ -585,7 +632,6 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
       if (beyond_body(mi, mesh, s, s + m * limit, reach, slack)) continue;
       const SurfaceBvh& bvh = mi.gather_bvh[mesh];
       SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
-      BodyCache* bc = cache_of(cache, body);
       const auto on_slot = [&](std::uint32_t slot) {
         if (surely_beyond(q, bvh.triangle_disc(slot))) return;
         const std::uint32_t tri = bvh.triangle(slot);
@@ -611,10 +657,7 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
         hit.triangle = tri;
         cut_at(q, s + m * t);
       };
-      const glm::dvec3 e = s + m * limit;
-      if (bc == nullptr || !serve_from_neighbourhood(bvh, *bc, q, s, e, mi.bound_radius_m[mesh], on_slot)) {
-        walk<true>(bvh, bc, q, s, e, slack, on_slot);
-      }
+      find_slots<true>(bvh, cache_of(cache, body), q, s, s + m * limit, slack, mi.bound_radius_m[mesh], on_slot);
     }
     if (hit.hit() || window_end == 1.0) break;
   }

@@ -106,8 +106,8 @@ class ProximityScene {
   CastHit segment_cast(const glm::dvec3& start, const glm::dvec3& end);
 
   /// First contact of a sphere of radius_m swept from start to end. A sphere already touching a
-  /// triangle hits it at fraction 0 only if the motion approaches it. Allocates nothing, whatever
-  /// the length of the motion.
+  /// triangle hits it at fraction 0 only if the motion approaches it. A negative or NaN radius
+  /// hits nothing. Allocates nothing, whatever the length of the motion.
   ///
   /// keep_m > 0 (with a cache): the cast also keeps every triangle within keep_m of where it
   /// stops, and the next point gather of the same cache at that point (poses unchanged, reach

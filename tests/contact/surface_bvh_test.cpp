@@ -367,14 +367,15 @@ TEST(SurfaceBvh, ProxyQueriesFromTheNeighbourhoodMatchAWalk) {
   EXPECT_GT(hits, 2000);
   EXPECT_GT(gathered, 2000u);
   EXPECT_EQ(plain.cache_stats(0).served + plain.cache_stats(0).walks, 0u);
-  // most are answered from a neighbourhood, and a neighbourhood answers several
-  EXPECT_GT(stats.served, 3 * stats.walks);
-  EXPECT_GT(stats.served, 2 * stats.builds);
+  // most are answered from a neighbourhood (the rest walk: queries of a proxy floating clear of
+  // the surface, which build none), and a neighbourhood answers several
+  EXPECT_GT(stats.served, 2 * stats.walks);
+  EXPECT_GT(stats.served, 5 * stats.builds);
 }
 
 // Where more triangles lie about the proxy than a neighbourhood holds (a stack of 200 copies of
-// one facet, as a mesh with duplicated faces has), queries walk the hierarchy instead, and
-// every answer is still the uncached one.
+// one facet, as a mesh with duplicated faces has), queries walk the hierarchy instead, trying
+// again only a millimetre on, and every answer is still the uncached one.
 TEST(SurfaceBvh, QueriesWalkWhereANeighbourhoodDoesNotFit) {
   TriangleMesh stack;
   stack.vertices_m = {{-0.01, -0.01, 0.0}, {0.01, -0.01, 0.0}, {0.0, 0.01, 0.0}};
@@ -406,6 +407,33 @@ TEST(SurfaceBvh, QueriesWalkWhereANeighbourhoodDoesNotFit) {
   const ProximityScene::CacheStats stats = cached.cache_stats(0);
   EXPECT_EQ(stats.served, 0u);
   EXPECT_GE(stats.walks, 100u);
+  // after one does not fit, the proxy walks for a millimetre before it tries again
+  EXPECT_LE(stats.builds, 6u);
+}
+
+// A finger gliding 2 um above a finely split face reaches nothing, and a neighbourhood 10 um
+// deeper would hold hundreds of facets: it builds none and walks (a walk ends high up), with
+// the same answers as without a cache.
+TEST(SurfaceBvh, AFingerFloatingClearOfTheSurfaceBuildsNoNeighbourhood) {
+  const ProximityModel model({box_mesh({0.01, 0.01, 0.01}, 100)}, {0});
+  ProximityScene plain(model), cached(model, 1u << 14, 1);
+  const BodyPose pose{{0, 0, 0}, {1, 0, 0, 0}};
+  plain.set_poses({&pose, 1});
+  cached.set_poses({&pose, 1});
+  const double radius = 1e-3, reach = radius + 1e-10;
+  for (int step = 0; step < 200; ++step) {
+    const glm::dvec3 x(-0.005 + 5e-5 * step, 0.001, 0.01 + radius + 2e-6);
+    const glm::dvec3 end = x + glm::dvec3(5e-5, 0.0, -1e-6);
+    const CastHit want = plain.sphere_cast(x, end, radius);
+    const CastHit got = cached.sphere_cast(x, end, radius, 0, reach);
+    ASSERT_FALSE(want.hit());
+    ASSERT_FALSE(got.hit());
+    ASSERT_TRUE(cached.gather(end, end, reach, 0));
+    ASSERT_TRUE(cached.gathered().empty());
+  }
+  const ProximityScene::CacheStats stats = cached.cache_stats(0);
+  EXPECT_LE(stats.builds, 1u);
+  EXPECT_GE(stats.walks, 150u);
 }
 
 // Slivers: the computed plane of a 5 mm triangle 1e-9 to 1e-14 m high is off by rounding over
@@ -459,6 +487,11 @@ TEST(SurfaceBvh, CastsFindATouchWithinTheTouchSlack) {
   EXPECT_EQ(plain.fraction, 0.0);
   EXPECT_EQ(kept.fraction, 0.0);
   EXPECT_EQ(plain.triangle, kept.triangle);
+  // no sphere, no hit, whether or not the cast keeps what it saw (a keeping walk reaches the
+  // face 5 um below, and the sweep would take a negative radius as touching)
+  const glm::dvec3 above(0.002, 0.003, 0.01 + 5e-6), on = above + glm::dvec3(1e-5, 0, -2e-5);
+  EXPECT_FALSE(scene.sphere_cast(above, on, -1e-5).hit());
+  EXPECT_FALSE(scene.sphere_cast(above, on, -1e-5, 0, 1e-3).hit());
 }
 
 }  // namespace
