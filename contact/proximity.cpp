@@ -53,11 +53,9 @@ struct BodyCache {
     glm::dvec3 a{0.0}, b{0.0};
     double radius_m = -1.0;  // < 0: none
     glm::dvec3 origin{0.0};  // where the query that built it started
-    bool origin_set = false;
     std::uint32_t count = 0;
-    bool usable = false;     // false: its slots did not fit; queries inside it walk
+    bool usable = false;     // false (once built): its slots did not fit; queries inside it walk
     bool wanted = true;      // the last query reached a slot: build one about the next that leaves
-    bool overflowed = false; // the last build did not fit
   } near;
   std::array<std::uint32_t, kNeighbourhoodCapacity> near_slots;
   std::array<double, kNeighbourhoodCapacity> near_bound;  // lower bound on the slot's distance from [a, b]
@@ -161,10 +159,9 @@ constexpr double kFrontierMargin = 2.5e-4;
 // Walks bvh for q, whose segment is [a, b] with reach q.reach_m, through the frontier of cache c
 // when it holds q, else from the root, rebuilding the frontier about a short query first.
 template <bool kNearFirst, class OnSlot>
-void walk(const SurfaceBvh& bvh, BodyCache* c, const SegmentReach& q, const glm::dvec3& a, const glm::dvec3& b,
+void walk(const SurfaceBvh& bvh, BodyCache& c, const SegmentReach& q, const glm::dvec3& a, const glm::dvec3& b,
           double slack_m, OnSlot&& on_slot) {
-  if (c == nullptr) return bvh.visit<kNearFirst>(q, on_slot);
-  auto& f = c->frontier;
+  auto& f = c.frontier;
   const bool inside = f.radius_m >= 0.0 &&
                       std::max(glm::length(a - f.centre), glm::length(b - f.centre)) + q.reach_m <= f.radius_m;
   if (!inside) {
@@ -173,12 +170,12 @@ void walk(const SurfaceBvh& bvh, BodyCache* c, const SegmentReach& q, const glm:
     f.centre = (a + b) * 0.5;
     f.radius_m = half + q.reach_m + kFrontierMargin;
     const std::size_t n = bvh.frontier(make_segment_reach(f.centre, f.centre, f.radius_m, slack_m),
-                                       c->frontier_nodes.data(), kFrontierCapacity);
+                                       c.frontier_nodes.data(), kFrontierCapacity);
     f.usable = n <= kFrontierCapacity;
     f.count = f.usable ? static_cast<std::uint32_t>(n) : 0u;
   }
   if (!f.usable) return bvh.visit<kNearFirst>(q, on_slot);
-  bvh.visit<kNearFirst>(c->frontier_nodes.data(), f.count, q, on_slot);
+  bvh.visit<kNearFirst>(c.frontier_nodes.data(), f.count, q, on_slot);
 }
 
 // The neighbourhood reaches this far beyond the reach of the query it is built about: room for
@@ -204,17 +201,13 @@ bool build_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const glm::dvec3& 
   const double slack = prefilter_tolerance_m(a, b, radius_m, bound_radius_m);
   SegmentReach wide = make_segment_reach(a, b, radius_m, slack);
   std::uint32_t n = 0;
-  walk<false>(bvh, &c, wide, a, b, slack, [&](std::uint32_t slot) {
+  walk<false>(bvh, c, wide, a, b, slack, [&](std::uint32_t slot) {
     if (n > kNeighbourhoodCapacity) return;
     const double lb2 = lower_bound2(wide, bvh.triangle_disc(slot));
     if (lb2 > wide.reach_m * wide.reach_m) return;
-    if (n == kNeighbourhoodCapacity) {
-      // one too many: an empty box reaches no node, and the cut makes the walk test the nodes it
-      // has stacked again, so it ends here
+    if (n == kNeighbourhoodCapacity) {  // one too many: end the walk here
       ++n;
-      wide.lo = glm::dvec3(std::numeric_limits<double>::infinity());
-      wide.hi = glm::dvec3(-std::numeric_limits<double>::infinity());
-      ++wide.cuts;
+      reach_nothing(wide);
       return;
     }
     c.near_slots[n] = slot;
@@ -258,19 +251,19 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
   double ta = 0.0, tb = 0.0;  // where its ends are nearest along the neighbourhood's segment
   const auto holds = [&] {
     if (nb.radius_m < 0.0) return false;
+    const auto at = [&](double t) { return nb.a + (nb.b - nb.a) * t; };
     ta = sim::closest_on_segment(a, nb.a, nb.b);
     tb = sim::closest_on_segment(b, nb.a, nb.b);
-    off = std::max(glm::length(a - (nb.a + (nb.b - nb.a) * ta)), glm::length(b - (nb.a + (nb.b - nb.a) * tb)));
+    off = std::max(glm::length(a - at(ta)), glm::length(b - at(tb)));
     return off + q.reach_m <= nb.radius_m;
   };
   if (!holds()) {
-    if (!nb.wanted || glm::length(b - a) > kNeighbourhoodMaxQuery) {
-      ++c.stats.walks;
-      return false;
-    }
+    if (!nb.wanted || glm::length(b - a) > kNeighbourhoodMaxQuery) return false;
+    const bool built = nb.radius_m >= 0.0;
     // the way the proxy went since the last build, along the query if it is a motion (so that
-    // the query stays on the neighbourhood's segment), at most kNeighbourhoodMaxStretch
-    glm::dvec3 stretch = nb.origin_set ? a - nb.origin : glm::dvec3(0.0);
+    // the query stays on the neighbourhood's segment), at most kNeighbourhoodMaxStretch; none
+    // if the last build did not fit
+    glm::dvec3 stretch = built && nb.usable ? a - nb.origin : glm::dvec3(0.0);
     if (a != b) {
       const glm::dvec3 u = glm::normalize(b - a);
       stretch = u * std::max(0.0, glm::dot(stretch, u));
@@ -282,20 +275,15 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
       stretch *= kNeighbourhoodMaxStretch / len;
     }
     nb.origin = a;
-    nb.origin_set = true;
     ++c.stats.builds;
     const double radius = q.reach_m + kNeighbourhoodMargin;
-    // without the stretch if that does not fit (or the last did not); if that does not either (a
-    // mesh so fine that more than 64 slots lie about the query), walk until clear of it
-    if (nb.overflowed) stretch = glm::dvec3(0.0);
-    nb.overflowed = !build_neighbourhood(bvh, c, a, b + stretch, radius, bound_radius_m) &&
-                    (stretch == glm::dvec3(0.0) || !build_neighbourhood(bvh, c, a, b, radius, bound_radius_m));
-    if (nb.overflowed) nb.radius_m = q.reach_m + kNeighbourhoodBackOff;
+    // without the stretch if that does not fit; if that does not either (a mesh so fine that
+    // more than 64 slots lie about the query), walk until clear of it
+    const bool fits = build_neighbourhood(bvh, c, a, b + stretch, radius, bound_radius_m) ||
+                      (stretch != glm::dvec3(0.0) && build_neighbourhood(bvh, c, a, b, radius, bound_radius_m));
+    if (!fits) nb.radius_m = q.reach_m + kNeighbourhoodBackOff;
   }
-  if (!nb.usable || !holds()) {
-    ++c.stats.walks;
-    return false;
-  }
+  if (!nb.usable || !holds()) return false;
   ++c.stats.served;
   // A point within reach of q is within reach + off of the point of the neighbourhood's
   // segment nearest to q there, which lies between ta and tb (the projection onto a segment is
@@ -321,13 +309,15 @@ bool serve_from_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const Segment
 template <bool kNearFirst, class OnSlot>
 void find_slots(const SurfaceBvh& bvh, BodyCache* c, const SegmentReach& q, const glm::dvec3& a, const glm::dvec3& b,
                 double slack_m, double bound_radius_m, OnSlot&& on_slot) {
-  if (c != nullptr && serve_from_neighbourhood(bvh, *c, q, a, b, bound_radius_m, on_slot)) return;
+  if (c == nullptr) return bvh.visit<kNearFirst>(q, on_slot);
+  if (serve_from_neighbourhood(bvh, *c, q, a, b, bound_radius_m, on_slot)) return;
+  ++c->stats.walks;
   bool any = false;
-  walk<kNearFirst>(bvh, c, q, a, b, slack_m, [&](std::uint32_t slot) {
+  walk<kNearFirst>(bvh, *c, q, a, b, slack_m, [&](std::uint32_t slot) {
     any = true;
     on_slot(slot);
   });
-  if (c != nullptr) c->near.wanted = any;
+  c->near.wanted = any;
 }
 
 // Top level: whether a body's bounding sphere (mesh's, in the body frame) is surely beyond reach

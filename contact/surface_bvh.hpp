@@ -68,6 +68,14 @@ inline void cut_at(SegmentReach& q, const glm::dvec3& end) {
   q.point = false;
 }
 
+/// Makes q reach no node from here on (an empty box; the cut has a walk test the nodes it has
+/// stacked again): a walk that has seen enough ends.
+inline void reach_nothing(SegmentReach& q) {
+  q.lo = glm::dvec3(std::numeric_limits<double>::infinity());
+  q.hi = glm::dvec3(-std::numeric_limits<double>::infinity());
+  ++q.cuts;
+}
+
 /// True if every point of the bound is surely farther than q.reach_m from the segment. Splits
 /// each offset into its height over the disc's plane and its part in the plane: the height is at
 /// least the smallest |height| of the segment less the half thickness (0 where it crosses the

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -225,6 +226,19 @@ struct World {
   }
 };
 
+// Two gathers' answers, the same to the bit: (body, triangle, distance) in order.
+testing::AssertionResult same_gather(std::span<const Candidate> x, std::span<const Candidate> y) {
+  if (x.size() != y.size()) return testing::AssertionFailure() << x.size() << " triangles against " << y.size();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i].body != y[i].body || x[i].triangle != y[i].triangle || x[i].distance_m != y[i].distance_m) {
+      return testing::AssertionFailure() << "entry " << i << ": body " << x[i].body << " triangle " << x[i].triangle
+                                         << " at " << x[i].distance_m << " against body " << y[i].body
+                                         << " triangle " << y[i].triangle << " at " << y[i].distance_m;
+    }
+  }
+  return testing::AssertionSuccess();
+}
+
 // Casts from just outside the bodies, short and long, thin and fat: the first touch is the brute
 // force's, to the bit, with or without a frontier cache, with or without a first window.
 TEST(SurfaceBvh, SphereCastsMatchBruteForce) {
@@ -288,14 +302,8 @@ TEST(SurfaceBvh, GatherAfterACastMatchesAFreshGather) {
     const glm::dvec3 stop = hit.hit() ? start + (end - start) * hit.fraction : end;
     ASSERT_TRUE(cached.gather(stop, stop, reach, 0));
     ASSERT_TRUE(fresh.gather(stop, stop, reach));
-    const auto x = cached.gathered(), y = fresh.gathered();
-    ASSERT_EQ(x.size(), y.size()) << "trial " << trial;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      ASSERT_EQ(x[i].body, y[i].body);
-      ASSERT_EQ(x[i].triangle, y[i].triangle);
-      ASSERT_EQ(x[i].distance_m, y[i].distance_m);
-    }
-    compared += x.size();
+    ASSERT_TRUE(same_gather(cached.gathered(), fresh.gathered())) << "trial " << trial;
+    compared += cached.gathered().size();
   }
   std::printf("kept gathers: %zu triangles compared\n", compared);
   EXPECT_GT(compared, 100u);
@@ -349,14 +357,9 @@ TEST(SurfaceBvh, ProxyQueriesFromTheNeighbourhoodMatchAWalk) {
         x = want.hit() ? x + motion * want.fraction : end;
         ASSERT_TRUE(cached.gather(x, x, reach, 0));
         ASSERT_TRUE(plain.gather(x, x, reach));
-        const auto g = cached.gathered(), h = plain.gathered();
-        ASSERT_EQ(g.size(), h.size()) << "body " << body << " radius " << radius << " step " << step;
-        for (std::size_t i = 0; i < g.size(); ++i) {
-          ASSERT_EQ(g[i].body, h[i].body);
-          ASSERT_EQ(g[i].triangle, h[i].triangle);
-          ASSERT_EQ(g[i].distance_m, h[i].distance_m);
-        }
-        gathered += g.size();
+        ASSERT_TRUE(same_gather(cached.gathered(), plain.gathered()))
+            << "body " << body << " radius " << radius << " step " << step;
+        gathered += cached.gathered().size();
       }
     }
   }
@@ -395,14 +398,12 @@ TEST(SurfaceBvh, QueriesWalkWhereANeighbourhoodDoesNotFit) {
     ASSERT_EQ(got.fraction, want.fraction);
     ASSERT_EQ(got.triangle, want.triangle);
     x = x + (end - x) * want.fraction;
-    ASSERT_TRUE(plain.gather(x, x, reach));
-    ASSERT_TRUE(cached.gather(x + glm::dvec3(0.0, 1e-7, 0.0), x + glm::dvec3(0.0, 1e-7, 0.0), reach, 0));
-    const auto g = cached.gathered();
-    ASSERT_TRUE(plain.gather(x + glm::dvec3(0.0, 1e-7, 0.0), x + glm::dvec3(0.0, 1e-7, 0.0), reach));
-    const auto h = plain.gathered();
-    ASSERT_EQ(g.size(), 200u);
-    ASSERT_EQ(h.size(), 200u);
-    for (std::size_t i = 0; i < g.size(); ++i) ASSERT_EQ(g[i].distance_m, h[i].distance_m);
+    // a little off where the cast stopped, so that the gather is not answered from what it kept
+    const glm::dvec3 p = x + glm::dvec3(0.0, 1e-7, 0.0);
+    ASSERT_TRUE(cached.gather(p, p, reach, 0));
+    ASSERT_TRUE(plain.gather(p, p, reach));
+    ASSERT_EQ(cached.gathered().size(), 200u);
+    ASSERT_TRUE(same_gather(cached.gathered(), plain.gathered())) << "step " << step;
   }
   const ProximityScene::CacheStats stats = cached.cache_stats(0);
   EXPECT_EQ(stats.served, 0u);
