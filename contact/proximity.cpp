@@ -216,22 +216,38 @@ bool build_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const glm::dvec3& 
   });
   nb.usable = n <= kNeighbourhoodCapacity;
   nb.count = nb.usable ? n : 0u;
-  // a point of [a, b] within radius_m of a slot lies within radius_m + the slot's bounding radius
-  // of its disc's centre, and so does its projection onto [a, b]; not for a segment under a
-  // micrometre, whose fractions would be too large to round well
+  // Where along [a, b] a point within reach of each slot can lie. A triangle point is its disc's
+  // centre plus a height of at most the half thickness along the normal plus an in-plane offset
+  // of at most the radius. A point of [a, b] within reach of it lies at least h above the slab
+  // (h: the segment's least height beyond the half thickness), so its own in-plane offset from
+  // the centre is at most radius + sqrt(reach^2 - h^2): the offset is linear along [a, b], which
+  // bounds the fractions. For a 5 mm finger touching a slot this allows a few tenths of a
+  // millimetre either side of it, where a ball about the centre allowed five. Not for a segment
+  // under a micrometre, or one nearly along the normal, whose fractions would round badly.
   const glm::dvec3 d = b - a;
   const double dd = glm::dot(d, d);
+  const double reach = wide.reach_m;
   for (std::uint32_t i = 0; i < nb.count; ++i) {
+    c.near_from[i] = -std::numeric_limits<double>::infinity();
+    c.near_to[i] = std::numeric_limits<double>::infinity();
+    if (dd < 1e-12) continue;
     const DiscBound& disc = bvh.triangle_disc(c.near_slots[i]);
-    if (dd >= 1e-12) {
-      const double t = glm::dot(disc.centre - a, d) / dd;
-      const double half = (radius_m + disc.radius_m + disc.half_thickness_m) / std::sqrt(dd);
-      c.near_from[i] = t - half;
-      c.near_to[i] = t + half;
-    } else {
-      c.near_from[i] = -std::numeric_limits<double>::infinity();
-      c.near_to[i] = std::numeric_limits<double>::infinity();
-    }
+    const glm::dvec3 u = a - disc.centre;
+    const double hu = glm::dot(u, disc.normal), hv = glm::dot(d, disc.normal);
+    const glm::dvec3 up = u - disc.normal * hu, vp = d - disc.normal * hv;
+    const double vv = glm::dot(vp, vp);
+    if (vv < 1e-6 * dd) continue;
+    const double h_min = (hu > 0.0) == (hu + hv > 0.0) && hu != 0.0 ? std::min(std::abs(hu), std::abs(hu + hv)) : 0.0;
+    const double h = std::min(reach, std::max(0.0, h_min - disc.half_thickness_m));
+    // padded far beyond the rounding of these lengths (1e-16 of the coordinates)
+    const double lateral = (disc.radius_m + std::sqrt((reach - h) * (reach + h))) * (1.0 + 1e-9) + slack;
+    const double t_mid = -glm::dot(up, vp) / vv;
+    const glm::dvec3 w = up + vp * t_mid;
+    const double gap2 = lateral * lateral - glm::dot(w, w);
+    const double half = std::sqrt(std::max(0.0, gap2) / vv);
+    const double pad = 1e-9 + 1e-12 * (std::abs(t_mid) + half);
+    c.near_from[i] = t_mid - half - pad;
+    c.near_to[i] = t_mid + half + pad;
   }
   return nb.usable;
 }
