@@ -25,7 +25,7 @@ struct ProximityModel::Impl {
   std::vector<double> bound_radius_m;    // per mesh
 };
 
-constexpr std::size_t kFrontierCapacity = 32;
+constexpr std::size_t kFrontierCapacity = 64;
 constexpr std::size_t kNeighbourhoodCapacity = 64;
 
 // What one querying proxy keeps of one body, in the body frame (so it rides with the body).
@@ -153,8 +153,11 @@ void gather_slot(GatherContext& ctx, std::uint32_t slot) {
 }
 
 // How far beyond a query a frontier's ball reaches: a proxy moving less than this between
-// rebuilds keeps using it (0.1 m/s is 10 ticks).
-constexpr double kFrontierMargin = 2.5e-4;
+// rebuilds keeps using it (0.1 m/s is 20 ticks, four neighbourhood builds).
+constexpr double kFrontierMargin = 2e-3;
+// Queries longer than twice this walk from the root and leave the frontier be. It admits the
+// neighbourhood builds (a query stretched by up to 0.5 mm), which are most of the walks.
+constexpr double kFrontierMaxHalf = 1e-3;
 
 // Walks bvh for q, whose segment is [a, b] with reach q.reach_m, through the frontier of cache c
 // when it holds q, else from the root, rebuilding the frontier about a short query first.
@@ -166,7 +169,7 @@ void walk(const SurfaceBvh& bvh, BodyCache& c, const SegmentReach& q, const glm:
                       std::max(glm::length(a - f.centre), glm::length(b - f.centre)) + q.reach_m <= f.radius_m;
   if (!inside) {
     const double half = 0.5 * glm::length(b - a);
-    if (half > kFrontierMargin) return bvh.visit<kNearFirst>(q, on_slot);  // a long motion: leave f be
+    if (half > kFrontierMaxHalf) return bvh.visit<kNearFirst>(q, on_slot);  // a long motion: leave f be
     f.centre = (a + b) * 0.5;
     f.radius_m = half + q.reach_m + kFrontierMargin;
     const std::size_t n = bvh.frontier(make_segment_reach(f.centre, f.centre, f.radius_m, slack_m),
