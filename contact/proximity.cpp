@@ -241,8 +241,10 @@ bool build_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const glm::dvec3& 
     const double vv = glm::dot(vp, vp);
     if (vv < 1e-6 * dd) continue;
     const double h_min = (hu > 0.0) == (hu + hv > 0.0) && hu != 0.0 ? std::min(std::abs(hu), std::abs(hu + hv)) : 0.0;
-    const double h = std::min(reach, std::max(0.0, h_min - disc.half_thickness_m));
-    // padded far beyond the rounding of these lengths (1e-16 of the coordinates)
+    // Padded far beyond the rounding of these lengths (1e-16 of the coordinates). The height is
+    // lowered by the slack before the root: near h = reach the root is steep, and a rounding of
+    // h would move it by far more than itself.
+    const double h = std::min(reach, std::max(0.0, h_min - disc.half_thickness_m - slack));
     const double lateral = (disc.radius_m + std::sqrt((reach - h) * (reach + h))) * (1.0 + 1e-9) + slack;
     const double t_mid = -glm::dot(up, vp) / vv;
     const glm::dvec3 w = up + vp * t_mid;

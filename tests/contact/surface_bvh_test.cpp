@@ -376,6 +376,62 @@ TEST(SurfaceBvh, ProxyQueriesFromTheNeighbourhoodMatchAWalk) {
   EXPECT_GT(stats.served, 5 * stats.builds);
 }
 
+// Queries up to the edge of a neighbourhood (their segments up to its 10 um margin off its own,
+// the farthest it serves) get the uncached answer: the slots' fractions along its segment, which
+// decide most of what a query scans, must hold out to there.
+TEST(SurfaceBvh, QueriesAtTheEdgeOfANeighbourhoodMatchAWalk) {
+  const ProximityModel model({sphere_mesh(0.02, 40, 80)}, {0});
+  ProximityScene plain(model), cached(model, 1u << 14, 1);
+  const BodyPose pose{{0.045, 0.0, 0.01}, glm::angleAxis(-1.1, glm::normalize(glm::dvec3(0, 1, 1)))};
+  plain.set_poses({&pose, 1});
+  cached.set_poses({&pose, 1});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t gathered = 0, queries = 0, served = 0;
+  for (const double radius : {1e-3, 5e-3}) {
+    const double reach = radius + 1e-10;
+    for (int trial = 0; trial < 20; ++trial) {
+      const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+      const glm::dvec3 far = pose.position_m + dir * 0.05;
+      const CastHit land = plain.sphere_cast(far, pose.position_m, radius);
+      ASSERT_TRUE(land.hit());
+      const glm::dvec3 x = far + (pose.position_m - far) * land.fraction;
+      // a slide of 0.2 mm along the surface builds a neighbourhood about [x, x + slide]
+      const glm::dvec3 slide = glm::normalize(glm::cross(dir, glm::dvec3(u(rng), u(rng), u(rng)))) * 2e-4;
+      // (twice: where the last trial's last query reached nothing, the first only walks)
+      const CastHit want = plain.sphere_cast(x, x + slide, radius);
+      for (int i = 0; i < 2; ++i) {
+        const CastHit got = cached.sphere_cast(x, x + slide, radius, 0, reach);
+        ASSERT_EQ(got.hit(), want.hit());
+        ASSERT_EQ(got.fraction, want.fraction);
+      }
+      const ProximityScene::CacheStats before = cached.cache_stats(0);
+      for (int k = 0; k < 40; ++k) {
+        // ends anywhere along it, up to 9.9 um off it in any direction (into the body too)
+        const auto off = [&] {
+          const glm::dvec3 v(u(rng), u(rng), u(rng));
+          return glm::normalize(v) * 9.9e-6 * std::sqrt(std::abs(u(rng)));
+        };
+        const glm::dvec3 p = x + slide * (0.5 + 0.5 * u(rng)) + off();
+        const glm::dvec3 q = k % 2 == 0 ? x + slide * (0.5 + 0.5 * u(rng)) + off() : p;
+        ASSERT_TRUE(cached.gather(p, q, reach, 0));
+        ASSERT_TRUE(plain.gather(p, q, reach));
+        ASSERT_TRUE(same_gather(cached.gathered(), plain.gathered())) << "radius " << radius << " trial " << trial;
+        gathered += plain.gathered().size();
+        ++queries;
+      }
+      const ProximityScene::CacheStats after = cached.cache_stats(0);
+      // none walks or builds (those above the mesh's bounding sphere end at the top level)
+      EXPECT_EQ(after.walks, before.walks);
+      EXPECT_EQ(after.builds, before.builds);
+      served += after.served - before.served;
+    }
+  }
+  std::printf("edge queries: %zu, %zu from the neighbourhood, %zu triangles gathered\n", queries, served, gathered);
+  EXPECT_GT(served, queries * 9 / 10);
+  EXPECT_GT(gathered, queries);  // most reach something
+}
+
 // Where more triangles lie about the proxy than a neighbourhood holds (a stack of 200 copies of
 // one facet, as a mesh with duplicated faces has), queries walk the hierarchy instead, trying
 // again only a millimetre on, and every answer is still the uncached one.
