@@ -3,6 +3,8 @@
 // it in place; it allocates everything here, once.
 #include <array>
 #include <cstdint>
+#include <span>
+#include <string>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
@@ -75,5 +77,12 @@ class ContactState {
 ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
                      std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state,
                      std::span<BodyWrench> wrenches_out);
+
+/// Why update() would refuse these inputs (bad_input), in words that name the body, finger or
+/// argument and what to do; empty if it would take them. Allocates: call it after a refusal,
+/// outside the tick.
+std::string explain_bad_input(const ContactModel& model, std::span<const BodyPose> poses_in,
+                              std::span<const glm::dvec3> device_points_in, double dt_s,
+                              std::span<const BodyWrench> wrenches_out);
 
 }  // namespace graspsim::contact

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -85,21 +87,30 @@ double twist_about(glm::dquat q, const glm::dvec3& n) {
   return 2.0 * std::atan2(q.x * n.x + q.y * n.y + q.z * n.z, q.w);
 }
 
-bool inputs_valid(const ContactModel& model, std::span<const BodyPose> poses,
-                  std::span<const glm::dvec3> devices, double dt_s, std::span<BodyWrench> wrenches) {
-  if (poses.size() != model.body_count() || devices.size() != model.finger_count() ||
-      wrenches.size() != model.body_count() || !(dt_s > 0.0) || !std::isfinite(dt_s)) {
-    return false;
-  }
-  for (const BodyPose& p : poses) {
-    const glm::dquat& q = p.orientation;
+// What is wrong with an update's inputs, if anything: the first problem found, and which body or
+// finger it is in. Plain values, so update() can check every tick without allocating;
+// explain_bad_input() turns it into words.
+struct InputProblem {
+  enum Kind { none, pose_count, device_count, wrench_count, time_step, position, orientation, device } kind = none;
+  std::size_t index = 0;
+};
+
+InputProblem check_inputs(const ContactModel& model, std::span<const BodyPose> poses,
+                          std::span<const glm::dvec3> devices, double dt_s, std::span<const BodyWrench> wrenches) {
+  if (poses.size() != model.body_count()) return {InputProblem::pose_count};
+  if (devices.size() != model.finger_count()) return {InputProblem::device_count};
+  if (wrenches.size() != model.body_count()) return {InputProblem::wrench_count};
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return {InputProblem::time_step};
+  for (std::size_t b = 0; b < poses.size(); ++b) {
+    const glm::dquat& q = poses[b].orientation;
     const double qq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
-    if (!finite(p.position_m) || !std::isfinite(qq) || std::abs(qq - 1.0) > 1e-6) return false;
+    if (!finite(poses[b].position_m)) return {InputProblem::position, b};
+    if (!std::isfinite(qq) || std::abs(qq - 1.0) > 1e-6) return {InputProblem::orientation, b};
   }
-  for (const glm::dvec3& d : devices) {
-    if (!finite(d)) return false;
+  for (std::size_t f = 0; f < devices.size(); ++f) {
+    if (!finite(devices[f])) return {InputProblem::device, f};
   }
-  return true;
+  return {};
 }
 
 // Whether any of the constraints' triangles is still within reach of a sphere at x.
@@ -269,7 +280,9 @@ std::uint64_t ContactState::hash() const {
 ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
                      std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state,
                      std::span<BodyWrench> wrenches_out) {
-  if (!inputs_valid(model, poses_in, device_points_in, dt_s, wrenches_out)) return ContactStatus::bad_input;
+  if (check_inputs(model, poses_in, device_points_in, dt_s, wrenches_out).kind != InputProblem::none) {
+    return ContactStatus::bad_input;
+  }
   // 1. instances to this tick's poses; only the top level is rebuilt
   state.scene.set_poses(poses_in);
   ConstraintSet cs;
@@ -374,6 +387,52 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     ps.last_device_m = xd;
   }
   return ContactStatus::ok;
+}
+
+std::string explain_bad_input(const ContactModel& model, std::span<const BodyPose> poses_in,
+                              std::span<const glm::dvec3> device_points_in, double dt_s,
+                              std::span<const BodyWrench> wrenches_out) {
+  const InputProblem p = check_inputs(model, poses_in, device_points_in, dt_s, wrenches_out);
+  const auto num = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", x);
+    return std::string(buf);
+  };
+  const auto vec = [](const glm::dvec3& v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g)", v.x, v.y, v.z);
+    return std::string(buf);
+  };
+  const std::string i = std::to_string(p.index);
+  switch (p.kind) {
+    case InputProblem::none:
+      return "";
+    case InputProblem::pose_count:
+      return "contact update: " + std::to_string(poses_in.size()) + " body poses for a model of " +
+             std::to_string(model.body_count()) + " bodies: pass one pose per contact body, in body order";
+    case InputProblem::device_count:
+      return "contact update: " + std::to_string(device_points_in.size()) + " device points for a model of " +
+             std::to_string(model.finger_count()) + " fingers: pass one device point per finger, in finger order";
+    case InputProblem::wrench_count:
+      return "contact update: room for " + std::to_string(wrenches_out.size()) + " wrenches for a model of " +
+             std::to_string(model.body_count()) + " bodies: pass one wrench per contact body";
+    case InputProblem::time_step:
+      return "contact update: time step " + num(dt_s) + " s: it must be positive and finite (0.001 at 1 kHz)";
+    case InputProblem::position:
+      return "contact update: body " + i + "'s position " + vec(poses_in[p.index].position_m) +
+             " is not finite: the simulation state that gave it has diverged; restore or reset the body";
+    case InputProblem::orientation: {
+      const glm::dquat& q = poses_in[p.index].orientation;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "'s orientation (w, x, y, z) = (%.9g, %.9g, %.9g, %.9g) has |q|^2 = %.9g", q.w, q.x,
+                    q.y, q.z, glm::dot(q, q));
+      return "contact update: body " + i + buf + ", not 1 within 1e-6: normalise it";
+    }
+    case InputProblem::device:
+      return "contact update: finger " + i + "'s device point " + vec(device_points_in[p.index]) +
+             " is not finite: the device reported garbage or vanished; pass its last good point or stop the session";
+  }
+  return "";
 }
 
 }  // namespace graspsim::contact

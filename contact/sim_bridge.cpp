@@ -47,6 +47,18 @@ ContactStatus SimContact::update(const sim::State& sim_state, std::span<const gl
   return contact::update(model_, poses_, device_points_in, dt_s, state, wrenches_);
 }
 
+std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,
+                                          double dt_s) const {
+  if (sim_state.position_m.size() != poses_.size()) {
+    return "contact update: the sim state holds " + std::to_string(sim_state.position_m.size()) +
+           " bodies and the contact model " + std::to_string(poses_.size()) +
+           ": build the contact model from the sim model this state belongs to (contact_settings_from_sim)";
+  }
+  std::vector<BodyPose> poses(poses_.size());
+  for (std::size_t b = 0; b < poses.size(); ++b) poses[b] = sim_state.pose(static_cast<sim::BodyId>(b));
+  return contact::explain_bad_input(model_, poses, device_points_in, dt_s, wrenches_);
+}
+
 void SimContact::apply(const sim::Model& sim_model, sim::State& sim_state) const {
   for (sim::BodyId b = 0; b < wrenches_.size(); ++b) {
     if (sim_model.body(b).motion != sim::MotionType::dynamic) continue;

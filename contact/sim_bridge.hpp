@@ -2,6 +2,7 @@
 // Joins contact to sim: a contact model from sim's bodies (their meshes and friction), the
 // update fed from sim's State, and the reaction wrenches handed to sim for its next step.
 #include <span>
+#include <string>
 #include <vector>
 
 #include "contact/contact_model.hpp"
@@ -25,6 +26,10 @@ class SimContact {
   explicit SimContact(const ContactModel& model);
   ContactStatus update(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in, double dt_s,
                        ContactState& state);
+  /// Why update() would refuse these inputs, in words (see contact::explain_bad_input); empty if
+  /// it would take them. Allocates: call it after a refusal, outside the tick.
+  std::string explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,
+                                double dt_s) const;
   /// This tick's reaction wrenches, one per body.
   std::span<const BodyWrench> wrenches() const { return wrenches_; }
   /// Adds them to sim's external wrenches for its coming step (dynamic bodies only).

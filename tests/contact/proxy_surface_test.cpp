@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -78,6 +80,42 @@ TEST(ProxySurface, BadInputIsRefusedWithoutTouchingTheState) {
   d.poses[0].orientation = glm::dquat(2.0, 0.0, 0.0, 0.0);
   EXPECT_EQ(d.tick(glm::dvec3(0, 0, 0.01)), ContactStatus::bad_input);
   EXPECT_EQ(d.state.hash(), before);
+}
+
+// Each refusal can be put in words that name what is wrong and where, for the log of whoever
+// drives the update; good inputs have no explanation.
+TEST(ProxySurface, BadInputIsExplainedByName) {
+  const ContactModel model(test::settings_for({test::ground_mesh(), test::ground_mesh()},
+                                              {test::finger(0.0), test::finger(0.002)}));
+  std::vector<BodyPose> poses(2);
+  std::vector<BodyWrench> wrenches(2);
+  std::vector<glm::dvec3> devices{{0, 0, 0.01}, {0.01, 0, 0.01}};
+  const auto why = [&](double dt = 1e-3) { return explain_bad_input(model, poses, devices, dt, wrenches); };
+  const auto says = [&](const std::string& text, const char* part) {
+    return text.find(part) != std::string::npos ? testing::AssertionSuccess()
+                                                 : testing::AssertionFailure() << "\"" << text << "\" lacks \"" << part << "\"";
+  };
+  EXPECT_EQ(why(), "");
+  EXPECT_TRUE(says(why(0.0), "time step 0"));
+  EXPECT_TRUE(says(why(NAN), "positive and finite"));
+  devices[1].y = INFINITY;
+  EXPECT_TRUE(says(why(), "finger 1's device point (0.01, inf, 0.01) is not finite"));
+  devices[1].y = 0.0;
+  poses[1].orientation = glm::dquat(2.0, 0.0, 0.0, 0.0);
+  EXPECT_TRUE(says(why(), "body 1's orientation"));
+  EXPECT_TRUE(says(why(), "normalise it"));
+  poses[1].orientation = glm::dquat(1.0, 0.0, 0.0, 0.0);
+  poses[0].position_m.z = NAN;
+  EXPECT_TRUE(says(why(), "body 0's position"));
+  poses[0].position_m.z = 0.0;
+  EXPECT_EQ(explain_bad_input(model, {poses.data(), 1}, devices, 1e-3, wrenches).substr(0, 56),
+            "contact update: 1 body poses for a model of 2 bodies: pa");
+  EXPECT_TRUE(says(explain_bad_input(model, poses, {devices.data(), 1}, 1e-3, wrenches), "1 device points for a model of 2 fingers"));
+  EXPECT_TRUE(says(explain_bad_input(model, poses, devices, 1e-3, {wrenches.data(), 1}), "room for 1 wrenches"));
+  // each explained input is one update() refuses, and the good ones it takes
+  ContactState state(model);
+  EXPECT_EQ(update(model, poses, devices, 1e-3, state, wrenches), ContactStatus::ok);
+  EXPECT_EQ(update(model, poses, devices, 0.0, state, wrenches), ContactStatus::bad_input);
 }
 
 TEST(ProxySurface, ModelRejectsBadSettingsByName) {
