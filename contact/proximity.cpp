@@ -171,9 +171,15 @@ void walk(const SurfaceBvh& bvh, BodyCache& c, const SegmentReach& q, const glm:
     const double half = 0.5 * glm::length(b - a);
     if (half > kFrontierMaxHalf) return bvh.visit<kNearFirst>(q, on_slot);  // a long motion: leave f be
     f.centre = (a + b) * 0.5;
-    f.radius_m = half + q.reach_m + kFrontierMargin;
-    const std::size_t n = bvh.frontier(make_segment_reach(f.centre, f.centre, f.radius_m, slack_m),
-                                       c.frontier_nodes.data(), kFrontierCapacity);
+    // where the wide ball's subtrees do not fit (a fine mesh, a big reach), a ball a tenth as
+    // wide beyond the query may: else every query inside it would walk from the root
+    std::size_t n = kFrontierCapacity + 1;
+    for (const double margin : {kFrontierMargin, 0.1 * kFrontierMargin}) {
+      f.radius_m = half + q.reach_m + margin;
+      n = bvh.frontier(make_segment_reach(f.centre, f.centre, f.radius_m, slack_m), c.frontier_nodes.data(),
+                       kFrontierCapacity);
+      if (n <= kFrontierCapacity) break;
+    }
     f.usable = n <= kFrontierCapacity;
     f.count = f.usable ? static_cast<std::uint32_t>(n) : 0u;
   }
@@ -241,9 +247,10 @@ bool build_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const glm::dvec3& 
     const double vv = glm::dot(vp, vp);
     if (vv < 1e-6 * dd) continue;
     const double h_min = (hu > 0.0) == (hu + hv > 0.0) && hu != 0.0 ? std::min(std::abs(hu), std::abs(hu + hv)) : 0.0;
-    // Padded far beyond the rounding of these lengths (1e-16 of the coordinates). The height is
-    // lowered by the slack before the root: near h = reach the root is steep, and a rounding of
-    // h would move it by far more than itself.
+    // Padded far beyond the rounding of these lengths (1e-16 of the coordinates). Near h = reach
+    // the root is steep, so a rounding of h moves it by far more than itself; the disc's half
+    // thickness (at least 1e-15 m plus 1e-14 of its size) already covers that, and the slack
+    // taken off h before the root keeps it covered whatever the disc.
     const double h = std::min(reach, std::max(0.0, h_min - disc.half_thickness_m - slack));
     const double lateral = (disc.radius_m + std::sqrt((reach - h) * (reach + h))) * (1.0 + 1e-9) + slack;
     const double t_mid = -glm::dot(up, vp) / vv;

@@ -377,59 +377,117 @@ TEST(SurfaceBvh, ProxyQueriesFromTheNeighbourhoodMatchAWalk) {
 }
 
 // Queries up to the edge of a neighbourhood (their segments up to its 10 um margin off its own,
-// the farthest it serves) get the uncached answer: the slots' fractions along its segment, which
-// decide most of what a query scans, must hold out to there.
+// the farthest it serves, most of them pushed into the body, where they reach the most
+// triangles) get the uncached answer, near the origin and 7 m from it: the slots' fractions
+// along its segment, which decide most of what a query scans, must hold out to there.
 TEST(SurfaceBvh, QueriesAtTheEdgeOfANeighbourhoodMatchAWalk) {
   const ProximityModel model({sphere_mesh(0.02, 40, 80)}, {0});
-  ProximityScene plain(model), cached(model, 1u << 14, 1);
-  const BodyPose pose{{0.045, 0.0, 0.01}, glm::angleAxis(-1.1, glm::normalize(glm::dvec3(0, 1, 1)))};
-  plain.set_poses({&pose, 1});
-  cached.set_poses({&pose, 1});
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::size_t gathered = 0, queries = 0, served = 0;
-  for (const double radius : {1e-3, 5e-3}) {
-    const double reach = radius + 1e-10;
-    for (int trial = 0; trial < 20; ++trial) {
-      const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
-      const glm::dvec3 far = pose.position_m + dir * 0.05;
-      const CastHit land = plain.sphere_cast(far, pose.position_m, radius);
-      ASSERT_TRUE(land.hit());
-      const glm::dvec3 x = far + (pose.position_m - far) * land.fraction;
-      // a slide of 0.2 mm along the surface builds a neighbourhood about [x, x + slide]
-      const glm::dvec3 slide = glm::normalize(glm::cross(dir, glm::dvec3(u(rng), u(rng), u(rng)))) * 2e-4;
-      // (twice: where the last trial's last query reached nothing, the first only walks)
-      const CastHit want = plain.sphere_cast(x, x + slide, radius);
-      for (int i = 0; i < 2; ++i) {
-        const CastHit got = cached.sphere_cast(x, x + slide, radius, 0, reach);
-        ASSERT_EQ(got.hit(), want.hit());
-        ASSERT_EQ(got.fraction, want.fraction);
+  std::size_t queries = 0, served = 0, reached = 0, casts = 0;
+  for (const glm::dvec3 at : {glm::dvec3(0.045, 0.0, 0.01), glm::dvec3(7.0, -3.0, 5.0)}) {
+    const BodyPose pose{at, glm::angleAxis(-1.1, glm::normalize(glm::dvec3(0, 1, 1)))};
+    ProximityScene plain(model), cached(model, 1u << 14, 1);
+    plain.set_poses({&pose, 1});
+    cached.set_poses({&pose, 1});
+    for (const double radius : {1e-3, 5e-3}) {
+      const double reach = radius + 1e-10;
+      for (int trial = 0; trial < 24; ++trial) {
+        const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+        const glm::dvec3 far = pose.position_m + dir * 0.05;
+        const CastHit land = plain.sphere_cast(far, pose.position_m, radius);
+        ASSERT_TRUE(land.hit());
+        const glm::dvec3 x = far + (pose.position_m - far) * land.fraction;
+        // a slide of 0.05 to 0.5 mm along the surface builds a neighbourhood about [x, x + slide]
+        const double length = trial % 3 == 0 ? 5e-5 : trial % 3 == 1 ? 2e-4 : 5e-4;
+        const glm::dvec3 slide = glm::normalize(glm::cross(dir, glm::dvec3(u(rng), u(rng), u(rng)))) * length;
+        // (twice: where the last trial's last query reached nothing, the first only walks)
+        const CastHit want = plain.sphere_cast(x, x + slide, radius);
+        for (int i = 0; i < 2; ++i) {
+          const CastHit got = cached.sphere_cast(x, x + slide, radius, 0, reach);
+          ASSERT_EQ(got.hit(), want.hit());
+          ASSERT_EQ(got.fraction, want.fraction);
+        }
+        const ProximityScene::CacheStats before = cached.cache_stats(0);
+        for (int k = 0; k < 40; ++k) {
+          // ends anywhere along it, up to 9.9 um off it: three in four into the body (within
+          // 0.3 rad of straight in), the rest in any direction
+          const auto off = [&] {
+            const glm::dvec3 v = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+            const glm::dvec3 d = rng() % 4 != 0 ? glm::normalize(-dir + v * 0.3) : v;
+            return d * 9.9e-6 * (rng() % 2 == 0 ? 1.0 : std::sqrt(std::abs(u(rng))));
+          };
+          const glm::dvec3 p = x + slide * (0.5 + 0.5 * u(rng)) + off();
+          const glm::dvec3 q = k % 2 == 0 ? x + slide * (0.5 + 0.5 * u(rng)) + off() : p;
+          if (k % 4 == 0) {  // a cast between them, as the proxy makes
+            const CastHit c_want = plain.sphere_cast(p, q, radius);
+            const CastHit c_got = cached.sphere_cast(p, q, radius, 0, reach);
+            ASSERT_EQ(c_got.hit(), c_want.hit()) << "trial " << trial << " query " << k;
+            ASSERT_EQ(c_got.fraction, c_want.fraction);
+            ASSERT_EQ(c_got.triangle, c_want.triangle);
+            ++casts;
+          }
+          ASSERT_TRUE(cached.gather(p, q, reach, 0));
+          ASSERT_TRUE(plain.gather(p, q, reach));
+          ASSERT_TRUE(same_gather(cached.gathered(), plain.gathered()))
+              << "radius " << radius << " trial " << trial << " query " << k;
+          reached += plain.gathered().empty() ? 0 : 1;
+          ++queries;
+        }
+        const ProximityScene::CacheStats after = cached.cache_stats(0);
+        // none walks or builds (those above the mesh's bounding sphere end at the top level)
+        EXPECT_EQ(after.walks, before.walks);
+        EXPECT_EQ(after.builds, before.builds);
+        served += after.served - before.served;
       }
-      const ProximityScene::CacheStats before = cached.cache_stats(0);
-      for (int k = 0; k < 40; ++k) {
-        // ends anywhere along it, up to 9.9 um off it in any direction (into the body too)
-        const auto off = [&] {
-          const glm::dvec3 v(u(rng), u(rng), u(rng));
-          return glm::normalize(v) * 9.9e-6 * std::sqrt(std::abs(u(rng)));
-        };
-        const glm::dvec3 p = x + slide * (0.5 + 0.5 * u(rng)) + off();
-        const glm::dvec3 q = k % 2 == 0 ? x + slide * (0.5 + 0.5 * u(rng)) + off() : p;
-        ASSERT_TRUE(cached.gather(p, q, reach, 0));
-        ASSERT_TRUE(plain.gather(p, q, reach));
-        ASSERT_TRUE(same_gather(cached.gathered(), plain.gathered())) << "radius " << radius << " trial " << trial;
-        gathered += plain.gathered().size();
-        ++queries;
-      }
-      const ProximityScene::CacheStats after = cached.cache_stats(0);
-      // none walks or builds (those above the mesh's bounding sphere end at the top level)
-      EXPECT_EQ(after.walks, before.walks);
-      EXPECT_EQ(after.builds, before.builds);
-      served += after.served - before.served;
     }
   }
-  std::printf("edge queries: %zu, %zu from the neighbourhood, %zu triangles gathered\n", queries, served, gathered);
-  EXPECT_GT(served, queries * 9 / 10);
-  EXPECT_GT(gathered, queries);  // most reach something
+  std::printf("edge queries: %zu gathers (%zu reach a triangle) and %zu casts, %zu served from the neighbourhood\n",
+              queries, reached, casts, served);
+  EXPECT_GT(served, queries);  // gathers and casts both
+  EXPECT_GT(reached, queries * 3 / 4);
+}
+
+// Where a neighbourhood's bound on a slot's fractions is tight: a segment in an equilateral
+// triangle's plane, running straight away from its centroid through a vertex, reaches the
+// triangle (at that vertex) exactly up to where its in-plane offset is the disc's radius plus the
+// reach. Gathers up to a femtometre short of that end, near the origin and 7 m from it, find the
+// triangle as the uncached scene does: narrowing the fractions by a millionth of their span
+// fails this.
+TEST(SurfaceBvh, AGatherAtTheFarEndOfANeighbourhoodFindsTheVertexItReaches) {
+  TriangleMesh tri;
+  tri.vertices_m = {{0.0, 0.0, 0.0}, {-0.01, 0.01 / std::sqrt(3.0), 0.0}, {-0.01, -0.01 / std::sqrt(3.0), 0.0}};
+  tri.triangles = {{0, 1, 2}};
+  const ProximityModel model({tri}, {0});
+  int found = 0, near_end = 0;
+  for (const glm::dvec3 at : {glm::dvec3(0.0), glm::dvec3(7.0, -3.0, 5.0)}) {
+    const BodyPose pose{at, {1, 0, 0, 0}};
+    for (const double r : {1e-3, 5e-3}) {
+      ProximityScene plain(model), cached(model, 1u << 14, 1);
+      plain.set_poses({&pose, 1});
+      cached.set_poses({&pose, 1});
+      // the neighbourhood: about [a, b], radius r + 10 um (+ slack), built by the first gather
+      const glm::dvec3 a = at + glm::dvec3(r - 1e-4, 0, 0), b = at + glm::dvec3(r + 1.2e-4, 0, 0);
+      ASSERT_TRUE(cached.gather(a, b, r, 0));
+      ASSERT_EQ(cached.cache_stats(0).builds, 1u);
+      // gathers on [a, b] with nearly the neighbourhood's radius, ever closer to where the
+      // vertex drops out of reach
+      const double reach = r + 1e-5 - 1e-9;
+      for (int k = 0; k <= 40; ++k) {
+        const double short_of = 1e-15 * std::pow(10.0, k / 4.0);  // 1e-15 .. 1e-5 m
+        const glm::dvec3 p = at + glm::dvec3(reach - short_of, 0, 0);
+        ASSERT_TRUE(cached.gather(p, p, reach, 0));
+        ASSERT_TRUE(plain.gather(p, p, reach));
+        ASSERT_TRUE(same_gather(cached.gathered(), plain.gathered())) << "r " << r << " short of the end by " << short_of;
+        found += plain.gathered().empty() ? 0 : 1;
+        near_end += short_of < 1e-9 ? 1 : 0;
+      }
+      EXPECT_EQ(cached.cache_stats(0).builds, 1u);
+      EXPECT_EQ(cached.cache_stats(0).walks, 0u);
+    }
+  }
+  EXPECT_GE(found, 4 * 30);  // the vertex is in reach at least from 1e-12 m short on
+  EXPECT_GE(near_end, 4 * 24);
 }
 
 // Where more triangles lie about the proxy than a neighbourhood holds (a stack of 200 copies of
