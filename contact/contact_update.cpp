@@ -393,46 +393,52 @@ std::string explain_bad_input(const ContactModel& model, std::span<const BodyPos
                               std::span<const glm::dvec3> device_points_in, double dt_s,
                               std::span<const BodyWrench> wrenches_out) {
   const InputProblem p = check_inputs(model, poses_in, device_points_in, dt_s, wrenches_out);
-  const auto num = [](double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", x);
-    return std::string(buf);
-  };
-  const auto vec = [](const glm::dvec3& v) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g)", v.x, v.y, v.z);
-    return std::string(buf);
-  };
-  const std::string i = std::to_string(p.index);
+  const std::size_t bodies = model.body_count(), fingers = model.finger_count();
+  char text[320] = "";
   switch (p.kind) {
     case InputProblem::none:
       return "";
     case InputProblem::pose_count:
-      return "contact update: " + std::to_string(poses_in.size()) + " body poses for a model of " +
-             std::to_string(model.body_count()) + " bodies: pass one pose per contact body, in body order";
+      std::snprintf(text, sizeof text,
+                    "contact update: %zu body poses for a model of %zu bodies: pass one pose per contact body, in "
+                    "body order",
+                    poses_in.size(), bodies);
+      break;
     case InputProblem::device_count:
-      return "contact update: " + std::to_string(device_points_in.size()) + " device points for a model of " +
-             std::to_string(model.finger_count()) + " fingers: pass one device point per finger, in finger order";
+      std::snprintf(text, sizeof text,
+                    "contact update: %zu device points for a model of %zu fingers: pass one device point per finger, "
+                    "in finger order",
+                    device_points_in.size(), fingers);
+      break;
     case InputProblem::wrench_count:
-      return "contact update: room for " + std::to_string(wrenches_out.size()) + " wrenches for a model of " +
-             std::to_string(model.body_count()) + " bodies: pass one wrench per contact body";
+      std::snprintf(text, sizeof text,
+                    "contact update: room for %zu wrenches for a model of %zu bodies: pass one wrench per contact body",
+                    wrenches_out.size(), bodies);
+      break;
     case InputProblem::time_step:
-      return "contact update: time step " + num(dt_s) + " s: it must be positive and finite (0.001 at 1 kHz)";
+      std::snprintf(text, sizeof text,
+                    "contact update: time step %.9g s: it must be positive and finite (0.001 at 1 kHz)", dt_s);
+      break;
     case InputProblem::position:
-      return "contact update: body " + i + "'s position " + vec(poses_in[p.index].position_m) +
-             " is not finite: the simulation state that gave it has diverged; restore or reset the body";
+    case InputProblem::device: {
+      const bool body = p.kind == InputProblem::position;
+      const glm::dvec3& x = body ? poses_in[p.index].position_m : device_points_in[p.index];
+      std::snprintf(text, sizeof text, "contact update: %s %zu's %s (%.9g, %.9g, %.9g) is not finite: %s",
+                    body ? "body" : "finger", p.index, body ? "position" : "device point", x.x, x.y, x.z,
+                    body ? "the simulation state that gave it has diverged; restore or reset the body"
+                         : "the device reported garbage or vanished; pass its last good point or stop the session");
+      break;
+    }
     case InputProblem::orientation: {
       const glm::dquat& q = poses_in[p.index].orientation;
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "'s orientation (w, x, y, z) = (%.9g, %.9g, %.9g, %.9g) has |q|^2 = %.9g", q.w, q.x,
-                    q.y, q.z, glm::dot(q, q));
-      return "contact update: body " + i + buf + ", not 1 within 1e-6: normalise it";
+      std::snprintf(text, sizeof text,
+                    "contact update: body %zu's orientation (w, x, y, z) = (%.9g, %.9g, %.9g, %.9g) has |q|^2 = %.9g, "
+                    "not 1 within 1e-6: normalise it",
+                    p.index, q.w, q.x, q.y, q.z, glm::dot(q, q));
+      break;
     }
-    case InputProblem::device:
-      return "contact update: finger " + i + "'s device point " + vec(device_points_in[p.index]) +
-             " is not finite: the device reported garbage or vanished; pass its last good point or stop the session";
   }
-  return "";
+  return text;
 }
 
 }  // namespace graspsim::contact

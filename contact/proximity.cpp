@@ -246,12 +246,11 @@ bool build_neighbourhood(const SurfaceBvh& bvh, BodyCache& c, const glm::dvec3& 
     const glm::dvec3 up = u - disc.normal * hu, vp = d - disc.normal * hv;
     const double vv = glm::dot(vp, vp);
     if (vv < 1e-6 * dd) continue;
-    const double h_min = (hu > 0.0) == (hu + hv > 0.0) && hu != 0.0 ? std::min(std::abs(hu), std::abs(hu + hv)) : 0.0;
     // Padded far beyond the rounding of these lengths (1e-16 of the coordinates). Near h = reach
     // the root is steep, so a rounding of h moves it by far more than itself; the disc's half
     // thickness (at least 1e-15 m plus 1e-14 of its size) already covers that, and the slack
     // taken off h before the root keeps it covered whatever the disc.
-    const double h = std::min(reach, std::max(0.0, h_min - disc.half_thickness_m - slack));
+    const double h = std::min(reach, std::max(0.0, least_height(hu, hu + hv) - disc.half_thickness_m - slack));
     const double lateral = (disc.radius_m + std::sqrt((reach - h) * (reach + h))) * (1.0 + 1e-9) + slack;
     const double t_mid = -glm::dot(up, vp) / vv;
     const glm::dvec3 w = up + vp * t_mid;

@@ -36,6 +36,14 @@ ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vec
   return s;
 }
 
+namespace {
+
+void read_poses(const sim::State& sim_state, std::span<BodyPose> out) {
+  for (std::size_t b = 0; b < out.size(); ++b) out[b] = sim_state.pose(static_cast<sim::BodyId>(b));
+}
+
+}  // namespace
+
 SimContact::SimContact(const ContactModel& model)
     : model_(model), poses_(model.body_count()), wrenches_(model.body_count()) {}
 
@@ -43,7 +51,7 @@ ContactStatus SimContact::update(const sim::State& sim_state, std::span<const gl
                                  double dt_s, ContactState& state) {
   for (BodyWrench& w : wrenches_) w = BodyWrench{};
   if (sim_state.position_m.size() != poses_.size()) return ContactStatus::bad_input;
-  for (std::size_t b = 0; b < poses_.size(); ++b) poses_[b] = sim_state.pose(static_cast<sim::BodyId>(b));
+  read_poses(sim_state, poses_);
   return contact::update(model_, poses_, device_points_in, dt_s, state, wrenches_);
 }
 
@@ -55,7 +63,7 @@ std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span
            ": build the contact model from the sim model this state belongs to (contact_settings_from_sim)";
   }
   std::vector<BodyPose> poses(poses_.size());
-  for (std::size_t b = 0; b < poses.size(); ++b) poses[b] = sim_state.pose(static_cast<sim::BodyId>(b));
+  read_poses(sim_state, poses);
   return contact::explain_bad_input(model_, poses, device_points_in, dt_s, wrenches_);
 }
 

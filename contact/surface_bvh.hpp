@@ -92,6 +92,12 @@ inline double combine_bound2(double h, double in_plane2, const DiscBound& d, dou
   return h * h + lateral * lateral;
 }
 
+/// The least |height| over a segment whose ends lie at heights hu and hw over a plane: 0 where
+/// it crosses or touches the plane.
+inline double least_height(double hu, double hw) {
+  return (hu > 0.0 && hw > 0.0) || (hu < 0.0 && hw < 0.0) ? std::min(std::abs(hu), std::abs(hw)) : 0.0;
+}
+
 inline double lower_bound2(const SegmentReach& q, const DiscBound& d) {
   const glm::dvec3 u = q.a - d.centre;
   const double hu = glm::dot(u, d.normal);
@@ -102,10 +108,7 @@ inline double lower_bound2(const SegmentReach& q, const DiscBound& d) {
     return combine_bound2(h, glm::dot(w, w), d, q.reach_m);
   }
   const double hv = glm::dot(q.segment, d.normal);
-  const double hw = hu + hv;
-  const double h_min =
-      (hu > 0.0 && hw > 0.0) || (hu < 0.0 && hw < 0.0) ? std::min(std::abs(hu), std::abs(hw)) : 0.0;
-  const double h = std::max(0.0, h_min - d.half_thickness_m);
+  const double h = std::max(0.0, least_height(hu, hu + hv) - d.half_thickness_m);
   if (h > q.reach_m) return h * h;  // already beyond: skip the in-plane part
   const glm::dvec3 up = u - d.normal * hu;
   const glm::dvec3 vp = q.segment - d.normal * hv;
