@@ -662,7 +662,8 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
         }
         glm::dvec3 a, b, c;
         model_.triangle_in_body(body, tri, a, b, c);
-        const double t = sweep_sphere_triangle(s, m, radius_m, a, b, c);
+        // only a touch up to the window's end or the nearest hit so far can matter
+        const double t = sweep_sphere_triangle(s, m, radius_m, a, b, c, hit.hit() ? hit.fraction : window_end);
         if (t < 0.0 || t > window_end) return;
         // the first contact, ties to the lowest (body, triangle): independent of the walk's order
         if (hit.hit() && (t > hit.fraction ||

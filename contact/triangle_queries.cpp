@@ -93,7 +93,7 @@ bool contact_normal(const glm::dvec3& p, const ClosestOnTriangle& closest, const
 }
 
 double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, const glm::dvec3& a,
-                             const glm::dvec3& b, const glm::dvec3& c) {
+                             const glm::dvec3& b, const glm::dvec3& c, double t_max) {
   const double r2 = radius_m * radius_m;
   const ClosestOnTriangle now = closest_point_on_triangle(start, a, b, c);
   const glm::dvec3 away = start - now.point;
@@ -108,14 +108,15 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
     return grazes(n, motion, 1.0) ? -1.0 : 0.0;
   }
   // The distance to a convex set is convex along the motion, so it stays above its tangent at
-  // t = 0: if that line stays beyond the radius over [0, 1] the sphere cannot touch (most
-  // triangles near a sliding proxy are ruled out here, before the face, edge and vertex roots).
+  // t = 0: if that line stays beyond the radius over [0, t_max] the sphere cannot touch by then
+  // (most triangles near a sliding proxy are ruled out here, before the face, edge and vertex
+  // roots; so are those a proxy dropping onto the surface would meet only after the first).
   // The margin keeps this from ruling out what the exact roots below would find.
   const double d0 = std::sqrt(glm::dot(away, away));
   const double slope = glm::dot(away, motion) / d0;
   const double margin = 1e-12 * (std::abs(start.x) + std::abs(start.y) + std::abs(start.z) + glm::length(motion) +
                                  glm::length(a - start) + radius_m);
-  if (d0 + std::min(slope, 0.0) > radius_m + margin) return -1.0;
+  if (d0 + std::min(slope, 0.0) * t_max > radius_m + margin) return -1.0;
   double best = -1.0;
   const auto consider = [&best](double t) {
     if (t >= 0.0 && (best < 0.0 || t < best)) best = t;
@@ -164,6 +165,7 @@ double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, 
   // touches: the distance is convex along the motion, so it sinks below the radius by at most
   // the approach rate at the touch times what is left of the motion. Taking it as a hit would
   // stop a slide at every edge between coplanar triangles.
+  if (best > t_max) return -1.0;
   if (best > 0.0) {
     const glm::dvec3 at = start + motion * best;
     glm::dvec3 n(0.0);

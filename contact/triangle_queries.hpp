@@ -38,8 +38,11 @@ inline constexpr double kSweepTouchSlack = 1e-12;
 /// only if the motion brings the sphere closer there, by more than a rounding tolerance and by
 /// more than 4e-11 m over the rest of the motion: a sphere already touching the triangle at
 /// t = 0 moving tangentially or away is free, and so is a later touch that only grazes.
+/// t_max <= 1: only a touch up to t_max is wanted (a cast that has a nearer hit, or searches a
+/// first window): a later one returns a negative number, and the roots are not solved where the
+/// sphere surely cannot touch by then. A touch at or before t_max is returned as it is without.
 double sweep_sphere_triangle(const glm::dvec3& start, const glm::dvec3& motion, double radius_m, const glm::dvec3& a,
-                             const glm::dvec3& b, const glm::dvec3& c);
+                             const glm::dvec3& b, const glm::dvec3& c, double t_max = 1.0);
 
 /// Distance from the segment [p, q] to the triangle, used to filter candidates.
 double segment_triangle_distance(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,

@@ -84,6 +84,39 @@ TEST(TriangleQueries, SweptSphereMatchesBisectionOfTheDistance) {
   EXPECT_GT(hits, 1000);
 }
 
+// A sweep asked only for touches up to t_max (a cast that already has a nearer hit, or searches a
+// first window) returns the same bits as the full sweep where that touch is at or before t_max,
+// and a miss where it is later; t_max = 1 is the full sweep. Motions aimed at the triangle, so
+// that most hit, with t_max around the hit and at the roundings of it.
+TEST(TriangleQueries, ASweepUpToTMaxIsTheFullSweepCutThere) {
+  std::mt19937_64 rng(23);
+  int hits = 0, cut = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const glm::dvec3 a = random_point(rng, 1), b = random_point(rng, 1), c = random_point(rng, 1);
+    const glm::dvec3 start = random_point(rng, 2.5);
+    const glm::dvec3 motion = ((a + b + c) / 3.0 + random_point(rng, 0.7) - start) * 1.5;
+    const double r = std::uniform_real_distribution<double>(0.0, 0.5)(rng);
+    const double full = sweep_sphere_triangle(start, motion, r, a, b, c);
+    ASSERT_EQ(sweep_sphere_triangle(start, motion, r, a, b, c, 1.0), full);
+    if (full < 0.0) {
+      EXPECT_LT(sweep_sphere_triangle(start, motion, r, a, b, c, 0.5), 0.0) << "trial " << trial;
+      continue;
+    }
+    ++hits;
+    for (const double t_max : {full, std::nextafter(full, 2.0), full + 1e-3, std::min(1.0, full * 2.0 + 0.01)}) {
+      EXPECT_EQ(sweep_sphere_triangle(start, motion, r, a, b, c, t_max), full) << "trial " << trial;
+    }
+    if (full > 0.0) {
+      ++cut;
+      for (const double t_max : {std::nextafter(full, -1.0), full * 0.999, full * 0.5, 0.0}) {
+        EXPECT_LT(sweep_sphere_triangle(start, motion, r, a, b, c, t_max), 0.0) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(hits, 1500);
+  EXPECT_GT(cut, 1500);
+}
+
 TEST(TriangleQueries, TouchingSphereMovesTangentiallyButNotInwards) {
   const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   const glm::dvec3 start(0.2, 0.2, 0.1);
