@@ -399,22 +399,27 @@ std::string explain_bad_input(const ContactModel& model, std::span<const BodyPos
     case InputProblem::none:
       return "";
     case InputProblem::pose_count:
-      std::snprintf(text, sizeof text,
-                    "contact update: %zu body poses for a model of %zu bodies: pass one pose per contact body, in "
-                    "body order",
-                    poses_in.size(), bodies);
-      break;
     case InputProblem::device_count:
-      std::snprintf(text, sizeof text,
-                    "contact update: %zu device points for a model of %zu fingers: pass one device point per finger, "
-                    "in finger order",
-                    device_points_in.size(), fingers);
+    case InputProblem::wrench_count: {
+      // a span of the wrong length: what was passed, how many, what the model has, what to pass
+      struct Count {
+        const char *before, *what;
+        std::size_t given, wanted;
+        const char *units, *fix;
+      };
+      const Count c =
+          p.kind == InputProblem::pose_count
+              ? Count{"", "body poses", poses_in.size(), bodies, "bodies",
+                      "pass one pose per contact body, in body order"}
+          : p.kind == InputProblem::device_count
+              ? Count{"", "device points", device_points_in.size(), fingers, "fingers",
+                      "pass one device point per finger, in finger order"}
+              : Count{"room for ", "wrenches", wrenches_out.size(), bodies, "bodies",
+                      "pass one wrench per contact body"};
+      std::snprintf(text, sizeof text, "contact update: %s%zu %s for a model of %zu %s: %s", c.before, c.given, c.what,
+                    c.wanted, c.units, c.fix);
       break;
-    case InputProblem::wrench_count:
-      std::snprintf(text, sizeof text,
-                    "contact update: room for %zu wrenches for a model of %zu bodies: pass one wrench per contact body",
-                    wrenches_out.size(), bodies);
-      break;
+    }
     case InputProblem::time_step:
       std::snprintf(text, sizeof text,
                     "contact update: time step %.9g s: it must be positive and finite (0.001 at 1 kHz)", dt_s);

@@ -108,10 +108,13 @@ TEST(ProxySurface, BadInputIsExplainedByName) {
   poses[0].position_m.z = NAN;
   EXPECT_TRUE(says(why(), "body 0's position"));
   poses[0].position_m.z = 0.0;
-  EXPECT_EQ(explain_bad_input(model, {poses.data(), 1}, devices, 1e-3, wrenches).substr(0, 56),
-            "contact update: 1 body poses for a model of 2 bodies: pa");
-  EXPECT_TRUE(says(explain_bad_input(model, poses, {devices.data(), 1}, 1e-3, wrenches), "1 device points for a model of 2 fingers"));
-  EXPECT_TRUE(says(explain_bad_input(model, poses, devices, 1e-3, {wrenches.data(), 1}), "room for 1 wrenches"));
+  EXPECT_EQ(explain_bad_input(model, {poses.data(), 1}, devices, 1e-3, wrenches),
+            "contact update: 1 body poses for a model of 2 bodies: pass one pose per contact body, in body order");
+  EXPECT_EQ(explain_bad_input(model, poses, {devices.data(), 1}, 1e-3, wrenches),
+            "contact update: 1 device points for a model of 2 fingers: pass one device point per finger, in finger "
+            "order");
+  EXPECT_EQ(explain_bad_input(model, poses, devices, 1e-3, {wrenches.data(), 1}),
+            "contact update: room for 1 wrenches for a model of 2 bodies: pass one wrench per contact body");
   // each explained input is one update() refuses, and the good ones it takes
   ContactState state(model);
   EXPECT_EQ(update(model, poses, devices, 1e-3, state, wrenches), ContactStatus::ok);
