@@ -662,14 +662,12 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
         }
         glm::dvec3 a, b, c;
         model_.triangle_in_body(body, tri, a, b, c);
-        // only a touch up to the window's end or the nearest hit so far can matter
+        // only a touch up to the nearest hit so far, or the window's end, can matter: the sweep
+        // returns a later one as a miss (a hit lies within the window, so this bounds both)
         const double t = sweep_sphere_triangle(s, m, radius_m, a, b, c, hit.hit() ? hit.fraction : window_end);
-        if (t < 0.0 || t > window_end) return;
+        if (t < 0.0) return;
         // the first contact, ties to the lowest (body, triangle): independent of the walk's order
-        if (hit.hit() && (t > hit.fraction ||
-                          (t == hit.fraction && !candidate_less({body, tri, 0.0}, {hit.body, hit.triangle, 0.0})))) {
-          return;
-        }
+        if (hit.hit() && t == hit.fraction && !candidate_less({body, tri, 0.0}, {hit.body, hit.triangle, 0.0})) return;
         hit.fraction = t;
         hit.body = body;
         hit.triangle = tri;
