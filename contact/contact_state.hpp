@@ -43,6 +43,8 @@ struct ProxyState {
   glm::dvec3 position_m{0.0};
   std::uint32_t anchor_body = kNoBody;
   bool placed = false;  // false until the first update puts it at its device point
+  // false from a placement to the first update after it: there is no device velocity to damp yet
+  bool has_velocity = false;
   bool slipping = false;
   glm::dvec3 last_proxy_world_m{0.0};
   glm::dvec3 last_device_m{0.0};
@@ -54,7 +56,8 @@ struct ProxyState {
   ProxyRecord record;
 };
 
-/// Result of an update. Anything but ok leaves the proxies where they were and outputs zero.
+/// Result of an update. Anything but ok leaves the proxies and their records as they were and
+/// adds nothing to the wrenches.
 enum class ContactStatus { ok, bad_input };
 
 class ContactState {
@@ -63,6 +66,12 @@ class ContactState {
 
   std::vector<ProxyState> proxies;
   ProximityScene scene;  // derived from the poses every tick: not part of the hash
+  /// The model this state was made for: update() refuses any other.
+  const ContactModel* model = nullptr;
+  /// This tick's poses with unit quaternions (update() normalises what it is given), and the
+  /// last tick's, to tell which bodies moved into a proxy. Sized once.
+  std::vector<BodyPose> poses, last_poses;
+  bool have_last_poses = false;
 
   /// Puts proxy i at a world point (it must be outside every body) with no contact.
   void place_proxy(std::size_t i, const glm::dvec3& world_point_m);
@@ -82,7 +91,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
 /// argument and what to do; empty if it would take them. Allocates: call it after a refusal,
 /// outside the tick.
 std::string explain_bad_input(const ContactModel& model, std::span<const BodyPose> poses_in,
-                              std::span<const glm::dvec3> device_points_in, double dt_s,
+                              std::span<const glm::dvec3> device_points_in, double dt_s, const ContactState& state,
                               std::span<const BodyWrench> wrenches_out);
 
 }  // namespace graspsim::contact

@@ -26,7 +26,7 @@ constexpr std::size_t kMaxConstraints = 8;  // nearest distinct planes kept per 
 // counts as approaching its partner.
 constexpr double kParallel = 1e-15;
 // A slide that ends at most this far off the surface it slid on needs no drop back this tick:
-// the next tick starts from there (1 um, a hundredth of the 0.01 mm a proxy may float).
+// the next tick starts from there (1 um, a tenth of the 0.01 mm a proxy may float).
 constexpr double kSlideGap = 1e-6;
 
 struct Constraint {
@@ -91,12 +91,24 @@ double twist_about(glm::dquat q, const glm::dvec3& n) {
 // finger it is in. Plain values, so update() can check every tick without allocating;
 // explain_bad_input() turns it into words.
 struct InputProblem {
-  enum Kind { none, pose_count, device_count, wrench_count, time_step, position, orientation, device } kind = none;
+  enum Kind {
+    none,
+    state_model,
+    pose_count,
+    device_count,
+    wrench_count,
+    time_step,
+    position,
+    orientation,
+    device
+  } kind = none;
   std::size_t index = 0;
 };
 
 InputProblem check_inputs(const ContactModel& model, std::span<const BodyPose> poses,
-                          std::span<const glm::dvec3> devices, double dt_s, std::span<const BodyWrench> wrenches) {
+                          std::span<const glm::dvec3> devices, double dt_s, const ContactState& state,
+                          std::span<const BodyWrench> wrenches) {
+  if (state.model != &model || state.proxies.size() != model.finger_count()) return {InputProblem::state_model};
   if (poses.size() != model.body_count()) return {InputProblem::pose_count};
   if (devices.size() != model.finger_count()) return {InputProblem::device_count};
   if (wrenches.size() != model.body_count()) return {InputProblem::wrench_count};
@@ -240,7 +252,11 @@ void add_wrench(std::span<BodyWrench> wrenches, const ProximityScene& scene, std
 }  // namespace
 
 ContactState::ContactState(const ContactModel& model)
-    : proxies(model.finger_count()), scene(model.proximity(), 1u << 14, model.finger_count()) {}
+    : proxies(model.finger_count()),
+      scene(model.proximity(), 1u << 14, model.finger_count()),
+      model(&model),
+      poses(model.body_count()),
+      last_poses(model.body_count()) {}
 
 void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
   ProxyState& ps = proxies[i];
@@ -264,7 +280,7 @@ std::uint64_t ContactState::hash() const {
   for (const ProxyState& p : proxies) {
     mix_vec(p.position_m);
     mix(&p.anchor_body, sizeof p.anchor_body);
-    const unsigned char flags[3] = {p.placed, p.slipping, p.torsion_slipping};
+    const unsigned char flags[4] = {p.placed, p.has_velocity, p.slipping, p.torsion_slipping};
     mix(flags, sizeof flags);
     mix_vec(p.last_proxy_world_m);
     mix_vec(p.last_device_m);
@@ -280,11 +296,19 @@ std::uint64_t ContactState::hash() const {
 ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
                      std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state,
                      std::span<BodyWrench> wrenches_out) {
-  if (check_inputs(model, poses_in, device_points_in, dt_s, wrenches_out).kind != InputProblem::none) {
+  if (check_inputs(model, poses_in, device_points_in, dt_s, state, wrenches_out).kind != InputProblem::none) {
     return ContactStatus::bad_input;
   }
-  // 1. instances to this tick's poses; only the top level is rebuilt
-  state.scene.set_poses(poses_in);
+  // 1. instances to this tick's poses; only the top level is rebuilt. The quaternions are made
+  // unit first: within the 1e-6 the check allows, q and its conjugate are not inverses, and a
+  // proxy carried into a body's frame and back would move by |q|^2 - 1 times its lever arm (50 nm
+  // at 5 cm for a float-made quaternion), far beyond the 2e-10 m a point proxy may float.
+  const std::span<const BodyPose> poses_now(state.poses);
+  for (std::size_t b = 0; b < poses_in.size(); ++b) {
+    state.poses[b].position_m = poses_in[b].position_m;
+    state.poses[b].orientation = glm::normalize(poses_in[b].orientation);
+  }
+  state.scene.set_poses(poses_now);
   ConstraintSet cs;
   for (std::size_t i = 0; i < model.finger_count(); ++i) {
     ProxyState& ps = state.proxies[i];
@@ -294,14 +318,17 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
 
     // 2. the proxy rides on the body it touched last tick
     const glm::dvec3 start =
-        ps.anchor_body == kNoBody ? ps.position_m : to_world(poses_in[ps.anchor_body], ps.position_m);
+        ps.anchor_body == kNoBody ? ps.position_m : to_world(poses_now[ps.anchor_body], ps.position_m);
 
     // 3. god-object move with friction
     const ProxyOutcome o = move_proxy(model, i, state.scene, start, xd, ps, cs);
 
-    // 4. visco-elastic coupling
-    const glm::dvec3 v_p = (o.position - ps.last_proxy_world_m) / dt_s;
-    const glm::dvec3 v_d = (xd - ps.last_device_m) / dt_s;
+    // 4. visco-elastic coupling; the first tick after a placement has no device velocity yet, and
+    // (x_d - placement) / dt would be a damping spike of b / dt times the offset
+    const bool moving = ps.has_velocity;
+    ps.has_velocity = true;
+    const glm::dvec3 v_p = moving ? (o.position - ps.last_proxy_world_m) / dt_s : glm::dvec3(0.0);
+    const glm::dvec3 v_d = moving ? (xd - ps.last_device_m) / dt_s : glm::dvec3(0.0);
     const glm::dvec3 force = (o.position - xd) * fs.stiffness_n_per_m + (v_p - v_d) * fs.damping_ns_per_m;
 
     ProxyRecord& rec = ps.record;
@@ -324,7 +351,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
       rec.normal_force_n = glm::dot(force, o.normal);
       rec.tangential_force_n = force - o.normal * rec.normal_force_n;
       rec.contact_point_m = o.position - o.normal * fs.radius_m;
-      const glm::dquat q_now = poses_in[o.body].orientation;
+      const glm::dquat q_now = poses_now[o.body].orientation;
       double twist_rate = 0.0;
       if (was_on) {
         const double delta = twist_about(q_now * glm::conjugate(ps.last_anchor_orientation), o.normal);
@@ -342,8 +369,11 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
         const double mu = ps.torsion_slipping ? fr.dynamic_friction : fr.static_friction;
         const double f_n = fs.stiffness_n_per_m * o.depth_m;
         double tau_max = torsion_gamma_m(soft, mu, f_n) * f_n;
-        if (soft.limit_curve && mu > 0.0) {
-          const double ratio = std::min(1.0, glm::length(o.position - o.goal) / (mu * o.depth_m));
+        // the limit curve (f_t / f_t,max)^2 + (tau / tau_max)^2 <= 1 (REFERENCES.md 3): f_t,max is
+        // the linear contact's cone, mu_d while it slides, so a sliding contact holds no torque
+        const double mu_t = ps.slipping ? fr.dynamic_friction : fr.static_friction;
+        if (soft.limit_curve && mu_t > 0.0) {
+          const double ratio = std::min(1.0, glm::length(o.position - o.goal) / (mu_t * o.depth_m));
           tau_max *= std::sqrt(1.0 - ratio * ratio);
         }
         const TorsionStep ts =
@@ -375,7 +405,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
       }
       wrenches_out[o.body].torque_nm += o.normal * rec.torsion_torque_nm;
       ps.anchor_body = o.body;
-      ps.position_m = to_body(poses_in[o.body], o.position);
+      ps.position_m = to_body(poses_now[o.body], o.position);
     } else {
       ps.anchor_body = kNoBody;
       ps.position_m = o.position;
@@ -390,14 +420,21 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
 }
 
 std::string explain_bad_input(const ContactModel& model, std::span<const BodyPose> poses_in,
-                              std::span<const glm::dvec3> device_points_in, double dt_s,
+                              std::span<const glm::dvec3> device_points_in, double dt_s, const ContactState& state,
                               std::span<const BodyWrench> wrenches_out) {
-  const InputProblem p = check_inputs(model, poses_in, device_points_in, dt_s, wrenches_out);
+  const InputProblem p = check_inputs(model, poses_in, device_points_in, dt_s, state, wrenches_out);
   const std::size_t bodies = model.body_count(), fingers = model.finger_count();
   char text[320] = "";
   switch (p.kind) {
     case InputProblem::none:
       return "";
+    case InputProblem::state_model:
+      std::snprintf(text, sizeof text,
+                    "contact update: the contact state was made for %s (%zu fingers) and the model has %zu "
+                    "fingers and %zu bodies: make a new ContactState from this model (after a scene reload too)",
+                    state.model == &model ? "this model but holds a different number of proxies" : "another model",
+                    state.proxies.size(), fingers, bodies);
+      break;
     case InputProblem::pose_count:
     case InputProblem::device_count:
     case InputProblem::wrench_count: {

@@ -56,7 +56,7 @@ ContactStatus SimContact::update(const sim::State& sim_state, std::span<const gl
 }
 
 std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,
-                                          double dt_s) const {
+                                          double dt_s, const ContactState& state) const {
   if (sim_state.position_m.size() != poses_.size()) {
     return "contact update: the sim state holds " + std::to_string(sim_state.position_m.size()) +
            " bodies and the contact model " + std::to_string(poses_.size()) +
@@ -64,7 +64,7 @@ std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span
   }
   std::vector<BodyPose> poses(poses_.size());
   read_poses(sim_state, poses);
-  return contact::explain_bad_input(model_, poses, device_points_in, dt_s, wrenches_);
+  return contact::explain_bad_input(model_, poses, device_points_in, dt_s, state, wrenches_);
 }
 
 void SimContact::apply(const sim::Model& sim_model, sim::State& sim_state) const {

@@ -29,7 +29,7 @@ class SimContact {
   /// Why update() would refuse these inputs, in words (see contact::explain_bad_input); empty if
   /// it would take them. Allocates: call it after a refusal, outside the tick.
   std::string explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,
-                                double dt_s) const;
+                                double dt_s, const ContactState& state) const;
   /// This tick's reaction wrenches, one per body.
   std::span<const BodyWrench> wrenches() const { return wrenches_; }
   /// Adds them to sim's external wrenches for its coming step (dynamic bodies only).

@@ -35,9 +35,10 @@ inline constexpr double kSweepTouchSlack = 1e-12;
 
 /// Sweep a sphere of radius `radius_m` from `start` along `motion` (t in [0, 1]). Returns the
 /// first t at which it touches the triangle, or a negative number if it does not. A touch counts
-/// only if the motion brings the sphere closer there, by more than a rounding tolerance and by
-/// more than 4e-11 m over the rest of the motion: a sphere already touching the triangle at
-/// t = 0 moving tangentially or away is free, and so is a later touch that only grazes.
+/// only if the motion brings the sphere closer there, at a rate above a rounding tolerance (1e-7
+/// of the motion) or by more than 4e-11 m over the rest of the motion: a sphere already touching
+/// the triangle at t = 0 moving tangentially or away is free, and so is a later touch that only
+/// grazes.
 /// t_max <= 1: only a touch up to t_max is wanted (a cast that has a nearer hit, or searches a
 /// first window): a later one returns a negative number, and the roots are not solved where the
 /// sphere surely cannot touch by then. A touch at or before t_max is returned as it is without.

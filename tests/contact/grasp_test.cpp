@@ -97,16 +97,16 @@ bool pinch_holds(double factor) {
 // The bridge refuses a sim state of another model, or a vanished device, and says which.
 TEST(Pinch, BridgeExplainsWhatItRefuses) {
   Pinch p(1.0, 0.0);
-  EXPECT_EQ(p.bridge->explain_bad_input(p.sim_state, p.devices, 1e-3), "");
+  EXPECT_EQ(p.bridge->explain_bad_input(p.sim_state, p.devices, 1e-3, *p.state), "");
   EXPECT_EQ(p.bridge->update(p.sim_state, p.devices, 1e-3, *p.state), ContactStatus::ok);
   glm::dvec3 lost[2] = {p.devices[0], p.devices[1]};
   lost[0].x = NAN;
   EXPECT_EQ(p.bridge->update(p.sim_state, lost, 1e-3, *p.state), ContactStatus::bad_input);
-  EXPECT_NE(p.bridge->explain_bad_input(p.sim_state, lost, 1e-3).find("finger 0's device point (nan"), std::string::npos);
+  EXPECT_NE(p.bridge->explain_bad_input(p.sim_state, lost, 1e-3, *p.state).find("finger 0's device point (nan"), std::string::npos);
   sim::State other = p.sim_state;
   other.position_m.push_back(glm::dvec3(0.0));
   EXPECT_EQ(p.bridge->update(other, p.devices, 1e-3, *p.state), ContactStatus::bad_input);
-  EXPECT_NE(p.bridge->explain_bad_input(other, p.devices, 1e-3).find("the sim state holds 2 bodies and the contact model 1"),
+  EXPECT_NE(p.bridge->explain_bad_input(other, p.devices, 1e-3, *p.state).find("the sim state holds 2 bodies and the contact model 1"),
             std::string::npos);
 }
 

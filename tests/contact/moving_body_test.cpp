@@ -73,6 +73,38 @@ TEST_P(MovingBody, ProxyStaysOnTheSurfaceWithinTenMicrometres) {
               c.sphere ? "sphere" : "box", c.radius * 1e3, c.mu, worst_gap * 1e3, in_contact);
 }
 
+// A quaternion the input check accepts (|q|^2 within 1e-6 of 1, as one made in float is) is
+// taken as the rotation it stands for. Carried into the body's frame and back with q itself, a
+// resting proxy moved by (|q|^2 - 1) times its lever arm each tick: a point proxy on a box
+// turned 90 degrees lost contact at once and ended inside.
+TEST(MovingBody, NonUnitQuaternionWithinTheCheckIsItsRotation) {
+  const glm::dvec3 half(0.03, 0.02, 0.015);
+  const TriangleMesh mesh = box_mesh(half, 4);
+  for (const double eps : {-9e-7, -1e-7, 9e-7}) {
+    for (const double r : {0.0, 0.004}) {
+      const ContactModel model(test::settings_for({mesh}, {test::finger(r, 1000.0)}, 0.5, 0.4));
+      test::Driver d(model);
+      BodyPose unit;
+      unit.orientation = glm::angleAxis(std::acos(-1.0) / 2.0, glm::dvec3(1, 0, 0));
+      d.poses[0] = unit;
+      d.poses[0].orientation = unit.orientation * std::sqrt(1.0 + eps);
+      const glm::dvec3 device_local(0.001, 0.002, half.z + r - 0.002);
+      d.state.place_proxy(0, to_world(unit, device_local + glm::dvec3(0, 0, 0.01)));
+      for (int i = 0; i < 300; ++i) {
+        const double approach = std::max(0.0, 0.01 * (1.0 - i / 50.0));
+        ASSERT_EQ(d.tick(to_world(unit, device_local + glm::dvec3(0, 0, approach))), ContactStatus::ok);
+        if (i <= 60) continue;
+        const ProxyRecord& rec = d.record();
+        ASSERT_TRUE(rec.in_contact) << "eps " << eps << " r " << r << " tick " << i;
+        const double gap = distance_to_mesh(mesh, unit, rec.proxy_point_m) - r;
+        ASSERT_GE(gap, 0.0) << "eps " << eps << " r " << r << " tick " << i;
+        ASSERT_LE(gap, 1e-9) << "eps " << eps << " r " << r << " tick " << i;
+        ASSERT_NEAR(rec.normal_force_n, 1000.0 * 0.002, 2e-6) << "eps " << eps << " r " << r << " tick " << i;
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ShapesAndFriction, MovingBody,
                          ::testing::Values(MovingCase{true, 0.0, 0.0}, MovingCase{true, 0.005, 0.5},
                                            MovingCase{false, 0.0, 0.5}, MovingCase{false, 0.004, 0.0}),

@@ -46,6 +46,22 @@ TEST_P(FlatSurface, DeviceTwoMillimetresBelowGivesKTimesDepth) {
 
 INSTANTIATE_TEST_SUITE_P(PointAndFinger, FlatSurface, ::testing::Values(0.0, 0.008));
 
+// The first tick after a placement has no device velocity to damp: F = k (x_p - x_d) exactly.
+// With the placement point taken as the device's last, it was (k + b / dt)(x_p - x_d): 3.3 N
+// where 0.3 N was due, on the device and on the body.
+TEST(ProxySurface, FirstTickAfterPlacementHasNoDampingSpike) {
+  const double k = 1000.0, b = 10.0, r = 0.004;
+  const ContactModel model(test::settings_for({test::ground_mesh()}, {test::finger(r, k, b)}));
+  Driver d(model);
+  d.state.place_proxy(0, glm::dvec3(0, 0, r + 1.5e-10));  // resting on the ground
+  for (int i = 0; i < 3; ++i) {  // the device held 0.3 mm below: the proxy never moves
+    ASSERT_EQ(d.tick(glm::dvec3(0, 0, r - 0.0003)), ContactStatus::ok);
+    ASSERT_TRUE(d.record().in_contact) << "tick " << i;
+    EXPECT_NEAR(d.record().force_n.z, k * 0.0003, 1e-6 * k * 0.0003) << "tick " << i;
+    EXPECT_NEAR(d.wrenches[0].force_n.z, -k * 0.0003, 1e-6 * k * 0.0003) << "tick " << i;
+  }
+}
+
 TEST(ProxySurface, GrooveOfTwoBodiesHoldsTheProxyOnBothAndSplitsTheReaction) {
   // two plates tilted 45 degrees into a V: the proxy sits in the groove touching both
   TriangleMesh plate = box_mesh({0.05, 0.05, 0.001}, 1);
@@ -90,7 +106,8 @@ TEST(ProxySurface, BadInputIsExplainedByName) {
   std::vector<BodyPose> poses(2);
   std::vector<BodyWrench> wrenches(2);
   std::vector<glm::dvec3> devices{{0, 0, 0.01}, {0.01, 0, 0.01}};
-  const auto why = [&](double dt = 1e-3) { return explain_bad_input(model, poses, devices, dt, wrenches); };
+  ContactState state(model);
+  const auto why = [&](double dt = 1e-3) { return explain_bad_input(model, poses, devices, dt, state, wrenches); };
   const auto says = [&](const std::string& text, const char* part) {
     return text.find(part) != std::string::npos ? testing::AssertionSuccess()
                                                  : testing::AssertionFailure() << "\"" << text << "\" lacks \"" << part << "\"";
@@ -108,15 +125,21 @@ TEST(ProxySurface, BadInputIsExplainedByName) {
   poses[0].position_m.z = NAN;
   EXPECT_TRUE(says(why(), "body 0's position"));
   poses[0].position_m.z = 0.0;
-  EXPECT_EQ(explain_bad_input(model, {poses.data(), 1}, devices, 1e-3, wrenches),
+  EXPECT_EQ(explain_bad_input(model, {poses.data(), 1}, devices, 1e-3, state, wrenches),
             "contact update: 1 body poses for a model of 2 bodies: pass one pose per contact body, in body order");
-  EXPECT_EQ(explain_bad_input(model, poses, {devices.data(), 1}, 1e-3, wrenches),
+  EXPECT_EQ(explain_bad_input(model, poses, {devices.data(), 1}, 1e-3, state, wrenches),
             "contact update: 1 device points for a model of 2 fingers: pass one device point per finger, in finger "
             "order");
-  EXPECT_EQ(explain_bad_input(model, poses, devices, 1e-3, {wrenches.data(), 1}),
+  EXPECT_EQ(explain_bad_input(model, poses, devices, 1e-3, state, {wrenches.data(), 1}),
             "contact update: room for 1 wrenches for a model of 2 bodies: pass one wrench per contact body");
+  // a state made for another model (a scene reloaded, the old state kept) is refused by name
+  const ContactModel other(test::settings_for({test::ground_mesh()}, {test::finger(0.0)}));
+  ContactState stale(other);
+  EXPECT_EQ(update(model, poses, devices, 1e-3, stale, wrenches), ContactStatus::bad_input);
+  EXPECT_EQ(explain_bad_input(model, poses, devices, 1e-3, stale, wrenches),
+            "contact update: the contact state was made for another model (1 fingers) and the model has 2 fingers "
+            "and 2 bodies: make a new ContactState from this model (after a scene reload too)");
   // each explained input is one update() refuses, and the good ones it takes
-  ContactState state(model);
   EXPECT_EQ(update(model, poses, devices, 1e-3, state, wrenches), ContactStatus::ok);
   EXPECT_EQ(update(model, poses, devices, 0.0, state, wrenches), ContactStatus::bad_input);
 }

@@ -78,19 +78,30 @@ TEST(SoftFinger, TurningBodyFeelsHeldThenSlidingTorque) {
 namespace graspsim::contact {
 namespace {
 
+// A point finger with torsional friction over a patch of radius a, the limit curve on or off.
+FingerSettings torsion_finger(double k, double a, bool coupled) {
+  FingerSettings f = test::finger(0.0, k);
+  f.soft.patch_coefficient = a;
+  f.soft.torsional_stiffness_nm_per_rad = 0.05;
+  f.soft.limit_curve = coupled;
+  return f;
+}
+
+// Down onto the top face (z = 0.01) of the 10 cm box, depth below it.
+void press_on_top(test::Driver& d, double depth) {
+  d.tick(glm::dvec3(0, 0, 0.02));
+  d.tick(glm::dvec3(0, 0, 0.01 - depth));
+}
+
 // Limit curve (Frisoli, Barbagli, Ruffaldi et al.): with the tangential force at 60 % of
 // mu f_n, the torsional limit shrinks to sqrt(1 - 0.6^2) = 80 % of gamma f_n.
 TEST(SoftFinger, LimitCurveShrinksTheTorsionalLimit) {
   const double mu = 0.8, depth = 0.002, k = 1000.0, a = 0.005;
   for (const bool coupled : {false, true}) {
-    FingerSettings f = test::finger(0.0, k);
-    f.soft.patch_coefficient = a;
-    f.soft.torsional_stiffness_nm_per_rad = 0.05;
-    f.soft.limit_curve = coupled;
+    const FingerSettings f = torsion_finger(k, a, coupled);
     const ContactModel model(test::settings_for({box_mesh({0.05, 0.05, 0.01}, 2)}, {f}, mu, mu));
     test::Driver d(model);
-    d.tick(glm::dvec3(0, 0, 0.02));
-    d.tick(glm::dvec3(0, 0, 0.01 - depth));
+    press_on_top(d, depth);
     // stuck at the top centre; the device moves sideways to 60 % of the cone
     const glm::dvec3 device(0.6 * mu * depth, 0.0, 0.01 - depth);
     d.tick(device);
@@ -106,6 +117,36 @@ TEST(SoftFinger, LimitCurveShrinksTheTorsionalLimit) {
     }
     EXPECT_TRUE(d.record().torsion_slipping);
     EXPECT_NEAR(-last, coupled ? 0.8 * full : full, 1e-6 * full) << (coupled ? "coupled" : "independent");
+  }
+}
+
+// On the limit curve, f_t,max is the linear contact's own limit: mu_d while it slides. A contact
+// sliding on the rim of its cone (f_t = mu_d f_n) then holds no torque at all, whatever the
+// torsion's state; measured against mu_s it held 0.87 of gamma f_n here.
+TEST(SoftFinger, LimitCurveHoldsNoTorqueWhileTheContactSlides) {
+  const double mu_s = 0.8, mu_d = 0.4, depth = 0.002, k = 1000.0, a = 0.005;
+  for (const bool coupled : {false, true}) {
+    const FingerSettings f = torsion_finger(k, a, coupled);
+    const ContactModel model(test::settings_for({box_mesh({0.05, 0.05, 0.01}, 2)}, {f}, mu_s, mu_d));
+    test::Driver d(model);
+    press_on_top(d, depth);
+    const double fn = k * depth;
+    int sliding = 0;
+    double most = 0.0;
+    for (int i = 1; i <= 400; ++i) {  // dragged sideways at 0.1 m/s; from tick 100 the body turns about z
+      d.poses[0].orientation = glm::angleAxis(5e-4 * std::max(0, i - 100), glm::dvec3(0, 0, 1));
+      d.tick(glm::dvec3(1e-4 * i, 0, 0.01 - depth));
+      const ProxyRecord& rec = d.record();
+      ASSERT_TRUE(rec.in_contact);
+      if (i <= 100 || !rec.slipping) continue;
+      ++sliding;
+      ASSERT_NEAR(glm::length(rec.tangential_force_n) / rec.normal_force_n, mu_d, 1e-6);
+      most = std::max(most, std::abs(rec.torsion_torque_nm));
+      if (coupled) ASSERT_LE(std::abs(rec.torsion_torque_nm), 1e-6 * 2.0 / 3.0 * mu_s * a * fn) << "tick " << i;
+    }
+    EXPECT_GE(sliding, 290);
+    // without the coupling the torque reaches the torsion's own limit before it slips
+    if (!coupled) EXPECT_NEAR(most, 2.0 / 3.0 * mu_s * a * fn, 1e-6 * fn * a);
   }
 }
 
