@@ -242,6 +242,30 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
   return out;
 }
 
+// A body other than the one the proxy rides on that moved since the last tick may have moved
+// into the proxy: its motion relative to the proxy is a sweep in its frame, from where the proxy
+// was in its last pose to where it is in this one, here done in world at this pose. Where that
+// meets the surface, the body has pushed the proxy there. Without it a body that moves more than
+// the proxy's radius a tick passed through it (all of a point proxy), and the proxy then held
+// the device from inside. Bodies that did not move cost one comparison.
+glm::dvec3 carry_by_moving_bodies(const ContactModel& model, std::size_t finger, ContactState& state,
+                                  const ProxyState& ps, glm::dvec3 start) {
+  const double radius = model.finger(finger).radius_m + model.settings().skin_m;
+  for (std::uint32_t b = 0; b < state.poses.size(); ++b) {
+    const BodyPose& now = state.poses[b];
+    const BodyPose& last = state.last_poses[b];
+    if (b == ps.anchor_body || model.proximity().body_mesh(b) == nullptr ||
+        (now.position_m == last.position_m && now.orientation == last.orientation)) {
+      continue;
+    }
+    const glm::dvec3 from = to_world(now, to_body(last, ps.last_proxy_world_m));
+    if (from == start) continue;
+    const CastHit hit = state.scene.sphere_cast(from, start, radius, finger, 0.0, 0.0, b);
+    if (hit.hit()) start = from + (start - from) * hit.fraction;
+  }
+  return start;
+}
+
 void add_wrench(std::span<BodyWrench> wrenches, const ProximityScene& scene, std::uint32_t body,
                 const glm::dvec3& force, const glm::dvec3& point) {
   BodyWrench& w = wrenches[body];
@@ -316,9 +340,10 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     const glm::dvec3 xd = device_points_in[i];
     if (!ps.placed) state.place_proxy(i, xd);
 
-    // 2. the proxy rides on the body it touched last tick
-    const glm::dvec3 start =
-        ps.anchor_body == kNoBody ? ps.position_m : to_world(poses_now[ps.anchor_body], ps.position_m);
+    // 2. the proxy rides on the body it touched last tick, and is pushed by any other that moved
+    // into it
+    glm::dvec3 start = ps.anchor_body == kNoBody ? ps.position_m : to_world(poses_now[ps.anchor_body], ps.position_m);
+    if (state.have_last_poses) start = carry_by_moving_bodies(model, i, state, ps, start);
 
     // 3. god-object move with friction
     const ProxyOutcome o = move_proxy(model, i, state.scene, start, xd, ps, cs);
@@ -416,6 +441,8 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     ps.last_proxy_world_m = o.position;
     ps.last_device_m = xd;
   }
+  std::copy(state.poses.begin(), state.poses.end(), state.last_poses.begin());
+  state.have_last_poses = true;
   return ContactStatus::ok;
 }
 

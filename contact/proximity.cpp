@@ -611,7 +611,7 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
 }
 
 CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m, std::size_t cache,
-                                    double keep_m, double first_window_m) {
+                                    double keep_m, double first_window_m, std::uint32_t only_body) {
   const auto& mi = model_.impl();
   const glm::dvec3 motion = end - start;
   CastHit hit;
@@ -640,7 +640,7 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
     // the first contact is not examined
     for (std::uint32_t body = 0; body < poses_.size(); ++body) {
       const std::uint32_t mesh = model_.mesh_index_of(body);
-      if (mesh == kNoMesh) continue;
+      if (mesh == kNoMesh || (only_body != kNoBody && body != only_body)) continue;
       const glm::dmat3& w2b = impl_->world_to_body[body];
       const glm::dvec3 s = w2b * (start - poses_[body].position_m);
       const glm::dvec3 m = w2b * motion;

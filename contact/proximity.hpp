@@ -116,8 +116,10 @@ class ProximityScene {
   /// first_window_m > 0: where the caller expects the hit (a proxy dropping back onto the
   /// surface it lifted off): that much of the motion is searched first, the rest only if nothing
   /// is hit there. The answer is the same either way; a good guess makes a long motion cheap.
+  ///
+  /// only_body != kNoBody: only that body is swept (a motion relative to one body).
   CastHit sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m, std::size_t cache = kNoCache,
-                      double keep_m = 0.0, double first_window_m = 0.0);
+                      double keep_m = 0.0, double first_window_m = 0.0, std::uint32_t only_body = kNoBody);
 
   /// Closest surface point to p within max_distance_m (fraction 0 in the result, distance in
   /// point_m - p); no hit if nothing is that close.

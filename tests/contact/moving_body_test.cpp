@@ -105,6 +105,47 @@ TEST(MovingBody, NonUnitQuaternionWithinTheCheckIsItsRotation) {
   }
 }
 
+// A body that moves into a free proxy pushes it: the proxy ends on the surface that met it, never
+// inside, whatever the speed and thickness. Before, only a push out within the proxy's radius
+// existed: a box rising at 0.1 m/s passed through a point proxy, which then held the device
+// from inside (-5 N with the device 5 mm above the box).
+TEST(MovingBody, ABodyMovingIntoAFreeProxyPushesIt) {
+  struct Case {
+    double half_thickness, step;  // the box's half height, how far it rises a tick
+  };
+  for (const Case c : {Case{0.01, 1e-4}, Case{0.0005, 2e-3}}) {  // 0.1 m/s; a 1 mm plate at 2 m/s
+    for (const double r : {0.0, 0.004}) {
+      const glm::dvec3 half(0.03, 0.03, c.half_thickness);
+      const TriangleMesh mesh = box_mesh(half, 2);
+      const double k = 1000.0;
+      const ContactModel model(test::settings_for({mesh}, {test::finger(r, k)}, 0.5, 0.4));
+      test::Driver d(model);
+      const glm::dvec3 device(0.001, -0.002, 0.0);  // held still
+      const double top0 = -r - 0.001;               // the top starts 1 mm below touching
+      const int ticks = static_cast<int>(std::lround(0.003 / c.step));
+      for (int i = 0; i <= ticks; ++i) {
+        d.poses[0].position_m = {0.0, 0.0, top0 + c.step * i - half.z};
+        ASSERT_EQ(d.tick(device), ContactStatus::ok);
+        const ProxyRecord& rec = d.record();
+        const double top = top0 + c.step * i;
+        const std::string at = "r " + std::to_string(r) + " step " + std::to_string(c.step) + " tick " + std::to_string(i);
+        // never inside: at least r above the top once the top has passed it, else free at the device
+        ASSERT_GE(distance_to_mesh(mesh, d.poses[0], rec.proxy_point_m) - r, 0.0) << at;
+        if (top + r > device.z + 1e-9) {
+          ASSERT_TRUE(rec.in_contact) << at;
+          ASSERT_NEAR(rec.proxy_point_m.z, top + r, 1e-9) << at;
+          ASSERT_NEAR(rec.normal_force_n, k * (top + r - device.z), 1e-6) << at;
+        }
+      }
+      // the device lifted 5 mm above the top: the proxy follows it out, no force
+      const double top = top0 + c.step * ticks;
+      d.tick(glm::dvec3(device.x, device.y, top + r + 0.005));
+      EXPECT_FALSE(d.record().in_contact);
+      EXPECT_EQ(glm::length(d.record().force_n), 0.0);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ShapesAndFriction, MovingBody,
                          ::testing::Values(MovingCase{true, 0.0, 0.0}, MovingCase{true, 0.005, 0.5},
                                            MovingCase{false, 0.0, 0.5}, MovingCase{false, 0.004, 0.0}),

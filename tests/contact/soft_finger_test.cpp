@@ -142,11 +142,15 @@ TEST(SoftFinger, LimitCurveHoldsNoTorqueWhileTheContactSlides) {
       ++sliding;
       ASSERT_NEAR(glm::length(rec.tangential_force_n) / rec.normal_force_n, mu_d, 1e-6);
       most = std::max(most, std::abs(rec.torsion_torque_nm));
-      if (coupled) ASSERT_LE(std::abs(rec.torsion_torque_nm), 1e-6 * 2.0 / 3.0 * mu_s * a * fn) << "tick " << i;
+      if (coupled) {
+        ASSERT_LE(std::abs(rec.torsion_torque_nm), 1e-6 * 2.0 / 3.0 * mu_s * a * fn) << "tick " << i;
+      }
     }
     EXPECT_GE(sliding, 290);
     // without the coupling the torque reaches the torsion's own limit before it slips
-    if (!coupled) EXPECT_NEAR(most, 2.0 / 3.0 * mu_s * a * fn, 1e-6 * fn * a);
+    if (!coupled) {
+      EXPECT_NEAR(most, 2.0 / 3.0 * mu_s * a * fn, 1e-6 * fn * a);
+    }
   }
 }
 
