@@ -30,6 +30,10 @@ struct ProxyRecord {
   bool torsion_slipping = false;
   double torsion_torque_nm = 0.0;  // about `normal`, on the touched body
   int constraint_count = 0;        // active planes (0 to 3)
+  /// The proxy is not placed yet: its point lies inside `body` (a closed mesh) or on its surface,
+  /// where a proxy would be trapped. Nothing is felt; it is placed at the first device point
+  /// outside and clear of the skin.
+  bool waiting_outside = false;
   /// The proxy centre at the start of the tick and after each straight sub-move (world): every
   /// piece was a swept-sphere move, so a test can check the whole path, not just its ends.
   static constexpr int kMaxPath = 16;
@@ -73,7 +77,8 @@ class ContactState {
   std::vector<BodyPose> poses, last_poses;
   bool have_last_poses = false;
 
-  /// Puts proxy i at a world point (it must be outside every body) with no contact.
+  /// Puts proxy i at a world point with no contact. A point inside a body is not kept: the
+  /// next update() waits for the device to leave the body (ProxyRecord::waiting_outside).
   void place_proxy(std::size_t i, const glm::dvec3& world_point_m);
   /// FNV-1a over every proxy's bits: equal states hash equal.
   std::uint64_t hash() const;

@@ -338,6 +338,27 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     ProxyState& ps = state.proxies[i];
     const FingerSettings& fs = model.finger(i);
     const glm::dvec3 xd = device_points_in[i];
+    // a proxy starts only outside every body and clear of its skin: placed inside one it would
+    // be held there from within and pull the device in, and one placed on a surface has no side
+    // to leave by. Until the device is clear the finger feels nothing.
+    if (!ps.has_velocity) {
+      const glm::dvec3 at = ps.placed ? ps.position_m : xd;
+      std::uint32_t inside = state.scene.inside_body(at);
+      if (inside == kNoBody && state.scene.gather(at, at, fs.radius_m + 0.5 * model.settings().skin_m, i) &&
+          !state.scene.gathered().empty()) {
+        inside = state.scene.gathered()[0].body;
+      }
+      if (inside != kNoBody) {
+        state.place_proxy(i, xd);
+        ps.placed = false;
+        ps.record.device_point_m = xd;
+        ps.record.proxy_point_m = xd;
+        ps.record.contact_point_m = xd;
+        ps.record.body = inside;
+        ps.record.waiting_outside = true;
+        continue;
+      }
+    }
     if (!ps.placed) state.place_proxy(i, xd);
 
     // 2. the proxy rides on the body it touched last tick, and is pushed by any other that moved

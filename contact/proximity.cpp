@@ -23,6 +23,7 @@ struct ProximityModel::Impl {
   std::vector<SurfaceBvh> gather_bvh;    // one per mesh: the gathers (surface_bvh.hpp says why)
   std::vector<glm::dvec3> bound_centre;  // per mesh, body frame
   std::vector<double> bound_radius_m;    // per mesh
+  std::vector<char> closed;              // per mesh: every edge shared by two triangles, once each way
 };
 
 constexpr std::size_t kFrontierCapacity = 64;
@@ -107,6 +108,62 @@ void check_device(RTCDevice device, const char* what) {
     throw std::runtime_error(std::string("contact: Embree failed while ") + what + " (error " +
                              std::to_string(static_cast<int>(err)) + ")");
   }
+}
+
+// Whether every directed edge of the mesh meets its reverse exactly once (and itself only once): a
+// closed, consistently oriented surface, the only kind that has an inside. Vertices at the same
+// position count as one (meshes often repeat them per face, for normals or texture seams).
+bool closed_surface(const TriangleMesh& mesh) {
+  const auto n = static_cast<std::uint32_t>(mesh.vertices_m.size());
+  std::vector<std::uint32_t> order(n), same(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  const auto less = [&](std::uint32_t x, std::uint32_t y) {
+    const glm::dvec3 &a = mesh.vertices_m[x], &b = mesh.vertices_m[y];
+    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z != b.z ? a.z < b.z : x < y;
+  };
+  std::sort(order.begin(), order.end(), less);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const bool repeat = i > 0 && mesh.vertices_m[order[i]] == mesh.vertices_m[order[i - 1]];
+    same[order[i]] = repeat ? same[order[i - 1]] : order[i];
+  }
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) edges.push_back(std::uint64_t{same[t[k]]} << 32 | same[t[(k + 1) % 3]]);
+  }
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+  for (const std::uint64_t e : edges) {
+    const std::uint64_t reverse = (e << 32) | (e >> 32);
+    if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;
+  }
+  return true;
+}
+
+// An Embree ray from org along dir over [tnear, tfar], in float, and the first hit on scene.
+RTCRayHit embree_ray(const glm::dvec3& org, const glm::dvec3& dir, float tnear, float tfar) {
+  RTCRayHit rh;
+  rh.ray.org_x = static_cast<float>(org.x);
+  rh.ray.org_y = static_cast<float>(org.y);
+  rh.ray.org_z = static_cast<float>(org.z);
+  rh.ray.dir_x = static_cast<float>(dir.x);
+  rh.ray.dir_y = static_cast<float>(dir.y);
+  rh.ray.dir_z = static_cast<float>(dir.z);
+  rh.ray.tnear = tnear;
+  rh.ray.tfar = tfar;
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+bool embree_hit(RTCScene scene, RTCRayHit& rh) {
+  RTCIntersectContext ictx;
+  rtcInitIntersectContext(&ictx);
+  rtcIntersect1(scene, &ictx, &rh);
+  return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
 }
 
 bool candidate_less(const Candidate& x, const Candidate& y) {
@@ -437,6 +494,7 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
     for (const glm::dvec3& p : mesh.vertices_m) radius = std::max(radius, glm::length(p - centre));
     impl_->bound_centre.push_back(centre);
     impl_->bound_radius_m.push_back(radius);
+    impl_->closed.push_back(closed_surface(mesh) ? 1 : 0);
     impl_->gather_bvh.emplace_back(impl_->device, mesh);
   }
 }
@@ -447,6 +505,8 @@ ProximityModel::~ProximityModel() {
 }
 
 const SurfaceBvh& ProximityModel::gather_hierarchy(std::uint32_t mesh) const { return impl_->gather_bvh.at(mesh); }
+
+bool ProximityModel::closed(std::uint32_t mesh) const { return impl_->closed.at(mesh) != 0; }
 
 const TriangleMesh* ProximityModel::body_mesh(std::uint32_t body) const {
   if (body >= body_mesh_.size() || body_mesh_[body] == kNoMesh) return nullptr;
@@ -562,25 +622,8 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
     for (int attempt = 0; attempt < 8 && from <= 1.0; ++attempt) {
       const glm::dvec3 org = o + dir * from;
       const double margin = float_margin_m(org, mi.bound_radius_m[mesh]);
-      RTCRayHit rh;
-      rh.ray.org_x = static_cast<float>(org.x);
-      rh.ray.org_y = static_cast<float>(org.y);
-      rh.ray.org_z = static_cast<float>(org.z);
-      rh.ray.dir_x = static_cast<float>(dir.x / len);
-      rh.ray.dir_y = static_cast<float>(dir.y / len);
-      rh.ray.dir_z = static_cast<float>(dir.z / len);
-      rh.ray.tnear = 0.0f;
-      rh.ray.tfar = static_cast<float>(len * (1.0 - from) + margin);
-      rh.ray.time = 0.0f;
-      rh.ray.mask = 0xffffffffu;
-      rh.ray.id = 0;
-      rh.ray.flags = 0;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      RTCIntersectContext ictx;
-      rtcInitIntersectContext(&ictx);
-      rtcIntersect1(mi.mesh_scenes[mesh], &ictx, &rh);
-      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+      RTCRayHit rh = embree_ray(org, dir / len, 0.0f, static_cast<float>(len * (1.0 - from) + margin));
+      if (!embree_hit(mi.mesh_scenes[mesh], rh)) break;
       const double t_float = from + static_cast<double>(rh.ray.tfar) / len;
       const glm::dvec3 p = org + dir * (t_float - from);
       GatherContext ctx{&model_, &mi.gather_bvh[mesh], body, p, p, margin, {}, candidates_.data(), 0,
@@ -693,6 +736,37 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
   hit.point_m = to_world(pose, closest.point);
   hit.normal = glm::normalize(pose.orientation * n);
   return hit;
+}
+
+std::uint32_t ProximityScene::inside_body(const glm::dvec3& p) const {
+  const auto& mi = model_.impl();
+  // three rays in directions no mesh is likely to line up with; a majority of odd crossing
+  // counts is inside (one ray through an edge that Embree's float test leaks cannot decide it)
+  static constexpr glm::dvec3 kDirections[3] = {
+      {0.5773, 0.5774, 0.5776}, {-0.8017, 0.2672, 0.5345}, {0.1826, -0.9129, 0.3651}};
+  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+    const std::uint32_t mesh = model_.mesh_index_of(body);
+    if (mesh == kNoMesh || !mi.closed[mesh]) continue;
+    const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
+    if (glm::length(p_body - mi.bound_centre[mesh]) > mi.bound_radius_m[mesh]) continue;
+    const float reach = static_cast<float>(glm::length(p_body - mi.bound_centre[mesh]) + 2.0 * mi.bound_radius_m[mesh]);
+    // past each hit by more than its float rounding, so the next call finds the next crossing
+    const float step = static_cast<float>(1e-7 + 1e-6 * mi.bound_radius_m[mesh]);
+    int odd = 0;
+    for (const auto& dir : kDirections) {
+      int crossings = 0;
+      float from = 0.0f;
+      for (int k = 0; k < 1024; ++k) {  // a bound on the loop; no body here folds that often
+        RTCRayHit rh = embree_ray(p_body, dir, from, reach);
+        if (!embree_hit(mi.mesh_scenes[mesh], rh)) break;
+        ++crossings;
+        from = rh.ray.tfar + step;
+      }
+      odd += crossings % 2;
+    }
+    if (odd >= 2) return body;
+  }
+  return kNoBody;
 }
 
 CastHit ProximityScene::closest_point(const glm::dvec3& p, double max_distance_m) {

@@ -67,6 +67,10 @@ class ProximityModel {
   void triangle_in_body(std::uint32_t body, std::uint32_t triangle, glm::dvec3& a, glm::dvec3& b,
                         glm::dvec3& c) const;
 
+  /// Whether mesh m is a closed, consistently oriented surface (every edge shared by two
+  /// triangles, once each way): only such a mesh has an inside (ProximityScene::inside_body).
+  bool closed(std::uint32_t mesh) const;
+
   /// The gather hierarchy of mesh m (surface_bvh.hpp; for tests and diagnostics).
   const SurfaceBvh& gather_hierarchy(std::uint32_t mesh) const;
 
@@ -120,6 +124,11 @@ class ProximityScene {
   /// only_body != kNoBody: only that body is swept (a motion relative to one body).
   CastHit sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m, std::size_t cache = kNoCache,
                       double keep_m = 0.0, double first_window_m = 0.0, std::uint32_t only_body = kNoBody);
+
+  /// The lowest-numbered body whose closed mesh holds the world point p inside, or kNoBody (by
+  /// the parity of a few rays' crossings; points within float rounding of a surface may go
+  /// either way). Allocates nothing.
+  std::uint32_t inside_body(const glm::dvec3& p) const;
 
   /// Closest surface point to p within max_distance_m (fraction 0 in the result, distance in
   /// point_m - p); no hit if nothing is that close.

@@ -1,6 +1,7 @@
 // The Embree proximity world against exact answers on instanced, moved bodies.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -121,6 +122,52 @@ TEST(Proximity, GatherNearACurvedSurfaceMatchesBruteForce) {
     total += got.size();
   }
   EXPECT_GT(total, 40u);  // the segments really graze the surface
+}
+
+// The boxes and the faceted sphere are closed and convex: a point is inside exactly when it lies
+// below every face's plane. inside_body() (ray parity) agrees on random points around them,
+// except within 1e-6 m of a face, which may go either way. An open surface has no inside.
+TEST(Proximity, InsideBodyAgreesWithTheFacePlanesOfConvexBodies) {
+  World w;
+  EXPECT_TRUE(w.model.closed(0));
+  EXPECT_TRUE(w.model.closed(1));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int inside = 0, checked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const std::uint32_t near_body = std::array<std::uint32_t, 3>{0, 2, 3}[i % 3];
+    const glm::dvec3 p = w.poses[near_body].position_m + glm::dvec3(u(rng), u(rng), u(rng)) * 0.06;
+    std::uint32_t expected = kNoBody;
+    bool clear = true;
+    for (std::uint32_t b = 0; b < w.poses.size() && expected == kNoBody; ++b) {
+      const TriangleMesh* mesh = w.model.body_mesh(b);
+      if (mesh == nullptr) continue;
+      const glm::dvec3 q = to_body(w.poses[b], p);
+      double highest = -1e300;
+      for (std::uint32_t t = 0; t < mesh->triangles.size(); ++t) {
+        glm::dvec3 a, bb, c;
+        w.model.triangle_in_body(b, t, a, bb, c);
+        highest = std::max(highest, glm::dot(glm::normalize(glm::cross(bb - a, c - a)), q - a));
+      }
+      if (std::abs(highest) < 1e-6) clear = false;
+      if (highest < 0.0) expected = b;
+    }
+    if (!clear) continue;
+    ++checked;
+    inside += expected != kNoBody;
+    ASSERT_EQ(w.scene.inside_body(p), expected) << "point " << i;
+  }
+  EXPECT_GT(inside, 300);
+  EXPECT_GT(checked, 2900);
+  // one open square: never inside, on either side
+  TriangleMesh square;
+  square.vertices_m = {{-0.1, -0.1, 0.0}, {0.1, -0.1, 0.0}, {0.1, 0.1, 0.0}, {-0.1, 0.1, 0.0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const ProximityModel open_model({square}, {0});
+  ProximityScene open_scene(open_model);
+  EXPECT_FALSE(open_model.closed(0));
+  EXPECT_EQ(open_scene.inside_body({0.0, 0.0, -0.01}), kNoBody);
+  EXPECT_EQ(open_scene.inside_body({0.0, 0.0, 0.01}), kNoBody);
 }
 
 TEST(Proximity, SegmentCastHitsTheMovedBoxFace) {

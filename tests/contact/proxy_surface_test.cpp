@@ -62,6 +62,39 @@ TEST(ProxySurface, FirstTickAfterPlacementHasNoDampingSpike) {
   }
 }
 
+// A device that starts inside a body does not trap its proxy there: the finger waits, feeling
+// nothing, and its proxy is placed at the first device point outside. Placed inside, the proxy
+// was held at the top face from within and pulled the device down with -10 N from 1 cm above.
+TEST(ProxySurface, ADeviceStartingInsideABodyWaitsUntilItIsOut) {
+  const double k = 1000.0;
+  const ContactModel model(test::settings_for({box_mesh({0.03, 0.03, 0.01}, 2)}, {test::finger(0.0, k)}, 0.5, 0.4));
+  // placed by its first update at the box's centre, by the caller inside, or exactly on the top
+  for (const int start : {0, 1, 2}) {
+    Driver d(model);
+    if (start == 1) d.state.place_proxy(0, glm::dvec3(0.001, 0.0, -0.005));
+    const double z0 = start == 2 ? 0.01 : 0.0005;
+    for (int i = 0; i <= 20; ++i) {  // up through the top (z = 0.01) to 1 cm above
+      const glm::dvec3 device(0.001, 0.0, z0 + 0.001 * i);
+      ASSERT_EQ(d.tick(device), ContactStatus::ok);
+      const ProxyRecord& rec = d.record();
+      const std::string at = "start " + std::to_string(start) + " tick " + std::to_string(i);
+      EXPECT_EQ(rec.waiting_outside, device.z <= 0.01) << at;
+      EXPECT_FALSE(rec.in_contact) << at;
+      EXPECT_EQ(glm::length(rec.force_n), 0.0) << at;
+      EXPECT_EQ(glm::length(d.wrenches[0].force_n), 0.0) << at;
+      if (rec.waiting_outside) {
+        EXPECT_EQ(rec.body, 0u) << at;
+      }
+    }
+    // placed outside, it is an ordinary proxy: pressed 2 mm into the top it rests there
+    for (int i = 0; i <= 20; ++i) d.tick(glm::dvec3(0.001, 0.0, 0.02 - 0.012 * i / 20.0));
+    const ProxyRecord& rec = d.record();
+    EXPECT_TRUE(rec.in_contact);
+    EXPECT_NEAR(rec.proxy_point_m.z, 0.01, 2e-9);
+    EXPECT_NEAR(rec.force_n.z, k * 0.002, 1e-6 * k * 0.002);
+  }
+}
+
 TEST(ProxySurface, GrooveOfTwoBodiesHoldsTheProxyOnBothAndSplitsTheReaction) {
   // two plates tilted 45 degrees into a V: the proxy sits in the groove touching both
   TriangleMesh plate = box_mesh({0.05, 0.05, 0.001}, 1);
