@@ -30,11 +30,21 @@ ContactModelSettings ContactModel::validated(ContactModelSettings s) {
             "body " + std::to_string(b) + " uses material " + std::to_string(s.body_material[b]) + " of " +
                 std::to_string(s.materials.size()));
   }
-  for (const FrictionPairOverride& o : s.pair_overrides) {
+  for (std::size_t i = 0; i < s.pair_overrides.size(); ++i) {
+    const FrictionPairOverride& o = s.pair_overrides[i];
+    const std::string where = "friction pair override " + std::to_string(i) + " (materials " +
+                              std::to_string(o.material_a) + " and " + std::to_string(o.material_b) + ")";
     require(o.material_a < s.materials.size() && o.material_b < s.materials.size(),
-            "a friction pair override names a material that does not exist");
+            where + " names a material that does not exist (there are " + std::to_string(s.materials.size()) + ")");
     require(finite_nonnegative(o.friction.static_friction) && finite_nonnegative(o.friction.dynamic_friction),
-            "a friction pair override has a negative or non-finite coefficient");
+            where + " has a negative or non-finite coefficient");
+    // either order names the same pair: a second entry would be silently ignored
+    for (std::size_t j = 0; j < i; ++j) {
+      const FrictionPairOverride& e = s.pair_overrides[j];
+      require(!((e.material_a == o.material_a && e.material_b == o.material_b) ||
+                (e.material_a == o.material_b && e.material_b == o.material_a)),
+              where + " repeats override " + std::to_string(j) + "; keep one entry per pair");
+    }
   }
   for (std::size_t f = 0; f < s.fingers.size(); ++f) {
     const FingerSettings& fs = s.fingers[f];

@@ -28,6 +28,7 @@ constexpr double kParallel = 1e-15;
 // A slide that ends at most this far off the surface it slid on needs no drop back this tick:
 // the next tick starts from there (1 um, a tenth of the 0.01 mm a proxy may float).
 constexpr double kSlideGap = 1e-6;
+constexpr double kMinTimeStep = 1e-6, kMaxTimeStep = 0.1;
 
 struct Constraint {
   glm::dvec3 normal{0.0};  // world, from the surface towards the proxy centre
@@ -112,7 +113,10 @@ InputProblem check_inputs(const ContactModel& model, std::span<const BodyPose> p
   if (poses.size() != model.body_count()) return {InputProblem::pose_count};
   if (devices.size() != model.finger_count()) return {InputProblem::device_count};
   if (wrenches.size() != model.body_count()) return {InputProblem::wrench_count};
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return {InputProblem::time_step};
+  // seconds: 1e-6 to 0.1 s covers every rate a haptic loop or a regression scene runs at, and
+  // refuses a step in milliseconds (1.0: damping 1000 times too weak) or a denormal one (an
+  // infinite damping force)
+  if (!(dt_s >= kMinTimeStep && dt_s <= kMaxTimeStep)) return {InputProblem::time_step};
   for (std::size_t b = 0; b < poses.size(); ++b) {
     const glm::dquat& q = poses[b].orientation;
     const double qq = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
@@ -507,7 +511,9 @@ std::string explain_bad_input(const ContactModel& model, std::span<const BodyPos
     }
     case InputProblem::time_step:
       std::snprintf(text, sizeof text,
-                    "contact update: time step %.9g s: it must be positive and finite (0.001 at 1 kHz)", dt_s);
+                    "contact update: time step %.9g s: it must be positive and finite, in seconds, from %g to %g "
+                    "(0.001 at 1 kHz)",
+                    dt_s, kMinTimeStep, kMaxTimeStep);
       break;
     case InputProblem::position:
     case InputProblem::device: {

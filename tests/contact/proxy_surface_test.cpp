@@ -148,6 +148,10 @@ TEST(ProxySurface, BadInputIsExplainedByName) {
   EXPECT_EQ(why(), "");
   EXPECT_TRUE(says(why(0.0), "time step 0"));
   EXPECT_TRUE(says(why(NAN), "positive and finite"));
+  EXPECT_TRUE(says(why(1.0), "time step 1 s: it must be positive and finite, in seconds, from 1e-06 to 0.1"));
+  EXPECT_TRUE(says(why(1e-310), "time step 1e-310 s"));
+  EXPECT_EQ(why(0.1), "");
+  EXPECT_EQ(why(1e-6), "");
   devices[1].y = INFINITY;
   EXPECT_TRUE(says(why(), "finger 1's device point (0.01, inf, 0.01) is not finite"));
   devices[1].y = 0.0;
@@ -175,6 +179,7 @@ TEST(ProxySurface, BadInputIsExplainedByName) {
   // each explained input is one update() refuses, and the good ones it takes
   EXPECT_EQ(update(model, poses, devices, 1e-3, state, wrenches), ContactStatus::ok);
   EXPECT_EQ(update(model, poses, devices, 0.0, state, wrenches), ContactStatus::bad_input);
+  EXPECT_EQ(update(model, poses, devices, 1.0, state, wrenches), ContactStatus::bad_input);
 }
 
 TEST(ProxySurface, ModelRejectsBadSettingsByName) {
@@ -188,6 +193,18 @@ TEST(ProxySurface, ModelRejectsBadSettingsByName) {
   auto bad_mesh = test::settings_for({test::ground_mesh()}, {test::finger(0.0)});
   bad_mesh.meshes[0].triangles[3][1] = 99999;
   EXPECT_THROW(ContactModel{bad_mesh}, std::invalid_argument);
+  // the same pair twice, in either order: the second would be ignored without a word
+  auto twice = test::settings_for({test::ground_mesh()}, {test::finger(0.0)});
+  twice.materials.push_back(Material{0.2, 0.1});
+  twice.pair_overrides = {FrictionPairOverride{0, 1, FrictionPair{0.5, 0.4}},
+                          FrictionPairOverride{1, 0, FrictionPair{0.9, 0.8}}};
+  try {
+    ContactModel model(twice);
+    FAIL() << "a repeated pair override accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "contact model: friction pair override 1 (materials 1 and 0) repeats override 0; keep one entry per pair");
+  }
 }
 
 TEST(ProxySurface, SameInputsSameBits) {
