@@ -18,6 +18,7 @@ TEST(ContactAllocation, UpdateAllocatesNothingAfterWarmUp) {
       test::settings_for({sphere_mesh(0.03, 24, 32), box_mesh({0.04, 0.04, 0.01}, 3)}, {thumb, index}, 0.7, 0.5));
   test::Driver d(model);
   d.poses[1].position_m = {0.0, 0.0, -0.05};
+  int waited = 0;
   const auto run = [&](int from, int to) {
     for (int i = from; i < to; ++i) {
       const double t = i * 1e-3;
@@ -26,13 +27,17 @@ TEST(ContactAllocation, UpdateAllocatesNothingAfterWarmUp) {
       // in and out of contact, sliding, across both bodies
       const glm::dvec3 devices[2] = {{0.04 * std::cos(3 * t), 0.04 * std::sin(3 * t), 0.01 * std::sin(11 * t)},
                                      {0.02 * std::sin(5 * t), 0.0, -0.035 - 0.01 * std::sin(7 * t)}};
+      // re-placed inside the box: it waits for the device to come out, then starts again
+      if (i == 1600) d.state.place_proxy(1, glm::dvec3(0.0, 0.0, -0.05));
       ASSERT_EQ(d.tick(devices), ContactStatus::ok);
+      waited += d.record(1).waiting_outside;
     }
   };
   run(0, 100);
   const graspsim::test::AllocationScope scope;
   run(100, 3100);
   EXPECT_EQ(scope.count(), 0u);
+  EXPECT_GT(waited, 0);  // the waiting path ran inside the scope
 }
 
 }  // namespace
