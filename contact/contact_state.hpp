@@ -30,9 +30,10 @@ struct ProxyRecord {
   bool torsion_slipping = false;
   double torsion_torque_nm = 0.0;  // about `normal`, on the touched body
   int constraint_count = 0;        // active planes (0 to 3)
-  /// The proxy is not placed yet: its point lies inside `body` (a closed mesh) or on its surface,
-  /// where a proxy would be trapped. Nothing is felt; it is placed at the first device point
-  /// outside and clear of the skin.
+  /// The proxy is not placed yet: its point lies inside `body` (a closed mesh), or so near a
+  /// surface that it would overlap it or that the inside test cannot tell (`body` is then the
+  /// lowest-numbered body that near): a proxy there would be trapped. Nothing is felt; it is
+  /// placed at the first device point that is clear.
   bool waiting_outside = false;
   /// The proxy centre at the start of the tick and after each straight sub-move (world): every
   /// piece was a swept-sphere move, so a test can check the whole path, not just its ends.
@@ -73,14 +74,18 @@ class ContactState {
   /// The model this state was made for: update() refuses any other.
   const ContactModel* model = nullptr;
   /// This tick's poses with unit quaternions (update() normalises what it is given), and the
-  /// last tick's, to tell which bodies moved into a proxy. Sized once.
+  /// last tick's, to tell which bodies moved into a proxy (hashed). Sized once.
   std::vector<BodyPose> poses, last_poses;
   bool have_last_poses = false;
 
-  /// Puts proxy i at a world point with no contact. A point inside a body is not kept: the
-  /// next update() waits for the device to leave the body (ProxyRecord::waiting_outside).
+  /// Puts proxy i at a world point with no contact. A point inside a body or too near a surface
+  /// is not kept: the next update() waits, and places it at the first device point that is clear
+  /// (ProxyRecord::waiting_outside).
   void place_proxy(std::size_t i, const glm::dvec3& world_point_m);
-  /// FNV-1a over every proxy's bits: equal states hash equal.
+  /// The next update() takes its poses as a jump (a reset, a restored state, a respawn), not as
+  /// motion: no body is swept against the proxies on the way.
+  void forget_motion();
+  /// FNV-1a over every proxy's bits and the last poses: equal states hash equal.
   std::uint64_t hash() const;
 };
 

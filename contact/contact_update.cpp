@@ -295,6 +295,8 @@ void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
   ps.last_device_m = world_point_m;
 }
 
+void ContactState::forget_motion() { have_last_poses = false; }
+
 std::uint64_t ContactState::hash() const {
   std::uint64_t h = 1469598103934665603ull;
   const auto mix = [&h](const void* data, std::size_t size) {
@@ -316,6 +318,14 @@ std::uint64_t ContactState::hash() const {
     mix(&p.torsion_relative_rad, sizeof(double));
     const double q[4] = {p.last_anchor_orientation.w, p.last_anchor_orientation.x, p.last_anchor_orientation.y,
                          p.last_anchor_orientation.z};
+    mix(q, sizeof q);
+  }
+  // the last tick's poses decide which bodies moved into a proxy next tick
+  const unsigned char have = have_last_poses;
+  mix(&have, 1);
+  for (const BodyPose& p : last_poses) {
+    mix_vec(p.position_m);
+    const double q[4] = {p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z};
     mix(q, sizeof q);
   }
   return h;
@@ -347,11 +357,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     // to leave by. Until the device is clear the finger feels nothing.
     if (!ps.has_velocity) {
       const glm::dvec3 at = ps.placed ? ps.position_m : xd;
-      std::uint32_t inside = state.scene.inside_body(at);
-      if (inside == kNoBody && state.scene.gather(at, at, fs.radius_m + 0.5 * model.settings().skin_m, i) &&
-          !state.scene.gathered().empty()) {
-        inside = state.scene.gathered()[0].body;
-      }
+      const std::uint32_t inside = state.scene.inside_body(at, fs.radius_m + 0.5 * model.settings().skin_m);
       if (inside != kNoBody) {
         state.place_proxy(i, xd);
         ps.placed = false;
@@ -368,7 +374,8 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     // 2. the proxy rides on the body it touched last tick, and is pushed by any other that moved
     // into it
     glm::dvec3 start = ps.anchor_body == kNoBody ? ps.position_m : to_world(poses_now[ps.anchor_body], ps.position_m);
-    if (state.have_last_poses) start = carry_by_moving_bodies(model, i, state, ps, start);
+    // (not one placed this tick: it had no place among last tick's poses)
+    if (state.have_last_poses && ps.has_velocity) start = carry_by_moving_bodies(model, i, state, ps, start);
 
     // 3. god-object move with friction
     const ProxyOutcome o = move_proxy(model, i, state.scene, start, xd, ps, cs);

@@ -738,8 +738,18 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
   return hit;
 }
 
-std::uint32_t ProximityScene::inside_body(const glm::dvec3& p) const {
+std::uint32_t ProximityScene::inside_body(const glm::dvec3& p, double clearance_m) {
   const auto& mi = model_.impl();
+  // near a surface the float rays cannot tell the sides apart: a point that near is not clear
+  double near = clearance_m;
+  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+    const std::uint32_t mesh = model_.mesh_index_of(body);
+    if (mesh == kNoMesh) continue;
+    const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
+    near = std::max(near, float_margin_m(p_body, mi.bound_radius_m[mesh]));
+  }
+  gather(p, p, near);  // on overflow what it gathered is still near
+  if (candidate_count_ > 0) return candidates_[0].body;
   // three rays in directions no mesh is likely to line up with; a majority of odd crossing
   // counts is inside (one ray through an edge that Embree's float test leaks cannot decide it)
   static constexpr glm::dvec3 kDirections[3] = {

@@ -95,6 +95,75 @@ TEST(ProxySurface, ADeviceStartingInsideABodyWaitsUntilItIsOut) {
   }
 }
 
+// A device a hair inside a face at its first update (closer than the float rays can tell the
+// sides apart) waits as well: 1e-10 m inside the top was taken as outside, and the proxy then
+// pulled the device in with -5 N from 5 mm above.
+TEST(ProxySurface, ADeviceAHairInsideAFaceWaitsToo) {
+  const double k = 1000.0;
+  const ContactModel model(test::settings_for({box_mesh({0.03, 0.03, 0.01}, 2)}, {test::finger(0.0, k)}, 0.5, 0.4));
+  for (const double eps : {1e-10, 5e-10, 1e-9, 1e-8, 1e-7}) {
+    Driver d(model);
+    d.tick(glm::dvec3(0.0123, 0.0071, 0.01 - eps));
+    EXPECT_TRUE(d.record().waiting_outside) << eps;
+    for (int i = 1; i <= 5; ++i) {
+      d.tick(glm::dvec3(0.0123, 0.0071, 0.01 + 0.001 * i));
+      EXPECT_FALSE(d.record().in_contact) << eps << " tick " << i;
+      EXPECT_EQ(glm::length(d.record().force_n), 0.0) << eps << " tick " << i;
+    }
+  }
+}
+
+// A proxy placed this tick has no place among last tick's poses, so no body is swept against it:
+// placed just clear of a body moving away, it stays free. Swept, it was caught on the face from
+// inside and dragged along, pulling the device (0.05 N more every tick).
+TEST(ProxySurface, AProxyPlacedThisTickIsNotSweptByABodyMovingAway) {
+  const double k = 1000.0;
+  const ContactModel model(test::settings_for({box_mesh({0.03, 0.03, 0.01}, 2)}, {test::finger(0.0, k)}, 0.5, 0.4));
+  for (const bool waited : {true, false}) {
+    Driver d(model);
+    // waiting: the device starts 50 um inside, above the bottom face (z = -0.01), and the box
+    // rises off it at 0.1 m/s; placed: place_proxy 50 um below the bottom of the rising box
+    const glm::dvec3 device(0.001, 0.0, waited ? -0.01 + 5e-5 : -0.01 + 1e-4 - 5e-5);
+    if (!waited) d.tick(glm::dvec3(0.001, 0.0, -0.05));
+    for (int i = 0; i < 12; ++i) {
+      const double lift = 1e-4 * (waited ? i : i + 1);
+      d.poses[0].position_m = {0.0, 0.0, lift};
+      if (!waited && i == 0) d.state.place_proxy(0, device);
+      ASSERT_EQ(d.tick(device), ContactStatus::ok);
+      const ProxyRecord& rec = d.record();
+      EXPECT_EQ(rec.waiting_outside, waited && i == 0) << "tick " << i;
+      EXPECT_FALSE(rec.in_contact) << "tick " << i;
+      EXPECT_EQ(glm::length(rec.force_n), 0.0) << "tick " << i;
+    }
+  }
+}
+
+// After a jump (a reset, a restored state) forget_motion() keeps the jump from being swept: a box
+// moved 1 m sideways in one tick would push a free proxy it crosses. And the hash sees the last
+// poses, which decide the next tick.
+TEST(ProxySurface, AJumpIsNotSweptAfterForgetMotionAndTheHashSeesTheLastPoses) {
+  const ContactModel model(test::settings_for({box_mesh({0.03, 0.03, 0.01}, 2)}, {test::finger(0.0, 1000.0)}, 0.5, 0.4));
+  const glm::dvec3 device(0.001, 0.0, 0.0);
+  for (const bool forget : {false, true}) {
+    Driver d(model);
+    d.poses[0].position_m = {-1.0, 0.0, 0.0};
+    d.tick(device);
+    d.tick(device);
+    d.poses[0].position_m = {1.0, 0.0, 0.0};  // the jump passes through the proxy
+    if (forget) d.state.forget_motion();
+    d.tick(device);
+    EXPECT_EQ(glm::length(d.record().proxy_point_m - device) > 0.01, !forget) << forget;
+  }
+  Driver a(model), b(model);
+  a.poses[0].position_m = {0.0, 0.0, -0.011};
+  b.poses[0].position_m = {1.0, 0.0, 0.0};
+  for (int i = 0; i < 2; ++i) {
+    a.tick(device);
+    b.tick(device);
+  }
+  EXPECT_NE(a.state.hash(), b.state.hash());  // the same proxies, other last poses
+}
+
 TEST(ProxySurface, GrooveOfTwoBodiesHoldsTheProxyOnBothAndSplitsTheReaction) {
   // two plates tilted 45 degrees into a V: the proxy sits in the groove touching both
   TriangleMesh plate = box_mesh({0.05, 0.05, 0.001}, 1);
