@@ -1,9 +1,12 @@
 #include "contact/mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -38,6 +41,36 @@ void validate_mesh(const TriangleMesh& mesh, std::string_view where) {
                                   " has zero area; remove degenerate triangles");
     }
   }
+}
+
+// Every directed edge must meet its reverse exactly once and itself only once. Here, not in
+// proximity.cpp: there its std::sort changed GCC's inlining of the hot walks (3 % more
+// instructions a tick at 1M triangles).
+bool closed_surface(const TriangleMesh& mesh) {
+  const auto n = static_cast<std::uint32_t>(mesh.vertices_m.size());
+  std::vector<std::uint32_t> order(n), same(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  const auto less = [&](std::uint32_t x, std::uint32_t y) {
+    const glm::dvec3 &a = mesh.vertices_m[x], &b = mesh.vertices_m[y];
+    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z != b.z ? a.z < b.z : x < y;
+  };
+  std::sort(order.begin(), order.end(), less);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const bool repeat = i > 0 && mesh.vertices_m[order[i]] == mesh.vertices_m[order[i - 1]];
+    same[order[i]] = repeat ? same[order[i - 1]] : order[i];
+  }
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) edges.push_back(std::uint64_t{same[t[k]]} << 32 | same[t[(k + 1) % 3]]);
+  }
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+  for (const std::uint64_t e : edges) {
+    const std::uint64_t reverse = (e << 32) | (e >> 32);
+    if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;
+  }
+  return true;
 }
 
 }  // namespace graspsim::contact

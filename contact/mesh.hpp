@@ -15,4 +15,9 @@ using TriangleMesh = sim::TriangleMesh;
 /// primitive ids allow.
 void validate_mesh(const TriangleMesh& mesh, std::string_view where);
 
+/// Whether the mesh is a closed, consistently oriented surface: every edge shared by exactly two
+/// triangles, once in each direction, vertices at the same position counting as one (meshes
+/// often repeat them per face, for normals or texture seams). Only such a mesh has an inside.
+bool closed_surface(const TriangleMesh& mesh);
+
 }  // namespace graspsim::contact

@@ -110,36 +110,6 @@ void check_device(RTCDevice device, const char* what) {
   }
 }
 
-// Whether every directed edge of the mesh meets its reverse exactly once (and itself only once): a
-// closed, consistently oriented surface, the only kind that has an inside. Vertices at the same
-// position count as one (meshes often repeat them per face, for normals or texture seams).
-bool closed_surface(const TriangleMesh& mesh) {
-  const auto n = static_cast<std::uint32_t>(mesh.vertices_m.size());
-  std::vector<std::uint32_t> order(n), same(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
-  const auto less = [&](std::uint32_t x, std::uint32_t y) {
-    const glm::dvec3 &a = mesh.vertices_m[x], &b = mesh.vertices_m[y];
-    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z != b.z ? a.z < b.z : x < y;
-  };
-  std::sort(order.begin(), order.end(), less);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const bool repeat = i > 0 && mesh.vertices_m[order[i]] == mesh.vertices_m[order[i - 1]];
-    same[order[i]] = repeat ? same[order[i - 1]] : order[i];
-  }
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * mesh.triangles.size());
-  for (const auto& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) edges.push_back(std::uint64_t{same[t[k]]} << 32 | same[t[(k + 1) % 3]]);
-  }
-  std::sort(edges.begin(), edges.end());
-  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
-  for (const std::uint64_t e : edges) {
-    const std::uint64_t reverse = (e << 32) | (e >> 32);
-    if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;
-  }
-  return true;
-}
-
 // An Embree ray from org along dir over [tnear, tfar], in float, and the first hit on scene.
 RTCRayHit embree_ray(const glm::dvec3& org, const glm::dvec3& dir, float tnear, float tfar) {
   RTCRayHit rh;
@@ -494,7 +464,7 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
     for (const glm::dvec3& p : mesh.vertices_m) radius = std::max(radius, glm::length(p - centre));
     impl_->bound_centre.push_back(centre);
     impl_->bound_radius_m.push_back(radius);
-    impl_->closed.push_back(closed_surface(mesh) ? 1 : 0);
+    impl_->closed.push_back(closed_surface(mesh) ? 1 : 0);  // mesh.cpp
     impl_->gather_bvh.emplace_back(impl_->device, mesh);
   }
 }
@@ -748,8 +718,8 @@ std::uint32_t ProximityScene::inside_body(const glm::dvec3& p, double clearance_
     const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
     near = std::max(near, float_margin_m(p_body, mi.bound_radius_m[mesh]));
   }
-  gather(p, p, near);  // on overflow what it gathered is still near
-  if (candidate_count_ > 0) return candidates_[0].body;
+  const CastHit nearest = closest_point(p, near);
+  if (nearest.hit()) return nearest.body;
   // three rays in directions no mesh is likely to line up with; a majority of odd crossing
   // counts is inside (one ray through an edge that Embree's float test leaks cannot decide it)
   static constexpr glm::dvec3 kDirections[3] = {
