@@ -32,8 +32,8 @@ struct ProxyRecord {
   int constraint_count = 0;        // active planes (0 to 3)
   /// The proxy is not placed yet: its point lies inside `body` (a closed mesh), or so near a
   /// surface that it would overlap it or that the inside test cannot tell (`body` is then the
-  /// lowest-numbered body that near): a proxy there would be trapped. Nothing is felt; it is
-  /// placed at the first device point that is clear.
+  /// nearest such body): a proxy there would be trapped. Nothing is felt; it is placed at the
+  /// first device point that is clear.
   bool waiting_outside = false;
   /// The proxy centre at the start of the tick and after each straight sub-move (world): every
   /// piece was a swept-sphere move, so a test can check the whole path, not just its ends.
@@ -83,7 +83,9 @@ class ContactState {
   /// (ProxyRecord::waiting_outside).
   void place_proxy(std::size_t i, const glm::dvec3& world_point_m);
   /// The next update() takes its poses as a jump (a reset, a restored state, a respawn), not as
-  /// motion: no body is swept against the proxies on the way.
+  /// motion: no body is swept against the proxies on the way, and every proxy starts again at
+  /// its last world point as if placed there (no velocity across the jump, no contact, and it
+  /// waits if the jump left it inside or on a body). A reset releases every finger.
   void forget_motion();
   /// FNV-1a over every proxy's bits and the last poses: equal states hash equal.
   std::uint64_t hash() const;

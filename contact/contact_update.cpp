@@ -295,7 +295,14 @@ void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
   ps.last_device_m = world_point_m;
 }
 
-void ContactState::forget_motion() { have_last_poses = false; }
+void ContactState::forget_motion() {
+  have_last_poses = false;
+  // each proxy starts again where it was, as if just placed: no velocity across the jump, and the
+  // start rule, since a body may have landed on it (or its own may have moved off under it)
+  for (std::size_t i = 0; i < proxies.size(); ++i) {
+    if (proxies[i].placed) place_proxy(i, proxies[i].last_proxy_world_m);
+  }
+}
 
 std::uint64_t ContactState::hash() const {
   std::uint64_t h = 1469598103934665603ull;

@@ -711,15 +711,22 @@ CastHit ProximityScene::sphere_cast(const glm::dvec3& start, const glm::dvec3& e
 std::uint32_t ProximityScene::inside_body(const glm::dvec3& p, double clearance_m) {
   const auto& mi = model_.impl();
   // near a surface the float rays cannot tell the sides apart: a point that near is not clear
-  double near = clearance_m;
+  // (each body by its own float margin, which grows with its size)
+  std::uint32_t nearest = kNoBody;
+  double nearest_m = 0.0;
   for (std::uint32_t body = 0; body < poses_.size(); ++body) {
     const std::uint32_t mesh = model_.mesh_index_of(body);
     if (mesh == kNoMesh) continue;
     const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
-    near = std::max(near, float_margin_m(p_body, mi.bound_radius_m[mesh]));
+    const CastHit hit = closest_point(p, std::max(clearance_m, float_margin_m(p_body, mi.bound_radius_m[mesh])), body);
+    if (!hit.hit()) continue;
+    const double d = glm::length(hit.point_m - p);
+    if (nearest == kNoBody || d < nearest_m) {
+      nearest = body;
+      nearest_m = d;
+    }
   }
-  const CastHit nearest = closest_point(p, near);
-  if (nearest.hit()) return nearest.body;
+  if (nearest != kNoBody) return nearest;
   // three rays in directions no mesh is likely to line up with; a majority of odd crossing
   // counts is inside (one ray through an edge that Embree's float test leaks cannot decide it)
   static constexpr glm::dvec3 kDirections[3] = {
@@ -749,13 +756,13 @@ std::uint32_t ProximityScene::inside_body(const glm::dvec3& p, double clearance_
   return kNoBody;
 }
 
-CastHit ProximityScene::closest_point(const glm::dvec3& p, double max_distance_m) {
+CastHit ProximityScene::closest_point(const glm::dvec3& p, double max_distance_m, std::uint32_t only_body) {
   const auto& mi = model_.impl();
   ClosestContext ctx{&model_, kNoBody, {}, 0.0, {}, {}, false};
   ctx.best.distance_m = max_distance_m;
   for (std::uint32_t body = 0; body < poses_.size(); ++body) {
     const std::uint32_t mesh = model_.mesh_index_of(body);
-    if (mesh == kNoMesh) continue;
+    if (mesh == kNoMesh || (only_body != kNoBody && body != only_body)) continue;
     const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
     if (glm::length(p_body - mi.bound_centre[mesh]) - mi.bound_radius_m[mesh] > ctx.best.distance_m) continue;
     ctx.body = body;

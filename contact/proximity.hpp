@@ -125,15 +125,16 @@ class ProximityScene {
   CastHit sphere_cast(const glm::dvec3& start, const glm::dvec3& end, double radius_m, std::size_t cache = kNoCache,
                       double keep_m = 0.0, double first_window_m = 0.0, std::uint32_t only_body = kNoBody);
 
-  /// Whether a proxy could start at the world point p: the body of the nearest surface point if
-  /// that is within clearance_m of p, or within the float rounding of the inside test (about
-  /// 1e-7 m), else the lowest-numbered body whose closed mesh holds p inside (by the parity of
-  /// three rays' crossings), else kNoBody. Allocates nothing.
+  /// Whether a proxy could start at the world point p: of the bodies whose surface comes within
+  /// clearance_m of p or within the float rounding of the inside test (the body's float margin,
+  /// about 1e-7 m for a 10 cm body near its origin), the nearest; else the lowest-numbered body
+  /// whose closed mesh holds p inside (by the parity of three rays' crossings); else kNoBody.
+  /// Allocates nothing.
   std::uint32_t inside_body(const glm::dvec3& p, double clearance_m = 0.0);
 
   /// Closest surface point to p within max_distance_m (fraction 0 in the result, distance in
-  /// point_m - p); no hit if nothing is that close.
-  CastHit closest_point(const glm::dvec3& p, double max_distance_m);
+  /// point_m - p); no hit if nothing is that close. only_body != kNoBody: that body only.
+  CastHit closest_point(const glm::dvec3& p, double max_distance_m, std::uint32_t only_body = kNoBody);
 
   const ProximityModel& model() const { return model_; }
 

@@ -113,6 +113,20 @@ TEST(ProxySurface, ADeviceAHairInsideAFaceWaitsToo) {
   }
 }
 
+// Each body is judged by its own float margin: a 40 m floor 1 m away (margin 3e-5 m) does not
+// keep a point proxy 20 um above a small box from starting.
+TEST(ProxySurface, EachBodyIsJudgedByItsOwnFloatMargin) {
+  const ContactModel model(test::settings_for({box_mesh({0.03, 0.03, 0.01}, 2), box_mesh({20.0, 20.0, 0.01}, 1)},
+                                              {test::finger(0.0, 1000.0)}));
+  Driver d(model);
+  d.poses[1].position_m = {0.0, 0.0, -1.0};
+  d.tick(glm::dvec3(0.001, 0.002, 0.01 + 2e-5));
+  EXPECT_FALSE(d.record().waiting_outside);
+  d.tick(glm::dvec3(0.001, 0.002, 0.01 - 0.002));  // and it is a proxy: pressed in, it rests on the top
+  EXPECT_TRUE(d.record().in_contact);
+  EXPECT_NEAR(d.record().force_n.z, 1000.0 * 0.002, 1e-6 * 2.0);
+}
+
 // A proxy placed this tick has no place among last tick's poses, so no body is swept against it:
 // placed just clear of a body moving away, it stays free. Swept, it was caught on the face from
 // inside and dragged along, pulling the device (0.05 N more every tick).
@@ -162,6 +176,43 @@ TEST(ProxySurface, AJumpIsNotSweptAfterForgetMotionAndTheHashSeesTheLastPoses) {
     b.tick(device);
   }
   EXPECT_NE(a.state.hash(), b.state.hash());  // the same proxies, other last poses
+}
+
+// forget_motion() restarts every proxy where it was: a box that jumps onto a free proxy leaves it
+// waiting, not held inside (it pulled the device in with -5 N from 5 mm above), and a proxy
+// resting on a box that is reset 5 mm down feels no damping across the jump (-5 N with b = 5).
+TEST(ProxySurface, ForgetMotionRestartsEveryProxyWhereItWas) {
+  const double k = 1000.0;
+  const ContactModel model(
+      test::settings_for({box_mesh({0.03, 0.03, 0.01}, 2)}, {test::finger(0.0, k, 5.0)}, 0.5, 0.4));
+  {
+    Driver d(model);
+    const glm::dvec3 device(0.001, 0.002, 0.0);
+    d.poses[0].position_m = {-1.0, 0.0, 0.0};
+    d.tick(device);
+    d.tick(device);
+    d.poses[0].position_m = {0.0, 0.0, 0.0};  // lands around the proxy
+    d.state.forget_motion();
+    d.tick(device);
+    EXPECT_TRUE(d.record().waiting_outside);
+    EXPECT_EQ(d.record().body, 0u);
+    for (int i = 1; i <= 15; ++i) d.tick(device + glm::dvec3(0, 0, 0.001 * i));  // out through the top
+    EXPECT_FALSE(d.record().waiting_outside);
+    EXPECT_FALSE(d.record().in_contact);
+    EXPECT_EQ(glm::length(d.record().force_n), 0.0);
+  }
+  {
+    Driver d(model);
+    const glm::dvec3 device(0.001, 0.002, 0.01 - 0.002);
+    for (int i = 0; i <= 20; ++i) d.tick(device + glm::dvec3(0, 0, 0.012 * (1.0 - i / 20.0)));
+    for (int i = 0; i < 5; ++i) d.tick(device);
+    ASSERT_TRUE(d.record().in_contact);
+    d.poses[0].position_m = {0.0, 0.0, -0.005};  // reset 5 mm down: the device is now 3 mm above
+    d.state.forget_motion();
+    d.tick(device);
+    EXPECT_FALSE(d.record().in_contact);
+    EXPECT_EQ(glm::length(d.record().force_n), 0.0);  // no b (x_p jump) / dt
+  }
 }
 
 TEST(ProxySurface, GrooveOfTwoBodiesHoldsTheProxyOnBothAndSplitsTheReaction) {
