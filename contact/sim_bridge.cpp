@@ -3,9 +3,35 @@
 #include <stdexcept>
 #include <string>
 
+#include <glm/geometric.hpp>
+
 #include "sim/step.hpp"
 
 namespace graspsim::contact {
+namespace {
+
+// sim draws a half-space (solid z <= 0 of its shape frame) as one square; contact gets a slab under
+// that square, as deep as it is wide, so that the ground has an inside: a proxy placed below the
+// table top waits instead of being trapped under an open sheet (contact_state.hpp).
+TriangleMesh closed_half_space(const sim::Body& body) {
+  TriangleMesh slab = body.mesh;  // the top square, outward (up) in the body frame
+  const glm::dvec3 down = body.shape_in_body.orientation * glm::dvec3(0.0, 0.0, -1.0);
+  const double depth = glm::length(slab.vertices_m[1] - slab.vertices_m[0]);
+  const auto top = static_cast<std::uint32_t>(slab.vertices_m.size());
+  for (std::uint32_t i = 0; i < top; ++i) slab.vertices_m.push_back(slab.vertices_m[i] + down * depth);
+  // the square's corners run counter-clockwise seen from above (0, 1, 2, 3): the bottom reversed
+  // and a side per edge, each wound outwards
+  slab.triangles.push_back({top + 0, top + 2, top + 1});
+  slab.triangles.push_back({top + 0, top + 3, top + 2});
+  for (std::uint32_t i = 0; i < top; ++i) {
+    const std::uint32_t j = (i + 1) % top;
+    slab.triangles.push_back({i, top + i, top + j});
+    slab.triangles.push_back({i, top + j, j});
+  }
+  return slab;
+}
+
+}  // namespace
 
 ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vector<FingerSettings> fingers,
                                                const std::vector<Material>& finger_materials) {
@@ -17,7 +43,7 @@ ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vec
       s.body_mesh.push_back(kNoMesh);
     } else {
       s.body_mesh.push_back(static_cast<std::uint32_t>(s.meshes.size()));
-      s.meshes.push_back(body.mesh);
+      s.meshes.push_back(body.kind == sim::ShapeKind::half_space ? closed_half_space(body) : body.mesh);
     }
     s.body_material.push_back(b);
     s.materials.push_back(Material{body.material.static_friction, body.material.dynamic_friction});
@@ -67,13 +93,20 @@ std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span
   return contact::explain_bad_input(model_, poses, device_points_in, dt_s, state, wrenches_);
 }
 
-void SimContact::apply(const sim::Model& sim_model, sim::State& sim_state) const {
+ContactStatus SimContact::apply(const sim::Model& sim_model, sim::State& sim_state) const {
+  // a model or state of another scene (reloaded without its contact model) would index past
+  // its bodies: refuse before writing anything
+  if (sim_model.body_count() != wrenches_.size() || sim_state.position_m.size() != wrenches_.size() ||
+      sim_state.external_force_n.size() != wrenches_.size() || sim_state.external_torque_n_m.size() != wrenches_.size()) {
+    return ContactStatus::bad_input;
+  }
   for (sim::BodyId b = 0; b < wrenches_.size(); ++b) {
     if (sim_model.body(b).motion != sim::MotionType::dynamic) continue;
     // the torque is already about the centre of mass, so the force goes through it
     sim::apply_force(sim_model, sim_state, b, wrenches_[b].force_n);
     sim::apply_torque(sim_model, sim_state, b, wrenches_[b].torque_nm);
   }
+  return ContactStatus::ok;
 }
 
 }  // namespace graspsim::contact

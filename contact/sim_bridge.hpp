@@ -13,9 +13,11 @@
 namespace graspsim::contact {
 
 /// One contact body per sim body (same ids), with the sim body's mesh and its mu_s / mu_d as
-/// its material. finger_materials are appended after the bodies' materials and each finger's
-/// `material` indexes finger_materials. Replace settings.meshes[b] to touch a finer mesh than
-/// the one sim draws (it must be in the same body frame).
+/// its material; a half-space gets a closed slab under its square, so that it has an inside.
+/// finger_materials are appended after the bodies' materials and each finger's `material`
+/// indexes finger_materials. To touch a finer mesh than the one sim draws, replace
+/// settings.meshes[settings.body_mesh[b]]: it must be in sim's body frame (the centre-of-mass
+/// principal frame), i.e. a shape-frame mesh moved by the whole body.shape_in_body pose.
 ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vector<FingerSettings> fingers,
                                                const std::vector<Material>& finger_materials);
 
@@ -24,6 +26,7 @@ ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vec
 class SimContact {
  public:
   explicit SimContact(const ContactModel& model);
+  /// dt_s: the step sim takes (sim_model.settings.dt_s); the coupling's damping divides by it.
   ContactStatus update(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in, double dt_s,
                        ContactState& state);
   /// Why update() would refuse these inputs, in words (see contact::explain_bad_input); empty if
@@ -32,8 +35,10 @@ class SimContact {
                                 double dt_s, const ContactState& state) const;
   /// This tick's reaction wrenches, one per body.
   std::span<const BodyWrench> wrenches() const { return wrenches_; }
-  /// Adds them to sim's external wrenches for its coming step (dynamic bodies only).
-  void apply(const sim::Model& sim_model, sim::State& sim_state) const;
+  /// Adds them to sim's external wrenches for its coming step (dynamic bodies only). bad_input,
+  /// writing nothing, if the sim model or state does not have the contact model's bodies (one
+  /// of another scene).
+  ContactStatus apply(const sim::Model& sim_model, sim::State& sim_state) const;
 
  private:
   const ContactModel& model_;

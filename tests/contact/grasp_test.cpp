@@ -77,7 +77,7 @@ struct Pinch {
 
   void tick() {
     ASSERT_EQ(bridge->update(sim_state, devices, 1e-3, *state), ContactStatus::ok);
-    bridge->apply(sim_model, sim_state);
+    ASSERT_EQ(bridge->apply(sim_model, sim_state), ContactStatus::ok);
     sim::apply_torque(sim_model, sim_state, 0, glm::dvec3(applied_torque_nm, 0, 0));
     sim::step(sim_model, sim_state);
   }
@@ -94,7 +94,9 @@ bool pinch_holds(double factor) {
   return p.ball_relative_to_devices().z > -0.005;
 }
 
-// The bridge refuses a sim state of another model, or a vanished device, and says which.
+// The bridge refuses a sim state with another body count, or a vanished device, and says which.
+// (A state of another model with the same count cannot be told apart: sim::State does not name
+// its model.) apply() refuses a model or state of another size without writing.
 TEST(Pinch, BridgeExplainsWhatItRefuses) {
   Pinch p(1.0, 0.0);
   EXPECT_EQ(p.bridge->explain_bad_input(p.sim_state, p.devices, 1e-3, *p.state), "");
@@ -108,6 +110,65 @@ TEST(Pinch, BridgeExplainsWhatItRefuses) {
   EXPECT_EQ(p.bridge->update(other, p.devices, 1e-3, *p.state), ContactStatus::bad_input);
   EXPECT_NE(p.bridge->explain_bad_input(other, p.devices, 1e-3, *p.state).find("the sim state holds 2 bodies and the contact model 1"),
             std::string::npos);
+  // apply() with a state or model of another size writes nothing (it wrote past the end before);
+  // finger 0 pressed 0.2 mm deeper than finger 1, so the ball has a net force to receive
+  const glm::dvec3 pushed[2] = {p.devices[0] * (1.0 - 0.0002 / glm::length(p.devices[0])), p.devices[1]};
+  ASSERT_EQ(p.bridge->update(p.sim_state, pushed, 1e-3, *p.state), ContactStatus::ok);
+  sim::State bigger = p.sim_state;
+  bigger.position_m.push_back(glm::dvec3(0.0));
+  bigger.external_force_n.push_back(glm::dvec3(0.0));
+  bigger.external_torque_n_m.push_back(glm::dvec3(0.0));
+  EXPECT_EQ(p.bridge->apply(p.sim_model, bigger), ContactStatus::bad_input);
+  EXPECT_EQ(glm::length(bigger.external_force_n[0]), 0.0);
+  sim::ModelBuilder two;
+  sim::BodySettings ball;
+  ball.shape = sim::SphereSettings{kRadius};
+  two.add_body(ball);
+  two.add_body(ball);
+  const sim::Model other_model = two.build();
+  sim::State other_state = sim::make_state(other_model);
+  EXPECT_EQ(p.bridge->apply(other_model, other_state), ContactStatus::bad_input);
+  EXPECT_EQ(glm::length(other_state.external_force_n[0]), 0.0);
+  EXPECT_EQ(p.bridge->apply(p.sim_model, p.sim_state), ContactStatus::ok);
+  // k * 0.2 mm, and the damping of a device that moved 0.2 mm in the tick
+  const double b = std::sqrt(2.0 * kStiffness * kMass);
+  EXPECT_NEAR(glm::length(p.sim_state.external_force_n[0]), kStiffness * 0.0002 + b * 0.0002 / 1e-3, 1e-6);
+}
+
+// sim's ground (a half-space, drawn as one square) is a closed slab for contact: a device that
+// starts below the table top waits instead of trapping its proxy under an open sheet (-10 N
+// pulling the operator down from 1 cm above).
+TEST(Pinch, TheGroundHasAnInsideForContact) {
+  sim::ModelBuilder builder;
+  sim::BodySettings ground;
+  ground.shape = sim::HalfSpaceSettings{};
+  ground.motion = sim::MotionType::static_body;
+  ground.pose.position_m = {0.0, 0.0, 0.7};  // a table top at 0.7 m, its solid below
+  builder.add_body(ground);
+  const sim::Model sim_model = builder.build();
+  const sim::State sim_state = sim::make_state(sim_model);
+  FingerSettings f;
+  f.stiffness_n_per_m = kStiffness;
+  const ContactModel model(contact_settings_from_sim(sim_model, {f}, {Material{0.5, 0.5}}));
+  EXPECT_TRUE(model.proximity().closed(0));
+  ContactState state(model);
+  SimContact bridge(model);
+  const glm::dvec3 below(0.1, 0.2, 0.69);
+  ASSERT_EQ(bridge.update(sim_state, std::span(&below, 1), 1e-3, state), ContactStatus::ok);
+  EXPECT_TRUE(state.proxies[0].record.waiting_outside);
+  for (int i = 1; i <= 20; ++i) {
+    const glm::dvec3 device = below + glm::dvec3(0.0, 0.0, 0.001 * i);  // up to 1 cm above the top
+    ASSERT_EQ(bridge.update(sim_state, std::span(&device, 1), 1e-3, state), ContactStatus::ok);
+  }
+  EXPECT_FALSE(state.proxies[0].record.in_contact);
+  EXPECT_EQ(glm::length(state.proxies[0].record.force_n), 0.0);
+  // and it is a surface: pressed 2 mm in, the proxy rests on it with k * 2 mm
+  for (int i = 0; i <= 12; ++i) {
+    const glm::dvec3 device(0.1, 0.2, 0.71 - 0.012 * i / 12.0);
+    ASSERT_EQ(bridge.update(sim_state, std::span(&device, 1), 1e-3, state), ContactStatus::ok);
+  }
+  EXPECT_TRUE(state.proxies[0].record.in_contact);
+  EXPECT_NEAR(state.proxies[0].record.normal_force_n, kStiffness * 0.002, 1e-6 * kStiffness * 0.002);
 }
 
 TEST(Pinch, TenPercentAboveHoldsTenSecondsWithoutCreep) {
