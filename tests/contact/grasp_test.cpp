@@ -14,6 +14,7 @@
 #include "contact/primitive_meshes.hpp"
 #include "contact/sim_bridge.hpp"
 #include "sim/sim.hpp"
+#include "tests/support/alloc_counter.hpp"
 
 namespace graspsim::contact {
 namespace {
@@ -169,6 +170,18 @@ TEST(Pinch, TheGroundHasAnInsideForContact) {
   }
   EXPECT_TRUE(state.proxies[0].record.in_contact);
   EXPECT_NEAR(state.proxies[0].record.normal_force_n, kStiffness * 0.002, 1e-6 * kStiffness * 0.002);
+}
+
+// The combined tick through the bridge (contact update, apply, sim step) allocates nothing after
+// warm-up, with the ball held and twisted.
+TEST(Pinch, TheBridgedTickAllocatesNothingAfterWarmUp) {
+  Pinch p(1.1 * pinch_threshold_n(), kPatchRadius);
+  p.applied_torque_nm = 1e-4;
+  for (int i = 0; i < 100; ++i) p.tick();
+  const graspsim::test::AllocationScope scope;
+  for (int i = 0; i < 1000; ++i) p.tick();
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_TRUE(p.state->proxies[0].record.in_contact);
 }
 
 TEST(Pinch, TenPercentAboveHoldsTenSecondsWithoutCreep) {
