@@ -70,13 +70,15 @@ class ContactState {
   explicit ContactState(const ContactModel& model);
 
   std::vector<ProxyState> proxies;
-  ProximityScene scene;  // derived from the poses every tick: not part of the hash
+  /// The bodies at the last update's poses (unit quaternions) and the queries' scratch. Those
+  /// poses are hashed: the next update compares its own with them, to tell which bodies moved
+  /// into a proxy.
+  ProximityScene scene;
   /// The model this state was made for: update() refuses any other.
   const ContactModel* model = nullptr;
-  /// This tick's poses with unit quaternions (update() normalises what it is given), and the
-  /// last tick's, to tell which bodies moved into a proxy (hashed). Sized once.
-  std::vector<BodyPose> poses, last_poses;
-  bool have_last_poses = false;
+  /// During an update, the poses of the update before (scratch, sized once).
+  std::vector<BodyPose> last_poses;
+  bool have_last_poses = false;  // false before the first update and after forget_motion()
 
   /// Puts proxy i at a world point with no contact. A point inside a body or too near a surface
   /// is not kept: the next update() waits, and places it at the first device point that is clear
@@ -87,7 +89,7 @@ class ContactState {
   /// its last world point as if placed there (no velocity across the jump, no contact, and it
   /// waits if the jump left it inside or on a body). A reset releases every finger.
   void forget_motion();
-  /// FNV-1a over every proxy's bits and the last poses: equal states hash equal.
+  /// FNV-1a over every proxy's bits and the scene's poses: equal states hash equal.
   std::uint64_t hash() const;
 };
 

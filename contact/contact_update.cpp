@@ -255,13 +255,10 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, Proximity
 glm::dvec3 carry_by_moving_bodies(const ContactModel& model, std::size_t finger, ContactState& state,
                                   const ProxyState& ps, glm::dvec3 start) {
   const double radius = model.finger(finger).radius_m + model.settings().skin_m;
-  for (std::uint32_t b = 0; b < state.poses.size(); ++b) {
-    const BodyPose& now = state.poses[b];
+  for (std::uint32_t b = 0; b < state.last_poses.size(); ++b) {
+    const BodyPose& now = state.scene.pose(b);
     const BodyPose& last = state.last_poses[b];
-    if (b == ps.anchor_body || model.proximity().body_mesh(b) == nullptr ||
-        (now.position_m == last.position_m && now.orientation == last.orientation)) {
-      continue;
-    }
+    if (b == ps.anchor_body || (now.position_m == last.position_m && now.orientation == last.orientation)) continue;
     const glm::dvec3 from = to_world(now, to_body(last, ps.last_proxy_world_m));
     if (from == start) continue;
     const CastHit hit = state.scene.sphere_cast(from, start, radius, finger, 0.0, 0.0, b);
@@ -283,7 +280,6 @@ ContactState::ContactState(const ContactModel& model)
     : proxies(model.finger_count()),
       scene(model.proximity(), 1u << 14, model.finger_count()),
       model(&model),
-      poses(model.body_count()),
       last_poses(model.body_count()) {}
 
 void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
@@ -327,10 +323,11 @@ std::uint64_t ContactState::hash() const {
                          p.last_anchor_orientation.z};
     mix(q, sizeof q);
   }
-  // the last tick's poses decide which bodies moved into a proxy next tick
+  // the last update's poses decide which bodies moved into a proxy at the next
   const unsigned char have = have_last_poses;
   mix(&have, 1);
-  for (const BodyPose& p : last_poses) {
+  for (std::uint32_t b = 0; b < last_poses.size(); ++b) {
+    const BodyPose& p = scene.pose(b);
     mix_vec(p.position_m);
     const double q[4] = {p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z};
     mix(q, sizeof q);
@@ -344,16 +341,12 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
   if (check_inputs(model, poses_in, device_points_in, dt_s, state, wrenches_out).kind != InputProblem::none) {
     return ContactStatus::bad_input;
   }
-  // 1. instances to this tick's poses; only the top level is rebuilt. The quaternions are made
-  // unit first: within the 1e-6 the check allows, q and its conjugate are not inverses, and a
-  // proxy carried into a body's frame and back would move by |q|^2 - 1 times its lever arm (50 nm
-  // at 5 cm for a float-made quaternion), far beyond the 2e-10 m a point proxy may float.
-  const std::span<const BodyPose> poses_now(state.poses);
-  for (std::size_t b = 0; b < poses_in.size(); ++b) {
-    state.poses[b].position_m = poses_in[b].position_m;
-    state.poses[b].orientation = glm::normalize(poses_in[b].orientation);
-  }
-  state.scene.set_poses(poses_now);
+  // 1. instances to this tick's poses, unit quaternions (set_poses normalises them: a proxy
+  // carried into a body's frame and back must land where it was); only the top level is
+  // rebuilt. The last update's poses are kept to tell which bodies moved.
+  for (std::uint32_t b = 0; b < state.last_poses.size(); ++b) state.last_poses[b] = state.scene.pose(b);
+  state.scene.set_poses(poses_in);
+  const ProximityScene& scene = state.scene;
   ConstraintSet cs;
   for (std::size_t i = 0; i < model.finger_count(); ++i) {
     ProxyState& ps = state.proxies[i];
@@ -366,8 +359,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
       const glm::dvec3 at = ps.placed ? ps.position_m : xd;
       const std::uint32_t inside = state.scene.inside_body(at, fs.radius_m + 0.5 * model.settings().skin_m);
       if (inside != kNoBody) {
-        state.place_proxy(i, xd);
-        ps.placed = false;
+        ps = ProxyState{};  // not placed: the next update tries again at its device point
         ps.record.device_point_m = xd;
         ps.record.proxy_point_m = xd;
         ps.record.contact_point_m = xd;
@@ -380,7 +372,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
 
     // 2. the proxy rides on the body it touched last tick, and is pushed by any other that moved
     // into it
-    glm::dvec3 start = ps.anchor_body == kNoBody ? ps.position_m : to_world(poses_now[ps.anchor_body], ps.position_m);
+    glm::dvec3 start = ps.anchor_body == kNoBody ? ps.position_m : to_world(scene.pose(ps.anchor_body), ps.position_m);
     // (not one placed this tick: it had no place among last tick's poses)
     if (state.have_last_poses && ps.has_velocity) start = carry_by_moving_bodies(model, i, state, ps, start);
 
@@ -415,7 +407,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
       rec.normal_force_n = glm::dot(force, o.normal);
       rec.tangential_force_n = force - o.normal * rec.normal_force_n;
       rec.contact_point_m = o.position - o.normal * fs.radius_m;
-      const glm::dquat q_now = poses_now[o.body].orientation;
+      const glm::dquat q_now = scene.pose(o.body).orientation;
       double twist_rate = 0.0;
       if (was_on) {
         const double delta = twist_about(q_now * glm::conjugate(ps.last_anchor_orientation), o.normal);
@@ -469,7 +461,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
       }
       wrenches_out[o.body].torque_nm += o.normal * rec.torsion_torque_nm;
       ps.anchor_body = o.body;
-      ps.position_m = to_body(poses_now[o.body], o.position);
+      ps.position_m = to_body(scene.pose(o.body), o.position);
     } else {
       ps.anchor_body = kNoBody;
       ps.position_m = o.position;
@@ -480,7 +472,6 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     ps.last_proxy_world_m = o.position;
     ps.last_device_m = xd;
   }
-  std::copy(state.poses.begin(), state.poses.end(), state.last_poses.begin());
   state.have_last_poses = true;
   return ContactStatus::ok;
 }

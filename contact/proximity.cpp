@@ -519,9 +519,12 @@ ProximityScene::~ProximityScene() = default;
 
 void ProximityScene::set_poses(std::span<const BodyPose> poses) {
   impl_->kept.valid = false;
+  // Unit quaternions: within the 1e-6 the contact update allows, q and its conjugate are not
+  // inverses, and a point carried into a body's frame and back (a proxy riding on it) would move
+  // by |q|^2 - 1 times its lever arm (50 nm at 5 cm for a float-made quaternion).
   for (std::uint32_t b = 0; b < poses_.size() && b < poses.size(); ++b) {
-    poses_[b] = poses[b];
-    impl_->world_to_body[b] = glm::transpose(glm::mat3_cast(poses[b].orientation));
+    poses_[b] = BodyPose{poses[b].position_m, glm::normalize(poses[b].orientation)};
+    impl_->world_to_body[b] = glm::transpose(glm::mat3_cast(poses_[b].orientation));
   }
 }
 

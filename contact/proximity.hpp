@@ -96,8 +96,8 @@ class ProximityScene {
   ProximityScene(const ProximityScene&) = delete;
   ProximityScene& operator=(const ProximityScene&) = delete;
 
-  /// Moves every body to its pose; the meshes' BVHs never change. poses.size() must equal the
-  /// model's body count. Allocates nothing.
+  /// Moves every body to its pose, its quaternion normalised (pose() returns the unit one); the
+  /// meshes' BVHs never change. poses.size() must equal the model's body count. Allocates nothing.
   void set_poses(std::span<const BodyPose> poses);
   const BodyPose& pose(std::uint32_t body) const { return poses_[body]; }
 

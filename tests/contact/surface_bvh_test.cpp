@@ -207,8 +207,9 @@ struct World {
     for (std::uint32_t b = 0; b < poses.size(); ++b) {
       const TriangleMesh* mesh = model.body_mesh(b);
       if (mesh == nullptr) continue;
-      // into the body frame exactly as the scene does, so that the fractions compare to the bit
-      const glm::dmat3 w2b = glm::transpose(glm::mat3_cast(poses[b].orientation));
+      // into the body frame exactly as the scene does (set_poses normalises the quaternion), so
+      // that the fractions compare to the bit
+      const glm::dmat3 w2b = glm::transpose(glm::mat3_cast(glm::normalize(poses[b].orientation)));
       const glm::dvec3 s = w2b * (start - poses[b].position_m);
       const glm::dvec3 m = w2b * (end - start);
       for (std::uint32_t t = 0; t < mesh->triangles.size(); ++t) {
