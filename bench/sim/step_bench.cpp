@@ -43,6 +43,16 @@ void BM_RestingBoxes(benchmark::State& bench) {
 }
 BENCHMARK(BM_RestingBoxes)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
+// 100 boxes, spheres and domed hulls resting on the table (issue 17's scene), timed after 1 s
+// of settling.
+void BM_RestingMixed(benchmark::State& bench) {
+  const Model model = scenes::resting_mixed(static_cast<int>(bench.range(0)));
+  State state = make_state(model);
+  scenes::run(model, state, 1000);
+  run_steps(bench, model, state);
+}
+BENCHMARK(BM_RestingMixed)->Arg(100)->Unit(benchmark::kMicrosecond);
+
 // A pile of 100 mixed shapes falling onto the ground: each benchmark run restarts the fall and
 // times steps 0..3000 (the drop, the impacts, the settling heap), so the numbers cover it all.
 void BM_FallingPile(benchmark::State& bench) {

@@ -167,6 +167,28 @@ TEST(Resting, StackOfFiveBoxesStaysUp) {
   EXPECT_NEAR(-state.contact_force_n[0].z, mass_above * 9.81, 1e-3 * mass_above * 9.81);
 }
 
+TEST(Resting, TheBenchmarksHundredMixedObjectsAreAtRest) {
+  // bench/sim's 100-objects-on-the-table scene is a resting one: nothing moves, each object
+  // has one manifold with the table and feels m g
+  const Model model = scenes::resting_mixed(100);
+  State state = make_state(model);
+  const State start = state;
+  scenes::run(model, state, 2000);
+  EXPECT_EQ(state.manifold_count, 100u);
+  double drift = 0.0, speed = 0.0, force = 0.0;
+  for (BodyId id = 1; id < model.body_count(); ++id) {
+    drift = std::max(drift, glm::length(state.position_m[id] - start.position_m[id]));
+    speed = std::max(speed, glm::length(state.linear_velocity_m_per_s[id]));
+    const double mg = model.bodies[id].mass_kg * 9.81;
+    force = std::max(force, std::abs(state.contact_force_n[id].z / mg - 1.0));
+  }
+  print_measured("100 resting objects: largest drift over 2 s m", drift);
+  print_measured("100 resting objects: largest |normal force / mg - 1|", force);
+  EXPECT_LT(drift, 1e-5);
+  EXPECT_LT(speed, 1e-6);
+  EXPECT_LT(force, 1e-6);
+}
+
 TEST(Resting, FallingPileSettlesWithoutTunnelling) {
   const Model model = scenes::falling_pile(40);
   State state = make_state(model);

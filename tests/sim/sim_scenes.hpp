@@ -63,6 +63,46 @@ inline Model resting_boxes(int n) {
   return builder.build();
 }
 
+/// A hull with a flat base on z = 0: `top` points on the upper half of a sphere of the given
+/// radius and a ring of `ring` points where it meets the base.
+inline std::vector<glm::dvec3> dome_points(int top, int ring, double radius, std::uint64_t seed) {
+  Random rng(seed);
+  std::vector<glm::dvec3> p;
+  for (int i = 0; i < top; ++i) {
+    const double z = 0.2 + 0.8 * rng.next(), a = 2.0 * std::numbers::pi * rng.next();
+    const double rho = std::sqrt(1.0 - z * z);
+    p.emplace_back(radius * rho * std::cos(a), radius * rho * std::sin(a), radius * z);
+  }
+  for (int i = 0; i < ring; ++i) {
+    const double a = 2.0 * std::numbers::pi * (i + 0.5 * rng.next()) / ring;
+    p.emplace_back(radius * std::cos(a), radius * std::sin(a), 0.0);
+  }
+  return p;
+}
+
+/// A table (ground half-space) with n objects resting on it in a grid 15 cm apart, a third
+/// each boxes, spheres and 18-point domed hulls, every one at its resting height, turned about
+/// the vertical. The benchmark's 100-objects-on-the-table scene (issue 17).
+inline Model resting_mixed(int n) {
+  ModelBuilder builder;
+  builder.add_body(ground());
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  Random rng(23);
+  for (int i = 0; i < n; ++i) {
+    BodySettings b;
+    const glm::dvec3 at(0.15 * (i % side), 0.15 * (i / side), 0.0);
+    switch (i % 3) {
+      case 0: b.shape = BoxSettings{glm::dvec3(0.03, 0.04, 0.025)}; b.pose.position_m = at + glm::dvec3(0.0, 0.0, 0.025); break;
+      case 1: b.shape = SphereSettings{0.035}; b.pose.position_m = at + glm::dvec3(0.0, 0.0, 0.035); break;
+      default: b.shape = ConvexHullSettings{dome_points(12, 6, 0.045, 100 + static_cast<std::uint64_t>(i))}; b.pose.position_m = at; break;
+    }
+    b.pose.orientation = glm::angleAxis(2.0 * std::numbers::pi * rng.next(), glm::dvec3(0.0, 0.0, 1.0));
+    b.name = "object";
+    builder.add_body(b);
+  }
+  return builder.build();
+}
+
 /// n mixed shapes (box, sphere, capsule, 12-point hull) dropped in a column onto the ground.
 inline Model falling_pile(int n, std::uint64_t seed = 7) {
   ModelBuilder builder;
