@@ -16,7 +16,10 @@ struct ContactConstraintPoint {
   // Jacobian angular parts r x d and their images I^-1 (r x d) for d = normal, tangent 0, 1,
   // precomputed so an iteration needs no matrix products (Jolt's AxisConstraintPart).
   glm::dvec3 arm_a[3], arm_b[3];
-  glm::dvec3 spin_a[3], spin_b[3];
+  glm::dvec3 spin_a[3], spin_b[3];  ///< only for a dynamic body
+  /// A body the solve does not move (static or kinematic): its velocity's part of each row's
+  /// speed, dot(dir, v) + dot(w, arm) (solver_pair.hpp).
+  double fixed_speed_m_per_s[3] = {0.0, 0.0, 0.0};
   double normal_mass_kg = 0.0;                  ///< 1 / (J M^-1 J^T) along the normal
   /// J M^-1 J^T of the two tangent rows (1/kg) and its inverse: friction is solved as one block
   Sym2 tangent_inverse_mass, tangent_mass;

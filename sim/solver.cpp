@@ -18,61 +18,16 @@
 #include <cmath>
 
 #include "sim/math.hpp"
+#include "sim/solver_pair.hpp"
 #include "sim/stages.hpp"
 
 namespace graspsim::sim {
 namespace {
 
-// Velocities the solver works on: the real ones, or the split-impulse pseudo velocities.
-struct Velocities {
-  glm::dvec3* v;
-  glm::dvec3* w;
-};
-
-Velocities real_velocities(State& s) { return {s.linear_velocity_m_per_s.data(), s.angular_velocity_rad_per_s.data()}; }
-Velocities pseudo_velocities(State& s) {
-  return {s.scratch.pseudo_linear_m_per_s.data(), s.scratch.pseudo_angular_rad_per_s.data()};
-}
-
-// The two bodies of one manifold, held in registers while its points are solved.
-struct PairVelocities {
-  glm::dvec3 va, wa, vb, wb;
-
-  PairVelocities(const Velocities& vel, const ContactConstraint& c)
-      : va(vel.v[c.body_a]), wa(vel.w[c.body_a]), vb(vel.v[c.body_b]), wb(vel.w[c.body_b]) {}
-  void store(Velocities& vel, const ContactConstraint& c) const {
-    if (c.dynamic_a) vel.v[c.body_a] = va, vel.w[c.body_a] = wa;
-    if (c.dynamic_b) vel.v[c.body_b] = vb, vel.w[c.body_b] = wb;
-  }
-  // relative velocity of b against a at the point along direction d (0 normal, 1, 2 tangents)
-  // (a static body's velocities stay zero, so its terms vanish)
-  double speed(const ContactConstraintPoint& q, const glm::dvec3& dir, int d) const {
-    return glm::dot(dir, vb - va) + glm::dot(wb, q.arm_b[d]) - glm::dot(wa, q.arm_a[d]);
-  }
-  double spin_speed(const glm::dvec3& axis) const { return glm::dot(axis, wb - wa); }
-  // angular impulse lambda about axis (I^-1 axis precomputed): b gets +, a gets -
-  void apply_angular(const ContactConstraint& c, int d, double lambda) {
-    if (c.dynamic_a) wa -= lambda * c.angular_spin_a[d];
-    if (c.dynamic_b) wb += lambda * c.angular_spin_b[d];
-  }
-  // impulse lambda along direction d: b gets +, a gets -
-  void apply(const ContactConstraint& c, const ContactConstraintPoint& q, const glm::dvec3& dir, int d, double lambda) {
-    if (c.dynamic_a) {
-      va -= (c.inverse_mass_a * lambda) * dir;
-      wa -= lambda * q.spin_a[d];
-    }
-    if (c.dynamic_b) {
-      vb += (c.inverse_mass_b * lambda) * dir;
-      wb += lambda * q.spin_b[d];
-    }
-  }
-};
-
-const glm::dvec3& direction(const ContactConstraint& c, int d) { return d == 0 ? c.normal : c.tangent[d - 1]; }
-
 // Torsion about the normal (row 0) and rolling about the tangents (rows 1, 2, one 2-D block
 // clamped to a disk like the friction cone), limited by coefficient * the manifold's normal impulse.
-void solve_resistance(ContactConstraint& c, PairVelocities& pv) {
+template <class P>
+void solve_resistance(ContactConstraint& c, P& pv) {
   double normal = 0.0;
   for (std::uint32_t k = 0; k < c.point_count; ++k) normal += c.points[k].normal_impulse_n_s;
   double lambda[3];
@@ -140,13 +95,16 @@ void prepare_contacts(const Model& model, State& s) {
         const glm::dvec3& dir = direction(c, d);
         q.arm_a[d] = glm::cross(q.anchor_a_m, dir);
         q.arm_b[d] = glm::cross(q.anchor_b_m, dir);
-        q.spin_a[d] = inv_ia * q.arm_a[d];
-        q.spin_b[d] = inv_ib * q.arm_b[d];
+        if (c.dynamic_a) q.spin_a[d] = inv_ia * q.arm_a[d];
+        if (c.dynamic_b) q.spin_b[d] = inv_ib * q.arm_b[d];
       }
-      // J M^-1 J^T between rows i and j (directions orthonormal, so the linear part is diagonal)
+      // J M^-1 J^T between rows i and j (directions orthonormal, so the linear part is diagonal;
+      // a body the solve does not move adds nothing)
       auto inverse_mass = [&](int i, int j) {
-        return (i == j ? c.inverse_mass_a + c.inverse_mass_b : 0.0) + glm::dot(q.arm_a[i], q.spin_a[j]) +
-               glm::dot(q.arm_b[i], q.spin_b[j]);
+        double k = i == j ? c.inverse_mass_a + c.inverse_mass_b : 0.0;
+        if (c.dynamic_a) k += glm::dot(q.arm_a[i], q.spin_a[j]);
+        if (c.dynamic_b) k += glm::dot(q.arm_b[i], q.spin_b[j]);
+        return k;
       };
       const double kn = inverse_mass(0, 0);
       q.normal_mass_kg = kn > 0.0 ? 1.0 / kn : 0.0;
@@ -170,17 +128,27 @@ void prepare_contacts(const Model& model, State& s) {
 void warm_start(const Model& /*model*/, State& s) {
   Velocities vel = real_velocities(s);
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
-    const ContactConstraint& c = s.scratch.constraints[m];
-    PairVelocities pv(vel, c);
-    for (std::uint32_t k = 0; k < c.point_count; ++k) {
-      const ContactConstraintPoint& q = c.points[k];
-      pv.apply(c, q, c.normal, 0, q.normal_impulse_n_s);
-      pv.apply(c, q, c.tangent[0], 1, q.tangent_impulse_n_s[0]);
-      pv.apply(c, q, c.tangent[1], 2, q.tangent_impulse_n_s[1]);
-    }
-    if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0)
-      for (int d = 0; d < 3; ++d) pv.apply_angular(c, d, c.angular_impulse_n_m_s[d]);
-    pv.store(vel, c);
+    ContactConstraint& c = s.scratch.constraints[m];
+    // a fixed body's part of every row's speed, now that kinematic velocities are set
+    if (!c.dynamic_a || !c.dynamic_b)
+      for (std::uint32_t k = 0; k < c.point_count; ++k) {
+        ContactConstraintPoint& q = c.points[k];
+        const BodyId f = c.dynamic_a ? c.body_b : c.body_a;
+        for (int d = 0; d < 3; ++d)
+          q.fixed_speed_m_per_s[d] =
+              glm::dot(direction(c, d), vel.v[f]) + glm::dot(vel.w[f], c.dynamic_a ? q.arm_b[d] : q.arm_a[d]);
+      }
+    with_pair<false>(vel, c, [&](auto& pv) {
+      for (std::uint32_t k = 0; k < c.point_count; ++k) {
+        const ContactConstraintPoint& q = c.points[k];
+        pv.apply(c, q, c.normal, 0, q.normal_impulse_n_s);
+        pv.apply(c, q, c.tangent[0], 1, q.tangent_impulse_n_s[0]);
+        pv.apply(c, q, c.tangent[1], 2, q.tangent_impulse_n_s[1]);
+      }
+      if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0)
+        for (int d = 0; d < 3; ++d) pv.apply_angular(c, d, c.angular_impulse_n_m_s[d]);
+      return true;
+    });
   }
 }
 
@@ -190,29 +158,30 @@ void solve_velocities(const Model& model, State& s) {
   for (int it = 0; it < model.settings.velocity_iterations; ++it) {
     for (std::size_t m = 0; m < s.manifold_count; ++m) {
       ContactConstraint& c = s.scratch.constraints[m];
-      PairVelocities pv(vel, c);
-      if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) solve_resistance(c, pv);
-      // friction first, so non-penetration, solved last, is the most accurate
-      for (std::uint32_t k = 0; k < c.point_count; ++k) {
-        ContactConstraintPoint& q = c.points[k];
-        double t0 = q.tangent_impulse_n_s[0], t1 = q.tangent_impulse_n_s[1];
-        solve_disk_impulse(q.tangent_inverse_mass, q.tangent_mass, pv.speed(q, c.tangent[0], 1),
-                           pv.speed(q, c.tangent[1], 2), q.friction * q.normal_impulse_n_s, t0, t1);
-        pv.apply(c, q, c.tangent[0], 1, t0 - q.tangent_impulse_n_s[0]);
-        pv.apply(c, q, c.tangent[1], 2, t1 - q.tangent_impulse_n_s[1]);
-        q.tangent_impulse_n_s[0] = t0, q.tangent_impulse_n_s[1] = t1;
-      }
-      for (std::uint32_t k = 0; k < c.point_count; ++k) {
-        ContactConstraintPoint& q = c.points[k];
-        const double vn = pv.speed(q, c.normal, 0);
-        // speculative: a gap may close this step but not overshoot (Catto 2013)
-        const double target = q.separation_m > 0.0 ? -q.separation_m * inv_dt : 0.0;
-        const double total = std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
-        pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
-        q.normal_impulse_n_s = total;
-        q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, total);
-      }
-      pv.store(vel, c);
+      with_pair<false>(vel, c, [&](auto& pv) {
+        if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) solve_resistance(c, pv);
+        // friction first, so non-penetration, solved last, is the most accurate
+        for (std::uint32_t k = 0; k < c.point_count; ++k) {
+          ContactConstraintPoint& q = c.points[k];
+          double t0 = q.tangent_impulse_n_s[0], t1 = q.tangent_impulse_n_s[1];
+          solve_disk_impulse(q.tangent_inverse_mass, q.tangent_mass, pv.speed(q, c.tangent[0], 1),
+                             pv.speed(q, c.tangent[1], 2), q.friction * q.normal_impulse_n_s, t0, t1);
+          pv.apply(c, q, c.tangent[0], 1, t0 - q.tangent_impulse_n_s[0]);
+          pv.apply(c, q, c.tangent[1], 2, t1 - q.tangent_impulse_n_s[1]);
+          q.tangent_impulse_n_s[0] = t0, q.tangent_impulse_n_s[1] = t1;
+        }
+        for (std::uint32_t k = 0; k < c.point_count; ++k) {
+          ContactConstraintPoint& q = c.points[k];
+          const double vn = pv.speed(q, c.normal, 0);
+          // speculative: a gap may close this step but not overshoot (Catto 2013)
+          const double target = q.separation_m > 0.0 ? -q.separation_m * inv_dt : 0.0;
+          const double total = std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
+          pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
+          q.normal_impulse_n_s = total;
+          q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, total);
+        }
+        return true;
+      });
     }
   }
 }
@@ -223,17 +192,18 @@ void apply_restitution(const Model& model, State& s) {
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     ContactConstraint& c = s.scratch.constraints[m];
     if (c.restitution == 0.0) continue;
-    PairVelocities pv(vel, c);
-    for (std::uint32_t k = 0; k < c.point_count; ++k) {
-      ContactConstraintPoint& q = c.points[k];
-      if (q.relative_velocity_m_per_s > -threshold || q.max_normal_impulse_n_s == 0.0) continue;
-      const double vn = pv.speed(q, c.normal, 0);
-      const double total =
-          std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn + c.restitution * q.relative_velocity_m_per_s), 0.0);
-      pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
-      q.normal_impulse_n_s = total;
-    }
-    pv.store(vel, c);
+    with_pair<false>(vel, c, [&](auto& pv) {
+      for (std::uint32_t k = 0; k < c.point_count; ++k) {
+        ContactConstraintPoint& q = c.points[k];
+        if (q.relative_velocity_m_per_s > -threshold || q.max_normal_impulse_n_s == 0.0) continue;
+        const double vn = pv.speed(q, c.normal, 0);
+        const double total =
+            std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn + c.restitution * q.relative_velocity_m_per_s), 0.0);
+        pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
+        q.normal_impulse_n_s = total;
+      }
+      return true;
+    });
   }
 }
 
@@ -247,19 +217,20 @@ void solve_positions(const Model& model, State& s) {
   for (int it = 0; it < model.settings.position_iterations; ++it) {
     for (std::size_t m = 0; m < s.manifold_count; ++m) {
       ContactConstraint& c = w.constraints[m];
-      PairVelocities pv(pseudo, c);
-      bool changed = false;
-      for (std::uint32_t k = 0; k < c.point_count; ++k) {
-        ContactConstraintPoint& q = c.points[k];
-        const double target = rate * std::max(-q.separation_m - slop, 0.0);
-        if (target == 0.0 && q.position_impulse_n_s == 0.0) continue;
-        const double vn = pv.speed(q, c.normal, 0);
-        const double total = std::max(q.position_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
-        pv.apply(c, q, c.normal, 0, total - q.position_impulse_n_s);
-        q.position_impulse_n_s = total;
-        changed = true;
-      }
-      if (changed) pv.store(pseudo, c);
+      with_pair<true>(pseudo, c, [&](auto& pv) {
+        bool changed = false;
+        for (std::uint32_t k = 0; k < c.point_count; ++k) {
+          ContactConstraintPoint& q = c.points[k];
+          const double target = rate * std::max(-q.separation_m - slop, 0.0);
+          if (target == 0.0 && q.position_impulse_n_s == 0.0) continue;
+          const double vn = pv.speed(q, c.normal, 0);
+          const double total = std::max(q.position_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
+          pv.apply(c, q, c.normal, 0, total - q.position_impulse_n_s);
+          q.position_impulse_n_s = total;
+          changed = true;
+        }
+        return changed;
+      });
     }
   }
 }

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Instructions per sim step (callgrind; the same count for the same binary and inputs, however
+# loaded the machine is) for bench/sim's scenes, and the state hash at the end of each run (the
+# same bits before and after a change meant to keep every answer).
+# Usage: bench/sim/count_instructions.sh [BUILD_DIR] [STEPS]
+set -euo pipefail
+build=${1:-build}
+steps=${2:-500}
+exe="$build/bench/sim/step_ticks"
+command -v valgrind >/dev/null || { echo "count_instructions.sh: valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
+[ -x "$exe" ] || { echo "count_instructions.sh: $exe not built (configure with -DGRASPSIM_BENCHMARKS=ON and build)" >&2; exit 2; }
+printf '%-8s %14s   %s\n' "scene" "instr/step" "manifolds and state hash"
+for scene in mixed boxes pile; do
+  out=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+    --toggle-collect='graspsim::sim::timed_step*' "$exe" "$scene" "$steps" 2>&1)
+  total=$(printf '%s\n' "$out" | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
+  tail=$(printf '%s\n' "$out" | sed -n 's/.*steps: \(.*\)/\1/p')
+  printf '%-8s %14s   %s\n' "$scene" "$((total / steps))" "$tail"
+done
