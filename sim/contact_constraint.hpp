@@ -44,6 +44,10 @@ struct ContactConstraint {
   double angular_impulse_n_m_s[3] = {0.0, 0.0, 0.0};
   double inverse_mass_a = 0.0, inverse_mass_b = 0.0;  ///< 0 for static bodies
   bool dynamic_a = false, dynamic_b = false;
+  /// The last velocity pass changed no impulse, when its bodies had these velocity_changes
+  /// counts: until one of them changes, another pass would change nothing either.
+  bool settled = false;
+  std::uint32_t changes_seen_a = 0, changes_seen_b = 0;
   std::uint32_t point_count = 0;
   std::array<ContactConstraintPoint, 4> points{};
 };

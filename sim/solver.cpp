@@ -24,6 +24,11 @@
 namespace graspsim::sim {
 namespace {
 
+// A row whose impulse would change by less than its effective mass times this is converged:
+// the change is not applied, and a manifold with none left is skipped until a neighbour moves
+// one of its bodies. 1e-12 m/s of residual speed is 1e-12 m of drift per second.
+constexpr double kConvergedSpeed = 1e-12;
+
 // Torsion about the normal (row 0) and rolling about the tangents (rows 1, 2, one 2-D block
 // clamped to a disk like the friction cone), limited by coefficient * the manifold's normal impulse.
 template <class P>
@@ -155,20 +160,33 @@ void warm_start(const Model& /*model*/, State& s) {
 void solve_velocities(const Model& model, State& s) {
   Velocities vel = real_velocities(s);
   const double inv_dt = 1.0 / model.settings.dt_s;
+  std::vector<std::uint32_t>& changes = s.scratch.velocity_changes;
+  std::fill(changes.begin(), changes.end(), 0u);
+  for (std::size_t m = 0; m < s.manifold_count; ++m) s.scratch.constraints[m].settled = false;
   for (int it = 0; it < model.settings.velocity_iterations; ++it) {
     for (std::size_t m = 0; m < s.manifold_count; ++m) {
       ContactConstraint& c = s.scratch.constraints[m];
+      // a manifold that changed nothing, on bodies nothing has moved since, would change nothing
+      if (c.settled && changes[c.body_a] == c.changes_seen_a && changes[c.body_b] == c.changes_seen_b) continue;
+      bool moved = false;
       with_pair<false>(vel, c, [&](auto& pv) {
-        if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) solve_resistance(c, pv);
+        if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) {
+          solve_resistance(c, pv);
+          moved = true;
+        }
         // friction first, so non-penetration, solved last, is the most accurate
         for (std::uint32_t k = 0; k < c.point_count; ++k) {
           ContactConstraintPoint& q = c.points[k];
           double t0 = q.tangent_impulse_n_s[0], t1 = q.tangent_impulse_n_s[1];
           solve_disk_impulse(q.tangent_inverse_mass, q.tangent_mass, pv.speed(q, c.tangent[0], 1),
                              pv.speed(q, c.tangent[1], 2), q.friction * q.normal_impulse_n_s, t0, t1);
-          pv.apply(c, q, c.tangent[0], 1, t0 - q.tangent_impulse_n_s[0]);
-          pv.apply(c, q, c.tangent[1], 2, t1 - q.tangent_impulse_n_s[1]);
+          const double d0 = t0 - q.tangent_impulse_n_s[0], d1 = t1 - q.tangent_impulse_n_s[1];
+          const double quiet = kConvergedSpeed * q.normal_mass_kg;
+          if (std::abs(d0) <= quiet && std::abs(d1) <= quiet) continue;  // converged: keep the bits
+          pv.apply(c, q, c.tangent[0], 1, d0);
+          pv.apply(c, q, c.tangent[1], 2, d1);
           q.tangent_impulse_n_s[0] = t0, q.tangent_impulse_n_s[1] = t1;
+          moved = true;
         }
         for (std::uint32_t k = 0; k < c.point_count; ++k) {
           ContactConstraintPoint& q = c.points[k];
@@ -176,12 +194,23 @@ void solve_velocities(const Model& model, State& s) {
           // speculative: a gap may close this step but not overshoot (Catto 2013)
           const double target = q.separation_m > 0.0 ? -q.separation_m * inv_dt : 0.0;
           const double total = std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
+          if (std::abs(total - q.normal_impulse_n_s) <= kConvergedSpeed * q.normal_mass_kg) {
+            q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, q.normal_impulse_n_s);
+            continue;
+          }
           pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
           q.normal_impulse_n_s = total;
           q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, total);
+          moved = true;
         }
-        return true;
+        return moved;
       });
+      if (moved) {
+        if (c.dynamic_a) ++changes[c.body_a];
+        if (c.dynamic_b) ++changes[c.body_b];
+      }
+      c.settled = !moved;
+      c.changes_seen_a = changes[c.body_a], c.changes_seen_b = changes[c.body_b];
     }
   }
 }

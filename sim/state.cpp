@@ -99,6 +99,7 @@ void StepScratch::resize_like(const StepScratch& o) {
   size(new_manifolds, o.new_manifolds);
   size(constraints, o.constraints);
   size(inverse_inertia_world, o.inverse_inertia_world);
+  size(velocity_changes, o.velocity_changes);
   size(pseudo_linear_m_per_s, o.pseudo_linear_m_per_s);
   size(pseudo_angular_rad_per_s, o.pseudo_angular_rad_per_s);
   size(vertices_m, o.vertices_m);
@@ -143,6 +144,7 @@ State make_state(const Model& model) {
   w.new_manifolds.resize(model.max_contact_pairs);
   w.constraints.resize(model.max_contact_pairs);
   w.inverse_inertia_world.resize(n);
+  w.velocity_changes.resize(n);
   w.pseudo_linear_m_per_s.resize(n);
   w.pseudo_angular_rad_per_s.resize(n);
   w.vertices_m.resize(std::max<std::size_t>(model.max_polytope_vertices, 8));

@@ -35,6 +35,7 @@ struct StepScratch {
   std::vector<ContactManifold> new_manifolds;          ///< narrowphase output
   std::vector<ContactConstraint> constraints;          ///< one per live manifold
   std::vector<glm::dmat3> inverse_inertia_world;       ///< per body, this step
+  std::vector<std::uint32_t> velocity_changes;         ///< per body, in this step's solve
   std::vector<glm::dvec3> pseudo_linear_m_per_s;       ///< split-impulse velocities
   std::vector<glm::dvec3> pseudo_angular_rad_per_s;
   std::vector<glm::dvec3> vertices_m;                  ///< one polytope transformed
