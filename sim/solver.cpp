@@ -52,8 +52,9 @@ void solve_resistance(ContactConstraint& c, P& pv) {
 
 void prepare_contacts(const Model& model, State& s) {
   StepScratch& w = s.scratch;
-  for (std::size_t i = 0; i < model.body_count(); ++i)
-    w.inverse_inertia_world[i] = rotate_diagonal(s.orientation[i], model.bodies[i].inverse_inertia_per_kg_m2);
+  for (std::size_t i = 0; i < model.body_count(); ++i)  // only dynamic bodies' are read
+    if (model.bodies[i].motion == MotionType::dynamic)
+      w.inverse_inertia_world[i] = rotate_diagonal(s.orientation[i], model.bodies[i].inverse_inertia_per_kg_m2);
   const double slow = model.settings.static_friction_speed_m_per_s;
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     const ContactManifold& man = s.manifolds[m];
@@ -69,26 +70,31 @@ void prepare_contacts(const Model& model, State& s) {
     c.inverse_mass_b = bb.inverse_mass_per_kg;
     c.dynamic_a = ba.motion == MotionType::dynamic;
     c.dynamic_b = bb.motion == MotionType::dynamic;
+    const bool static_a = ba.motion == MotionType::static_body, static_b = bb.motion == MotionType::static_body;
     const glm::dmat3& inv_ia = w.inverse_inertia_world[c.body_a];
     const glm::dmat3& inv_ib = w.inverse_inertia_world[c.body_b];
     const double mu_s = std::sqrt(ba.material.static_friction * bb.material.static_friction);
     const double mu_d = std::sqrt(ba.material.dynamic_friction * bb.material.dynamic_friction);
     c.rolling_friction_m = std::sqrt(ba.material.rolling_friction_m * bb.material.rolling_friction_m);
     c.torsional_friction_m = std::sqrt(ba.material.torsional_friction_m * bb.material.torsional_friction_m);
-    for (int d = 0; d < 3; ++d) {
-      const glm::dvec3& axis = direction(c, d);
-      c.angular_spin_a[d] = inv_ia * axis;
-      c.angular_spin_b[d] = inv_ib * axis;
-      c.angular_impulse_n_m_s[d] = glm::dot(man.angular_impulse_n_m_s, axis);
+    for (int d = 0; d < 3; ++d) c.angular_impulse_n_m_s[d] = glm::dot(man.angular_impulse_n_m_s, direction(c, d));
+    if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) {
+      for (int d = 0; d < 3; ++d) {
+        if (c.dynamic_a) c.angular_spin_a[d] = inv_ia * direction(c, d);
+        if (c.dynamic_b) c.angular_spin_b[d] = inv_ib * direction(c, d);
+      }
+      // angular effective inverse masses: axis_i^T (I_a^-1 + I_b^-1) axis_j (dynamic bodies')
+      auto angular = [&](int i, int j) {
+        double k = 0.0;
+        if (c.dynamic_a) k += glm::dot(direction(c, i), c.angular_spin_a[j]);
+        if (c.dynamic_b) k += glm::dot(direction(c, i), c.angular_spin_b[j]);
+        return k;
+      };
+      const double torsion = angular(0, 0);
+      c.torsion_mass_kg_m2 = torsion > 0.0 ? 1.0 / torsion : 0.0;
+      c.rolling_inverse_mass = {angular(1, 1), angular(1, 2), angular(2, 2)};
+      c.rolling_mass = c.rolling_inverse_mass.inverse();
     }
-    // angular effective inverse masses: axis_i^T (I_a^-1 + I_b^-1) axis_j
-    auto angular = [&](int i, int j) {
-      return glm::dot(direction(c, i), c.angular_spin_a[j]) + glm::dot(direction(c, i), c.angular_spin_b[j]);
-    };
-    const double torsion = angular(0, 0);
-    c.torsion_mass_kg_m2 = torsion > 0.0 ? 1.0 / torsion : 0.0;
-    c.rolling_inverse_mass = {angular(1, 1), angular(1, 2), angular(2, 2)};
-    c.rolling_mass = c.rolling_inverse_mass.inverse();
     c.point_count = man.point_count;
     const glm::dvec3 dv_lin = s.linear_velocity_m_per_s[c.body_b] - s.linear_velocity_m_per_s[c.body_a];
     for (std::uint32_t k = 0; k < man.point_count; ++k) {
@@ -96,10 +102,10 @@ void prepare_contacts(const Model& model, State& s) {
       ContactConstraintPoint& q = c.points[k];
       q.anchor_a_m = p.position_m - s.position_m[c.body_a];
       q.anchor_b_m = p.position_m - s.position_m[c.body_b];
-      for (int d = 0; d < 3; ++d) {
+      for (int d = 0; d < 3; ++d) {  // a static body's arms are never read
         const glm::dvec3& dir = direction(c, d);
-        q.arm_a[d] = glm::cross(q.anchor_a_m, dir);
-        q.arm_b[d] = glm::cross(q.anchor_b_m, dir);
+        if (!static_a) q.arm_a[d] = glm::cross(q.anchor_a_m, dir);
+        if (!static_b) q.arm_b[d] = glm::cross(q.anchor_b_m, dir);
         if (c.dynamic_a) q.spin_a[d] = inv_ia * q.arm_a[d];
         if (c.dynamic_b) q.spin_b[d] = inv_ib * q.arm_b[d];
       }
@@ -120,9 +126,10 @@ void prepare_contacts(const Model& model, State& s) {
       q.position_impulse_n_s = 0.0;
       q.max_normal_impulse_n_s = 0.0;
       q.separation_m = p.separation_m;
-      // velocities before this step's gravity and wrench (Box2D v3 order)
-      const glm::dvec3 dv = dv_lin + glm::cross(s.angular_velocity_rad_per_s[c.body_b], q.anchor_b_m) -
-                            glm::cross(s.angular_velocity_rad_per_s[c.body_a], q.anchor_a_m);
+      // velocities before this step's gravity and wrench (Box2D v3 order; a static body has none)
+      glm::dvec3 dv = dv_lin;
+      if (!static_b) dv += glm::cross(s.angular_velocity_rad_per_s[c.body_b], q.anchor_b_m);
+      if (!static_a) dv -= glm::cross(s.angular_velocity_rad_per_s[c.body_a], q.anchor_a_m);
       q.relative_velocity_m_per_s = glm::dot(dv, c.normal);
       const double slip = glm::length(dv - q.relative_velocity_m_per_s * c.normal);
       q.friction = slip < slow ? mu_s : mu_d;
@@ -130,19 +137,23 @@ void prepare_contacts(const Model& model, State& s) {
   }
 }
 
-void warm_start(const Model& /*model*/, State& s) {
+void warm_start(const Model& model, State& s) {
   Velocities vel = real_velocities(s);
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     ContactConstraint& c = s.scratch.constraints[m];
-    // a fixed body's part of every row's speed, now that kinematic velocities are set
-    if (!c.dynamic_a || !c.dynamic_b)
+    // a fixed body's part of every row's speed, now that kinematic velocities are set (a
+    // static body has none)
+    if (!c.dynamic_a || !c.dynamic_b) {
+      const BodyId f = c.dynamic_a ? c.body_b : c.body_a;
+      const bool moving = model.bodies[f].motion == MotionType::kinematic;
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
         ContactConstraintPoint& q = c.points[k];
-        const BodyId f = c.dynamic_a ? c.body_b : c.body_a;
         for (int d = 0; d < 3; ++d)
           q.fixed_speed_m_per_s[d] =
-              glm::dot(direction(c, d), vel.v[f]) + glm::dot(vel.w[f], c.dynamic_a ? q.arm_b[d] : q.arm_a[d]);
+              moving ? glm::dot(direction(c, d), vel.v[f]) + glm::dot(vel.w[f], c.dynamic_a ? q.arm_b[d] : q.arm_a[d])
+                     : 0.0;
       }
+    }
     with_pair<false>(vel, c, [&](auto& pv) {
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
         const ContactConstraintPoint& q = c.points[k];
