@@ -29,6 +29,7 @@ struct ContactConstraintPoint {
   double max_normal_impulse_n_s = 0.0;   ///< largest accumulated normal impulse (restitution)
   double relative_velocity_m_per_s = 0.0;  ///< normal approach speed before the solve
   double separation_m = 0.0;
+  double position_target_m_per_s = 0.0;  ///< split-impulse speed that removes the depth beyond the slop
   double friction = 0.0;                 ///< mu_s or mu_d, chosen from the sliding speed
 };
 
@@ -44,6 +45,7 @@ struct ContactConstraint {
   double angular_impulse_n_m_s[3] = {0.0, 0.0, 0.0};
   double inverse_mass_a = 0.0, inverse_mass_b = 0.0;  ///< 0 for static bodies
   bool dynamic_a = false, dynamic_b = false;
+  bool position_target = false;  ///< a point is deeper than the slop (split impulses to apply)
   /// The last velocity pass changed no impulse, when its bodies had these velocity_changes
   /// counts: until one of them changes, another pass would change nothing either.
   bool settled = false;

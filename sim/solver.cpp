@@ -254,14 +254,27 @@ void solve_positions(const Model& model, State& s) {
   Velocities pseudo = pseudo_velocities(s);
   const double rate = model.settings.position_correction_rate / model.settings.dt_s;
   const double slop = model.settings.penetration_slop_m;
-  for (int it = 0; it < model.settings.position_iterations; ++it) {
+  // the manifolds with a point deeper than the slop; the others have nothing to correct
+  std::size_t deep = 0;
+  for (std::size_t m = 0; m < s.manifold_count; ++m) {
+    ContactConstraint& c = w.constraints[m];
+    c.position_target = false;
+    for (std::uint32_t k = 0; k < c.point_count; ++k) {
+      ContactConstraintPoint& q = c.points[k];
+      q.position_target_m_per_s = rate * std::max(-q.separation_m - slop, 0.0);
+      c.position_target = c.position_target || q.position_target_m_per_s != 0.0;
+    }
+    deep += c.position_target ? 1 : 0;
+  }
+  for (int it = 0; it < model.settings.position_iterations && deep > 0; ++it) {
     for (std::size_t m = 0; m < s.manifold_count; ++m) {
       ContactConstraint& c = w.constraints[m];
+      if (!c.position_target) continue;
       with_pair<true>(pseudo, c, [&](auto& pv) {
         bool changed = false;
         for (std::uint32_t k = 0; k < c.point_count; ++k) {
           ContactConstraintPoint& q = c.points[k];
-          const double target = rate * std::max(-q.separation_m - slop, 0.0);
+          const double target = q.position_target_m_per_s;
           if (target == 0.0 && q.position_impulse_n_s == 0.0) continue;
           const double vn = pv.speed(q, c.normal, 0);
           const double total = std::max(q.position_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
