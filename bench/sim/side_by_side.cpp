@@ -4,11 +4,7 @@
 // built by CMake: the script compiles it once per revision.
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <chrono>
-#include <string>
-#include <vector>
-
+#include "bench/sim/step_timing.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 #define SBS_STR2(x) #x
@@ -17,40 +13,18 @@
 namespace graspsim::sim {
 namespace {
 
-void report_tails(benchmark::State& bench, std::vector<double>& us) {
-  if (us.empty()) return;
-  std::sort(us.begin(), us.end());
-  auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]; };
-  bench.counters["median_us"] = at(0.5);
-  bench.counters["p99_us"] = at(0.99);
-  bench.counters["p999_us"] = at(0.999);
-  bench.counters["max_us"] = us.back();
-}
-
-void timed(benchmark::State& bench, const Model& model, State& state) {
-  std::vector<double> us;
-  us.reserve(1 << 20);
-  for (auto _ : bench) {
-    const auto t0 = std::chrono::steady_clock::now();
-    step(model, state);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-  }
-  report_tails(bench, us);
-}
-
 void mixed(benchmark::State& bench) {
   const Model model = scenes::resting_mixed(100);
   State state = make_state(model);
   scenes::run(model, state, 1000);
-  timed(bench, model, state);
+  timing::run_steps(bench, model, state);
 }
 
 void boxes(benchmark::State& bench) {
   const Model model = scenes::resting_boxes(100);
   State state = make_state(model);
   scenes::run(model, state, 100);
-  timed(bench, model, state);
+  timing::run_steps(bench, model, state);
 }
 
 const int registered = [] {

@@ -1,39 +1,19 @@
 // Step time of the sim scenes (tests/sim/sim_scenes.hpp, shared with the tests). Each
 // iteration is one step, timed alone; the counters give the median, p99 and p99.9 of the
-// per-step times in microseconds, since the tick budget cares about tails.
+// per-step times in microseconds (step_timing.hpp).
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <chrono>
 #include <vector>
 
+#include "bench/sim/step_timing.hpp"
 #include "tests/sim/sim_scenes.hpp"
 
 namespace graspsim::sim {
 namespace {
 
-void report_tails(benchmark::State& bench, std::vector<double>& us, const State& state) {
-  if (us.empty()) return;
-  std::sort(us.begin(), us.end());
-  auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]; };
-  bench.counters["median_us"] = at(0.5);
-  bench.counters["p99_us"] = at(0.99);
-  bench.counters["p999_us"] = at(0.999);
-  bench.counters["max_us"] = us.back();
-  bench.counters["manifolds"] = static_cast<double>(state.manifold_count);
-}
-
-void run_steps(benchmark::State& bench, const Model& model, State& state) {
-  std::vector<double> us;
-  us.reserve(1 << 20);
-  for (auto _ : bench) {
-    const auto t0 = std::chrono::steady_clock::now();
-    step(model, state);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-  }
-  report_tails(bench, us, state);
-}
+using timing::report_tails;
+using timing::run_steps;
 
 void BM_RestingBoxes(benchmark::State& bench) {
   const Model model = scenes::resting_boxes(static_cast<int>(bench.range(0)));
