@@ -34,7 +34,8 @@ std::size_t find_pairs(const Model& model, State& state);
 /// Reads poses and pairs; writes the manifolds, carrying last step's impulses over by id.
 /// Returns the touching pairs dropped for lack of room.
 std::size_t update_contacts(const Model& model, State& state);
-/// Reads manifolds and velocities; writes the solver rows (effective masses, friction choice).
+/// Reads manifolds and velocities; writes the solver rows (effective masses, friction choice;
+/// a fixed body's part is taken by warm_start, once kinematic velocities are set).
 void prepare_contacts(const Model& model, State& state);
 /// Writes velocities: gravity, external wrench, damping (the first half of semi-implicit Euler),
 /// and the velocities that take each kinematic body given a target onto it.
@@ -44,9 +45,11 @@ void kinematic_velocities(const Model& model, State& state);
 /// The speed of body i's centre this step, as far as the contacts must look ahead: its speed,
 /// or for a kinematic body given a target the faster of that and the speed to the target.
 double speed_bound(const Model& model, const State& state, BodyId i);
-/// Writes velocities: applies the carried-over impulses.
+/// Writes velocities: applies the carried-over impulses; takes each fixed (static or
+/// kinematic) body's part of its rows' speeds.
 void warm_start(const Model& model, State& state);
-/// Writes velocities and impulses: sequential impulses on friction and non-penetration.
+/// Writes velocities and impulses: sequential impulses on friction and non-penetration; rows
+/// that have converged (1e-12 m/s) are left, and manifolds with none left skipped.
 void solve_velocities(const Model& model, State& state);
 /// Writes velocities: bounce at points that were approaching faster than the threshold.
 void apply_restitution(const Model& model, State& state);
