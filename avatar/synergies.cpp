@@ -32,6 +32,7 @@
 #include "avatar/synergies.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -58,16 +59,17 @@ std::vector<std::string> split_csv(const std::string& line) {
   return cells;
 }
 
+// std::from_chars, as every reader of numbers in graspsim: it does not depend on the locale.
 double parse_number(const std::string& cell, const std::string& path, int line) {
-  std::size_t used = 0;
+  std::size_t end = cell.size();
+  while (end > 0 && (cell[end - 1] == ' ' || cell[end - 1] == '\r')) --end;
+  std::size_t begin = 0;
+  while (begin < end && cell[begin] == ' ') ++begin;
   double v = 0.0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    fail(path, line, "'" + cell + "' is not a number");
-  }
-  while (used < cell.size() && (cell[used] == ' ' || cell[used] == '\r')) ++used;
-  if (used != cell.size() || !std::isfinite(v)) fail(path, line, "'" + cell + "' is not a finite number");
+  const char* last = cell.data() + end;
+  const auto [stop, ec] = std::from_chars(cell.data() + begin, last, v, std::chars_format::general);
+  if (ec == std::errc::invalid_argument || stop != last || begin == end) fail(path, line, "'" + cell + "' is not a number");
+  if (ec != std::errc{} || !std::isfinite(v)) fail(path, line, "'" + cell + "' is not a finite number");
   return v;
 }
 

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 #include <numbers>
 
+
 #include "tests/avatar/test_support.hpp"
 
 namespace graspsim::avatar {
@@ -106,6 +107,25 @@ TEST(AvatarSynergies, BadInputIsRejectedWithItsPlace) {
     EXPECT_NE(std::string(e.what()).find(path + ":2"), std::string::npos) << e.what();
   }
   EXPECT_THROW(parse_synergy_csv("", "empty.csv"), std::invalid_argument);
+}
+
+// The cell reader is std::from_chars, as every number reader in graspsim: strtod (std::stod)
+// would read "0x10" as 16 and follow the locale's decimal point.
+TEST(AvatarSynergies, CellsAreDecimalNumbersOnly) {
+  const std::string header = "joint,mean_rad,pc1,pc2,pc3,pc4,pc5,pc6,pc7,pc8,pc9,pc10,pc11,pc12,pc13,pc14,pc15\n";
+  const auto message = [&](const std::string& cell) {
+    try {
+      parse_synergy_csv(header + "thumb_tm_abd," + cell + ",0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n", "cells.csv");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("0x10").find("'0x10' is not a number"), std::string::npos) << message("0x10");
+  EXPECT_NE(message("1e999").find("'1e999' is not a finite number"), std::string::npos) << message("1e999");
+  EXPECT_NE(message("nan").find("'nan' is not a finite number"), std::string::npos) << message("nan");
+  // A well-formed cell, padded as spreadsheets write it, reads and the file fails only later.
+  EXPECT_NE(message(" -0.5\r").find("found 1 joint rows"), std::string::npos) << message(" -0.5\r");
 }
 
 }  // namespace
