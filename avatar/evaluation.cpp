@@ -30,7 +30,8 @@ std::vector<std::pair<glm::dvec3, glm::dvec3>> random_pinch_targets(const HandMo
 }
 
 std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData& data, int target_count, int ticks,
-                                                   std::uint64_t seed) {
+                                                   std::uint64_t seed,
+                                                   const std::function<void(int done, int total)>& progress) {
   if (target_count < 1 || ticks < 1) throw std::invalid_argument("evaluate: need at least one target and one tick");
   // the target set depends only on the skeleton and the ranges, which n_z does not change
   const auto targets = random_pinch_targets(build_hand_model(side, 1, data), target_count, seed);
@@ -70,6 +71,7 @@ std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData&
     row.max_error_m = errors.back();
     row.free_median_error_m = quantile(free_errors, 0.5);
     rows.push_back(row);
+    if (progress) progress(n_z, kMaxSynergies);
   }
   return rows;
 }

@@ -3,6 +3,7 @@
 // against the number of synergies (the seed paper's future work, section 5).
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -49,9 +50,11 @@ struct EvaluationRow {
 std::vector<std::pair<glm::dvec3, glm::dvec3>> random_pinch_targets(const HandModel& model, int count, std::uint64_t seed);
 
 /// Tracks every target from the mean posture for `ticks` ticks with n_z = 1..15, with the joint
-/// ranges and (the free_ columns) without them.
+/// ranges and (the free_ columns) without them. `progress`, if given, is called after each n_z
+/// with the counts done and to do (15), for a progress line.
 std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData& data, int target_count, int ticks,
-                                                   std::uint64_t seed);
+                                                   std::uint64_t seed,
+                                                   const std::function<void(int done, int total)>& progress = {});
 
 // ---- implementation of the template
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -277,13 +278,17 @@ void run_evaluate(const EvaluateOptions& o) {
   constexpr std::uint64_t kSeed = 20100627;  // fixed: the same targets on every run
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
   const auto started = std::chrono::steady_clock::now();
-  if (terminal)  // one line while it works, completed when done; none when piped
-    std::fprintf(stderr, "graspsim: hand evaluate: %d targets x 15 synergy counts x %d ticks...", o.targets, o.ticks);
-  const auto rows = avatar::evaluate_synergy_counts(parse_side(o.side), synergy_data(),
-                                                    o.targets, o.ticks, kSeed);
-  if (terminal)
-    std::fprintf(stderr, " done in %.1f s\n",
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  // one line on a terminal, rewritten after each synergy count; none when piped
+  const auto progress = [&](int done, int total) {
+    std::fprintf(stderr, "\rgraspsim: hand evaluate: %d targets x %d ticks: n_z %d of %d done, %.1f s", o.targets,
+                 o.ticks, done, total, elapsed_s());
+    if (done == total) std::fputc('\n', stderr);
+  };
+  if (terminal) progress(0, avatar::kMaxSynergies);
+  const auto rows = avatar::evaluate_synergy_counts(parse_side(o.side), synergy_data(), o.targets, o.ticks, kSeed,
+                                                    terminal ? std::function<void(int, int)>(progress)
+                                                             : std::function<void(int, int)>());
   if (o.json) {
     json table = json::array();
     for (const auto& r : rows)

@@ -6,7 +6,10 @@
 #include <glm/geometric.hpp>
 #include <numbers>
 
+#include <utility>
+#include <vector>
 
+#include "avatar/evaluation.hpp"
 #include "tests/avatar/test_support.hpp"
 
 namespace graspsim::avatar {
@@ -126,6 +129,16 @@ TEST(AvatarSynergies, CellsAreDecimalNumbersOnly) {
   EXPECT_NE(message("nan").find("'nan' is not a finite number"), std::string::npos) << message("nan");
   // A well-formed cell, padded as spreadsheets write it, reads and the file fails only later.
   EXPECT_NE(message(" -0.5\r").find("found 1 joint rows"), std::string::npos) << message(" -0.5\r");
+}
+
+// hand evaluate's progress line: one call per synergy count, in order, with the rows so far.
+TEST(AvatarSynergies, EvaluationReportsProgressPerSynergyCount) {
+  std::vector<std::pair<int, int>> calls;
+  const auto rows = evaluate_synergy_counts(Side::right, test::santello(), 2, 5, 1,
+                                            [&](int done, int total) { calls.emplace_back(done, total); });
+  ASSERT_EQ(rows.size(), 15u);
+  ASSERT_EQ(calls.size(), 15u);
+  for (int n = 0; n < 15; ++n) EXPECT_EQ(calls[static_cast<std::size_t>(n)], std::make_pair(n + 1, 15));
 }
 
 }  // namespace
