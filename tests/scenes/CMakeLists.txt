@@ -5,6 +5,7 @@ if(TARGET graspsim)
       scene_errors_test.cpp
       loader_test.cpp
       session_test.cpp
+      realtime_test.cpp
     LIBS graspsim::scenes)
   target_compile_definitions(scenes_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
   add_dependencies(scenes_tests graspsim)
