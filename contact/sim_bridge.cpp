@@ -1,5 +1,7 @@
 #include "contact/sim_bridge.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -33,12 +35,13 @@ TriangleMesh closed_half_space(const sim::Body& body) {
   return slab;
 }
 
-// A round primitive's surface within max_radial_error_m (primitive_meshes.hpp), moved from the
-// shape frame into the body frame.
+// A round primitive's surface within max_radial_error_m, or kMaxRelativeRadialError of its
+// radius if that is larger (primitive_meshes.hpp), moved from the shape frame into the body frame.
 TriangleMesh round_surface(const sim::Body& body, double max_radial_error_m) {
+  const double error_m = std::max(max_radial_error_m, kMaxRelativeRadialError * body.radius_m);
   TriangleMesh mesh = body.kind == sim::ShapeKind::sphere
-                          ? sphere_surface_mesh(body.radius_m, max_radial_error_m)
-                          : capsule_surface_mesh(body.radius_m, body.half_height_m, max_radial_error_m);
+                          ? sphere_surface_mesh(body.radius_m, error_m)
+                          : capsule_surface_mesh(body.radius_m, body.half_height_m, error_m);
   for (glm::dvec3& v : mesh.vertices_m) v = to_world(body.shape_in_body, v);
   return mesh;
 }

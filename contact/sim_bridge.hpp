@@ -12,6 +12,9 @@
 
 namespace graspsim::contact {
 
+/// The largest radial error of a round body's felt mesh as a share of its radius (see below).
+inline constexpr double kMaxRelativeRadialError = 5e-4;
+
 /// One contact body per sim body (same ids), with its mu_s / mu_d as its material and the surface
 /// sim simulates: a sphere or a capsule tessellated so that no point of the mesh is farther than
 /// max_radial_error_m from the true surface (sphere_surface_mesh, capsule_surface_mesh: a 2 cm
@@ -21,6 +24,10 @@ namespace graspsim::contact {
 /// finger's `material` indexes finger_materials. Another mesh may replace
 /// settings.meshes[settings.body_mesh[b]]: it must be in sim's body frame (the centre-of-mass
 /// principal frame), i.e. a shape-frame mesh moved by the whole body.shape_in_body pose.
+/// A round body whose radius times kMaxRelativeRadialError exceeds that (past 2 cm by default) is
+/// felt within that share of its radius instead (0.5 mm for a 1 m ball), so that its mesh has
+/// as many triangles as a 2 cm sphere's: a fixed 0.01 mm gave an 8 m ball four million
+/// triangles and half a minute of compiling.
 /// Throws std::invalid_argument for a bad finger material or a max_radial_error_m that is not
 /// positive or that would need millions of triangles.
 ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vector<FingerSettings> fingers,

@@ -12,7 +12,7 @@ command -v valgrind >/dev/null || { echo "count_instructions.sh: valgrind is not
 printf '%-10s %-12s %14s   %-26s %s\n' "radius" "triangles" "instr/update" "(ratio)" "state hash"
 for r in 0 5; do
   first=""
-  for m in 0 1 2 3; do  # 3: the 0.01 mm tessellation contact_settings_from_sim gives a sim sphere
+  for m in 0 1 2 3; do  # 3: the sphere tessellated within 0.01 mm (sphere_surface_mesh)
     out=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null \
       --toggle-collect='graspsim::contact::timed_update*' "$exe" "$m" "$r" "$ticks" 2>&1)
     total=$(printf '%s\n' "$out" | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')

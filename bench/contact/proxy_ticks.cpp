@@ -3,7 +3,7 @@
 // inputs is not. count_instructions.sh runs it under callgrind for each mesh and finger radius.
 //
 //   proxy_ticks MESH RADIUS_MM [TICKS]   MESH: 0 = 1k, 1 = 100k, 2 = 1M triangles, 3 = the
-//                                        0.01 mm tessellation of contact_settings_from_sim
+//                                        sphere tessellated within 0.01 mm (sphere_surface_mesh)
 // Prints the state hash after the run (the same for the same binary and inputs).
 #include <cmath>
 #include <cstdio>

@@ -60,8 +60,8 @@ void proxy_update(benchmark::State& bench, bool sliding) {
 void BM_ProxyResting(benchmark::State& s) { proxy_update(s, false); }
 void BM_ProxySliding(benchmark::State& s) { proxy_update(s, true); }
 
-// args: mesh (0: 1k, 1: 100k, 2: 1M triangles, 3: contact_settings_from_sim's 0.01 mm
-// tessellation), finger radius in mm
+// args: mesh (0: 1k, 1: 100k, 2: 1M triangles, 3: the sphere within 0.01 mm,
+// sphere_surface_mesh), finger radius in mm
 BENCHMARK(BM_ProxyResting)->ArgsProduct({{0, 1, 2, 3}, {0, 5}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ProxySliding)->ArgsProduct({{0, 1, 2, 3}, {0, 5}})->Unit(benchmark::kMicrosecond);
 

@@ -1,7 +1,7 @@
 #pragma once
 // The proxy benchmarks' scene, shared by proxy_update_bench.cpp (timings) and proxy_ticks.cpp
 // (instruction counts): one finger on a 5 cm sphere of about 1k, 100k or 1M triangles (or, mesh 3,
-// the surface contact_settings_from_sim gives a sim sphere: within 0.01 mm), mu = 0.3, the device
+// the sphere tessellated within 0.01 mm by sphere_surface_mesh), mu = 0.3, the device
 // point 2 mm inside the surface, still or circling the equator at 0.1 m/s.
 #include <cmath>
 

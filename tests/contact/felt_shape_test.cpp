@@ -171,5 +171,22 @@ TEST(FeltShape, TheErrorBoundIsAParameterAndIsChecked) {
   EXPECT_THROW(sphere_surface_mesh(0.02, 1e-12), std::invalid_argument);  // millions of triangles
 }
 
+// Past 2 cm the bound is relative (kMaxRelativeRadialError): a 1 m ball gets the triangles of a
+// 2 cm one, felt within 0.5 mm; with the fixed 0.01 mm it needed 2500 times as many.
+TEST(FeltShape, ALargeBallIsFeltWithinAShareOfItsRadius) {
+  const auto felt_ball = [](double radius_m) {
+    sim::ModelBuilder builder;
+    sim::BodySettings ball;
+    ball.shape = sim::SphereSettings{radius_m};
+    builder.add_body(ball);
+    return contact_settings_from_sim(builder.build(), {}, {}).meshes[0];
+  };
+  const TriangleMesh small = felt_ball(0.02), large = felt_ball(1.0);
+  EXPECT_EQ(large.triangles.size(), small.triangles.size());
+  EXPECT_LE(radial_error_m(small, 0.02, 0.0), 1e-5 * (1 + 1e-9));
+  EXPECT_LE(radial_error_m(large, 1.0, 0.0), 5e-4 * (1 + 1e-9));
+  EXPECT_GT(radial_error_m(large, 1.0, 0.0), 1e-5);
+}
+
 }  // namespace
 }  // namespace graspsim::contact
