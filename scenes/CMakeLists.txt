@@ -33,8 +33,11 @@ target_link_libraries(graspsim_scenes
   PUBLIC graspsim::sim graspsim::contact graspsim::avatar graspsim::haptics nlohmann_json::nlohmann_json glm::glm
   PRIVATE TinyGLTF::TinyGLTF)
 
+# What a run shows (frames, video, plots, glTF, the live view) reads the session's snapshots.
+add_subdirectory(render)
+
 add_executable(graspsim main.cpp cli_hand.cpp cli_devices.cpp cli_run.cpp)
-target_link_libraries(graspsim PRIVATE graspsim::scenes CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(graspsim PRIVATE graspsim::scenes graspsim::render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(graspsim PRIVATE GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}")
 # The program, not the haptics core, registers the hardware backends (program_registry.cpp).
 if(TARGET graspsim::haptics_hw)

@@ -1,6 +1,7 @@
 // graspsim run and graspsim check: the session's command line.
 //   graspsim run [SCENE] [--out DIR] [--duration S] [--realtime] [--record FILE] [--replay FILE]
 //                [--log-every N] [--side left|right] [--json]
+//                [--no-frames] [--no-plots] [--size WxH] [--markers] [--gltf FILE] [--view [PORT]]
 //   graspsim check SCENE...|DIR [--out DIR] [--json]
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -21,6 +22,8 @@
 #include "scenes/json_reader.hpp"
 #include "scenes/outputs.hpp"
 #include "scenes/program_registry.hpp"
+#include "scenes/render/renderer.hpp"
+#include "scenes/render/run_pictures.hpp"
 #include "scenes/run.hpp"
 #include "scenes/scene_loader.hpp"
 
@@ -40,7 +43,21 @@ struct RunArgs {
   bool json = false;
   std::vector<std::string> scenes;  // check
   bool check_out = false;
+  render::PictureOptions pictures;   // run
+  std::string size = "640x480";
 };
+
+// "640x480" -> width and height, each 16 to kMaxImageSide pixels
+void parse_size(const std::string& text, render::PictureOptions& out) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 16 || h < 16 ||
+      w > render::kMaxImageSide || h > render::kMaxImageSide)
+    throw CliError("--size " + text + ": give WIDTHxHEIGHT in pixels, each 16 to " + std::to_string(render::kMaxImageSide) +
+                   " (e.g. 640x480)");
+  out.width = w;
+  out.height = h;
+}
 
 std::string data_dir() {
   if (const char* dir = std::getenv("GRASPSIM_DATA_DIR")) return dir;
@@ -73,14 +90,29 @@ void run_command(const RunArgs& a) {
   if (a.duration_s) scene.duration_s = *a.duration_s;
   const int every = a.log_every.value_or(scene.outputs.log_every);
   const haptics::Registry registry = program_registry();
-  const RunResult run = run_scene(std::move(scene), run_options(a, registry));
+  render::PictureOptions pictures = a.pictures;
+  parse_size(a.size, pictures);
+  std::unique_ptr<render::RunPictures> shown;
+  try {
+    shown = std::make_unique<render::RunPictures>(pictures, a.out, scene.outputs.frame_rate_hz);
+  } catch (const render::RenderError& e) {
+    throw CliError(e.what());
+  }
+  if (!shown->view_url().empty())
+    std::fprintf(stderr, "graspsim: live view at %s (%s)\n", shown->view_url().c_str(), a.realtime ? "real time" : "offline at real-time pace");
+  RunOptions options = run_options(a, registry);
+  options.watcher = shown->watcher();
+  options.paced = shown->paced() && !a.realtime;
+  const RunResult run = run_scene(std::move(scene), options);
   const std::vector<ExpectationResult> expectations = evaluate_expectations(*run.model, run.recording);
   write_outputs(a.out, run, expectations, every);
+  const std::vector<std::string> shown_files = shown->finish(run);
   if (a.json) {
     std::fputs(summary_json(run, expectations).c_str(), stdout);
   } else {
     std::fputs(summary_text(run, expectations).c_str(), stdout);
     std::printf("  wrote %s/forces.csv and %s/summary.json\n", a.out.c_str(), a.out.c_str());
+    for (const std::string& line : shown_files) std::printf("  wrote %s\n", line.c_str());
   }
   if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
     throw CommandFailed("the run stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error));
@@ -167,6 +199,18 @@ void add_run_commands(CLI::App& app) {
   run->add_option("--side", args->side, "the built-in demo's hand (default left, as the paper's operator)")
       ->check(CLI::IsMember({"left", "right"}));
   run->add_flag("--json", args->json, "print the summary as JSON");
+  run->add_flag("--frames,!--no-frames", args->pictures.frames,
+                "PNG frames at the scene's frame rate in DIR/frames/, DIR/video.mp4 (with ffmpeg) and DIR/contact_sheet.png "
+                "(default on; --no-frames for none)");
+  run->add_flag("--plots,!--no-plots", args->pictures.plots, "per-finger plots in DIR/plots/ with gnuplot (default on)");
+  run->add_option("--size", args->size, "frame size WIDTHxHEIGHT in pixels (default 640x480)");
+  run->add_flag("--markers", args->pictures.markers, "draw device points, proxies and force arrows in the frames");
+  run->add_option("--gltf", args->pictures.gltf, "write the run as an animated glTF 2.0 file (.glb or .gltf)");
+  run->add_option("--view", args->pictures.view_port,
+                  "serve the live view on http://127.0.0.1:PORT/ (default 8080; 0: any free port); offline runs then go at "
+                  "real-time pace")
+      ->expected(0, 1)
+      ->default_str("8080");
   run->callback([args] { run_command(*args); });
 
   auto cargs = std::make_shared<RunArgs>();

@@ -55,7 +55,7 @@ def hand(side, start_xz):
         q = [q[0], q[1], -q[2], -q[3]]
     offset = [-0.0826, -0.0011, 0.0884]  # wrist minus the midpoint of the tips at the mean posture
     wrist = [mirror * (start_xz[0] + offset[0]), offset[1], start_xz[1] + offset[2]]
-    return {"side": side, "synergies": 6, "gains": {"wrist_gain_m_per_n": 0.001},
+    return {"side": side, "synergies": 6, "gains": {"wrist_gain_m_per_n": 0.004},
             "start": {"wrist": {"position_m": [round(w, 6) for w in wrist], "orientation": {"quaternion_wxyz": q}}}}
 
 

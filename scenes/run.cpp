@@ -21,7 +21,7 @@
 namespace graspsim::scenes {
 namespace {
 
-TickTimes summarise(std::vector<float> us) {
+TickTimes summarise(std::vector<float> us) {  // a copy: sorted here
   TickTimes t;
   if (us.empty()) return t;
   std::sort(us.begin(), us.end());
@@ -70,6 +70,16 @@ class Progress {
   std::thread thread_;
 };
 
+// The watcher's thread of a paced run, stopped and joined on every way out.
+struct WatchThread {
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  ~WatchThread() {
+    stop.store(true);
+    if (thread.joinable()) thread.join();
+  }
+};
+
 void open_all(std::vector<std::unique_ptr<haptics::Device>>& devices, bool realtime) {
   for (auto& d : devices) {
     try {
@@ -111,9 +121,10 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
   if (!options.realtime) {
     config.realtime_priority = false;
     config.lock_memory = false;
-    config.handle_signals = false;
+    config.handle_signals = options.paced;  // Ctrl-C ends a paced run with its outputs written
     config.print_warnings = false;
   }
+  const bool clocked = options.realtime || options.paced;
   haptics::HapticLoop loop(raw, config);
   std::unique_ptr<haptics::SessionRecorder> recorder;
   if (!options.record_path.empty()) {
@@ -128,6 +139,9 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
   std::vector<float> tick_us(static_cast<std::size_t>(model.ticks) + 1, 0.0f);
   SessionState& state = *r.state;
   bool stop_asked = false;
+  RunWatcher* watcher = options.watcher;
+  if (watcher != nullptr) watcher->begin(model, clocked);
+  Snapshot seen = snapshots.back();  // offline: the watcher's copy, sized once (taking it allocates nothing)
   auto fn = [&](const haptics::TickInput& in, std::span<haptics::DeviceCommand> commands) {
     const std::int64_t t0 = haptics::monotonic_ns();
     const SessionStatus s = tick(model, state, in.samples, commands, r.recording, snapshots);
@@ -137,12 +151,16 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
       stop_asked = true;
       loop.request_stop();  // an atomic store: the loop stops before the next tick, zero force first
     }
+    // offline, between ticks and outside their timing: the watcher sees the ticks it asks for
+    if (!clocked && watcher != nullptr && watcher->wants(in.tick) && snapshots.take(seen)) watcher->see(seen);
   };
 
   const auto wall0 = std::chrono::steady_clock::now();
   {
     Progress progress(options.progress, loop, model.ticks, model.dt_s);
-    if (options.realtime) {
+    if (clocked) {
+      WatchThread watching;
+      if (watcher != nullptr) watching.thread = std::thread([&] { watcher->watch(snapshots, watching.stop); });
       loop.start(fn, model.ticks);
       r.loop = loop.wait();
     } else {
@@ -163,7 +181,8 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
     }
   }
   tick_us.resize(std::min<std::size_t>(tick_us.size(), static_cast<std::size_t>(r.loop.ticks)));
-  r.times = summarise(std::move(tick_us));
+  r.times = summarise(tick_us);
+  r.tick_us = std::move(tick_us);
   r.session_error = explain_status(model, state);
   r.final_hash = hash_session(state);
   return r;

@@ -2,6 +2,7 @@
 // Running a session: its devices made and opened, the haptic loop (offline: run_offline as fast
 // as the machine goes; real time: the 1 kHz clock and the watchdog), the session log recorded or
 // replayed, and what came out (the recording, tick times, why it stopped).
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -16,10 +17,32 @@
 
 namespace graspsim::scenes {
 
+/// Watches a run from the snapshots its tick publishes: the renderer and the glTF recorder of
+/// scenes/render/. run_scene hands it snapshots and nothing else; the session never calls it.
+class RunWatcher {
+ public:
+  virtual ~RunWatcher() = default;
+  /// Before the first tick, on the calling thread. `threaded`: the run is paced by the clock
+  /// and watch() runs on a thread of its own; otherwise wants() and see() are called between
+  /// ticks on the loop's thread (offline, deterministic).
+  virtual void begin(const SessionModel& model, bool threaded) = 0;
+  /// Offline, after each tick in order: whether it wants the snapshot that tick published.
+  virtual bool wants(std::uint64_t tick) = 0;
+  /// Offline: that snapshot, between two ticks.
+  virtual void see(const Snapshot& snapshot) = 0;
+  /// Paced runs: takes snapshots as they come until `stop` is set (then once more). It must
+  /// never make the tick wait (the buffer is lock-free) and must not throw: it keeps its own
+  /// errors for its owner to report after the run.
+  virtual void watch(SnapshotBuffer& snapshots, const std::atomic<bool>& stop) = 0;
+};
+
 struct RunOptions {
   CompileOptions compile;
   const haptics::Registry* registry = nullptr;  ///< backends by name (the program registers the hardware)
   bool realtime = false;
+  /// Offline devices on the 1 kHz clock (real-time pace, for a live view); the same ticks.
+  bool paced = false;
+  RunWatcher* watcher = nullptr;  ///< frames, glTF, live view (scenes/render/); none: nullptr
   std::string record_path;  ///< write the session log here (empty: none)
   std::string replay_path;  ///< feed the devices from this session log instead (empty: none)
   bool progress = false;    ///< a progress bar on stderr
@@ -38,6 +61,7 @@ struct RunResult {
   haptics::LoopReport loop;
   std::string session_error;  ///< why the session stopped feeling, if it did
   TickTimes times;
+  std::vector<float> tick_us;  ///< each tick's cost, input to publish (microseconds)
   double wall_s = 0.0;
   std::uint64_t final_hash = 0;
   /// replay only: commands compared with the log's and how many differed (bit for bit)

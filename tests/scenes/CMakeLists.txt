@@ -31,3 +31,8 @@ if(TARGET graspsim_haptics_hw_emulators AND UMOCKDEV_WRAPPER AND UMOCKDEV_FOUND)
     LIBS graspsim::scenes graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
   unset(CMAKE_CROSSCOMPILING_EMULATOR)
 endif()
+
+# What a run shows (scenes/render/).
+if(TARGET graspsim::render)
+  add_subdirectory(render)
+endif()

@@ -1,0 +1,49 @@
+#pragma once
+// Internal to scenes/render: the OpenGL 3.3 core API as OSMesa exports it (no loader: Mesa's
+// libOSMesa carries every entry point), and the few GL objects the renderer owns.
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace graspsim::render::gl {
+
+/// Throws RenderError naming `what` if GL reports an error (called once per stage, not per call).
+void check(std::string_view what);
+
+/// A linked program from GLSL sources; throws RenderError with the compiler's log.
+class Program {
+ public:
+  Program() = default;
+  Program(std::string_view name, const std::string& vertex, const std::string& fragment);
+  ~Program();
+  Program(Program&& o) noexcept : id_(o.id_) { o.id_ = 0; }
+  Program& operator=(Program&& o) noexcept;
+  GLuint id() const { return id_; }
+  GLint uniform(const char* name) const { return glGetUniformLocation(id_, name); }
+
+ private:
+  GLuint id_ = 0;
+};
+
+/// Vertex attributes of every drawn mesh: 0 position, 1 normal; skinned meshes add 2 slots
+/// (4 unsigned bytes) and 3 weights (4 floats).
+struct MeshBuffers {
+  GLuint vao = 0, vbo = 0, ebo = 0, skin_vbo = 0;
+  GLsizei index_count = 0;
+  void release();
+};
+
+/// Uploads positions and normals (float, interleaved) and the triangle indices.
+MeshBuffers upload(const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& normals,
+                   const std::vector<std::uint32_t>& indices);
+/// Adds the skinning attributes to a mesh made by upload().
+void add_skin(MeshBuffers& mesh, const std::vector<std::uint8_t>& slots4, const std::vector<float>& weights4);
+
+}  // namespace graspsim::render::gl
