@@ -123,6 +123,11 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
     config.lock_memory = false;
     config.handle_signals = options.paced;  // Ctrl-C ends a paced run with its outputs written
     config.print_warnings = false;
+    if (options.paced) {
+      // simulated devices hold no one's hand: a tick late on a busy machine is no fault
+      config.safety.watchdog_timeout_s = 1.0;
+      config.watchdog_poll_s = 0.01;
+    }
   }
   const bool clocked = options.realtime || options.paced;
   haptics::HapticLoop loop(raw, config);

@@ -14,8 +14,9 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev
   libembree-dev
   libusb-1.0-0-dev libhidapi-dev umockdev libumockdev-dev
-  libosmesa6-dev
-  gnuplot-nox
+  libosmesa6-dev libpng-dev libturbojpeg0-dev libcpp-httplib-dev
+  gnuplot-nox ffmpeg
+  chromium
 )
 
 missing=()
