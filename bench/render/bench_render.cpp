@@ -1,6 +1,6 @@
 // The renderer on the paper's demo (issue 16): one 640x480 frame of the left hand pinching the
-// sphere (2.3 s into the demo), drawn by llvmpipe through OSMesa, with and without
-// multisampling and markers, and the PNG and JPEG encodings of that frame. Target: 100 frames
+// sphere (2.3 s into the demo), drawn by llvmpipe through OSMesa: the default, 4x
+// multisampling, with markers, and 1280x720; and the PNG and JPEG encodings of that frame. Target: 100 frames
 // per second or more (MuJoCo 2.2.2's renderer draws its pinch scene at about 98 in the same
 // OSMesa setting). llvmpipe draws on worker threads: the CPU column is the whole process's
 // (every thread's), which a machine shared with other work does not inflate as it does real time.
@@ -32,10 +32,10 @@ void BM_Frame(benchmark::State& bench) {
 }
 BENCHMARK(BM_Frame)
     ->ArgNames({"w", "h", "samples", "markers"})
+    ->Args({640, 480, 1, 0})  // the default
     ->Args({640, 480, 4, 0})
-    ->Args({640, 480, 1, 0})
-    ->Args({640, 480, 4, 1})
-    ->Args({1280, 720, 4, 0})
+    ->Args({640, 480, 1, 1})
+    ->Args({1280, 720, 1, 0})
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

@@ -19,7 +19,7 @@
 namespace graspsim::render {
 namespace {
 
-constexpr int kShadowMapSize = 2048;
+constexpr int kShadowMapSize = 1024;
 constexpr std::uint32_t kMaxPatchCorners = 8;
 // sRGB colours of what the scene does not colour
 constexpr glm::dvec3 kSkin{0.88, 0.66, 0.54};
@@ -63,14 +63,18 @@ struct Renderer::Impl {
   Context gl_context;
   const scenes::SessionModel& model;
   RenderSettings settings;
-  // lit: with the shadow taps; plain: without (the table away from every caster, the markers)
-  gl::Program lit_rigid, lit_skinned, plain_rigid, depth_rigid, depth_skinned;
+  // lit: shadow taps and highlights (the hand, objects); table / table_far: matte, with and
+  // without the taps (the table near the casters and away from them); plain: highlights, no
+  // shadow (the markers)
+  gl::Program lit_rigid, lit_skinned, table, table_far, plain_rigid, depth_rigid, depth_skinned;
   std::vector<Drawable> objects;
   gl::MeshBuffers hand, sphere, cylinder, cone;
   gl::MeshBuffers patch;  // a table's shadowed part, rewritten every frame
   avatar::SkinnedHand skinned;
   std::array<float, 16 * avatar::kSkinSlots> slots{};
-  GLuint fbo_main = 0, colour_main = 0, depth_main = 0, fbo_resolve = 0, colour_resolve = 0, fbo_shadow = 0, shadow = 0;
+  // scene: drawn into (multisampled: renderbuffers; else the image's); resolve: a multisampled
+  // scene's samples averaged into the image read back
+  GLuint fbo_scene = 0, colour = 0, depth = 0, fbo_resolve = 0, colour_resolved = 0, fbo_shadow = 0, shadow = 0;
   glm::mat4 view_projection{1.0f}, light_matrix{1.0f};
   glm::vec3 eye{0.0f}, to_sun{0.0f};
   std::vector<std::uint8_t> rgba;
@@ -115,9 +119,11 @@ Renderer::Impl::Impl(const scenes::SessionModel& m, const RenderSettings& s) : m
                       std::to_string(kMaxImageSide) + " pixels a side)");
   if (s.samples < 1 || s.samples > 16) throw RenderError("multisampling must be 1 to 16 samples");
   make_context();
-  lit_rigid = gl::Program("lit", shaders::vertex(false), shaders::lit_fragment(true));
-  lit_skinned = gl::Program("skinned lit", shaders::vertex(true), shaders::lit_fragment(true));
-  plain_rigid = gl::Program("plain", shaders::vertex(false), shaders::lit_fragment(false));
+  lit_rigid = gl::Program("lit", shaders::vertex(false), shaders::lit_fragment(true, true));
+  lit_skinned = gl::Program("skinned lit", shaders::vertex(true), shaders::lit_fragment(true, true));
+  table = gl::Program("table", shaders::vertex(false), shaders::lit_fragment(true, false));
+  table_far = gl::Program("far table", shaders::vertex(false), shaders::lit_fragment(false, false));
+  plain_rigid = gl::Program("plain", shaders::vertex(false), shaders::lit_fragment(false, true));
   depth_rigid = gl::Program("shadow", shaders::vertex(false), shaders::kDepthFragment);
   depth_skinned = gl::Program("skinned shadow", shaders::vertex(true), shaders::kDepthFragment);
   make_targets();
@@ -191,25 +197,28 @@ void Renderer::Impl::make_context() {
 
 void Renderer::Impl::make_targets() {
   const int w = settings.width, h = settings.height, n = settings.samples;
-  glGenFramebuffers(1, &fbo_main);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_main);
-  glGenRenderbuffers(1, &colour_main);
-  glBindRenderbuffer(GL_RENDERBUFFER, colour_main);
+  const auto complete = [](const char* what) {
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw RenderError(std::string("the ") + what + " framebuffer is incomplete");
+  };
+  glGenFramebuffers(1, &fbo_scene);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_scene);
+  glGenRenderbuffers(1, &colour);
+  glBindRenderbuffer(GL_RENDERBUFFER, colour);
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, n > 1 ? n : 0, GL_RGBA8, w, h);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_main);
-  glGenRenderbuffers(1, &depth_main);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth_main);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+  glGenRenderbuffers(1, &depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth);
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, n > 1 ? n : 0, GL_DEPTH_COMPONENT24, w, h);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_main);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw RenderError("the main framebuffer is incomplete");
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  complete("scene");
   if (n > 1) {
     glGenFramebuffers(1, &fbo_resolve);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_resolve);
-    glGenRenderbuffers(1, &colour_resolve);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour_resolve);
+    glGenRenderbuffers(1, &colour_resolved);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour_resolved);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_resolve);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw RenderError("the resolve framebuffer is incomplete");
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_resolved);
+    complete("resolve");
   }
   glGenTextures(1, &shadow);
   glBindTexture(GL_TEXTURE_2D, shadow);
@@ -233,8 +242,8 @@ void Renderer::Impl::make_targets() {
 Renderer::Impl::~Impl() {
   for (Drawable& d : objects) d.mesh.release();
   for (gl::MeshBuffers* m : {&hand, &sphere, &cylinder, &cone, &patch}) m->release();
-  const GLuint fbos[] = {fbo_main, fbo_resolve, fbo_shadow};
-  const GLuint rbs[] = {colour_main, depth_main, colour_resolve};
+  const GLuint fbos[] = {fbo_scene, fbo_resolve, fbo_shadow};
+  const GLuint rbs[] = {colour, depth, colour_resolved};
   glDeleteFramebuffers(3, fbos);
   glDeleteRenderbuffers(3, rbs);
   glDeleteTextures(1, &shadow);
@@ -259,19 +268,17 @@ void Renderer::Impl::draw_table(std::size_t i, const scenes::Snapshot& s, const 
     }
     glBindBuffer(GL_ARRAY_BUFFER, patch.vbo);
     glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof v, v.data());
-    set_frame_uniforms(lit_rigid, view_projection);
-    glUniform3fv(lit_rigid.uniform("u_albedo"), 1, glm::value_ptr(d.albedo));
-    glUniform1i(lit_rigid.uniform("u_pattern"), 1);
-    glUniform1f(lit_rigid.uniform("u_specular"), 0.05f);
-    draw_rigid(lit_rigid, patch, glm::dmat4(1.0));
+    set_frame_uniforms(table, view_projection);
+    glUniform3fv(table.uniform("u_albedo"), 1, glm::value_ptr(d.albedo));
+    glUniform1i(table.uniform("u_pattern"), 1);
+    draw_rigid(table, patch, glm::dmat4(1.0));
   }
-  set_frame_uniforms(plain_rigid, view_projection);
-  glUniform3fv(plain_rigid.uniform("u_albedo"), 1, glm::value_ptr(d.albedo));
-  glUniform1i(plain_rigid.uniform("u_pattern"), 1);
-  glUniform1f(plain_rigid.uniform("u_specular"), 0.05f);
+  set_frame_uniforms(table_far, view_projection);
+  glUniform3fv(table_far.uniform("u_albedo"), 1, glm::value_ptr(d.albedo));
+  glUniform1i(table_far.uniform("u_pattern"), 1);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 4.0f);
-  draw_rigid(plain_rigid, d.mesh, pose_matrix(s.object_position_m[i], q));
+  draw_rigid(table_far, d.mesh, pose_matrix(s.object_position_m[i], q));
   glDisable(GL_POLYGON_OFFSET_FILL);
 }
 
@@ -365,7 +372,7 @@ const Image& Renderer::draw(const scenes::Snapshot& s) {
   glDisable(GL_POLYGON_OFFSET_FILL);
 
   // the picture
-  glBindFramebuffer(GL_FRAMEBUFFER, r.fbo_main);
+  glBindFramebuffer(GL_FRAMEBUFFER, r.fbo_scene);
   glViewport(0, 0, r.settings.width, r.settings.height);
   const glm::vec3 bg = linear(kBackground);
   glClearColor(std::pow(bg.x, 1.0f / 2.2f), std::pow(bg.y, 1.0f / 2.2f), std::pow(bg.z, 1.0f / 2.2f), 1.0f);
@@ -400,24 +407,24 @@ const Image& Renderer::draw(const scenes::Snapshot& s) {
     r.draw_markers(s);
   }
 
-  // resolve the samples and read the image back, top row first
-  GLuint read_from = r.fbo_main;
+  // resolve the samples and read the image back (top row first below)
+  const int w = r.settings.width, h = r.settings.height;
+  GLuint read_from = r.fbo_scene;
   if (r.settings.samples > 1) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo_main);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo_scene);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.fbo_resolve);
-    glBlitFramebuffer(0, 0, r.settings.width, r.settings.height, 0, 0, r.settings.width, r.settings.height, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     read_from = r.fbo_resolve;
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, read_from);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, r.settings.width, r.settings.height, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data());
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data());
   gl::check("drawing a frame");
-  const auto w = static_cast<std::size_t>(r.settings.width), h = static_cast<std::size_t>(r.settings.height);
-  for (std::size_t y = 0; y < h; ++y) {
-    const std::uint8_t* src = r.rgba.data() + (h - 1 - y) * w * 4;
-    std::uint8_t* dst = r.image.rgb.data() + y * w * 3;
-    for (std::size_t x = 0; x < w; ++x) {
+  const auto W = static_cast<std::size_t>(w), H = static_cast<std::size_t>(h);
+  for (std::size_t y = 0; y < H; ++y) {
+    const std::uint8_t* src = r.rgba.data() + (H - 1 - y) * W * 4;
+    std::uint8_t* dst = r.image.rgb.data() + y * W * 3;
+    for (std::size_t x = 0; x < W; ++x) {
       dst[3 * x] = src[4 * x];
       dst[3 * x + 1] = src[4 * x + 1];
       dst[3 * x + 2] = src[4 * x + 2];

@@ -32,7 +32,9 @@ inline constexpr int kMaxImageSide = 4096;
 struct RenderSettings {
   int width = 640;   ///< pixels
   int height = 480;  ///< pixels
-  int samples = 4;   ///< multisampling (1: none)
+  /// Multisampling (1: none). llvmpipe pays for 4 samples about 3 times the frame's cost, and a
+  /// post-process anti-aliasing (FXAA's nine filtered taps a pixel) more still: off by default.
+  int samples = 1;
   bool markers = false;
   double force_arrow_m_per_n = 0.03;  ///< arrow length per newton
 };

@@ -47,7 +47,8 @@ void main() {
 
 // The lit fragment shader; `shadowed` samples the shadow map. llvmpipe runs both sides of a
 // branch on every pixel, so a surface that needs no shadow gets the shader without the taps.
-inline std::string lit_fragment(bool shadowed) {
+// `glossy` adds the highlight (the table, matte, goes without its pow).
+inline std::string lit_fragment(bool shadowed, bool glossy) {
   std::string s = R"(#version 330 core
 in vec3 v_world;
 in vec3 v_normal;
@@ -89,10 +90,15 @@ void main() {
   float diffuse = max(dot(n, u_to_sun), 0.0);
   float sun = diffuse * sunlight(n);
   vec3 sky = mix(vec3(0.23, 0.21, 0.19), vec3(0.50, 0.55, 0.64), 0.5 + 0.5 * n.z);
-  vec3 view = normalize(u_eye - v_world);
+  vec3 c = albedo * (sky + vec3(1.0, 0.96, 0.90) * 1.1 * sun);
+)";
+  if (glossy) {
+    s += R"(  vec3 view = normalize(u_eye - v_world);
   vec3 half_way = normalize(view + u_to_sun);
-  float highlight = u_specular * pow(max(dot(n, half_way), 0.0), 48.0) * sun;
-  vec3 c = albedo * (sky + vec3(1.0, 0.96, 0.90) * 1.1 * sun) + vec3(highlight);
+  c += vec3(u_specular * pow(max(dot(n, half_way), 0.0), 48.0) * sun);
+)";
+  }
+  s += R"(
   // display gamma 2 (sqrt): close to sRGB's, and cheap where pow is not
   o_colour = vec4(sqrt(clamp(c, 0.0, 1.0)), 1.0);
 }
