@@ -106,13 +106,14 @@ void run_command(const RunArgs& a) {
   const RunResult run = run_scene(std::move(scene), options);
   const std::vector<ExpectationResult> expectations = evaluate_expectations(*run.model, run.recording);
   write_outputs(a.out, run, expectations, every);
-  const std::vector<std::string> shown_files = shown->finish(run);
+  const render::Shown shown_files = shown->finish(run);
+  for (const std::string& w : shown_files.warnings) std::fprintf(stderr, "graspsim: warning: %s\n", w.c_str());
   if (a.json) {
     std::fputs(summary_json(run, expectations).c_str(), stdout);
   } else {
     std::fputs(summary_text(run, expectations).c_str(), stdout);
     std::printf("  wrote %s/forces.csv and %s/summary.json\n", a.out.c_str(), a.out.c_str());
-    for (const std::string& line : shown_files) std::printf("  wrote %s\n", line.c_str());
+    for (const std::string& line : shown_files.wrote) std::printf("  wrote %s\n", line.c_str());
   }
   if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
     throw CommandFailed("the run stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error));

@@ -47,8 +47,9 @@ scenes::RunWatcher* RunPictures::watcher() { return watcher_.get(); }
 
 std::string RunPictures::view_url() const { return view_ ? view_->url() : std::string(); }
 
-std::vector<std::string> RunPictures::finish(const scenes::RunResult& run) {
-  std::vector<std::string> lines;
+Shown RunPictures::finish(const scenes::RunResult& run) {
+  Shown shown;
+  std::vector<std::string>& lines = shown.wrote;
   if (watcher_) {
     watcher_->finish();
     if (options_.frames && watcher_->frames() > 0) {
@@ -57,8 +58,12 @@ std::vector<std::string> RunPictures::finish(const scenes::RunResult& run) {
       if (watcher_->skipped() > 0) line += " (" + std::to_string(watcher_->skipped()) + " skipped: the renderer fell behind)";
       lines.push_back(line);
       const std::string mp4 = path_in(out_dir_, "video.mp4");
-      if (make_video(frames, frame_rate_hz_, mp4)) lines.push_back(mp4);
-      else lines.push_back("no video: ffmpeg is not on PATH (install ffmpeg)");
+      try {
+        if (make_video(frames, frame_rate_hz_, mp4)) lines.push_back(mp4);
+        else shown.warnings.push_back("no video: ffmpeg is not on PATH (install ffmpeg); the frames are in " + frames + "/");
+      } catch (const RenderError& e) {
+        shown.warnings.push_back(std::string("no video: ") + e.what() + "; the frames are in " + frames + "/");
+      }
       const std::string sheet = path_in(out_dir_, "contact_sheet.png");
       haptics::write_whole_file(sheet, encode_png(contact_sheet(watcher_->sheet_cells(kSheetCells), kSheetColumns)), "contact sheet");
       lines.push_back(sheet);
@@ -69,11 +74,15 @@ std::vector<std::string> RunPictures::finish(const scenes::RunResult& run) {
     }
   }
   if (options_.plots) {
-    const std::vector<std::string> plots = make_plots(*run.model, run.recording, path_in(out_dir_, "plots"));
-    if (plots.empty()) lines.push_back("no plots: gnuplot is not on PATH (install gnuplot-nox)");
-    for (const std::string& p : plots) lines.push_back(p);
+    try {
+      const std::vector<std::string> plots = make_plots(*run.model, run.recording, path_in(out_dir_, "plots"));
+      if (plots.empty()) shown.warnings.push_back("no plots: gnuplot is not on PATH (install gnuplot-nox)");
+      for (const std::string& p : plots) lines.push_back(p);
+    } catch (const RenderError& e) {
+      shown.warnings.push_back(std::string("no plots: ") + e.what());
+    }
   }
-  return lines;
+  return shown;
 }
 
 }  // namespace graspsim::render

@@ -22,6 +22,14 @@ struct PictureOptions {
   std::optional<int> view_port;  ///< serve the live view on 127.0.0.1 at this port (0: any)
 };
 
+/// What finish() wrote, a line each for the terminal, and what it could not make.
+struct Shown {
+  std::vector<std::string> wrote;
+  /// Video or plots not made (ffmpeg or gnuplot missing or failing): the frames, the run's
+  /// files and the other outputs are still written, so these warn and do not fail the run.
+  std::vector<std::string> warnings;
+};
+
 class RunPictures {
  public:
   /// Throws RenderError for a glTF name without .glb or .gltf, a frame rate out of range, a
@@ -35,10 +43,9 @@ class RunPictures {
   bool paced() const { return view_ != nullptr; }
   /// The live view's address, or empty.
   std::string view_url() const;
-  /// After the run: writes the video, the contact sheet, the plots and the glTF file; returns
-  /// a line per output for the terminal. Throws RenderError (frames that failed, ffmpeg or
-  /// gnuplot that failed, a file that cannot be written).
-  std::vector<std::string> finish(const scenes::RunResult& run);
+  /// After the run: writes the video, the contact sheet, the plots and the glTF file. Throws
+  /// RenderError for frames that failed and a file that cannot be written.
+  Shown finish(const scenes::RunResult& run);
 
  private:
   PictureOptions options_;

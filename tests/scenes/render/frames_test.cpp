@@ -2,6 +2,9 @@
 // camera's projection says, and two offline runs of `graspsim run` write identical PNG files.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -76,6 +79,51 @@ TEST(Frames, TwoOfflineRunsWriteIdenticalFrames) {
   EXPECT_NE(a.out.find("6 frames in"), std::string::npos) << a.out;
   std::filesystem::remove_all(base + "_a");
   std::filesystem::remove_all(base + "_b");
+}
+
+// PATH for one scope (the child graspsim inherits it)
+struct PathAs {
+  std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+  explicit PathAs(const std::string& path) { ::setenv("PATH", path.c_str(), 1); }
+  ~PathAs() { ::setenv("PATH", saved.c_str(), 1); }
+};
+
+// ffmpeg and gnuplot missing, or failing, cost the video and the plots, not the run: it exits 0
+// with its frames, contact sheet and forces written and says on stderr what it could not make.
+TEST(Frames, WithoutAWorkingFfmpegOrGnuplotTheRunWarnsAndKeepsItsFrames) {
+  const std::string base = testing::TempDir() + "/graspsim_nomedia_" + std::to_string(::getpid());
+  const std::string failing = base + "_bin";
+  std::filesystem::create_directories(failing);
+  for (const char* program : {"ffmpeg", "gnuplot"}) {
+    const std::string p = failing + "/" + program;
+    haptics::write_whole_file(p, "#!/bin/sh\necho broken >&2\nexit 3\n", "fake program");
+    ASSERT_EQ(::chmod(p.c_str(), 0755), 0);
+  }
+  const std::string empty = base + "_empty";
+  std::filesystem::create_directories(empty);
+  for (const std::string& dir : {empty, failing}) {
+    test::ProgramRun r;
+    {
+      PathAs path(dir);
+      r = test::run_program({GRASPSIM_EXE, "run", "--duration", "0.1", "--size", "96x72", "--out", base + "_out"});
+    }
+    SCOPED_TRACE(dir);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::is_regular_file(base + "_out/frames/frame_000002.png"));
+    EXPECT_TRUE(std::filesystem::is_regular_file(base + "_out/contact_sheet.png"));
+    EXPECT_TRUE(std::filesystem::is_regular_file(base + "_out/forces.csv"));
+    EXPECT_FALSE(std::filesystem::exists(base + "_out/video.mp4"));
+    if (dir == empty) {
+      EXPECT_NE(r.err.find("graspsim: warning: no video: ffmpeg is not on PATH (install ffmpeg)"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("graspsim: warning: no plots: gnuplot is not on PATH"), std::string::npos) << r.err;
+    } else {
+      EXPECT_NE(r.err.find("graspsim: warning: no video: ffmpeg"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("graspsim: warning: no plots: gnuplot"), std::string::npos) << r.err;
+    }
+    std::filesystem::remove_all(base + "_out");
+  }
+  std::filesystem::remove_all(failing);
+  std::filesystem::remove_all(empty);
 }
 
 }  // namespace
