@@ -76,11 +76,13 @@ std::string finger_plot_script(const scenes::SessionModel& model, const scenes::
     << "set terminal pngcairo size 900,1000 font ',10'\nset output ARG1\n"
     << "set multiplot layout 4,1 title '" << f << ": contact forces, slip and the objects'' heights'\n"
     << "set grid\nset key top right\nset lmargin 10\nset xlabel 'time (s)'\n"
+    // one time axis for all four (a panel whose last rows are blank would end early)
+    << "set xrange [0:" << (rows > 0 ? recording.at(rows - 1, 0) : 1.0) << "]\n"
     << "set ylabel 'F_n (N)'\nplot $data using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'normal force F_n'\n"
     << "set ylabel 'force (N)'\nplot $data using 1:3 with lines lw 1.5 lc rgb '#2ca02c' title '|F_t|', "
        "'' using 1:4 with lines dt 2 lc rgb '#d62728' title 'bound mu_s F_n'\n"
     << "set ylabel 'slipping'\nset yrange [-0.2:1.2]\nset ytics ('stuck' 0, 'slipping' 1)\n"
-       "plot $data using 1:5 with steps lw 2 lc rgb '#9467bd' title 'stuck or slipping (blank: free)'\n"
+       "plot $data using 1:($5) with steps lw 2 lc rgb '#9467bd' title 'stuck or slipping (blank: free)'\n"
     << "set yrange [*:*]\nset ytics auto\nset ylabel 'height (cm)'\n";
   if (heights.empty()) {
     s << "plot 0 with lines lc rgb '#888888' title 'no moving object'\n";
@@ -96,6 +98,7 @@ std::string finger_plot_script(const scenes::SessionModel& model, const scenes::
 
 std::vector<std::string> make_plots(const scenes::SessionModel& model, const scenes::Recording& recording, const std::string& dir) {
   if (!cli::program_on_path("gnuplot")) return {};
+  if (recording.rows() < 2) throw RenderError("the run recorded " + std::to_string(recording.rows()) + " ticks: too few to plot");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw RenderError(dir + ": cannot create the folder for the plots (" + ec.message() + ")");

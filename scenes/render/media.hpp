@@ -18,7 +18,7 @@ bool make_video(const std::string& frames_dir, double frame_rate_hz, const std::
 /// The plots of a run into `dir` (created): per haptic finger, `<finger>.png`, four panels over
 /// time: the normal force F_n; |F_t| with its bound mu_s F_n; stuck (0), slipping (1) or free
 /// (blank); every dynamic or kinematic object's height. Returns the files written, or nothing
-/// when gnuplot is not on PATH; throws RenderError when it fails.
+/// when gnuplot is not on PATH; throws RenderError when it fails or the run has under two rows.
 std::vector<std::string> make_plots(const scenes::SessionModel& model, const scenes::Recording& recording, const std::string& dir);
 
 /// The gnuplot script of one finger's plot (its data inline), reading the output path from
