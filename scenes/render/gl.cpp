@@ -132,4 +132,83 @@ void add_skin(MeshBuffers& m, const std::vector<std::uint8_t>& slots4, const std
   glBindVertexArray(0);
 }
 
+void Targets::make(int w, int h, int n, int shadow_size) {
+  width = w;
+  height = h;
+  samples = n;
+  const auto complete = [](const char* what) {
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw RenderError(std::string("the ") + what + " framebuffer is incomplete");
+  };
+  glGenFramebuffers(1, &fbo_scene);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_scene);
+  glGenRenderbuffers(1, &colour);
+  glBindRenderbuffer(GL_RENDERBUFFER, colour);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, n > 1 ? n : 0, GL_RGBA8, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+  glGenRenderbuffers(1, &depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, n > 1 ? n : 0, GL_DEPTH_COMPONENT24, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  complete("scene");
+  if (n > 1) {
+    glGenFramebuffers(1, &fbo_resolve);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_resolve);
+    glGenRenderbuffers(1, &colour_resolved);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour_resolved);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_resolved);
+    complete("resolve");
+  }
+  glGenTextures(1, &shadow);
+  glBindTexture(GL_TEXTURE_2D, shadow);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, shadow_size, shadow_size, 0, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  glGenFramebuffers(1, &fbo_shadow);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_shadow);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow, 0);
+  glDrawBuffer(GL_NONE);
+  glReadBuffer(GL_NONE);
+  complete("shadow");
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  check("making the framebuffers");
+}
+
+void Targets::release() {
+  const GLuint fbos[] = {fbo_scene, fbo_resolve, fbo_shadow};
+  const GLuint rbs[] = {colour, depth, colour_resolved};
+  glDeleteFramebuffers(3, fbos);
+  glDeleteRenderbuffers(3, rbs);
+  glDeleteTextures(1, &shadow);
+  *this = Targets{};
+}
+
+void Targets::read_rgb(std::vector<std::uint8_t>& rgba, std::vector<std::uint8_t>& rgb) const {
+  GLuint read_from = fbo_scene;
+  if (samples > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_scene);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_resolve);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    read_from = fbo_resolve;
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, read_from);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  // GL's rows run bottom up
+  const auto w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  for (std::size_t y = 0; y < h; ++y) {
+    const std::uint8_t* src = rgba.data() + (h - 1 - y) * w * 4;
+    std::uint8_t* dst = rgb.data() + y * w * 3;
+    for (std::size_t x = 0; x < w; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+}
+
 }  // namespace graspsim::render::gl

@@ -46,4 +46,17 @@ MeshBuffers upload(const std::vector<glm::vec3>& positions, const std::vector<gl
 /// Adds the skinning attributes to a mesh made by upload().
 void add_skin(MeshBuffers& mesh, const std::vector<std::uint8_t>& slots4, const std::vector<float>& weights4);
 
+/// A frame's render targets: the scene (multisampled renderbuffers when samples > 1), the
+/// resolve its samples are averaged into, and the sun's depth map (a comparison texture).
+struct Targets {
+  GLuint fbo_scene = 0, colour = 0, depth = 0, fbo_resolve = 0, colour_resolved = 0, fbo_shadow = 0, shadow = 0;
+  int width = 0, height = 0, samples = 1;
+  /// Throws RenderError for a framebuffer GL will not complete.
+  void make(int width, int height, int samples, int shadow_size);
+  void release();
+  /// The scene's picture resolved and read back into `rgb` (top row first) through `rgba`
+  /// (both sized by the caller: 4 and 3 bytes a pixel).
+  void read_rgb(std::vector<std::uint8_t>& rgba, std::vector<std::uint8_t>& rgb) const;
+};
+
 }  // namespace graspsim::render::gl

@@ -1,4 +1,4 @@
-// The renderer: an OSMesa context, a shadow pass from the sun, a multisampled main pass, markers.
+// The renderer: an OSMesa context, a shadow pass from the sun, the main pass, markers.
 #include "scenes/render/renderer.hpp"
 
 #include <algorithm>
@@ -72,9 +72,7 @@ struct Renderer::Impl {
   gl::MeshBuffers patch;  // a table's shadowed part, rewritten every frame
   avatar::SkinnedHand skinned;
   std::array<float, 16 * avatar::kSkinSlots> slots{};
-  // scene: drawn into (multisampled: renderbuffers; else the image's); resolve: a multisampled
-  // scene's samples averaged into the image read back
-  GLuint fbo_scene = 0, colour = 0, depth = 0, fbo_resolve = 0, colour_resolved = 0, fbo_shadow = 0, shadow = 0;
+  gl::Targets targets;
   glm::mat4 view_projection{1.0f}, light_matrix{1.0f};
   glm::vec3 eye{0.0f}, to_sun{0.0f};
   std::vector<std::uint8_t> rgba;
@@ -83,7 +81,6 @@ struct Renderer::Impl {
   Impl(const scenes::SessionModel& m, const RenderSettings& s);
   ~Impl();
   void make_context();
-  void make_targets();
   void set_frame_uniforms(const gl::Program& p, const glm::mat4& vp) const;
   void draw_rigid(const gl::Program& p, const gl::MeshBuffers& mesh, const glm::dmat4& model_matrix) const;
   void draw_markers(const scenes::Snapshot& s);
@@ -126,7 +123,7 @@ Renderer::Impl::Impl(const scenes::SessionModel& m, const RenderSettings& s) : m
   plain_rigid = gl::Program("plain", shaders::vertex(false), shaders::lit_fragment(false, true));
   depth_rigid = gl::Program("shadow", shaders::vertex(false), shaders::kDepthFragment);
   depth_skinned = gl::Program("skinned shadow", shaders::vertex(true), shaders::kDepthFragment);
-  make_targets();
+  targets.make(s.width, s.height, s.samples, kShadowMapSize);
 
   for (std::size_t i = 0; i < m.scene.objects.size(); ++i) {
     const scenes::SceneObject& o = m.scene.objects[i];
@@ -195,58 +192,10 @@ void Renderer::Impl::make_context() {
     throw RenderError("OSMesa could not make its context current");
 }
 
-void Renderer::Impl::make_targets() {
-  const int w = settings.width, h = settings.height, n = settings.samples;
-  const auto complete = [](const char* what) {
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw RenderError(std::string("the ") + what + " framebuffer is incomplete");
-  };
-  glGenFramebuffers(1, &fbo_scene);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_scene);
-  glGenRenderbuffers(1, &colour);
-  glBindRenderbuffer(GL_RENDERBUFFER, colour);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, n > 1 ? n : 0, GL_RGBA8, w, h);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
-  glGenRenderbuffers(1, &depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, n > 1 ? n : 0, GL_DEPTH_COMPONENT24, w, h);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-  complete("scene");
-  if (n > 1) {
-    glGenFramebuffers(1, &fbo_resolve);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_resolve);
-    glGenRenderbuffers(1, &colour_resolved);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour_resolved);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_resolved);
-    complete("resolve");
-  }
-  glGenTextures(1, &shadow);
-  glBindTexture(GL_TEXTURE_2D, shadow);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-  glGenFramebuffers(1, &fbo_shadow);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_shadow);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow, 0);
-  glDrawBuffer(GL_NONE);
-  glReadBuffer(GL_NONE);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw RenderError("the shadow framebuffer is incomplete");
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  gl::check("making the framebuffers");
-}
-
 Renderer::Impl::~Impl() {
   for (Drawable& d : objects) d.mesh.release();
   for (gl::MeshBuffers* m : {&hand, &sphere, &cylinder, &cone, &patch}) m->release();
-  const GLuint fbos[] = {fbo_scene, fbo_resolve, fbo_shadow};
-  const GLuint rbs[] = {colour, depth, colour_resolved};
-  glDeleteFramebuffers(3, fbos);
-  glDeleteRenderbuffers(3, rbs);
-  glDeleteTextures(1, &shadow);
+  targets.release();
 }
 
 // A table in two parts: where a shadow can fall (the casters' box seen from the sun), with the
@@ -352,7 +301,7 @@ const Image& Renderer::draw(const scenes::Snapshot& s) {
   const auto object_matrix = [&](std::size_t i) { return pose_matrix(s.object_position_m[i], s.object_orientation[i]); };
 
   // the sun's depth: everything but the table casts a shadow
-  glBindFramebuffer(GL_FRAMEBUFFER, r.fbo_shadow);
+  glBindFramebuffer(GL_FRAMEBUFFER, r.targets.fbo_shadow);
   glViewport(0, 0, kShadowMapSize, kShadowMapSize);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -372,13 +321,13 @@ const Image& Renderer::draw(const scenes::Snapshot& s) {
   glDisable(GL_POLYGON_OFFSET_FILL);
 
   // the picture
-  glBindFramebuffer(GL_FRAMEBUFFER, r.fbo_scene);
+  glBindFramebuffer(GL_FRAMEBUFFER, r.targets.fbo_scene);
   glViewport(0, 0, r.settings.width, r.settings.height);
   const glm::vec3 bg = linear(kBackground);
   glClearColor(std::pow(bg.x, 1.0f / 2.2f), std::pow(bg.y, 1.0f / 2.2f), std::pow(bg.z, 1.0f / 2.2f), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, r.shadow);
+  glBindTexture(GL_TEXTURE_2D, r.targets.shadow);
   // nearest first, so that depth tests spare the table's pixels behind the hand and objects
   if (hand) {
     r.set_frame_uniforms(r.lit_skinned, r.view_projection);
@@ -407,29 +356,8 @@ const Image& Renderer::draw(const scenes::Snapshot& s) {
     r.draw_markers(s);
   }
 
-  // resolve the samples and read the image back (top row first below)
-  const int w = r.settings.width, h = r.settings.height;
-  GLuint read_from = r.fbo_scene;
-  if (r.settings.samples > 1) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo_scene);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.fbo_resolve);
-    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    read_from = r.fbo_resolve;
-  }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, read_from);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data());
+  r.targets.read_rgb(r.rgba, r.image.rgb);
   gl::check("drawing a frame");
-  const auto W = static_cast<std::size_t>(w), H = static_cast<std::size_t>(h);
-  for (std::size_t y = 0; y < H; ++y) {
-    const std::uint8_t* src = r.rgba.data() + (H - 1 - y) * W * 4;
-    std::uint8_t* dst = r.image.rgb.data() + y * W * 3;
-    for (std::size_t x = 0; x < W; ++x) {
-      dst[3 * x] = src[4 * x];
-      dst[3 * x + 1] = src[4 * x + 1];
-      dst[3 * x + 2] = src[4 * x + 2];
-    }
-  }
   return r.image;
 }
 

@@ -32,8 +32,8 @@ inline constexpr int kMaxImageSide = 4096;
 struct RenderSettings {
   int width = 640;   ///< pixels
   int height = 480;  ///< pixels
-  /// Multisampling (1: none). llvmpipe pays for 4 samples about 3 times the frame's cost, and a
-  /// post-process anti-aliasing (FXAA's nine filtered taps a pixel) more still: off by default.
+  /// Multisampling (1: none, the default: on llvmpipe the frame's cost grows with the samples,
+  /// scenes/render/README.md).
   int samples = 1;
   bool markers = false;
   double force_arrow_m_per_n = 0.03;  ///< arrow length per newton
