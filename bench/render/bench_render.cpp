@@ -91,6 +91,7 @@ void BM_TickTail(benchmark::State& bench) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("graspsim_bench_tick_tail_" + std::to_string(::getpid()));
   std::vector<double> tick[2], wake_p999[2];
   std::uint64_t missed[2] = {0, 0}, frames = 0, skipped = 0, stopped_early = 0;
+  bool fifo = false;
   for (auto _ : bench) {
     for (int round = 0; round < 4; ++round) {
       const int rendering = round % 2;
@@ -115,6 +116,7 @@ void BM_TickTail(benchmark::State& bench) {
       wake_p999[rendering].push_back(run.loop.stats.latency_quantile_s(0.999) * 1e6);
       missed[rendering] += run.loop.stats.missed_deadlines;
       if (run.loop.reason != haptics::StopReason::requested) ++stopped_early;
+      fifo = run.loop.realtime.realtime_priority;
     }
   }
   std::filesystem::remove_all(dir);
@@ -130,7 +132,7 @@ void BM_TickTail(benchmark::State& bench) {
   bench.counters["frames"] = static_cast<double>(frames);
   bench.counters["frames_skipped"] = static_cast<double>(skipped);
   bench.counters["stopped_early"] = static_cast<double>(stopped_early);
-  bench.SetLabel(realtime ? "run --realtime" : "paced (run --view)");
+  bench.SetLabel(realtime ? (fifo ? "run --realtime, SCHED_FIFO" : "run --realtime, no SCHED_FIFO") : "paced (run --view)");
 }
 BENCHMARK(BM_TickTail)->ArgNames({"seconds", "realtime"})->Args({4, 0})->Args({4, 1})->Iterations(1)->Unit(benchmark::kSecond);
 
