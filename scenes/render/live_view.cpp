@@ -2,6 +2,8 @@
 // response per watcher.
 #include "scenes/render/live_view.hpp"
 
+#include <sys/socket.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -71,6 +73,12 @@ void LiveView::Impl::routes() {
 LiveView::LiveView(int port) : impl_(std::make_unique<Impl>()) {
   Impl& v = *impl_;
   v.routes();
+  // httplib's default adds SO_REUSEPORT, with which a second server binds a port already
+  // listened on and the kernel splits the connections between the two: address reuse only
+  v.server.set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   if (port == 0) {
     v.port = v.server.bind_to_any_port("127.0.0.1");
     if (v.port < 0) throw RenderError("--view: cannot listen on 127.0.0.1 at any port");

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenes/process.hpp"
+#include "tests/scenes/run_graspsim.hpp"
 #include "scenes/render/image.hpp"
 #include "scenes/render/live_view.hpp"
 // last: it brings <resolv.h>, whose _res macro breaks Eigen's headers after it
@@ -66,6 +67,20 @@ TEST(LiveView, ServesTheNewestFrameItsStateAndAStreamOfJpegs) {
   EXPECT_EQ(stream.find("--graspsimframe\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(b.size()) + "\r\n\r\n"), 0u);
   EXPECT_NE(stream.find(b), std::string::npos);
   EXPECT_EQ(view.frames(), 3u);
+}
+
+// A port already taken is refused before the run, naming the port and the way out.
+TEST(LiveView, APortInUseIsAClearErrorBeforeTheRun) {
+  LiveView taken(0);
+  const std::string port = std::to_string(taken.port());
+  const std::string out = testing::TempDir() + "/graspsim_view_in_use_" + std::to_string(::getpid());
+  const test::ProgramRun r = test::run_program({GRASPSIM_EXE, "run", "--duration", "0.1", "--no-plots", "--view", port, "--out", out});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--view " + port + ": cannot listen on 127.0.0.1:" + port + " (in use? give another port, or 0 for any free one)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/forces.csv"));
+  std::filesystem::remove_all(out);
 }
 
 // A child process with some of its descriptors piped to us.
