@@ -4,9 +4,12 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -124,6 +127,27 @@ TEST(Frames, WithoutAWorkingFfmpegOrGnuplotTheRunWarnsAndKeepsItsFrames) {
   }
   std::filesystem::remove_all(failing);
   std::filesystem::remove_all(empty);
+}
+
+// Each picture option given wrong is a one-line error naming it and the fix, before the run.
+TEST(Frames, APictureOptionGivenWrongIsRefusedByName) {
+  const std::string out = testing::TempDir() + "/graspsim_bad_options_" + std::to_string(::getpid());
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--size", "10x10"}, "--size 10x10: give WIDTHxHEIGHT in pixels, each 16 to 4096 (e.g. 640x480)"},
+      {{"--size", "640x480x2"}, "--size 640x480x2: give WIDTHxHEIGHT"},
+      {{"--size", "640"}, "--size 640: give WIDTHxHEIGHT"},
+      {{"--gltf", "run.obj"}, "--gltf run.obj: name the file .glb (binary) or .gltf (JSON with the data inside)"},
+      {{"--view", "70000"}, "--view 70000: a port is 0 (any free one) to 65535"},
+  };
+  for (const auto& [options, message] : cases) {
+    std::vector<std::string> args = {GRASPSIM_EXE, "run", "--duration", "0.1", "--out", out};
+    args.insert(args.end(), options.begin(), options.end());
+    const test::ProgramRun r = test::run_program(args);
+    EXPECT_EQ(r.exit_code, 2) << options[1] << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/forces.csv"));
 }
 
 }  // namespace
