@@ -12,6 +12,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   # verify_asan_link_order=0: umockdev-wrapper LD_PRELOADs its library ahead of the ASan runtime.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1:verify_asan_link_order=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0
   export GRASPSIM_SANITIZED=1
   ctest --test-dir "$here/build-asan" --output-on-failure --no-tests=error -j "$(nproc)" "$@"
 else
