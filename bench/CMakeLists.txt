@@ -6,7 +6,7 @@ function(graspsim_add_bench)
   target_compile_definitions(${B_NAME} PRIVATE GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}")
 endfunction()
 
-foreach(folder sim contact avatar haptics scenes render)
+foreach(folder sim contact avatar haptics scenes render session mujoco)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

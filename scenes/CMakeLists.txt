@@ -26,6 +26,9 @@ add_library(graspsim_scenes STATIC
   outputs.cpp
   program_registry.cpp
   process.cpp
+  bench.cpp
+  bench_scenes.cpp
+  bench_sweep.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 add_library(graspsim::scenes ALIAS graspsim_scenes)
 target_include_directories(graspsim_scenes PUBLIC ${GRASPSIM_INCLUDE_ROOT})
@@ -36,7 +39,9 @@ target_link_libraries(graspsim_scenes
 # What a run shows (frames, video, plots, glTF, the live view) reads the session's snapshots.
 add_subdirectory(render)
 
-add_executable(graspsim main.cpp cli_hand.cpp cli_devices.cpp cli_run.cpp)
+add_executable(graspsim main.cpp cli_hand.cpp cli_devices.cpp cli_run.cpp cli_bench.cpp
+  # its operator new counts every call: graspsim bench reports the allocations per tick
+  ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
 target_link_libraries(graspsim PRIVATE graspsim::scenes graspsim::render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(graspsim PRIVATE GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}")
 # The program, not the haptics core, registers the hardware backends (program_registry.cpp).

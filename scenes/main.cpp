@@ -7,6 +7,7 @@
 #include <exception>
 #include <string>
 
+#include "scenes/bench_cli.hpp"
 #include "scenes/cli.hpp"
 #include "scenes/json_reader.hpp"
 
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   graspsim::cli::add_hand_commands(app);
   graspsim::cli::add_devices_commands(app);
   graspsim::cli::add_run_commands(app);
+  graspsim::cli::add_bench_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@ if(TARGET graspsim)
       loader_test.cpp
       session_test.cpp
       realtime_test.cpp
+      bench_test.cpp
     LIBS graspsim::scenes)
   target_compile_definitions(scenes_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
   add_dependencies(scenes_tests graspsim)
@@ -35,4 +36,12 @@ endif()
 # What a run shows (scenes/render/).
 if(TARGET graspsim::render)
   add_subdirectory(render)
+endif()
+
+# The MuJoCo comparison of graspsim bench, when Debian's libmujoco-dev is installed.
+include(${PROJECT_SOURCE_DIR}/bench/mujoco/mujoco.cmake)
+if(GRASPSIM_MUJOCO_FOUND AND TARGET graspsim)
+  graspsim_add_test(NAME scenes_mujoco_tests LABEL scenes
+    SOURCES bench_mujoco_test.cpp ${PROJECT_SOURCE_DIR}/bench/mujoco/pinch_peer.cpp
+    LIBS graspsim::scenes graspsim_mujoco)
 endif()

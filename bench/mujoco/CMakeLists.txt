@@ -1,0 +1,10 @@
+# The pinch side by side with MuJoCo (optional: built when Debian's libmujoco-dev is installed).
+include(${CMAKE_CURRENT_SOURCE_DIR}/mujoco.cmake)
+if(GRASPSIM_MUJOCO_FOUND)
+  add_executable(bench_pinch_vs_mujoco pinch_vs_mujoco.cpp pinch_peer.cpp)
+  target_include_directories(bench_pinch_vs_mujoco PRIVATE ${GRASPSIM_INCLUDE_ROOT})
+  target_link_libraries(bench_pinch_vs_mujoco PRIVATE graspsim::scenes graspsim_mujoco)
+  target_compile_definitions(bench_pinch_vs_mujoco PRIVATE GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}")
+else()
+  message(STATUS "MuJoCo not found (apt-get install libmujoco-dev): the MuJoCo comparison is not built")
+endif()
