@@ -154,6 +154,12 @@ struct HoldTracker {
   }
 };
 
+// Each side's step in a function of its own, so that callgrind can count each side's
+// instructions (count_instructions.sh): noipa keeps them from being merged.
+[[gnu::noipa]] scenes::SessionStatus graspsim_tick_with_hand(scenes::BenchSession& s) { return s.tick(); }
+[[gnu::noipa]] scenes::SessionStatus graspsim_tick_bare(scenes::BenchSession& s) { return s.tick(); }
+[[gnu::noipa]] void mujoco_step(MujocoPinch& m) { m.step(); }
+
 void finish(PeerSide& side, std::string name, const HoldTracker& t) {
   side.name = std::move(name);
   std::vector<std::uint32_t> sorted = side.tick_ns;
@@ -198,8 +204,8 @@ PeerResult run_side_by_side(const PeerOptions& o) {
     ours.prepare();
     ours_bare.prepare();
     scenes::SessionStatus s1 = scenes::SessionStatus::ok, s2 = s1;
-    const std::uint32_t ns_ours = timed([&] { s1 = ours.tick(); });
-    const std::uint32_t ns_bare = timed([&] { s2 = ours_bare.tick(); });
+    const std::uint32_t ns_ours = timed([&] { s1 = graspsim_tick_with_hand(ours); });
+    const std::uint32_t ns_bare = timed([&] { s2 = graspsim_tick_bare(ours_bare); });
     const std::vector<glm::dvec3>& targets = ours.state().device_points_m;
     if (measured) {
       r.ours.tick_ns.push_back(ns_ours);
@@ -207,7 +213,7 @@ PeerResult run_side_by_side(const PeerOptions& o) {
     }
     for (std::size_t m = 0; m < mujoco.size(); ++m) {
       mujoco[m]->drive(targets);
-      const std::uint32_t ns = timed([&] { mujoco[m]->step(); });
+      const std::uint32_t ns = timed([&] { mujoco_step(*mujoco[m]); });
       if (measured) r.mujoco[m].tick_ns.push_back(ns);
     }
     ours.finish();

@@ -1,6 +1,7 @@
 // The pinch side by side with MuJoCo: medians and tails of graspsim's tick and of mj_step in one
 // run, their ratios, and whether each holds the ball without creep over the 10 s hold.
-//   bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--realtime-priority]
+//   bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--realtime-priority] [--mujoco both|soft|stiff]
+// --mujoco picks MuJoCo's contacts: its default softness, the stiff ones (solref 0.002), or both.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -15,7 +16,7 @@
 namespace {
 
 int usage(const char* why) {
-  std::fprintf(stderr, "bench_pinch_vs_mujoco: %s\nusage: bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--realtime-priority]\n", why);
+  std::fprintf(stderr, "bench_pinch_vs_mujoco: %s\nusage: bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--realtime-priority] [--mujoco both|soft|stiff]\n", why);
   return 2;
 }
 
@@ -34,6 +35,11 @@ int main(int argc, char** argv) {
       if (*end != '\0' || o.ticks <= o.warmup_ticks || o.ticks > 10000000) return usage("--ticks must be 101 to 10000000");
     } else if (a == "--csv" && i + 1 < argc) {
       csv = argv[++i];
+    } else if (a == "--mujoco" && i + 1 < argc) {
+      const std::string which = argv[++i];
+      if (which == "soft") o.mujoco.resize(1);
+      else if (which == "stiff") o.mujoco.erase(o.mujoco.begin());
+      else if (which != "both") return usage("--mujoco takes both, soft or stiff");
     } else if (a == "--realtime-priority") {
       realtime = true;
     } else {
