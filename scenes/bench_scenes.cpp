@@ -173,7 +173,10 @@ void feel_sphere_as_mesh(SessionModel& model, const std::string& object, int rin
   const auto id = static_cast<std::uint32_t>(b);
   const sim::Pose& in_body = model.sim.body(id).shape_in_body;
   contact::TriangleMesh mesh = contact::sphere_mesh(sphere->radius_m, rings, 2 * rings);
-  for (glm::dvec3& v : mesh.vertices_m) v = in_body.position_m + in_body.orientation * v;
+  // turned so that the benchmark's contacts (on the equator, at +-90 degrees) fall inside
+  // facets: unturned, every ring count puts a vertex there, and a vertex lies on the sphere
+  const glm::dquat turn = glm::angleAxis(0.3, glm::normalize(glm::dvec3(1.0, 2.0, 3.0)));
+  for (glm::dvec3& v : mesh.vertices_m) v = in_body.position_m + in_body.orientation * (turn * v);
   // its own mesh, whatever other body shared the tessellation
   settings.body_mesh[b] = static_cast<std::uint32_t>(settings.meshes.size());
   settings.meshes.push_back(std::move(mesh));

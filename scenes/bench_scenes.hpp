@@ -39,7 +39,8 @@ SceneDescription mesh_pinch_scene(double finger_radius_m);
 SceneDescription mesh_slide_scene(double finger_radius_m, double duration_s);
 
 /// Makes a compiled session feel its sphere `object` as a latitude-longitude mesh of 4 rings
-/// (rings - 1) triangles (2 rings segments, vertices on the sphere) instead of the fine
+/// (rings - 1) triangles (2 rings segments, vertices on the sphere, the mesh turned 0.3 rad
+/// about (1, 2, 3) so that no vertex ring meets the scenes' contacts) instead of the fine
 /// tessellation of sim's sphere; sim still collides the sphere itself, so only contact's cost
 /// follows the mesh. Throws std::invalid_argument when the object is not a sphere.
 void feel_sphere_as_mesh(SessionModel& model, const std::string& object, int rings);
