@@ -31,17 +31,6 @@ std::string number(double v) {
   return buf;
 }
 
-// one CSV field: quoted when it holds a comma or a quote
-std::string field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"') out += '"';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
 struct Point {
   double x;
   double radius_m;
@@ -111,6 +100,16 @@ std::vector<SweepTable> run_sweeps(const BenchOptions& options, const std::vecto
   return out;
 }
 
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"') out += '"';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
 std::string sweep_csv(const SweepTable& table) {
   std::string out = table.x_name;
   for (const std::string& c : kColumns) out.append(",").append(c);
@@ -125,16 +124,22 @@ std::string sweep_csv(const SweepTable& table) {
     v.insert(v.end(), {contact.mean, contact.median * per_finger, contact.mean * per_finger, r.allocations_per_tick, r.ticks_per_second});
     out += number(row.x);
     for (const double x : v) out.append(",").append(number(x));
-    out.append(",").append(field(r.error)).append("\n");
+    out.append(",").append(csv_field(r.error)).append("\n");
   }
   return out;
 }
 
 std::string sweep_plot_script(const SweepTable& table) {
+  // a gnuplot single-quoted string: a quote inside is written twice
+  const auto quoted = [](const std::string& text) {
+    std::string out = "'";
+    for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c == '\n' ? ' ' : c);
+    return out + "'";
+  };
   const auto col = [](const std::string& name) { return std::to_string(column(name)); };
   std::string s = "# graspsim bench --sweep: gnuplot -c " + table.name + ".gp OUTPUT.png " + table.name + ".csv\n";
   s += "set terminal pngcairo size 900,600\nset output ARG1\nset datafile separator ','\n";
-  s += "set title '" + table.title + "'\nset xlabel '" + table.x_name + "'\nset ylabel 'microseconds per tick (median unless said)'\n";
+  s += "set title " + quoted(table.title) + "\nset xlabel " + quoted(table.x_name) + "\nset ylabel 'microseconds per tick (median unless said)'\n";
   s += "set grid\nset key top left\nset logscale y\n";
   std::vector<std::pair<std::string, std::string>> lines;  // (using, title)
   if (table.name == "mesh") {
@@ -163,7 +168,7 @@ std::string sweep_plot_script(const SweepTable& table) {
   }
   s += "plot ";
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    s += std::string(i == 0 ? "ARG2" : "''") + " skip 1 using " + lines[i].first + " with linespoints title '" + lines[i].second + "'";
+    s += std::string(i == 0 ? "ARG2" : "''") + " skip 1 using " + lines[i].first + " with linespoints title " + quoted(lines[i].second);
     s += i + 1 < lines.size() ? ", \\\n     " : "\n";
   }
   return s;

@@ -40,6 +40,10 @@ std::vector<SweepTable> run_sweeps(const BenchOptions& options, const std::vecto
 /// The table as CSV: a header, then one row per point; times in microseconds.
 std::string sweep_csv(const SweepTable& table);
 
+/// One CSV field (RFC 4180): as it is, or quoted (quotes doubled, newlines made spaces) when it
+/// holds a comma, a quote or a newline.
+std::string csv_field(const std::string& text);
+
 /// A gnuplot script for the table: `gnuplot -c SCRIPT OUTPUT.png TABLE.csv` (the paths are
 /// arguments, never gnuplot syntax).
 std::string sweep_plot_script(const SweepTable& table);

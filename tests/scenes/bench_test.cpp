@@ -196,6 +196,39 @@ TEST(Bench, TheSweepWritesATableAndAPlot) {
   std::filesystem::remove_all(dir);
 }
 
+// Titles with a quote (the synergies sweep's "the hand's n_z") stay one gnuplot string, which
+// gnuplot plots; CSV fields with commas or quotes are quoted.
+TEST(Bench, PlotTitlesAndCsvFieldsAreQuoted) {
+  SweepTable t;
+  t.name = "synergies";
+  t.x_name = "synergies";
+  t.title = "Tick time vs the hand's synergies";
+  for (int n = 1; n <= 2; ++n) {
+    SweepRow row;
+    row.x = n;
+    row.result.fingers = 2;
+    row.result.tick_us = {2.0 * n, 3.0 * n, 4.0 * n, 5.0 * n, 2.5 * n};
+    for (TimeStats& st : row.result.stage_us) st = {0.5 * n, 0.6 * n, 0.7 * n, 0.8 * n, 0.55 * n};
+    t.rows.push_back(row);
+  }
+  t.rows[1].result.error = "said \"no\", twice";
+  const std::string script = sweep_plot_script(t);
+  EXPECT_NE(script.find("set title 'Tick time vs the hand''s synergies'\n"), std::string::npos) << script;
+  const std::string csv = sweep_csv(t);
+  EXPECT_NE(csv.find(",\"said \"\"no\"\", twice\"\n"), std::string::npos) << csv;
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("plain"), "plain");
+  EXPECT_EQ(csv_field("two\nlines"), "\"two lines\"");
+  if (!cli::program_on_path("gnuplot")) GTEST_SKIP() << "gnuplot is not installed";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("graspsim_bench_plot_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "t.csv") << csv;
+  std::ofstream(dir / "t.gp") << script;
+  EXPECT_NO_THROW(cli::run_program({"gnuplot", "-c", (dir / "t.gp").string(), (dir / "t.png").string(), (dir / "t.csv").string()}, {}, "gnuplot"));
+  EXPECT_GT(std::filesystem::file_size(dir / "t.png"), 1000u);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Bench, MistakesAreOneLineErrors) {
   const auto fails = [](std::vector<std::string> args, const std::string& says) {
     const test::ProgramRun r = graspsim(args);
