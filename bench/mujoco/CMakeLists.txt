@@ -1,7 +1,7 @@
 # The pinch side by side with MuJoCo (optional: built when Debian's libmujoco-dev is installed).
 include(${CMAKE_CURRENT_SOURCE_DIR}/mujoco.cmake)
 if(GRASPSIM_MUJOCO_FOUND)
-  add_executable(bench_pinch_vs_mujoco pinch_vs_mujoco.cpp pinch_peer.cpp)
+  add_executable(bench_pinch_vs_mujoco pinch_vs_mujoco.cpp pinch_peer.cpp pinch_report.cpp)
   target_include_directories(bench_pinch_vs_mujoco PRIVATE ${GRASPSIM_INCLUDE_ROOT})
   target_link_libraries(bench_pinch_vs_mujoco PRIVATE graspsim::scenes graspsim_mujoco)
   target_compile_definitions(bench_pinch_vs_mujoco PRIVATE GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}")

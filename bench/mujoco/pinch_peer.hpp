@@ -120,4 +120,21 @@ struct PeerResult {
 /// MuJoCo, each timed alone.
 PeerResult run_side_by_side(const PeerOptions& options);
 
+/// One graspsim side over one MuJoCo side, statistic by statistic (graspsim's / MuJoCo's).
+struct PeerRatio {
+  const PeerSide* ours = nullptr;
+  const PeerSide* mujoco = nullptr;
+  double median = 0.0, p99 = 0.0, p999 = 0.0, max = 0.0;
+};
+/// Each MuJoCo side in order, graspsim with the hand then bare against it.
+std::vector<PeerRatio> peer_ratios(const PeerResult& result);
+
+/// What bench_pinch_vs_mujoco prints (pinch_report.cpp): a row per side (times in
+/// microseconds, the hold in millimetres, held or not), then each ratio, then the targets' check.
+std::string peer_report(const PeerResult& result);
+/// The sides as CSV, one row each (times in microseconds, lengths in metres).
+std::string peer_sides_csv(const PeerResult& result);
+/// The ratios as CSV, one row per peer_ratios entry.
+std::string peer_ratios_csv(const PeerResult& result);
+
 }  // namespace graspsim::peer

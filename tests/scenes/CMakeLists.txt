@@ -43,5 +43,6 @@ include(${PROJECT_SOURCE_DIR}/bench/mujoco/mujoco.cmake)
 if(GRASPSIM_MUJOCO_FOUND AND TARGET graspsim)
   graspsim_add_test(NAME scenes_mujoco_tests LABEL scenes
     SOURCES bench_mujoco_test.cpp ${PROJECT_SOURCE_DIR}/bench/mujoco/pinch_peer.cpp
+      ${PROJECT_SOURCE_DIR}/bench/mujoco/pinch_report.cpp
     LIBS graspsim::scenes graspsim_mujoco)
 endif()
