@@ -9,6 +9,18 @@
 namespace graspsim::contact {
 namespace {
 
+// The bodies a query walks: all of them, or only_body alone (none if there is no such body).
+// Skipping the others one by one would make carry_proxy's cast per moved body quadratic in the
+// bodies.
+struct BodyRange {
+  std::uint32_t first, end;
+};
+BodyRange bodies_to_walk(std::uint32_t only_body, std::size_t count) {
+  const auto n = static_cast<std::uint32_t>(count);
+  if (only_body == kNoBody) return {0, n};
+  return only_body < n ? BodyRange{only_body, only_body + 1} : BodyRange{0, 0};
+}
+
 struct GatherContext {
   const ProximityModel* model;
   const SurfaceBvh* bvh;
@@ -212,9 +224,10 @@ CastHit ProximityScene::sphere_cast(const SphereCast& query) {
     kept_fits = keep;
     // one near-first walk per body, the segment cut back to each hit found: what lies beyond
     // the first contact is not examined
-    for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+    const BodyRange walk = bodies_to_walk(query.only_body, poses_.size());
+    for (std::uint32_t body = walk.first; body < walk.end; ++body) {
       const std::uint32_t mesh = model_->mesh_index_of(body);
-      if (mesh == kNoMesh || (query.only_body != kNoBody && body != query.only_body)) continue;
+      if (mesh == kNoMesh) continue;
       const glm::dmat3& w2b = impl_->world_to_body[body];
       const glm::dvec3 s = w2b * (start - poses_[body].position_m);
       const glm::dvec3 m = w2b * motion;
@@ -321,9 +334,10 @@ CastHit ProximityScene::closest_point(const glm::dvec3& p, double max_distance_m
   const auto& mi = model_->bvhs();
   ClosestContext ctx{model_, kNoBody, {}, 0.0, {}, {}, false};
   ctx.best.distance_m = max_distance_m;
-  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
+  const BodyRange walk = bodies_to_walk(only_body, poses_.size());
+  for (std::uint32_t body = walk.first; body < walk.end; ++body) {
     const std::uint32_t mesh = model_->mesh_index_of(body);
-    if (mesh == kNoMesh || (only_body != kNoBody && body != only_body)) continue;
+    if (mesh == kNoMesh) continue;
     const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
     if (glm::length(p_body - mi.bound_centre[mesh]) - mi.bound_radius_m[mesh] > ctx.best.distance_m) continue;
     ctx.body = body;

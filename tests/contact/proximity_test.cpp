@@ -194,5 +194,42 @@ TEST(Proximity, SphereCastStopsAtTheRadius) {
   EXPECT_NEAR(hit.normal.z, 1.0, 1e-12);
 }
 
+// only_body: that body alone is swept or searched, whichever bodies lie nearer; a body without
+// a mesh, or past the last, has nothing to hit.
+TEST(Proximity, OnlyBodyQueriesSeeThatBodyAlone) {
+  World w;
+  // a line through the box body 3 at (-0.15, 0.1, 0) and the sphere body 2 at (0.2, 0, 0.05)
+  const glm::dvec3 p3(-0.15, 0.1, 0.0), p2(0.2, 0.0, 0.05);
+  const SphereCast all{.start_m = p3 - 0.5 * (p2 - p3), .end_m = p2 + 0.5 * (p2 - p3), .radius_m = 0.005};
+  const CastHit first = w.scene.sphere_cast(all);
+  ASSERT_TRUE(first.hit());
+  EXPECT_EQ(first.body, 3u);
+  SphereCast only = all;
+  only.only_body = 2;
+  const CastHit second = w.scene.sphere_cast(only);
+  ASSERT_TRUE(second.hit());
+  EXPECT_EQ(second.body, 2u);
+  EXPECT_GT(second.fraction, first.fraction);
+  // it stops on the sphere of radius 0.04 (its facets a little inside), the cast's 5 mm off
+  const glm::dvec3 centre = all.start_m + (all.end_m - all.start_m) * second.fraction;
+  EXPECT_LE(glm::length(centre - p2), 0.045 + 1e-12);
+  EXPECT_GT(glm::length(centre - p2), 0.045 - 0.001);
+  only.only_body = 3;
+  EXPECT_EQ(w.scene.sphere_cast(only).fraction, first.fraction);
+  for (const std::uint32_t none : {1u, 4u, 1000u}) {
+    only.only_body = none;
+    EXPECT_FALSE(w.scene.sphere_cast(only).hit()) << none;
+    EXPECT_FALSE(w.scene.closest_point(p3, 10.0, none).hit()) << none;
+  }
+  // next to the box, the sphere's nearest point is still the sphere's
+  const CastHit near_box = w.scene.closest_point(p3 + glm::dvec3(0.0, 0.0, 0.03), 1.0);
+  const CastHit on_sphere = w.scene.closest_point(p3 + glm::dvec3(0.0, 0.0, 0.03), 1.0, 2);
+  ASSERT_TRUE(near_box.hit() && on_sphere.hit());
+  EXPECT_EQ(near_box.body, 3u);
+  EXPECT_EQ(on_sphere.body, 2u);
+  EXPECT_GT(glm::length(on_sphere.point_m - p2), 0.04 * std::cos(M_PI / 16) - 1e-9);
+  EXPECT_LE(glm::length(on_sphere.point_m - p2), 0.04 + 1e-12);
+}
+
 }  // namespace
 }  // namespace graspsim::contact
