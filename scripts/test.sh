@@ -7,8 +7,10 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 if [ "${1:-}" = "--sanitize" ]; then
   shift
+  # GRASPSIM_MUJOCO=OFF: this pass also builds and tests the project without MuJoCo, an optional
+  # dependency (the Release pass has it where Debian does)
   "$here/scripts/setup.sh" "$here/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPSIM_WERROR=ON \
-    -DGRASPSIM_SANITIZE=address,undefined -DGRASPSIM_BENCHMARKS=OFF
+    -DGRASPSIM_SANITIZE=address,undefined -DGRASPSIM_BENCHMARKS=OFF -DGRASPSIM_MUJOCO=OFF
   # verify_asan_link_order=0: umockdev-wrapper LD_PRELOADs its library ahead of the ASan runtime.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1:verify_asan_link_order=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

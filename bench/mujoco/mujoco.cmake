@@ -1,8 +1,10 @@
 # Finds Debian's MuJoCo (libmujoco-dev) for the optional comparison: sets GRASPSIM_MUJOCO_FOUND
 # and the imported target graspsim_mujoco. Its own CMake config is not used: Debian's 2.2.2 one
 # names /usr/include/libqhull_r/, which only libqhull-dev installs, and MuJoCo's headers need none
-# of it.
-if(NOT TARGET graspsim_mujoco)
+# of it. -DGRASPSIM_MUJOCO=OFF does not look for it (the build without it, as on a machine that
+# lacks it).
+option(GRASPSIM_MUJOCO "Build the MuJoCo comparison when libmujoco-dev is found" ON)
+if(GRASPSIM_MUJOCO AND NOT TARGET graspsim_mujoco)
   find_path(GRASPSIM_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
   find_library(GRASPSIM_MUJOCO_LIBRARY mujoco)
   if(GRASPSIM_MUJOCO_INCLUDE_DIR AND GRASPSIM_MUJOCO_LIBRARY)

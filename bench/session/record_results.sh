@@ -36,7 +36,7 @@ for s in mesh objects fingers synergies; do cp "$out/.sweep/$s.csv" "$out/sweep_
 rm -rf "$out/.sweep" "$out/.sweep.log"
 
 if [ -x "$build/bench/mujoco/bench_pinch_vs_mujoco" ]; then
-  cmd=("$build/bench/mujoco/bench_pinch_vs_mujoco" --realtime-priority --csv "$out/pinch_vs_mujoco.csv")
+  cmd=("$build/bench/mujoco/bench_pinch_vs_mujoco" --realtime-priority --csv "$out/pinch_vs_mujoco.csv" --ratios-csv "$out/pinch_vs_mujoco_ratios.csv")
   machine "$out/pinch_vs_mujoco.txt" "${cmd[@]}"
   "${cmd[@]}" >> "$out/pinch_vs_mujoco.txt"
 fi
