@@ -164,19 +164,9 @@ void write_table(const std::string& dir, const SweepTable& t) {
   const std::string gp = (fs::path(dir) / (t.name + ".gp")).string();
   const std::string png = (fs::path(dir) / (t.name + ".png")).string();
   try {
-    haptics::write_whole_file(csv, sweep_csv(t), "--out");
-    haptics::write_whole_file(gp, sweep_plot_script(t), "--out");
+    if (!write_and_plot(csv, sweep_csv(t), gp, sweep_plot_script(t), png, "--out")) return;
   } catch (const std::runtime_error& e) {
     throw CommandFailed(e.what());
-  }
-  if (!program_on_path("gnuplot")) {
-    std::fprintf(stderr, "graspsim: gnuplot not found: wrote %s only (install gnuplot-nox for the plot)\n", csv.c_str());
-    return;
-  }
-  try {
-    run_program({"gnuplot", "-c", gp, png, csv}, {}, "install gnuplot-nox");
-  } catch (const std::runtime_error& e) {
-    throw CommandFailed(std::string(e.what()) + " (on " + gp + ")");
   }
   std::fprintf(stderr, "graspsim: wrote %s and %s\n", csv.c_str(), png.c_str());
 }

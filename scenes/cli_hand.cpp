@@ -251,19 +251,9 @@ void write_plot(const std::string& dir, const std::string& dat, const std::vecto
   const std::string gp = (fs::path(dir) / "hand_evaluate.gp").string();
   const std::string png = (fs::path(dir) / "hand_evaluate.png").string();
   try {
-    haptics::write_whole_file(dat, table.str(), "--out");
-    haptics::write_whole_file(gp, kPlotScript, "--out");
+    if (!write_and_plot(dat, table.str(), gp, kPlotScript, png, "--out")) return;
   } catch (const std::runtime_error& e) {
     throw CliError(e.what());
-  }
-  if (!program_on_path("gnuplot")) {
-    std::fprintf(stderr, "graspsim: gnuplot not found: wrote %s only (install gnuplot-nox for the plot)\n", dat.c_str());
-    return;
-  }
-  try {
-    run_program({"gnuplot", "-c", gp, png, dat}, {}, "install gnuplot-nox");
-  } catch (const std::runtime_error& e) {
-    throw CliError(std::string(e.what()) + " (on " + gp + ")");
   }
   std::fprintf(stderr, "graspsim: wrote %s\n", png.c_str());
 }

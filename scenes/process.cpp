@@ -11,7 +11,10 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <cstdio>
 #include <stdexcept>
+
+#include "haptics/file_io.hpp"
 
 extern char** environ;
 
@@ -115,6 +118,22 @@ void run_program(const std::vector<std::string>& argv, std::string_view stdin_by
   if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
     throw fail("exited with status " + std::to_string(WEXITSTATUS(status)));
   if (!write_error.empty()) throw fail("stopped reading its input (" + write_error + ")");
+}
+
+bool write_and_plot(const std::string& table_path, std::string_view table, const std::string& script_path,
+                    std::string_view script, const std::string& png_path, std::string_view option) {
+  haptics::write_whole_file(table_path, table, option);
+  haptics::write_whole_file(script_path, script, option);
+  if (!program_on_path("gnuplot")) {
+    std::fprintf(stderr, "graspsim: gnuplot not found: wrote %s only (install gnuplot-nox for the plot)\n", table_path.c_str());
+    return false;
+  }
+  try {
+    run_program({"gnuplot", "-c", script_path, png_path, table_path}, {}, "install gnuplot-nox");
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) + " (on " + script_path + ")");
+  }
+  return true;
 }
 
 }  // namespace graspsim::cli

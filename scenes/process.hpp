@@ -18,4 +18,12 @@ bool program_on_path(std::string_view program);
 void run_program(const std::vector<std::string>& argv, std::string_view stdin_bytes = {},
                  std::string_view install_hint = {});
 
+/// A table and the gnuplot script that plots it: writes both (errors name `option`, the
+/// command's flag that chose the folder), then runs `gnuplot -c SCRIPT PNG TABLE` (the paths are
+/// arguments, never gnuplot syntax). Without gnuplot it says on standard error that only the
+/// table was written, and returns false. Throws std::runtime_error naming the file that could
+/// not be written, or the script gnuplot failed on.
+bool write_and_plot(const std::string& table_path, std::string_view table, const std::string& script_path,
+                    std::string_view script, const std::string& png_path, std::string_view option);
+
 }  // namespace graspsim::cli
