@@ -15,7 +15,7 @@ machine() {  # $1: the .txt to write, $2...: the command
   {
     echo "command: $*"
     echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-    echo "commit: $(git -C "$here" rev-parse --short HEAD)$(git -C "$here" diff --quiet || echo ' (with local changes)')"
+    echo "commit: $(git -C "$here" rev-parse --short HEAD)$(git -C "$here" diff --quiet -- . ':!bench/results' || echo ' (with local changes)')"
     echo "machine: $(nproc) x $(lscpu | sed -n 's/^Model name: *//p'), $(uname -sr)"
     echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
     echo "scheduling: ${fifo[*]:-default}"
