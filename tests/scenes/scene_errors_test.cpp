@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@ namespace {
 struct BadInput {
   std::string argument, expected;
 };
+// What gtest (and so ctest's test list) shows of a case: the file given, not its bytes.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.argument; }
 
 std::string corpus_dir() { return GRASPSIM_SOURCE_DIR "/tests/scenes/bad"; }
 
