@@ -13,6 +13,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "sim/shape.hpp"
+
 namespace graspsim::scenes {
 
 /// The fingers in the avatar's order; a haptic finger's name is its column prefix.
@@ -41,19 +43,11 @@ struct SceneMaterial {
   TorsionPatch patch;                 ///< used when a finger of this material touches
 };
 
-struct SphereShape {
-  double radius_m = 0.0;
-};
-struct BoxShape {
-  glm::dvec3 half_extents_m{0.0};
-};
-struct CapsuleShape {
-  double radius_m = 0.0;
-  double half_height_m = 0.0;
-};
-struct HullShape {
-  std::vector<glm::dvec3> points_m;
-};
+// The primitives are sim's own (sim/shape.hpp), so a scene's shape reaches sim unchanged.
+using SphereShape = sim::SphereSettings;
+using BoxShape = sim::BoxSettings;
+using CapsuleShape = sim::CapsuleSettings;
+using HullShape = sim::ConvexHullSettings;
 struct PlaneShape {  ///< static half-space z <= 0 of its frame (the table top)
   double half_size_m = 2.0;
 };

@@ -28,10 +28,10 @@ sim::Material sim_material(const SceneMaterial& m) {
 }
 
 struct ShapeToSim {
-  sim::ShapeSettings operator()(const SphereShape& s) const { return sim::SphereSettings{s.radius_m}; }
-  sim::ShapeSettings operator()(const BoxShape& s) const { return sim::BoxSettings{s.half_extents_m}; }
-  sim::ShapeSettings operator()(const CapsuleShape& s) const { return sim::CapsuleSettings{s.radius_m, s.half_height_m}; }
-  sim::ShapeSettings operator()(const HullShape& s) const { return sim::ConvexHullSettings{s.points_m}; }
+  sim::ShapeSettings operator()(const SphereShape& s) const { return s; }
+  sim::ShapeSettings operator()(const BoxShape& s) const { return s; }
+  sim::ShapeSettings operator()(const CapsuleShape& s) const { return s; }
+  sim::ShapeSettings operator()(const HullShape& s) const { return s; }
   sim::ShapeSettings operator()(const PlaneShape& s) const { return sim::HalfSpaceSettings{s.half_size_m}; }
   // a mesh's dynamics: its convex parts when the scene gives them, else its hull
   sim::ShapeSettings operator()(const MeshShape& s) const {
