@@ -193,8 +193,7 @@ CupRun cup_on_incline(double tilt_rad) {
   const glm::dquat tilt = glm::angleAxis(tilt_rad, glm::dvec3(0.0, 1.0, 0.0));
   const Material grip{1.5, 1.5, 0.0};
   ModelBuilder builder;
-  BodySettings plane = scenes::ground(grip);
-  plane.pose.orientation = tilt;
+  BodySettings plane = scenes::ground(grip, tilt);
   builder.add_body(plane);
   BodySettings s;
   s.shape = cup();

@@ -21,8 +21,7 @@ Incline make_incline(double angle, const ShapeSettings& shape, double height, do
   ModelBuilder builder;
   const glm::dquat tilt = glm::angleAxis(angle, glm::dvec3(1.0, 0.0, 0.0));
   Material material{mu, mu, 0.0};
-  BodySettings plane = scenes::ground(material);
-  plane.pose.orientation = tilt;
+  BodySettings plane = scenes::ground(material, tilt);
   builder.add_body(plane);
   BodySettings body;
   body.shape = shape;
@@ -76,8 +75,7 @@ TEST(Incline, DynamicFrictionIsUsedOnceSliding) {
   ModelBuilder builder;
   const glm::dquat tilt = glm::angleAxis(angle, glm::dvec3(1.0, 0.0, 0.0));
   const Material material{0.5, 0.25, 0.0};
-  BodySettings plane = scenes::ground(material);
-  plane.pose.orientation = tilt;
+  BodySettings plane = scenes::ground(material, tilt);
   builder.add_body(plane);
   BodySettings box;
   box.shape = BoxSettings{glm::dvec3(0.05, 0.05, 0.03)};

@@ -60,8 +60,7 @@ TEST(ManifoldReduction, APrismOnAnInclineTipsWhereItsCentreOfMassPassesTheBaseEd
     const glm::dquat q = glm::angleAxis(tilt, glm::dvec3(0.0, 1.0, 0.0));
     const Material grip{1.5, 1.5, 0.0};
     ModelBuilder builder;
-    BodySettings plane = scenes::ground(grip);
-    plane.pose.orientation = q;
+    BodySettings plane = scenes::ground(grip, q);
     builder.add_body(plane);
     BodySettings s;
     s.shape = prism(height);

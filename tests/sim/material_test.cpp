@@ -19,8 +19,7 @@ constexpr double g = 9.81;
 double incline_acceleration(const Material& box_material, const Material& plane_material, double angle) {
   ModelBuilder builder;
   const glm::dquat tilt = glm::angleAxis(angle, glm::dvec3(1.0, 0.0, 0.0));
-  BodySettings plane = scenes::ground(plane_material);
-  plane.pose.orientation = tilt;
+  BodySettings plane = scenes::ground(plane_material, tilt);
   builder.add_body(plane);
   BodySettings box;
   box.shape = BoxSettings{glm::dvec3(0.04, 0.05, 0.02)};

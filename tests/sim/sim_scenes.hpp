@@ -10,12 +10,13 @@
 
 namespace graspsim::sim::scenes {
 
-/// Static ground half-space through the origin, normal +z.
-inline BodySettings ground(const Material& material = {}) {
+/// Static ground half-space through the origin, normal +z turned by `orientation` (an incline).
+inline BodySettings ground(const Material& material = {}, const glm::dquat& orientation = glm::dquat(1.0, 0.0, 0.0, 0.0)) {
   BodySettings g;
   g.shape = HalfSpaceSettings{};
   g.motion = MotionType::static_body;
   g.material = material;
+  g.pose.orientation = orientation;
   g.name = "ground";
   return g;
 }
