@@ -63,9 +63,20 @@ std::string read_regular_file(const std::string& path, std::size_t max_bytes, st
 }
 
 OutputFile OutputFile::create(const std::string& path, std::string_view what) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(where(what, path) + ": cannot create: " + std::strerror(errno));
-  return OutputFile(fd, where(what, path), true);
+  // O_NONBLOCK: a FIFO nobody reads fails at once (ENXIO) instead of blocking the open forever;
+  // the writes after it block as usual
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NONBLOCK, 0644);
+  if (fd < 0) {
+    const int e = errno;
+    throw std::runtime_error(where(what, path) + ": cannot create: " + std::strerror(e) +
+                             (e == ENXIO ? " (a FIFO that nobody reads; give a file)" : ""));
+  }
+  OutputFile out(fd, where(what, path), true);
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0 || ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
+    throw std::runtime_error(where(what, path) + ": cannot set it blocking: " + std::strerror(errno));
+  }
+  return out;
 }
 
 OutputFile OutputFile::standard_output() {

@@ -70,6 +70,22 @@ TEST(FileIo, AFullDiskIsAnErrorNamingTheFile) {
   }
 }
 
+// A FIFO nobody reads blocked the open for ever (graspsim run --gltf FIFO hung).
+TEST(FileIo, AFifoThatNobodyReadsIsRefusedAtOnce) {
+  const std::string fifo = (temp_dir() / "nobody_reads.glb").string();
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    write_whole_file(fifo, "bytes", "--gltf");
+    FAIL() << "writing to a FIFO nobody reads succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create: No such device or address (a FIFO that nobody reads; give a file)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(fifo);
+}
+
 TEST(FileIo, DescribesLimitsInBinaryUnits) {
   EXPECT_EQ(describe_bytes(64u << 20), "64 MiB");
   EXPECT_EQ(describe_bytes(1024), "1 KiB");
