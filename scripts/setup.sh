@@ -24,9 +24,20 @@ for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-[ ${#missing[@]} -gt 0 ] && $sudo apt-get update -qq
 # Optional, where Debian has it: MuJoCo, for graspsim bench's side-by-side comparison (bench/mujoco/).
-for p in libmujoco-dev; do
+# The package lists are refreshed before the lookup whenever anything is to be installed, so
+# that neither the lookup nor the install reads stale lists.
+optional=(libmujoco-dev)
+for p in "${optional[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || { need_update=1; break; }
+done
+# (for the optional package alone, an update that fails, e.g. offline, is no error)
+if [ ${#missing[@]} -gt 0 ]; then
+  $sudo apt-get update -qq
+elif [ -n "${need_update:-}" ]; then
+  $sudo apt-get update -qq || echo "setup: apt-get update failed; looking up ${optional[*]} in the lists there are" >&2
+fi
+for p in "${optional[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && continue
   candidate=$(apt-cache policy "$p" 2>/dev/null | sed -n 's/^ *Candidate: //p')
   [ -n "$candidate" ] && [ "$candidate" != "(none)" ] && missing+=("$p")
