@@ -72,6 +72,7 @@ class Progress {
 
 // The watcher's thread of a paced run, stopped and joined on every way out.
 struct WatchThread {
+  std::atomic<bool> ready{false};
   std::atomic<bool> stop{false};
   std::thread thread;
   ~WatchThread() {
@@ -165,7 +166,12 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
     Progress progress(options.progress, loop, model.ticks, model.dt_s);
     if (clocked) {
       WatchThread watching;
-      if (watcher != nullptr) watching.thread = std::thread([&] { watcher->watch(snapshots, watching.stop); });
+      if (watcher != nullptr) {
+        watching.thread = std::thread([&] { watcher->watch(snapshots, watching.ready, watching.stop); });
+        // the watcher's set-up (llvmpipe's threads, its first allocations) before the clock starts:
+        // beside the loop's first periods it tripped the 5 ms watchdog at tick 0 about 1 run in 50
+        while (!watching.ready.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
       loop.start(fn, model.ticks);
       r.loop = loop.wait();
     } else {

@@ -30,10 +30,12 @@ class RunWatcher {
   virtual bool wants(std::uint64_t tick) = 0;
   /// Offline: that snapshot, between two ticks.
   virtual void see(const Snapshot& snapshot) = 0;
-  /// Paced runs: takes snapshots as they come until `stop` is set (then once more). It must
-  /// never make the tick wait (the buffer is lock-free) and must not throw: it keeps its own
-  /// errors for its owner to report after the run.
-  virtual void watch(SnapshotBuffer& snapshots, const std::atomic<bool>& stop) = 0;
+  /// Paced runs: sets up (e.g. a GL context), sets `ready`, then takes snapshots as they come
+  /// until `stop` is set (then once more). The first tick waits for `ready`, so that the set-up
+  /// does not compete with the clock's first periods; after it, the watcher must never make the
+  /// tick wait (the buffer is lock-free). It must not throw: it keeps its own errors for its
+  /// owner to report after the run (and sets `ready` on an error too).
+  virtual void watch(SnapshotBuffer& snapshots, std::atomic<bool>& ready, const std::atomic<bool>& stop) = 0;
 };
 
 struct RunOptions {

@@ -64,7 +64,7 @@ void Watcher::see(const scenes::Snapshot& snapshot) {
   }
 }
 
-void Watcher::watch(scenes::SnapshotBuffer& snapshots, const std::atomic<bool>& stop) {
+void Watcher::watch(scenes::SnapshotBuffer& snapshots, std::atomic<bool>& ready, const std::atomic<bool>& stop) {
   try {
     // below the tick's thread: llvmpipe's worker threads, started with the context, inherit it
     ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
@@ -75,6 +75,7 @@ void Watcher::watch(scenes::SnapshotBuffer& snapshots, const std::atomic<bool>& 
     scenes::SnapshotBuffer shape;
     scenes::size_snapshots(*model_, shape);
     scenes::Snapshot s = shape.back();
+    ready.store(true);
     double next_time_s = 0.0;
     for (;;) {
       const bool last = stop.load();
@@ -91,6 +92,7 @@ void Watcher::watch(scenes::SnapshotBuffer& snapshots, const std::atomic<bool>& 
   } catch (const std::exception& e) {
     if (error_.empty()) error_ = e.what();
   }
+  ready.store(true);
   renderer_.reset();  // the context belongs to this thread
 }
 

@@ -38,7 +38,7 @@ class Watcher final : public scenes::RunWatcher {
   void begin(const scenes::SessionModel& model, bool threaded) override;
   bool wants(std::uint64_t tick) override;
   void see(const scenes::Snapshot& snapshot) override;
-  void watch(scenes::SnapshotBuffer& snapshots, const std::atomic<bool>& stop) override;
+  void watch(scenes::SnapshotBuffer& snapshots, std::atomic<bool>& ready, const std::atomic<bool>& stop) override;
 
   /// After the run: throws RenderError with the first error a frame met (drawing, encoding,
   /// writing; after it no more frames were drawn).
