@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <utility>
 
@@ -112,6 +113,31 @@ void write_whole_file(const std::string& path, std::string_view bytes, std::stri
   OutputFile out = OutputFile::create(path, what);
   out.write(bytes);
   out.close();
+}
+
+void check_can_create(const std::string& path, std::string_view what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {  // kept as it is until the work writes it
+    if (S_ISDIR(st.st_mode)) throw std::runtime_error(where(what, path) + ": is a folder; give a file name");
+    if (::access(path.c_str(), W_OK) != 0) throw std::runtime_error(where(what, path) + ": cannot write: " + std::strerror(errno));
+    return;
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(where(what, path) + ": cannot create: " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(path.c_str());
+}
+
+void prepare_output_dir(const std::string& dir, std::string_view what) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(where(what, dir) + ": cannot create the folder (" + ec.message() + ")");
+  const std::string probe = (std::filesystem::path(dir) / ".graspsim_probe").string();
+  try {
+    check_can_create(probe, what);
+  } catch (const std::runtime_error&) {
+    throw std::runtime_error(where(what, dir) + ": cannot write in the folder; give a writable one");
+  }
 }
 
 }  // namespace graspsim::haptics

@@ -19,6 +19,14 @@ std::string read_regular_file(const std::string& path, std::size_t max_bytes, st
 /// Throws std::runtime_error "<what> '<path>': <why>" (e.g. "No space left on device").
 void write_whole_file(const std::string& path, std::string_view bytes, std::string_view what);
 
+/// Makes the folder `dir` (and its parents) and shows that a file can be written in it, before
+/// any work whose results go there; throws std::runtime_error "<what> '<dir>': ..." otherwise.
+void prepare_output_dir(const std::string& dir, std::string_view what);
+
+/// Shows that `path` can be created (a probe, removed again) before the work that will write it;
+/// throws std::runtime_error as OutputFile::create does.
+void check_can_create(const std::string& path, std::string_view what);
+
 /// A file written piece by piece (a CSV export of any length), every write and the close
 /// checked like write_whole_file's; or the standard output, whose errors name it.
 class OutputFile {

@@ -147,15 +147,11 @@ void bench_command(const BenchArgs& a) {
 
 // The output folder is made (and shown writable) before the work, not after it.
 void prepare_out_dir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw CliError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
   try {
-    haptics::write_whole_file((std::filesystem::path(dir) / "sweep.csv").string(), "", "--out");
+    haptics::prepare_output_dir(dir, "--out");
   } catch (const std::runtime_error& e) {
-    throw CliError(std::string(e.what()) + "; give a writable directory");
+    throw CliError(e.what());
   }
-  std::filesystem::remove(std::filesystem::path(dir) / "sweep.csv", ec);
 }
 
 void write_table(const std::string& dir, const SweepTable& t) {

@@ -215,17 +215,12 @@ struct EvaluateOptions {
 
 // The output folder is made (and shown writable) before the work, not after 15 s of it.
 std::string prepare_out_dir(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw CliError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
-  const std::string dat = (fs::path(dir) / "hand_evaluate.dat").string();
   try {
-    haptics::write_whole_file(dat, "", "--out");
+    haptics::prepare_output_dir(dir, "--out");
   } catch (const std::runtime_error& e) {
-    throw CliError(std::string(e.what()) + "; give a writable directory");
+    throw CliError(e.what());
   }
-  return dat;
+  return (std::filesystem::path(dir) / "hand_evaluate.dat").string();
 }
 
 // The plot script takes its paths as arguments (gnuplot -c SCRIPT PNG DAT): no path is ever

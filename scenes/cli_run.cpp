@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "haptics/file_io.hpp"
 #include "haptics/registry.hpp"
 #include "scenes/check.hpp"
 #include "scenes/cli.hpp"
@@ -92,6 +93,13 @@ void run_command(const RunArgs& a) {
   const haptics::Registry registry = program_registry();
   render::PictureOptions pictures = a.pictures;
   parse_size(a.size, pictures);
+  // where the results go is checked before the run: a session of minutes must not end unwritten
+  try {
+    haptics::prepare_output_dir(a.out, "--out");
+    if (!pictures.gltf.empty()) haptics::check_can_create(pictures.gltf, "--gltf");
+  } catch (const std::runtime_error& e) {
+    throw CliError(e.what());
+  }
   std::unique_ptr<render::RunPictures> shown;
   try {
     shown = std::make_unique<render::RunPictures>(pictures, a.out, scene.outputs.frame_rate_hz);

@@ -277,7 +277,7 @@ TEST(GraspsimCli, EvaluatePlotsIntoAnyPathWithoutAShell) {
   // an --out that cannot be made fails before the work
   const CliRun r = run_graspsim("hand evaluate --out /dev/null/x", true);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("--out /dev/null/x: cannot create the directory"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--out '/dev/null/x': cannot create the folder"), std::string::npos) << r.out;
 }
 
 TEST(Process, RunsWithoutAShellAndSaysWhatWentWrong) {

@@ -86,6 +86,33 @@ TEST(FileIo, AFifoThatNobodyReadsIsRefusedAtOnce) {
   std::filesystem::remove(fifo);
 }
 
+// Checked before the work: an existing file is left as it is, a new one leaves no trace, a
+// folder or a path in a missing folder is an error naming the flag.
+TEST(FileIo, WhereResultsGoIsCheckedWithoutTouchingIt) {
+  const auto dir = temp_dir();
+  const std::string kept = (dir / "kept.glb").string();
+  write_whole_file(kept, "old bytes", "test");
+  check_can_create(kept, "--gltf");
+  EXPECT_EQ(read_regular_file(kept, 100, "test"), "old bytes");
+  const std::string fresh = (dir / "fresh.glb").string();
+  check_can_create(fresh, "--gltf");
+  EXPECT_FALSE(std::filesystem::exists(fresh));
+  EXPECT_THROW(check_can_create(dir.string(), "--gltf"), std::runtime_error);
+  EXPECT_THROW(check_can_create((dir / "missing" / "x.glb").string(), "--gltf"), std::runtime_error);
+  const std::string made = (dir / "a" / "b").string();
+  prepare_output_dir(made, "--out");
+  EXPECT_TRUE(std::filesystem::is_directory(made));
+  EXPECT_TRUE(std::filesystem::is_empty(made));
+  try {
+    prepare_output_dir("/dev/null/x", "--out");
+    FAIL() << "made a folder under /dev/null";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--out '/dev/null/x': cannot create the folder"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir / "a");
+  std::filesystem::remove(kept);
+}
+
 TEST(FileIo, DescribesLimitsInBinaryUnits) {
   EXPECT_EQ(describe_bytes(64u << 20), "64 MiB");
   EXPECT_EQ(describe_bytes(1024), "1 KiB");

@@ -138,6 +138,7 @@ TEST(Frames, APictureOptionGivenWrongIsRefusedByName) {
       {{"--size", "640"}, "--size 640: give WIDTHxHEIGHT"},
       {{"--gltf", "run.obj"}, "--gltf run.obj: name the file .glb (binary) or .gltf (JSON with the data inside)"},
       {{"--view", "70000"}, "--view 70000: a port is 0 (any free one) to 65535"},
+      {{"--gltf", "/nonexistent-graspsim/run.glb"}, "--gltf '/nonexistent-graspsim/run.glb': cannot create: No such file or directory"},
   };
   for (const auto& [options, message] : cases) {
     std::vector<std::string> args = {GRASPSIM_EXE, "run", "--duration", "0.1", "--out", out};
@@ -148,6 +149,11 @@ TEST(Frames, APictureOptionGivenWrongIsRefusedByName) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/forces.csv"));
+  // the output folder too: made and shown writable before a tick is run
+  const test::ProgramRun r = test::run_program({GRASPSIM_EXE, "run", "--duration", "0.1", "--out", "/dev/null/x"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out '/dev/null/x': cannot create the folder"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("simulated"), std::string::npos) << r.err;
 }
 
 }  // namespace
