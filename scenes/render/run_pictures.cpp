@@ -54,8 +54,10 @@ Shown RunPictures::finish(const scenes::RunResult& run) {
     watcher_->finish();
     if (options_.frames && watcher_->frames() > 0) {
       const std::string frames = path_in(out_dir_, "frames");
-      std::string line = std::to_string(watcher_->frames()) + " frames in " + frames + "/";
-      if (watcher_->skipped() > 0) line += " (" + std::to_string(watcher_->skipped()) + " skipped: the renderer fell behind)";
+      std::string line = std::to_string(watcher_->frame_files()) + " frames in " + frames + "/";
+      const std::uint64_t repeated = watcher_->frame_files() - watcher_->frames();
+      if (repeated > 0) line += " (" + std::to_string(repeated) + " of them repeated: the renderer fell behind)";
+      else if (watcher_->skipped() > 0) line += " (" + std::to_string(watcher_->skipped()) + " skipped: more than one a tick)";
       lines.push_back(line);
       const std::string mp4 = path_in(out_dir_, "video.mp4");
       try {

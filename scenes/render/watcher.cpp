@@ -82,7 +82,7 @@ void Watcher::watch(scenes::SnapshotBuffer& snapshots, std::atomic<bool>& ready,
       if (snapshots.take(s) && s.time_s >= next_time_s - 1e-9) {
         const double due = std::floor(s.time_s * options_.frame_rate_hz + 1e-9);
         const double shown = static_cast<double>(frames_ + skipped_);
-        if (due > shown) skipped_ += static_cast<std::uint64_t>(due - shown);
+        if (due > shown) fill_behind(static_cast<std::uint64_t>(due - shown));
         show(s);
         next_time_s = (due + 1.0) / options_.frame_rate_hz;
       }
@@ -107,13 +107,30 @@ void Watcher::show(const scenes::Snapshot& snapshot) {
   ++frames_;
 }
 
+std::string Watcher::frame_path(std::uint64_t index) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06llu.png", static_cast<unsigned long long>(index));
+  return (std::filesystem::path(options_.frames_dir) / name).string();
+}
+
+// The renderer fell behind the clock by `count` frames: each is the last one drawn again, so the
+// video (a frame every 1 / rate) keeps the run's duration and pace.
+void Watcher::fill_behind(std::uint64_t count) {
+  skipped_ += count;
+  if (options_.frames_dir.empty() || last_png_.empty() || !error_.empty()) return;
+  try {
+    for (std::uint64_t k = 0; k < count; ++k, ++repeated_) haptics::write_whole_file(frame_path(frames_ + repeated_), last_png_, "frame");
+  } catch (const std::exception& e) {
+    error_ = e.what();
+  }
+}
+
 void Watcher::draw_and_send(const scenes::Snapshot& snapshot) {
   const Image& image = renderer_->draw(snapshot);
-  const std::uint64_t index = frames_;
+  const std::uint64_t index = frames_ + repeated_;  // the file's place in the video
   if (!options_.frames_dir.empty()) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%06llu.png", static_cast<unsigned long long>(index));
-    haptics::write_whole_file((std::filesystem::path(options_.frames_dir) / name).string(), encode_png(image), "frame");
+    last_png_ = encode_png(image);
+    haptics::write_whole_file(frame_path(index), last_png_, "frame");
     if (index % stride_ == 0) {
       thumbnails_.push_back({downscale(image, std::max(1, image.width / kThumbnailWidth)), snapshot.time_s});
       if (thumbnails_.size() >= kMaxThumbnails) {

@@ -47,6 +47,8 @@ class Watcher final : public scenes::RunWatcher {
   std::uint64_t frames() const { return frames_; }
   /// Paced runs: frames that were due while the renderer was still drawing the one before.
   std::uint64_t skipped() const { return skipped_; }
+  /// PNG files written: the frames drawn, and the last one repeated for each skipped after it.
+  std::uint64_t frame_files() const { return frames_ + repeated_; }
   /// Each frame's snapshot, when kept.
   const std::vector<scenes::Snapshot>& snapshots() const { return kept_; }
   /// Up to `count` thumbnails evenly over the run, for contact_sheet().
@@ -63,7 +65,10 @@ class Watcher final : public scenes::RunWatcher {
   const scenes::SessionModel* model_ = nullptr;
   std::unique_ptr<Renderer> renderer_;
   std::string renderer_name_;
-  std::uint64_t frames_ = 0, skipped_ = 0, next_tick_ = 0;
+  std::string frame_path(std::uint64_t index) const;
+  void fill_behind(std::uint64_t count);
+  std::string last_png_;  ///< paced runs: the last frame written, repeated where the renderer fell behind
+  std::uint64_t frames_ = 0, skipped_ = 0, repeated_ = 0, next_tick_ = 0;
   std::vector<scenes::Snapshot> kept_;
   // thumbnails of every `stride_`-th frame, the stride doubled whenever they get too many
   std::vector<SheetCell> thumbnails_;
