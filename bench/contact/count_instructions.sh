@@ -7,8 +7,8 @@ set -euo pipefail
 build=${1:-build}
 ticks=${2:-5000}
 exe="$build/bench/contact/proxy_ticks"
-command -v valgrind >/dev/null || { echo "count_instructions.sh: valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
-[ -x "$exe" ] || { echo "count_instructions.sh: $exe not built (configure with -DGRASPSIM_BENCHMARKS=ON and build)" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/../callgrind_check.sh"
+need_callgrind "$exe" "configure with -DGRASPSIM_BENCHMARKS=ON and build"
 printf '%-10s %-12s %14s   %-26s %s\n' "radius" "triangles" "instr/update" "(ratio)" "state hash"
 for r in 0 5; do
   first=""

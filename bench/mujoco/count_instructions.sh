@@ -7,8 +7,8 @@ set -euo pipefail
 build=${1:-build}
 ticks=${2:-6000}
 exe="$build/bench/mujoco/bench_pinch_vs_mujoco"
-command -v valgrind >/dev/null || { echo "count_instructions.sh: valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
-[ -x "$exe" ] || { echo "count_instructions.sh: $exe not built (install libmujoco-dev, configure, build)" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/../callgrind_check.sh"
+need_callgrind "$exe" "install libmujoco-dev, configure, build"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 inclusive() { awk -v pat="$1" 'index($0, pat) { gsub(",", "", $1); print $1; found = 1; exit } END { if (!found) print 0 }' "$2"; }

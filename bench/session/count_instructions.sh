@@ -9,8 +9,8 @@ build=${1:-build}
 ticks=${2:-2000}
 shift $(( $# > 2 ? 2 : $# ))
 exe="$build/bench/session/session_ticks"
-command -v valgrind >/dev/null || { echo "count_instructions.sh: valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
-[ -x "$exe" ] || { echo "count_instructions.sh: $exe not built (configure with -DGRASPSIM_BENCHMARKS=ON and build)" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/../callgrind_check.sh"
+need_callgrind "$exe" "configure with -DGRASPSIM_BENCHMARKS=ON and build"
 scenes=("$@")
 [ ${#scenes[@]} -gt 0 ] || scenes=(pinch objects:1 objects:100 "|" mesh-pinch:16:0 mesh-pinch:500:0 "|" mesh-pinch:16:5
   mesh-pinch:500:5 "|" mesh-slide:16:0 mesh-slide:500:0 "|" mesh-slide:16:5 mesh-slide:500:5)

@@ -7,8 +7,8 @@ set -euo pipefail
 build=${1:-build}
 steps=${2:-500}
 exe="$build/bench/sim/step_ticks"
-command -v valgrind >/dev/null || { echo "count_instructions.sh: valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
-[ -x "$exe" ] || { echo "count_instructions.sh: $exe not built (configure with -DGRASPSIM_BENCHMARKS=ON and build)" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/../callgrind_check.sh"
+need_callgrind "$exe" "configure with -DGRASPSIM_BENCHMARKS=ON and build"
 printf '%-8s %14s   %s\n' "scene" "instr/step" "manifolds and state hash"
 for scene in mixed boxes pile; do
   out=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null \
