@@ -14,7 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GRASPSIM_WERROR "Treat warnings as errors (CI sets this)" OFF)
 set(GRASPSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
-# Determinism (STYLE.md practice 7): no FMA contraction, no fast-math, no -march=native.
+# Determinism (docs/architecture.md): no FMA contraction, no fast-math, no -march=native.
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic)
 if(GRASPSIM_WERROR)
   add_compile_options(-Werror)
@@ -52,7 +52,7 @@ if(PROJECT_IS_TOP_LEVEL)
   include(CTest)
 endif()
 
-# Layers, lowest first (DESIGN.md): each folder links only the ones above it here.
+# Layers, lowest first (docs/architecture.md): each folder links only the ones above it here.
 add_subdirectory(sim)
 add_subdirectory(contact)
 add_subdirectory(avatar)

@@ -1,4 +1,4 @@
-# graspsim::contact (see ../../shared/DESIGN.md): haptic contact on Embree.
+# graspsim::contact (see docs/architecture.md): haptic contact on Embree.
 find_package(embree 3 REQUIRED)
 
 add_library(graspsim_contact STATIC

@@ -103,7 +103,7 @@ class ContactState {
   std::uint64_t hash() const;
 };
 
-/// The 1 kHz contact stage (DESIGN.md step 2). Moves the instances to poses_in, moves every
+/// The 1 kHz contact stage (docs/architecture.md, stage 3). Moves the instances to poses_in, moves every
 /// proxy towards its device point (device_points_in[i] for finger i) against all bodies with
 /// friction, writes the records and adds each reaction wrench into wrenches_out (one per body;
 /// the caller zeroes it). Allocates nothing.

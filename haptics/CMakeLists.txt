@@ -1,4 +1,4 @@
-# graspsim::haptics (see DESIGN.md and README.md). The hardware backends (Falcon over libusb,
+# graspsim::haptics (see docs/architecture.md and README.md). The hardware backends (Falcon over libusb,
 # SpaceMouse over hidapi) live in hw/ as graspsim::haptics_hw, built on graspsim::haptics; the
 # program registers them (graspsim::haptics::hw::register_backends, haptics/hw/register.hpp).
 add_library(graspsim_haptics STATIC

@@ -5,5 +5,7 @@
 # (e.g. --side right, a scene file, --out DIR).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-"$here/scripts/setup.sh" "$here/build" >/dev/null
+# the program alone, configured as scripts/test.sh configures build/ (warnings as errors): the
+# test command then builds only the tests and benchmarks on top of this build
+GRASPSIM_TARGETS=graspsim "$here/scripts/setup.sh" "$here/build" -DGRASPSIM_WERROR=ON >/dev/null
 exec "$here/build/scenes/graspsim" run "$@"

@@ -2,6 +2,7 @@
 # Installs the Debian packages graspsim needs, only those missing, then configures and builds.
 # Idempotent: a second run installs nothing and rebuilds incrementally.
 #   scripts/setup.sh [BUILD_DIR] [extra cmake args...]
+# GRASPSIM_TARGETS (space-separated) builds only those targets; unset, everything.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-"$here/build"}
@@ -48,4 +49,5 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S "$here" -B "$build" -G Ninja "$@"
-cmake --build "$build" -j "$(nproc)"
+# shellcheck disable=SC2086  # the targets are words
+cmake --build "$build" -j "$(nproc)" ${GRASPSIM_TARGETS:+--target $GRASPSIM_TARGETS}

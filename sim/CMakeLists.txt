@@ -1,4 +1,4 @@
-# graspsim::sim (see ../../shared/DESIGN.md for what it owns and may link).
+# graspsim::sim (see docs/architecture.md for what it owns and may link).
 find_package(CGAL REQUIRED)
 
 # CGAL's hull in its own library: it compiles slowly and its flags (-frounding-math) stay out

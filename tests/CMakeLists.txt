@@ -1,6 +1,6 @@
 include(GoogleTest)
 
-# Shared by every test program: the allocation counter (STYLE.md practice 4).
+# Shared by every test program: the allocation counter (docs/architecture.md: nothing allocates in the tick).
 add_library(graspsim_test_support STATIC support/alloc_counter.cpp)
 target_include_directories(graspsim_test_support PUBLIC ${GRASPSIM_INCLUDE_ROOT})
 target_link_libraries(graspsim_test_support PUBLIC GTest::gtest)

@@ -11,7 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "haptics/clock.hpp"
-#include "scenes/bench_scenes.hpp"
+#include "scenes/bench/bench_scenes.hpp"
 
 namespace graspsim::peer {
 namespace {

@@ -19,8 +19,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "scenes/bench.hpp"
-#include "scenes/scene.hpp"
+#include "scenes/bench/bench.hpp"
+#include "scenes/format/scene.hpp"
 
 struct mjModel_;
 struct mjData_;

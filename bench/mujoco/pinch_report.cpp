@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "bench/mujoco/pinch_peer.hpp"
-#include "scenes/bench_sweep.hpp"
+#include "scenes/bench/bench_sweep.hpp"
 
 namespace graspsim::peer {
 namespace {

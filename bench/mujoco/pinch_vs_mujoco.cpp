@@ -11,7 +11,7 @@
 #include "bench/mujoco/pinch_peer.hpp"
 #include "haptics/clock.hpp"
 #include "haptics/file_io.hpp"
-#include "scenes/program_registry.hpp"
+#include "scenes/program/program_registry.hpp"
 
 namespace {
 

@@ -2,10 +2,10 @@
 // The paper's demo (left hand) run offline to 2.3 s, when the thumb and index squeeze the
 // sphere on the table: the snapshot every render benchmark draws.
 #include "haptics/registry.hpp"
-#include "scenes/default_scene.hpp"
+#include "scenes/format/default_scene.hpp"
 #include "scenes/render/watcher.hpp"
-#include "scenes/run.hpp"
-#include "scenes/scene_loader.hpp"
+#include "scenes/session/run.hpp"
+#include "scenes/format/scene_loader.hpp"
 
 namespace graspsim::bench_render {
 

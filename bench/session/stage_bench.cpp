@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "haptics/clock.hpp"
-#include "scenes/bench.hpp"
-#include "scenes/bench_scenes.hpp"
-#include "scenes/program_registry.hpp"
+#include "scenes/bench/bench.hpp"
+#include "scenes/bench/bench_scenes.hpp"
+#include "scenes/program/program_registry.hpp"
 
 namespace graspsim::scenes {
 namespace {

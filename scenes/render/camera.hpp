@@ -4,7 +4,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
-#include "scenes/session.hpp"
+#include "scenes/session/session.hpp"
 
 namespace graspsim::render {
 

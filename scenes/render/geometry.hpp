@@ -11,7 +11,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "scenes/scene.hpp"
+#include "scenes/format/scene.hpp"
 #include "sim/model.hpp"
 
 namespace graspsim::render {

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "scenes/process.hpp"
-#include "scenes/quantities.hpp"
+#include "scenes/render/process.hpp"
+#include "scenes/format/quantities.hpp"
 #include "scenes/render/renderer.hpp"
 
 namespace graspsim::render {

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "scenes/recording.hpp"
-#include "scenes/session.hpp"
+#include "scenes/session/recording.hpp"
+#include "scenes/session/session.hpp"
 
 namespace graspsim::render {
 

@@ -9,7 +9,7 @@
 
 #include "scenes/render/live_view.hpp"
 #include "scenes/render/watcher.hpp"
-#include "scenes/run.hpp"
+#include "scenes/session/run.hpp"
 
 namespace graspsim::render {
 

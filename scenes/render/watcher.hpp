@@ -17,7 +17,7 @@
 #include "scenes/render/image.hpp"
 #include "scenes/render/live_view.hpp"
 #include "scenes/render/renderer.hpp"
-#include "scenes/run.hpp"
+#include "scenes/session/run.hpp"
 
 namespace graspsim::render {
 

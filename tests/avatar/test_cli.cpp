@@ -2,10 +2,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
 #include <string>
-#include <sys/wait.h>
+
+#include "tests/support/run_graspsim.hpp"
 
 namespace {
 
@@ -15,16 +14,8 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args, bool stderr_only = false) {
-  const std::string cmd = std::string("'") + GRASPSIM_EXE + "' " + args + (stderr_only ? " 2>&1 >/dev/null" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const graspsim::test::ProgramRun p = graspsim::test::run_graspsim(args);
+  return {p.exit_code, stderr_only ? p.err : p.out};
 }
 
 TEST(AvatarCli, PoseJsonHasTheContractFields) {

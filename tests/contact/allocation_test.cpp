@@ -1,4 +1,4 @@
-// The proxy update allocates nothing after warm-up (STYLE.md practice 4).
+// The proxy update allocates nothing after warm-up (docs/architecture.md: nothing allocates in the tick).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -15,7 +15,7 @@ foreach(target session_log trajectory_json trajectory_csv gravity scene gltf)
     set_tests_properties(fuzz_corpus.${target} PROPERTIES LABELS "haptics;fuzz")
   endif()
   if(target STREQUAL "scene" OR target STREQUAL "gltf")
-    target_link_libraries(fuzz_${target} PRIVATE graspsim::scenes)
+    target_link_libraries(fuzz_${target} PRIVATE graspsim::session)
     target_compile_definitions(fuzz_${target} PRIVATE GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}"
       GRASPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     if(NOT GRASPSIM_FUZZ)

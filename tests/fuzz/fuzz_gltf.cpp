@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <span>
 
-#include "scenes/gltf_mesh.hpp"
-#include "scenes/json_reader.hpp"
+#include "scenes/format/gltf_mesh.hpp"
+#include "scenes/format/json_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace graspsim::scenes;

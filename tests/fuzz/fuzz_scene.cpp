@@ -7,9 +7,9 @@
 #include <string_view>
 #include <vector>
 
-#include "scenes/json_reader.hpp"
-#include "scenes/scene_loader.hpp"
-#include "scenes/session.hpp"
+#include "scenes/format/json_reader.hpp"
+#include "scenes/format/scene_loader.hpp"
+#include "scenes/session/session.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace graspsim::scenes;

@@ -16,7 +16,7 @@ graspsim_add_test(NAME haptics_tests LABEL haptics
 if(TARGET graspsim)
   graspsim_add_test(NAME haptics_cli_tests LABEL haptics
     SOURCES test_cli.cpp
-    LIBS graspsim::haptics graspsim::scenes nlohmann_json::nlohmann_json)
+    LIBS graspsim::haptics graspsim::render nlohmann_json::nlohmann_json)
   target_compile_definitions(haptics_cli_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
   add_dependencies(haptics_cli_tests graspsim)
 endif()

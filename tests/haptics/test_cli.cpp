@@ -12,7 +12,8 @@
 #include "haptics/gravity.hpp"
 #include "haptics/recorder.hpp"
 #include "haptics/scripted.hpp"
-#include "scenes/process.hpp"
+#include "scenes/render/process.hpp"
+#include "tests/support/run_graspsim.hpp"
 
 namespace {
 
@@ -23,17 +24,8 @@ struct CliRun {
 
 // `stdout_to`: a file for the program's standard output; then `out` is its standard error.
 CliRun run_graspsim(const std::string& args, bool with_stderr = false, const std::string& stdout_to = "") {
-  const std::string cmd = std::string(GRASPSIM_EXE) + " " + args +
-                          (!stdout_to.empty() ? " 2>&1 >" + stdout_to : with_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const graspsim::test::ProgramRun p = graspsim::test::run_graspsim(args, stdout_to);
+  return {p.exit_code, !stdout_to.empty() ? p.err : with_stderr ? p.out + p.err : p.out};
 }
 
 // The command fails with exit 2 and says `expected` (its standard error, stdout to `stdout_to`).

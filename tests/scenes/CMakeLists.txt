@@ -1,15 +1,19 @@
-# scenes tests: the scene files, the session of the combined tick, graspsim run and check.
+# scenes tests, one program per concept of scenes/: the scene file format, the session of the
+# combined tick (run and check among it), the benchmark library; render/ and hw/ below.
 if(TARGET graspsim)
-  graspsim_add_test(NAME scenes_tests LABEL scenes
-    SOURCES
-      scene_errors_test.cpp
-      loader_test.cpp
-      session_test.cpp
-      realtime_test.cpp
-      bench_test.cpp
-    LIBS graspsim::scenes)
-  target_compile_definitions(scenes_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
-  add_dependencies(scenes_tests graspsim)
+  graspsim_add_test(NAME scene_format_tests LABEL scenes
+    SOURCES format/scene_errors_test.cpp format/loader_test.cpp
+    LIBS graspsim::scene_format)
+  graspsim_add_test(NAME session_tests LABEL scenes
+    SOURCES session/session_test.cpp session/realtime_test.cpp
+    LIBS graspsim::session)
+  graspsim_add_test(NAME scene_bench_tests LABEL scenes
+    SOURCES bench/bench_test.cpp
+    LIBS graspsim::scene_bench)
+  foreach(t scene_format_tests session_tests scene_bench_tests)
+    target_compile_definitions(${t} PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
+    add_dependencies(${t} graspsim)
+  endforeach()
 
   # The scene library: every regression scene's expectations, and the paper's demo (the default).
   add_test(NAME scenes.check.regression COMMAND graspsim check ${PROJECT_SOURCE_DIR}/scenes/regression)
@@ -29,7 +33,7 @@ if(TARGET graspsim_haptics_hw_emulators AND UMOCKDEV_WRAPPER AND UMOCKDEV_FOUND)
     ${PROJECT_SOURCE_DIR}/tests/haptics/hw/run_under_umockdev.sh)
   graspsim_add_test(NAME scenes_hw_tests LABEL scenes
     SOURCES hw/realtime_falcons_test.cpp ${PROJECT_SOURCE_DIR}/tests/haptics/hw/umockdev_falcon.cpp
-    LIBS graspsim::scenes graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
+    LIBS graspsim::session graspsim::program_registry graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
   unset(CMAKE_CROSSCOMPILING_EMULATOR)
 endif()
 
@@ -41,8 +45,8 @@ endif()
 # The MuJoCo comparison of graspsim bench, when Debian's libmujoco-dev is installed.
 include(${PROJECT_SOURCE_DIR}/bench/mujoco/mujoco.cmake)
 if(GRASPSIM_MUJOCO_FOUND AND TARGET graspsim)
-  graspsim_add_test(NAME scenes_mujoco_tests LABEL scenes
-    SOURCES bench_mujoco_test.cpp ${PROJECT_SOURCE_DIR}/bench/mujoco/pinch_peer.cpp
+  graspsim_add_test(NAME scene_bench_mujoco_tests LABEL scenes
+    SOURCES bench/bench_mujoco_test.cpp ${PROJECT_SOURCE_DIR}/bench/mujoco/pinch_peer.cpp
       ${PROJECT_SOURCE_DIR}/bench/mujoco/pinch_report.cpp
-    LIBS graspsim::scenes graspsim_mujoco)
+    LIBS graspsim::scene_bench graspsim_mujoco)
 endif()

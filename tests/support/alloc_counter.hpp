@@ -1,6 +1,7 @@
 #pragma once
 // Counts global operator new calls, so tests can assert that a tick allocates nothing after
-// warm-up (STYLE.md practice 4). Linking graspsim_test_support replaces operator new.
+// warm-up (docs/architecture.md: nothing allocates in the tick). Linking graspsim_test_support
+// replaces operator new.
 #include <cstddef>
 
 namespace graspsim::test {

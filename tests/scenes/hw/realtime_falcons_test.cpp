@@ -12,9 +12,9 @@
 #include <unistd.h>
 
 #include "haptics/session_log.hpp"
-#include "scenes/program_registry.hpp"
-#include "scenes/run.hpp"
-#include "scenes/scene_loader.hpp"
+#include "scenes/program/program_registry.hpp"
+#include "scenes/session/run.hpp"
+#include "scenes/format/scene_loader.hpp"
 #include "tests/haptics/hw/falcon_reference.hpp"
 #include "tests/haptics/hw/umockdev_falcon.hpp"
 

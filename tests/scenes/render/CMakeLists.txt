@@ -11,6 +11,6 @@ graspsim_add_test(NAME render_tests LABEL scenes
     plots_test.cpp
     live_view_test.cpp
     behind_test.cpp
-  LIBS graspsim::render graspsim::scenes TinyGLTF::TinyGLTF PkgConfig::HTTPLIB)
+  LIBS graspsim::render graspsim::scene_bench TinyGLTF::TinyGLTF PkgConfig::HTTPLIB)
 target_compile_definitions(render_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
 add_dependencies(render_tests graspsim)

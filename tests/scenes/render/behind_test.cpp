@@ -11,10 +11,10 @@
 #include <string>
 #include <thread>
 
-#include "scenes/session.hpp"
-#include "scenes/default_scene.hpp"
+#include "scenes/session/session.hpp"
+#include "scenes/format/default_scene.hpp"
 #include "scenes/render/watcher.hpp"
-#include "scenes/scene_loader.hpp"
+#include "scenes/format/scene_loader.hpp"
 
 namespace graspsim::render {
 namespace {

@@ -12,9 +12,9 @@
 #include <glm/geometric.hpp>
 
 #include "haptics/registry.hpp"
-#include "scenes/default_scene.hpp"
+#include "scenes/format/default_scene.hpp"
 #include "scenes/render/watcher.hpp"
-#include "scenes/scene_loader.hpp"
+#include "scenes/format/scene_loader.hpp"
 
 namespace graspsim::render {
 namespace {

@@ -18,7 +18,7 @@
 #include "scenes/render/camera.hpp"
 #include "scenes/render/image.hpp"
 #include "scenes/render/renderer.hpp"
-#include "tests/scenes/run_graspsim.hpp"
+#include "tests/support/run_graspsim.hpp"
 
 namespace graspsim::render {
 namespace {

@@ -13,10 +13,10 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "haptics/registry.hpp"
-#include "scenes/default_scene.hpp"
+#include "scenes/format/default_scene.hpp"
 #include "scenes/render/gltf_export.hpp"
 #include "scenes/render/watcher.hpp"
-#include "scenes/scene_loader.hpp"
+#include "scenes/format/scene_loader.hpp"
 
 namespace graspsim::render {
 namespace {

@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scenes/process.hpp"
-#include "tests/scenes/run_graspsim.hpp"
+#include "scenes/render/process.hpp"
+#include "tests/support/run_graspsim.hpp"
 #include "scenes/render/image.hpp"
 #include "scenes/render/live_view.hpp"
 // last: it brings <resolv.h>, whose _res macro breaks Eigen's headers after it

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "bench/render/demo_session.hpp"
-#include "scenes/process.hpp"
+#include "scenes/render/process.hpp"
 #include "scenes/render/media.hpp"
 #include "scenes/render/renderer.hpp"
-#include "scenes/session.hpp"
+#include "scenes/session/session.hpp"
 
 namespace graspsim::render {
 namespace {

@@ -1,0 +1,215 @@
+#pragma once
+// A scene as the user wrote it (scenes/README.md is the reference of the file format): plain
+// values in SI units, validated by the loader (scene_loader.hpp) and compiled once into a
+// session model (scenes/session/session.hpp); the tick reads only what was compiled from it.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include "sim/shape.hpp"
+#include "sim/types.hpp"
+
+namespace graspsim::scenes {
+
+/// The fingers in the avatar's order; a haptic finger's name is its column prefix.
+inline constexpr std::array<std::string_view, 5> kFingerNames = {"thumb", "index", "middle", "ring", "pinky"};
+
+/// A rigid placement, x_parent = position_m + orientation * x_child: sim's pose, the one pose
+/// type across the modules.
+using ScenePose = sim::Pose;
+
+/// Torsional patch of a soft finger (Barbagli et al. 2004): a = coefficient * f_n^exponent.
+struct TorsionPatch {
+  enum class Pressure { uniform, hertz } pressure = Pressure::uniform;
+  double coefficient = 0.0;  ///< c, m per N^exponent (exponent 0: the patch radius in m)
+  double exponent = 0.0;     ///< g in [0, 1/3]
+};
+
+struct SceneMaterial {
+  std::string name;
+  double static_friction = 0.6;
+  double dynamic_friction = 0.5;
+  double restitution = 0.0;
+  double rolling_friction_m = 0.0;
+  double torsional_friction_m = 0.0;  ///< body-body spinning resistance (sim)
+  TorsionPatch patch;                 ///< used when a finger of this material touches
+};
+
+// The primitives are sim's own (sim/shape.hpp), so a scene's shape reaches sim unchanged.
+using SphereShape = sim::SphereSettings;
+using BoxShape = sim::BoxSettings;
+using CapsuleShape = sim::CapsuleSettings;
+using HullShape = sim::ConvexHullSettings;
+struct PlaneShape {  ///< static half-space z <= 0 of its frame (the table top)
+  double half_size_m = 2.0;
+};
+/// A glTF 2.0 mesh: its triangles are touched; dynamics use their convex hull, or the convex
+/// parts the scene lists.
+struct MeshShape {
+  std::string file;       ///< resolved path
+  double scale = 1.0;
+  std::vector<glm::dvec3> vertices_m;                ///< loaded, scaled, shape frame
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<std::vector<glm::dvec3>> convex_parts_m;  ///< empty: the hull of the vertices
+};
+using SceneShape = std::variant<SphereShape, BoxShape, CapsuleShape, HullShape, PlaneShape, MeshShape>;
+
+enum class Motion { static_body, dynamic, kinematic };
+
+/// A keyframe of a kinematic object's path (or of an operator's trajectory).
+struct PoseKeyframe {
+  double time_s = 0.0;
+  ScenePose pose;
+};
+
+struct KinematicPath {
+  enum class Interpolation { linear, minimum_jerk } interpolation = Interpolation::linear;
+  bool loop = false;
+  std::vector<PoseKeyframe> keyframes;
+};
+
+struct SceneObject {
+  std::string name;
+  SceneShape shape;
+  Motion motion = Motion::dynamic;
+  ScenePose pose;
+  glm::dvec3 velocity_m_per_s{0.0};
+  glm::dvec3 angular_velocity_rad_per_s{0.0};
+  std::optional<double> mass_kg;
+  double density_kg_per_m3 = 1000.0;
+  std::uint32_t material = 0;  ///< index into SceneDescription::materials
+  std::array<double, 3> colour{0.7, 0.7, 0.7};
+  KinematicPath path;  ///< kinematic objects only
+};
+
+struct HandDescription {
+  enum class Side { right, left } side = Side::left;
+  int synergies = 3;
+  double scale = 1.0;                ///< every bone length times this
+  double thumb_distal_m = 0.022;     ///< dp_T; the other lengths follow Table 1's ratios
+  double index_distal_m = 0.019;     ///< dp_I; middle, ring and pinky follow it
+  // controller gains (avatar::ControllerGains); defaults there
+  std::optional<double> spring_n_per_m, synergy_gain_rad_per_n_m, damping_m2_per_rad2,
+      posture_stiffness_n_m_per_rad, wrist_gain_m_per_n, max_stretch_m;
+  std::vector<double> start_z;  ///< empty: the mean posture
+  ScenePose wrist;              ///< palm frame in the world at the start
+};
+
+/// How a device's frame sits in the world: x_world = offset_m + scale * orientation * x_device,
+/// F_device = force_scale * orientation^-1 * F_world.
+struct DeviceMap {
+  double scale = 1.0;
+  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
+  glm::dvec3 offset_m{0.0};
+  double force_scale = 1.0;
+  int clutch_button = -1;  ///< while held, moving the device does not move its world point
+};
+
+struct OperatorImpedance {
+  double mass_kg = 0.05;
+  double stiffness_n_per_m = 200.0;
+  double damping_ns_per_m = 2.0;
+};
+
+/// A fingertip keyframe in the device frame.
+struct FingertipKeyframe {
+  double time_s = 0.0;
+  glm::dvec3 position_m{0.0};
+  std::uint32_t buttons = 0;  ///< held from this keyframe to the next
+};
+
+/// A keyframed fingertip path in the device frame (haptics::Trajectory's form): a built-in
+/// one, a file, or keyframes written in the scene.
+struct TrajectoryDescription {
+  std::string builtin;  ///< a built-in name, or empty
+  std::string file;     ///< the .json or .csv trajectory file the keyframes were read from, or empty
+  std::vector<FingertipKeyframe> keyframes;  ///< inline or read from `file` by the loader
+  bool minimum_jerk = false;
+  bool loop = false;
+};
+
+struct DeviceDescription {
+  std::string where;    ///< "file: /fingers/0/device", for messages when the device is made
+  std::string backend;  ///< scripted, operator, replay, falcon, spacemouse, ...
+  int index = -1;       ///< -1: the next free index of this backend, in finger order
+  std::vector<std::pair<std::string, std::string>> options;
+  TrajectoryDescription trajectory;  ///< scripted and operator
+  OperatorImpedance impedance;       ///< operator
+  DeviceMap map;
+};
+
+struct FingerDescription {
+  int finger = 0;  ///< avatar finger: 0 thumb, 1 index, 2 middle, 3 ring, 4 pinky
+  double radius_m = 0.008;
+  double stiffness_n_per_m = 1000.0;
+  double damping_ns_per_m = 0.0;
+  double hysteresis = 0.6;
+  std::uint32_t material = 0;
+  double torsional_stiffness_n_m_per_rad = 0.05;
+  double torsional_damping_n_m_s_per_rad = 0.0;
+  bool limit_curve = false;
+  DeviceDescription device;
+};
+
+/// An external force and torque on an object over [start_s, end_s) (world frame; the force acts
+/// at the object's centre of mass, or at `point_m` of the object's frame when given).
+struct ScheduledWrench {
+  std::uint32_t object = 0;
+  double start_s = 0.0;
+  double end_s = 0.0;
+  glm::dvec3 force_n{0.0};
+  glm::dvec3 torque_n_m{0.0};
+  std::optional<glm::dvec3> point_m;
+};
+
+struct Camera {
+  bool given = false;
+  glm::dvec3 position_m{0.3, -0.4, 0.3};
+  glm::dvec3 target_m{0.0, 0.0, 0.05};
+  glm::dvec3 up{0.0, 0.0, 1.0};
+  double field_of_view_deg = 40.0;
+};
+
+struct Outputs {
+  int log_every = 1;          ///< forces.csv gets one row every this many ticks
+  double frame_rate_hz = 30;  ///< rendered frames per simulated second
+};
+
+/// One line of `graspsim check`: a quantity against a bound.
+struct Expectation {
+  enum class Kind { quantity, friction_cone, held, slipped, no_penetration } kind = Kind::quantity;
+  enum class Statistic { at, min, max, mean, final, drift } statistic = Statistic::at;
+  std::string label;     ///< as written, for the report
+  std::string quantity;  ///< a forces.csv column or a derived quantity
+  glm::dvec3 axis{0.0, 0.0, 1.0};  ///< for rotation_about
+  double from_s = 0.0, to_s = 0.0; ///< interval; at: from_s == to_s
+  std::optional<double> at_least, at_most;
+  std::string subject;  ///< finger or object name for the cone, held, slipped; "" = all
+  double tolerance = 0.0;
+};
+
+struct SceneDescription {
+  std::string file;  ///< where it was read from (messages)
+  std::string name;
+  std::string description;
+  glm::dvec3 gravity_m_per_s2{0.0, 0.0, -9.81};
+  double time_step_s = 1e-3;
+  double duration_s = 5.0;
+  std::vector<SceneMaterial> materials;
+  std::vector<SceneObject> objects;
+  std::optional<HandDescription> hand;
+  std::vector<FingerDescription> fingers;
+  std::vector<ScheduledWrench> wrenches;
+  Camera camera;
+  Outputs outputs;
+  std::vector<Expectation> expectations;
+};
+
+}  // namespace graspsim::scenes

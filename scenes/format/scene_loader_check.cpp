@@ -1,0 +1,189 @@
+// Scheduled forces on objects, the camera, the outputs and the expectations of `graspsim check`.
+#include <algorithm>
+
+#include "scenes/format/quantities.hpp"
+#include "scenes/format/scene_loader_parts.hpp"
+
+namespace graspsim::scenes::loader {
+namespace {
+
+// "ball.z_m" or "thumb.normal_force_n": a subject of this scene and one of its quantities.
+void check_quantity(const Context& c, const JsonValue& v, const std::string& q) {
+  const std::size_t dot = q.find('.');
+  const std::string subject = q.substr(0, dot == std::string::npos ? q.size() : dot);
+  const std::string name = dot == std::string::npos ? "" : q.substr(dot + 1);
+  std::vector<std::string_view> subjects;
+  std::vector<std::string_view> known;
+  bool found = false;
+  for (const FingerDescription& f : c.scene.fingers) {
+    subjects.push_back(kFingerNames[static_cast<std::size_t>(f.finger)]);
+    if (subject == kFingerNames[static_cast<std::size_t>(f.finger)]) {
+      found = true;
+      for (const QuantityInfo& info : kFingerQuantities) known.push_back(info.name);
+    }
+  }
+  for (const SceneObject& o : c.scene.objects) {
+    subjects.push_back(o.name);
+    if (subject == o.name) {
+      found = true;
+      for (const QuantityInfo& info : kObjectQuantities) known.push_back(info.name);
+      for (const QuantityInfo& info : kDerivedObjectQuantities) known.push_back(info.name);
+    }
+  }
+  if (!found) {
+    const std::string near = nearest_word(subject, subjects);
+    v.fail_with("\"" + q + "\" names no haptic finger or object of this scene" +
+                (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)") +
+                "; write <finger or object>.<quantity>, e.g. ball.z_m (scenes/README.md lists them)");
+  }
+  if (name == "touching") v.fail_with("\"" + q + "\" is a name, not a number: it cannot be compared with a bound");
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    const std::string near = nearest_word(name, known);
+    v.fail_with("\"" + q + "\": \"" + subject + "\" has no quantity \"" + name + "\"" +
+                (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)"));
+  }
+}
+
+std::pair<double, double> read_interval(const Context& c, const JsonValue& v) {
+  const auto e = v.elements("an interval [from_s, to_s]", 2, 2);
+  const double a = e[0].non_negative("a time in seconds");
+  const double b = e[1].non_negative("a time in seconds");
+  if (!(b >= a)) e[1].fail("an end no earlier than the start");
+  if (b > c.scene.duration_s + 1e-9) e[1].fail("a time within the scene's duration_s (" + std::to_string(c.scene.duration_s) + ")");
+  return {a, b};
+}
+
+// The subject of a cone/held/slipped/no_penetration line: "all" or a finger or object name.
+std::string read_subject(const Context& c, const JsonValue& v, bool fingers) {
+  const std::string s = v.string("\"all\" or a name");
+  if (s == "all") return "";
+  std::vector<std::string_view> known{"all"};
+  if (fingers) {
+    for (const FingerDescription& f : c.scene.fingers) {
+      if (s == kFingerNames[static_cast<std::size_t>(f.finger)]) return s;
+      known.push_back(kFingerNames[static_cast<std::size_t>(f.finger)]);
+    }
+  } else {
+    for (const SceneObject& o : c.scene.objects) {
+      if (s == o.name && o.motion == Motion::dynamic) return s;
+      if (o.motion == Motion::dynamic) known.push_back(o.name);
+    }
+  }
+  const std::string near = nearest_word(s, known);
+  v.fail_with("\"" + s + "\" is not " + (fingers ? "a haptic finger" : "a dynamic object") + " of this scene" +
+              (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)"));
+}
+
+Expectation read_expectation(const Context& c, const JsonValue& v) {
+  v.expect_keys({"label", "quantity", "axis", "at_s", "over_s", "statistic", "at_least", "at_most", "friction_cone",
+                 "held", "slipped", "no_penetration", "tolerance", "tolerance_m"});
+  Expectation e;
+  const int kinds = int(v.has("quantity")) + int(v.has("friction_cone")) + int(v.has("held")) + int(v.has("slipped")) +
+                    int(v.has("no_penetration"));
+  if (kinds != 1) v.fail("an expectation with exactly one of \"quantity\", \"friction_cone\", \"held\", \"slipped\", \"no_penetration\"");
+  if (const auto l = v.find("label")) e.label = l->string("a label");
+  e.to_s = c.scene.duration_s;
+  if (v.has("at_s") && v.has("over_s")) v.fail_with("give \"at_s\" or \"over_s\", not both");
+  if (const auto t = v.find("at_s")) {
+    e.from_s = e.to_s = t->number_in(0.0, c.scene.duration_s, "a time within the scene's duration");
+  }
+  if (const auto o = v.find("over_s")) std::tie(e.from_s, e.to_s) = read_interval(c, *o);
+  if (const auto q = v.find("quantity")) {
+    e.kind = Expectation::Kind::quantity;
+    e.quantity = q->string("<finger or object>.<quantity>");
+    check_quantity(c, *q, e.quantity);
+    if (const auto a = v.find("axis")) {
+      e.axis = a->vec3("a world axis");
+      if (!(glm::length(e.axis) > 1e-12)) a->fail("a non-zero axis");
+      e.axis = glm::normalize(e.axis);
+    }
+    const bool rotation = e.quantity.size() > 19 && e.quantity.ends_with(".rotation_about_rad");
+    if (rotation && !v.has("axis")) v.fail_with("missing key \"axis\": rotation_about_rad is about a world axis");
+    if (!rotation && v.has("axis")) v.at("axis", "").fail_with("\"axis\" is only for rotation_about_rad");
+    if (const auto s = v.find("statistic")) {
+      const std::string st = s->choice({"min", "max", "mean", "final", "drift"});
+      if (!v.has("over_s")) s->fail_with("a statistic is taken over an interval: add \"over_s\": [from_s, to_s]");
+      e.statistic = st == "min" ? Expectation::Statistic::min : st == "max" ? Expectation::Statistic::max
+                    : st == "mean" ? Expectation::Statistic::mean : st == "final" ? Expectation::Statistic::final
+                                   : Expectation::Statistic::drift;
+    } else {
+      if (v.has("over_s")) v.fail_with("an interval needs a \"statistic\": min, max, mean, final or drift");
+      if (!v.has("at_s")) v.fail_with("missing key \"at_s\" or \"over_s\": when to compare");
+      e.statistic = Expectation::Statistic::at;
+    }
+    if (const auto b = v.find("at_least")) e.at_least = b->number("a bound");
+    if (const auto b = v.find("at_most")) e.at_most = b->number("a bound");
+    if (!e.at_least && !e.at_most) v.fail_with("missing key \"at_least\" or \"at_most\": the bound to compare with");
+    if (e.at_least && e.at_most && *e.at_least > *e.at_most) v.fail_with("\"at_least\" is above \"at_most\"");
+    if (v.has("tolerance") || v.has("tolerance_m")) v.fail_with("a quantity's bounds are \"at_least\" and \"at_most\"; remove the tolerance");
+    return e;
+  }
+  for (const char* key : {"axis", "statistic", "at_least", "at_most"}) {
+    if (v.has(key)) v.at(key, "").fail_with(std::string("\"") + key + "\" is for quantity expectations only");
+  }
+  if (const auto s = v.find("friction_cone")) {
+    e.kind = Expectation::Kind::friction_cone;
+    e.subject = read_subject(c, *s, true);
+    e.tolerance = 1e-9;
+    if (const auto t = v.find("tolerance")) e.tolerance = t->number_in(0.0, 1.0, "a relative tolerance from 0 to 1");
+    if (v.has("tolerance_m")) v.at("tolerance_m", "").fail_with("the cone's tolerance is relative: use \"tolerance\"");
+    return e;
+  }
+  if (const auto s = v.find("no_penetration")) {
+    e.kind = Expectation::Kind::no_penetration;
+    e.subject = read_subject(c, *s, true);
+    e.tolerance = 1e-6;
+  } else {
+    const bool held = v.has("held");
+    e.kind = held ? Expectation::Kind::held : Expectation::Kind::slipped;
+    e.subject = read_subject(c, held ? v.at("held", "") : v.at("slipped", ""), false);
+    if (!v.has("over_s")) v.fail_with(std::string("missing key \"over_s\": the interval the object is ") + (held ? "held" : "slipping"));
+    e.tolerance = held ? 1e-4 : 1e-3;
+  }
+  if (const auto t = v.find("tolerance_m")) e.tolerance = t->number_in(0.0, 1.0, "a distance from 0 to 1 m");
+  if (v.has("tolerance")) v.at("tolerance", "").fail_with("this tolerance is a distance: use \"tolerance_m\"");
+  return e;
+}
+
+}  // namespace
+
+void read_wrenches(Context& c, const JsonValue& v) {
+  for (const JsonValue& w : v.elements("an array of scheduled forces", 0, 10000)) {
+    w.expect_keys({"object", "start_s", "end_s", "force_n", "torque_n_m", "point_m"});
+    ScheduledWrench s;
+    s.object = read_object_name(c, w.at("object", "the name of a dynamic object"), true);
+    s.start_s = w.at("start_s", "when the force starts, s").non_negative("a time in seconds");
+    const JsonValue end = w.at("end_s", "when the force ends, s");
+    s.end_s = end.non_negative("a time in seconds");
+    if (!(s.end_s > s.start_s)) end.fail("an end after start_s");
+    if (const auto f = w.find("force_n")) s.force_n = f->vec3("a force in newtons, world frame");
+    if (const auto t = w.find("torque_n_m")) s.torque_n_m = t->vec3("a torque in N m, world frame");
+    if (const auto p = w.find("point_m")) s.point_m = p->vec3("a point of the object's frame, metres");
+    if (!w.has("force_n") && !w.has("torque_n_m")) w.fail_with("missing key \"force_n\" or \"torque_n_m\"");
+    c.scene.wrenches.push_back(s);
+  }
+}
+
+void read_camera(Context& c, const JsonValue& v) {
+  v.expect_keys({"position_m", "target_m", "up", "field_of_view_deg"});
+  Camera& cam = c.scene.camera;
+  cam.given = true;
+  if (const auto x = v.find("position_m")) cam.position_m = x->vec3("the camera position in metres");
+  if (const auto x = v.find("target_m")) cam.target_m = x->vec3("the point looked at, metres");
+  if (const auto x = v.find("up")) cam.up = x->vec3("the up direction");
+  if (const auto x = v.find("field_of_view_deg")) cam.field_of_view_deg = x->number_in(1.0, 170.0, "a vertical field of view from 1 to 170 degrees");
+  if (!(glm::length(cam.target_m - cam.position_m) > 1e-6)) v.fail_with("the camera sits on its target: move it away");
+  if (!(glm::length(glm::cross(cam.up, cam.target_m - cam.position_m)) > 1e-9)) v.fail_with("\"up\" is along the viewing direction");
+}
+
+void read_outputs(Context& c, const JsonValue& v) {
+  v.expect_keys({"log_every", "frame_rate_hz"});
+  if (const auto x = v.find("log_every")) c.scene.outputs.log_every = x->integer_in(1, 1000000, "a row every 1 or more ticks");
+  if (const auto x = v.find("frame_rate_hz")) c.scene.outputs.frame_rate_hz = x->number_in(1.0, 1000.0, "a frame rate from 1 to 1000 Hz");
+}
+
+void read_expectations(Context& c, const JsonValue& v) {
+  for (const JsonValue& e : v.elements("an array of expectations", 0, 10000)) c.scene.expectations.push_back(read_expectation(c, e));
+}
+
+}  // namespace graspsim::scenes::loader

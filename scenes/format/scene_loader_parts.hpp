@@ -1,0 +1,50 @@
+#pragma once
+// The pieces of the scene loader (internal header): one reader per section of the file, each
+// reading its JSON into the description and failing with the value's JSON pointer.
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scenes/format/json_reader.hpp"
+#include "scenes/format/scene.hpp"
+
+namespace graspsim::scenes::loader {
+
+/// What every section reader needs: the description so far and where files are found.
+struct Context {
+  SceneDescription& scene;
+  std::string base_dir;
+  std::string resolve(const std::string& relative) const;
+};
+
+// common pieces (scene_loader.cpp)
+ScenePose read_pose(const JsonValue& v);
+glm::dquat read_orientation(const JsonValue& v);
+std::uint32_t read_material_name(const Context& c, const JsonValue& v);
+std::uint32_t read_object_name(const Context& c, const JsonValue& v, bool dynamic_only);
+
+/// How a keyframed path is written: "interpolation" (linear or minimum_jerk), "loop", and
+/// "keyframes", each with the keys `keyframe_keys` (t_s among them) and a time of 0 or later,
+/// later than the one before; `each` reads the rest of every keyframe.
+struct KeyframeList {
+  bool minimum_jerk = false;
+  bool loop = false;
+};
+KeyframeList read_keyframes(const JsonValue& v, const std::vector<std::string_view>& keyframe_keys, std::size_t max_keyframes,
+                            const std::function<void(const JsonValue& keyframe, double time_s)>& each);
+
+/// A file a scene names, read whole under its limit; a SceneError naming it otherwise.
+std::string read_named_file(const std::string& path, std::size_t max_bytes, std::string_view what);
+
+// sections
+void read_materials(Context& c, const JsonValue& v);              // scene_loader.cpp
+void read_objects(Context& c, const JsonValue& v);                // scene_loader_objects.cpp
+void read_hand(Context& c, const JsonValue& v);                   // scene_loader_fingers.cpp
+void read_fingers(Context& c, const JsonValue& v);                // scene_loader_fingers.cpp
+void read_wrenches(Context& c, const JsonValue& v);               // scene_loader_check.cpp
+void read_camera(Context& c, const JsonValue& v);                 // scene_loader_check.cpp
+void read_outputs(Context& c, const JsonValue& v);                // scene_loader_check.cpp
+void read_expectations(Context& c, const JsonValue& v);           // scene_loader_check.cpp
+
+}  // namespace graspsim::scenes::loader

@@ -1,0 +1,22 @@
+# graspsim, the program (README.md): main, the subcommands and their options (CLI11), the
+# program-wide device registry (the only place the hardware backends are linked) and the
+# allocation counter that `graspsim bench` reads.
+# The program-wide device registry: the built-in backends and, where they were built, the
+# hardware ones; the benchmarks and tests that run scenes as the program does link it too.
+add_library(graspsim_program_registry STATIC program_registry.cpp)
+add_library(graspsim::program_registry ALIAS graspsim_program_registry)
+target_include_directories(graspsim_program_registry PUBLIC ${GRASPSIM_INCLUDE_ROOT})
+target_link_libraries(graspsim_program_registry PUBLIC graspsim::haptics)
+if(TARGET graspsim::haptics_hw)
+  target_link_libraries(graspsim_program_registry PRIVATE graspsim::haptics_hw)
+  target_compile_definitions(graspsim_program_registry PRIVATE GRASPSIM_HAVE_HW)
+endif()
+
+add_executable(graspsim main.cpp cli.cpp cli_hand.cpp cli_devices.cpp cli_run.cpp cli_bench.cpp
+  # its operator new counts every call: graspsim bench reports the allocations per tick
+  ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+# where the README and the scripts name it: build/scenes/graspsim
+set_target_properties(graspsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/scenes)
+target_link_libraries(graspsim PRIVATE graspsim::session graspsim::render graspsim::scene_bench
+  graspsim::program_registry CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_source_files_properties(cli.cpp PROPERTIES COMPILE_DEFINITIONS GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}")

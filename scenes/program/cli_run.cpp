@@ -1,0 +1,230 @@
+// graspsim run and graspsim check: the session's command line.
+//   graspsim run [SCENE] [--out DIR] [--duration S] [--realtime] [--record FILE] [--replay FILE]
+//                [--log-every N] [--side left|right] [--json]
+//                [--no-frames] [--no-plots] [--size WxH] [--markers] [--gltf FILE] [--view [PORT]]
+//   graspsim check SCENE...|DIR [--out DIR] [--json]
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "haptics/file_io.hpp"
+#include "haptics/registry.hpp"
+#include "scenes/session/check.hpp"
+#include "scenes/program/cli.hpp"
+#include "scenes/format/default_scene.hpp"
+#include "scenes/format/json_reader.hpp"
+#include "scenes/session/outputs.hpp"
+#include "scenes/program/program_registry.hpp"
+#include "scenes/render/renderer.hpp"
+#include "scenes/render/run_pictures.hpp"
+#include "scenes/session/run.hpp"
+#include "scenes/format/scene_loader.hpp"
+
+namespace graspsim::cli {
+namespace {
+
+using namespace graspsim::scenes;
+
+struct RunArgs {
+  std::string scene;
+  std::string out = "out";
+  std::optional<double> duration_s;
+  bool realtime = false;
+  std::string record, replay;
+  std::optional<int> log_every;
+  std::string side;
+  bool json = false;
+  std::vector<std::string> scenes;  // check
+  bool check_out = false;
+  render::PictureOptions pictures;   // run
+  std::string size = "640x480";
+};
+
+// "640x480" -> width and height, each 16 to kMaxImageSide pixels
+void parse_size(const std::string& text, render::PictureOptions& out) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 16 || h < 16 ||
+      w > render::kMaxImageSide || h > render::kMaxImageSide)
+    throw CliError("--size " + text + ": give WIDTHxHEIGHT in pixels, each 16 to " + std::to_string(render::kMaxImageSide) +
+                   " (e.g. 640x480)");
+  out.width = w;
+  out.height = h;
+}
+
+SceneDescription scene_of(const RunArgs& a) {
+  if (a.scene.empty()) {
+    const bool left = a.side != "right";
+    return parse_scene(default_scene_json(left), left ? "<built-in paper demo, left hand>" : "<built-in paper demo, right hand>", "");
+  }
+  if (!a.side.empty()) throw CliError("--side picks the hand of the built-in demo; a scene file names its own (\"hand\": {\"side\"})");
+  return load_scene(a.scene);
+}
+
+RunOptions run_options(const RunArgs& a, const haptics::Registry& registry) {
+  RunOptions o;
+  o.compile.data_dir = data_dir();
+  o.registry = &registry;
+  o.realtime = a.realtime;
+  o.record_path = a.record;
+  o.replay_path = a.replay;
+  o.progress = ::isatty(STDERR_FILENO) == 1 && !a.json;
+  return o;
+}
+
+void run_command(const RunArgs& a) {
+  if (a.realtime && !a.replay.empty()) throw CliError("--replay feeds recorded samples offline; drop --realtime");
+  SceneDescription scene = scene_of(a);
+  if (a.duration_s) scene.duration_s = *a.duration_s;
+  const int every = a.log_every.value_or(scene.outputs.log_every);
+  const haptics::Registry registry = program_registry();
+  render::PictureOptions pictures = a.pictures;
+  parse_size(a.size, pictures);
+  // where the results go is checked before the run: a session of minutes must not end unwritten
+  try {
+    haptics::prepare_output_dir(a.out, "--out");
+    if (!pictures.gltf.empty()) haptics::check_can_create(pictures.gltf, "--gltf");
+  } catch (const std::runtime_error& e) {
+    throw CliError(e.what());
+  }
+  std::unique_ptr<render::RunPictures> shown;
+  try {
+    shown = std::make_unique<render::RunPictures>(pictures, a.out, scene.outputs.frame_rate_hz);
+  } catch (const render::RenderError& e) {
+    throw CliError(e.what());
+  }
+  if (!shown->view_url().empty())
+    std::fprintf(stderr, "graspsim: live view at %s (%s)\n", shown->view_url().c_str(), a.realtime ? "real time" : "offline at real-time pace");
+  RunOptions options = run_options(a, registry);
+  options.watcher = shown->watcher();
+  options.paced = shown->paced() && !a.realtime;
+  const RunResult run = run_scene(std::move(scene), options);
+  const std::vector<ExpectationResult> expectations = evaluate_expectations(*run.model, run.recording);
+  write_outputs(a.out, run, expectations, every);
+  const render::Shown shown_files = shown->finish(run);
+  for (const std::string& w : shown_files.warnings) std::fprintf(stderr, "graspsim: warning: %s\n", w.c_str());
+  if (a.json) {
+    std::fputs(summary_json(run, expectations).c_str(), stdout);
+  } else {
+    std::fputs(summary_text(run, expectations).c_str(), stdout);
+    std::printf("  wrote %s/forces.csv and %s/summary.json\n", a.out.c_str(), a.out.c_str());
+    for (const std::string& line : shown_files.wrote) std::printf("  wrote %s\n", line.c_str());
+  }
+  if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
+    throw CommandFailed("the run stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error));
+  }
+}
+
+// The scenes to check: files as named, and the .json files of each folder in name order (a folder's
+// scenes without expectations, such as real-time templates, are left out).
+std::vector<std::string> scene_files(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    if (std::filesystem::is_directory(a)) {
+      std::vector<std::string> found;
+      for (const auto& e : std::filesystem::directory_iterator(a)) {
+        if (e.path().extension() != ".json" || !e.is_regular_file()) continue;
+        if (load_scene(e.path().string()).expectations.empty()) continue;
+        found.push_back(e.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      if (found.empty()) throw CliError("check: the folder " + a + " holds no .json scene with expectations");
+      out.insert(out.end(), found.begin(), found.end());
+    } else {
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+void check_command(const RunArgs& a) {
+  const haptics::Registry registry = program_registry();
+  std::size_t failed = 0, total = 0;
+  nlohmann::ordered_json report = nlohmann::ordered_json::array();
+  for (const std::string& file : scene_files(a.scenes)) {
+    RunArgs one = a;
+    one.scene = file;
+    one.json = true;  // no progress bar per scene
+    SceneDescription scene = load_scene(file);
+    if (scene.expectations.empty()) throw CliError(file + ": /expect: the scene has no expectations to check");
+    const RunResult run = run_scene(std::move(scene), run_options(one, registry));
+    const std::vector<ExpectationResult> results = evaluate_expectations(*run.model, run.recording);
+    if (a.check_out) {
+      write_outputs((std::filesystem::path(a.out) / std::filesystem::path(file).stem()).string(), run, results,
+                    run.model->scene.outputs.log_every);
+    }
+    const bool stopped = run.loop.reason != haptics::StopReason::requested || !run.session_error.empty();
+    nlohmann::ordered_json js = {{"scene", file}, {"stopped_early", stopped}, {"expectations", nlohmann::ordered_json::array()}};
+    if (!a.json) std::printf("%s\n", file.c_str());
+    if (stopped) {
+      ++failed;
+      ++total;
+      if (!a.json) std::printf("  FAIL the run stopped early: %s %s\n", run.loop.message.c_str(), run.session_error.c_str());
+    }
+    for (const ExpectationResult& r : results) {
+      ++total;
+      if (!r.passed) ++failed;
+      if (!a.json) {
+        std::printf("  %s %s: %.6g (%s; %s)\n", r.passed ? "pass" : "FAIL", r.label.c_str(), r.measured, r.bound.c_str(), r.detail.c_str());
+      }
+      js["expectations"].push_back({{"label", r.label}, {"passed", r.passed}, {"measured", r.measured}, {"bound", r.bound}});
+    }
+    report.push_back(js);
+  }
+  if (a.json) {
+    std::fputs((report.dump(2) + "\n").c_str(), stdout);
+  } else {
+    std::printf("%zu of %zu checks passed\n", total - failed, total);
+  }
+  if (failed > 0) throw CommandFailed(std::to_string(failed) + " of " + std::to_string(total) + " checks failed");
+}
+
+}  // namespace
+
+void add_run_commands(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "run a scene (default: the paper's demo) and write forces.csv and summary.json");
+  run->add_option("scene", args->scene, "a scene file (.json); none: the built-in paper demo");
+  run->add_option("--out", args->out, "the folder to write forces.csv and summary.json into (default out)");
+  run->add_option("--duration", args->duration_s, "simulated seconds (default: the scene's duration_s)")
+      ->check(CLI::Range(0.0, kMaxDurationS));
+  run->add_flag("--realtime", args->realtime, "real devices on the 1 kHz clock with the watchdog (default: offline)");
+  run->add_option("--record", args->record, "record the devices' samples and commands to a session log");
+  run->add_option("--replay", args->replay, "feed the fingers from a recorded session log instead of their devices");
+  run->add_option("--log-every", args->log_every, "write every Nth tick to forces.csv (default 1)")->check(CLI::Range(1, 1000000));
+  run->add_option("--side", args->side, "the built-in demo's hand (default left, as the paper's operator)")
+      ->check(CLI::IsMember({"left", "right"}));
+  run->add_flag("--json", args->json, "print the summary as JSON");
+  run->add_flag("--frames,!--no-frames", args->pictures.frames,
+                "PNG frames at the scene's frame rate in DIR/frames/, DIR/video.mp4 (with ffmpeg) and DIR/contact_sheet.png "
+                "(default on; --no-frames for none)");
+  run->add_flag("--plots,!--no-plots", args->pictures.plots, "per-finger plots in DIR/plots/ with gnuplot (default on)");
+  run->add_option("--size", args->size, "frame size WIDTHxHEIGHT in pixels (default 640x480)");
+  run->add_flag("--markers", args->pictures.markers, "draw device points, proxies and force arrows in the frames");
+  run->add_option("--gltf", args->pictures.gltf, "write the run as an animated glTF 2.0 file (.glb or .gltf)");
+  run->add_option("--view", args->pictures.view_port,
+                  "serve the live view on http://127.0.0.1:PORT/ (default 8080; 0: any free port); offline runs then go at "
+                  "real-time pace")
+      ->expected(0, 1)
+      ->default_str("8080");
+  run->callback([args] { run_command(*args); });
+
+  auto cargs = std::make_shared<RunArgs>();
+  CLI::App* check = app.add_subcommand("check", "run scenes offline and check their expectations (exit 1 if any fails)");
+  check->add_option("scenes", cargs->scenes, "scene files, or folders of them")->required();
+  check->add_option("--out", cargs->out, "also write each scene's outputs into DIR/<scene>/")->each([cargs](const std::string&) {
+    cargs->check_out = true;
+  });
+  check->add_flag("--json", cargs->json, "print the results as JSON");
+  check->callback([cargs] { check_command(*cargs); });
+}
+
+}  // namespace graspsim::cli

@@ -1,0 +1,17 @@
+#include "scenes/program/program_registry.hpp"
+
+#ifdef GRASPSIM_HAVE_HW
+#include "haptics/hw/register.hpp"
+#endif
+
+namespace graspsim::scenes {
+
+haptics::Registry program_registry() {
+  haptics::Registry registry = haptics::default_registry();
+#ifdef GRASPSIM_HAVE_HW
+  haptics::hw::register_backends(registry);
+#endif
+  return registry;
+}
+
+}  // namespace graspsim::scenes

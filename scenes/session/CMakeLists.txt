@@ -1,0 +1,17 @@
+# graspsim::session: a scene compiled into the session model, the combined 1 kHz tick and its
+# stages, the recording, the devices of a run, run and check, and their output files (README.md).
+add_library(graspsim_session STATIC
+  recording.cpp
+  session_compile.cpp
+  session_stages.cpp
+  session_tick.cpp
+  kinematic_path.cpp
+  devices.cpp
+  run.cpp
+  check.cpp
+  outputs.cpp)
+add_library(graspsim::session ALIAS graspsim_session)
+target_include_directories(graspsim_session PUBLIC ${GRASPSIM_INCLUDE_ROOT})
+target_link_libraries(graspsim_session
+  PUBLIC graspsim::scene_format graspsim::sim graspsim::contact graspsim::avatar graspsim::haptics
+         nlohmann_json::nlohmann_json glm::glm)

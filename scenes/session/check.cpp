@@ -1,0 +1,333 @@
+// Measuring a scene's expectations on its recording.
+#include "scenes/session/check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "contact/proximity.hpp"
+#include "scenes/format/quantities.hpp"
+#include "sim/closest_points.hpp"
+
+namespace graspsim::scenes {
+namespace {
+
+constexpr std::size_t kFingerBlock = kFingerQuantities.size();
+constexpr std::size_t kObjectBlock = kObjectQuantities.size();
+
+std::string number(double v) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+std::size_t finger_of(const SessionModel& model, std::string_view name) {
+  for (std::size_t i = 0; i < model.scene.fingers.size(); ++i) {
+    if (kFingerNames[static_cast<std::size_t>(model.scene.fingers[i].finger)] == name) return i;
+  }
+  return static_cast<std::size_t>(-1);
+}
+
+std::size_t object_of(const SessionModel& model, std::string_view name) {
+  for (std::size_t i = 0; i < model.scene.objects.size(); ++i) {
+    if (model.scene.objects[i].name == name) return i;
+  }
+  return static_cast<std::size_t>(-1);
+}
+
+std::size_t finger_column(std::size_t finger, std::size_t quantity) { return 1 + finger * kFingerBlock + quantity; }
+std::size_t object_column(const SessionModel& model, std::size_t object, std::size_t quantity) {
+  return model.object_columns + object * kObjectBlock + quantity;
+}
+
+glm::dvec3 vec_at(const Recording& rec, std::size_t row, std::size_t column) {
+  return {rec.at(row, column), rec.at(row, column + 1), rec.at(row, column + 2)};
+}
+
+glm::dquat quat_at(const Recording& rec, std::size_t row, std::size_t column) {
+  return {rec.at(row, column), rec.at(row, column + 1), rec.at(row, column + 2), rec.at(row, column + 3)};
+}
+
+// The rows whose time lies in [from, to]. An instant is the nearest row, so that the scene's
+// end (duration_s) is its last row, a tick earlier (row k holds the start of tick k).
+std::pair<std::size_t, std::size_t> rows_between(const Recording& rec, double dt, double from, double to) {
+  const std::size_t n = rec.rows();
+  if (from == to) {
+    if (n == 0) return {0, 0};
+    const auto k = static_cast<std::size_t>(std::max(0.0, std::round(from / dt)));
+    const std::size_t r = std::min(k, n - 1);
+    return std::abs(rec.at(r, 0) - from) <= 1.5 * dt ? std::pair{r, r + 1} : std::pair{n, n};
+  }
+  const double eps = 0.5 * dt;
+  std::size_t a = 0;
+  while (a < n && rec.at(a, 0) < from - eps) ++a;
+  std::size_t b = a;
+  while (b < n && rec.at(b, 0) <= to + eps) ++b;
+  return {a, b};
+}
+
+// A quantity as a series: a column, or one derived from the object columns. Vector quantities
+// fill all three components; scalars only x.
+struct Series {
+  bool vector = false;
+  std::vector<glm::dvec3> values;
+};
+
+// Twist of q about unit axis n, in (-pi, pi].
+double twist(glm::dquat q, const glm::dvec3& n) {
+  if (q.w < 0.0) q = -q;
+  return 2.0 * std::atan2(q.x * n.x + q.y * n.y + q.z * n.z, q.w);
+}
+
+Series series_of(const SessionModel& model, const Recording& rec, const Expectation& e, std::size_t a, std::size_t b) {
+  Series s;
+  const std::size_t dot = e.quantity.find('.');
+  const std::string subject = e.quantity.substr(0, dot);
+  const std::string q = e.quantity.substr(dot + 1);
+  const int column = rec.column(e.quantity);
+  if (column >= 0) {
+    for (std::size_t r = a; r < b; ++r) s.values.emplace_back(rec.at(r, static_cast<std::size_t>(column)), 0.0, 0.0);
+    return s;
+  }
+  const std::size_t o = object_of(model, subject);
+  const std::size_t pos = object_column(model, o, 0);
+  if (q == "lift_m") {
+    for (std::size_t r = a; r < b; ++r) s.values.emplace_back(rec.at(r, pos + object_q::z) - rec.at(0, pos + object_q::z), 0.0, 0.0);
+  } else if (q == "relative_to_fingers_m") {
+    s.vector = true;
+    for (std::size_t r = a; r < b; ++r) {
+      glm::dvec3 mean(0.0);
+      for (std::size_t f = 0; f < model.scene.fingers.size(); ++f) mean += vec_at(rec, r, finger_column(f, finger_q::device_x));
+      mean /= std::max<double>(1.0, static_cast<double>(model.scene.fingers.size()));
+      s.values.push_back(vec_at(rec, r, pos) - mean);
+    }
+  } else if (q == "rotation_about_rad") {
+    // unwrapped: the sum of the small twists between consecutive rows
+    double angle = 0.0;
+    for (std::size_t r = a; r < b; ++r) {
+      if (r > a) angle += twist(quat_at(rec, r, pos + object_q::qw) * glm::conjugate(quat_at(rec, r - 1, pos + object_q::qw)), e.axis);
+      s.values.emplace_back(angle, 0.0, 0.0);
+    }
+  } else {  // speed_m_per_s
+    for (std::size_t r = a; r < b; ++r) {
+      const std::size_t p = r == 0 ? 0 : r - 1;
+      const double dt = rec.at(r, 0) - rec.at(p, 0);
+      s.values.emplace_back(dt > 0.0 ? glm::length(vec_at(rec, r, pos) - vec_at(rec, p, pos)) / dt : 0.0, 0.0, 0.0);
+    }
+  }
+  return s;
+}
+
+double statistic(const Series& s, Expectation::Statistic st) {
+  const auto value = [&](const glm::dvec3& v) { return s.vector ? glm::length(v) : v.x; };
+  switch (st) {
+    case Expectation::Statistic::at:
+    case Expectation::Statistic::final:
+      return value(s.values.back());
+    case Expectation::Statistic::min: {
+      double m = std::numeric_limits<double>::infinity();
+      for (const auto& v : s.values) m = std::min(m, value(v));
+      return m;
+    }
+    case Expectation::Statistic::max: {
+      double m = -std::numeric_limits<double>::infinity();
+      for (const auto& v : s.values) m = std::max(m, value(v));
+      return m;
+    }
+    case Expectation::Statistic::mean: {
+      double sum = 0.0;
+      for (const auto& v : s.values) sum += value(v);
+      return sum / static_cast<double>(s.values.size());
+    }
+    case Expectation::Statistic::drift: {
+      double m = 0.0;
+      for (const auto& v : s.values) m = std::max(m, glm::length(v - s.values.front()));
+      return m;
+    }
+  }
+  return 0.0;
+}
+
+const char* statistic_name(Expectation::Statistic st) {
+  switch (st) {
+    case Expectation::Statistic::at: return "at";
+    case Expectation::Statistic::min: return "min";
+    case Expectation::Statistic::max: return "max";
+    case Expectation::Statistic::mean: return "mean";
+    case Expectation::Statistic::final: return "final";
+    case Expectation::Statistic::drift: return "drift";
+  }
+  return "";
+}
+
+std::string interval_text(const Expectation& e) {
+  return e.from_s == e.to_s ? "at " + number(e.from_s) + " s" : "over " + number(e.from_s) + "-" + number(e.to_s) + " s";
+}
+
+// Signed distance from a point to the true surface of a shape, in the shape's frame.
+struct Clearance {
+  glm::dvec3 p;
+  double operator()(const SphereShape& s) const { return glm::length(p) - s.radius_m; }
+  double operator()(const BoxShape& s) const {
+    const glm::dvec3 q = glm::abs(p) - s.half_extents_m;
+    const glm::dvec3 outside = glm::max(q, glm::dvec3(0.0));
+    return glm::length(outside) + std::min(std::max({q.x, q.y, q.z}), 0.0);
+  }
+  double operator()(const CapsuleShape& s) const {
+    const double z = std::clamp(p.z, -s.half_height_m, s.half_height_m);
+    return glm::length(p - glm::dvec3(0.0, 0.0, z)) - s.radius_m;
+  }
+  double operator()(const PlaneShape&) const { return p.z; }
+  double operator()(const HullShape&) const { return 0.0; }  // measured on sim's polytope below
+  double operator()(const MeshShape&) const { return 0.0; }  // measured on the touched triangles
+};
+
+// Signed distance to a convex polytope (body frame): the nearest face polygon outside, the
+// shallowest plane inside.
+double polytope_clearance(const sim::ConvexPolytope& poly, const glm::dvec3& p) {
+  double inside = -std::numeric_limits<double>::infinity();
+  for (const auto& f : poly.faces) inside = std::max(inside, glm::dot(f.normal, p) - f.offset_m);
+  if (inside <= 0.0) return inside;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& f : poly.faces) {
+    const glm::dvec3 c = sim::closest_on_polygon(p, f.normal, f.offset_m, f.count,
+                                                 [&](std::uint32_t k) { return poly.vertices_m[poly.face_vertices[f.first + k]]; });
+    best = std::min(best, glm::length(c - p));
+  }
+  return best;
+}
+
+}  // namespace
+
+PenetrationProbe::PenetrationProbe(const SessionModel& model)
+    : model_(model), scene_(std::make_unique<contact::ProximityScene>(model.contact->proximity())),
+      poses_(model.scene.objects.size()) {}
+
+PenetrationProbe::~PenetrationProbe() = default;
+
+void PenetrationProbe::set_row(const Recording& rec, std::size_t row) {
+  row_ = row;
+  for (std::size_t o = 0; o < poses_.size(); ++o) {
+    const std::size_t pos = object_column(model_, o, 0);
+    const sim::Pose shape{vec_at(rec, row, pos), quat_at(rec, row, pos + object_q::qw)};
+    // sim's body frame is the principal frame: x_shape = inverse(shape_in_body) * x_body
+    const sim::Pose& in_body = model_.sim.body(static_cast<sim::BodyId>(o)).shape_in_body;
+    const glm::dquat q = shape.orientation * glm::conjugate(in_body.orientation);
+    poses_[o] = {shape.position_m - q * in_body.position_m, q};
+  }
+  scene_->set_poses(poses_);
+}
+
+double PenetrationProbe::deepest_m(const Recording& rec, std::size_t finger) {
+  const glm::dvec3 p = vec_at(rec, row_, finger_column(finger, finger_q::proxy_x));
+  const double r = model_.scene.fingers[finger].radius_m;
+  double deepest = -std::numeric_limits<double>::infinity();
+  for (std::size_t o = 0; o < model_.scene.objects.size(); ++o) {
+    const SceneObject& obj = model_.scene.objects[o];
+    const std::size_t pos = object_column(model_, o, 0);
+    const glm::dvec3 local = glm::conjugate(quat_at(rec, row_, pos + object_q::qw)) * (p - vec_at(rec, row_, pos));  // shape frame
+    const sim::Body& body = model_.sim.body(static_cast<sim::BodyId>(o));
+    const glm::dvec3 in_body = body.shape_in_body.position_m + body.shape_in_body.orientation * local;
+    double d = 0.0;
+    if (std::holds_alternative<HullShape>(obj.shape)) {
+      d = polytope_clearance(body.polytope, in_body);
+    } else if (std::holds_alternative<MeshShape>(obj.shape)) {
+      // the touched triangles themselves: the distance to the nearest, negative inside
+      const auto b = static_cast<std::uint32_t>(o);
+      const contact::CastHit near = scene_->closest_point(p, r + 1e-3, b);
+      d = near.hit() ? glm::length(near.point_m - p) : r + 1e-3;
+      if (scene_->inside_body(p) == b && near.hit() && d > 0.0) d = -d;
+    } else {
+      d = std::visit(Clearance{local}, obj.shape);
+    }
+    deepest = std::max(deepest, r - d);
+  }
+  return deepest;
+}
+
+std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, const Recording& rec) {
+  std::vector<ExpectationResult> out;
+  for (const Expectation& e : model.scene.expectations) {
+    ExpectationResult res;
+    const auto [a, b] = rows_between(rec, model.dt_s, e.from_s, e.to_s);
+    if (a >= b) {
+      res.label = e.label.empty() ? e.quantity : e.label;
+      res.detail = "no recorded tick " + interval_text(e) + " (the run stopped early)";
+      out.push_back(res);
+      continue;
+    }
+    switch (e.kind) {
+      case Expectation::Kind::quantity: {
+        const Series s = series_of(model, rec, e, a, b);
+        res.measured = statistic(s, e.statistic);
+        res.passed = (!e.at_least || res.measured >= *e.at_least) && (!e.at_most || res.measured <= *e.at_most);
+        if (e.at_least) res.bound = ">= " + number(*e.at_least);
+        if (e.at_most) res.bound += std::string(res.bound.empty() ? "" : ", ") + "<= " + number(*e.at_most);
+        // "ball.z_m at 5 s", "ball.lift_m min over 3.5-5.5 s"
+        res.detail = e.quantity + (e.statistic == Expectation::Statistic::at ? "" : std::string(" ") + statistic_name(e.statistic)) +
+                     " " + interval_text(e);
+        res.label = e.label.empty() ? res.detail : e.label;
+        break;
+      }
+      case Expectation::Kind::friction_cone: {
+        // |F_t| <= mu_s F_n at every tick in contact: the measure is the largest |F_t| / (mu_s F_n)
+        double worst = 0.0;
+        double worst_t = 0.0;
+        for (std::size_t f = 0; f < model.scene.fingers.size(); ++f) {
+          if (!e.subject.empty() && finger_of(model, e.subject) != f) continue;
+          for (std::size_t r = a; r < b; ++r) {
+            if (rec.at(r, finger_column(f, finger_q::in_contact)) == 0.0) continue;
+            const double limit = rec.at(r, finger_column(f, finger_q::friction_limit));
+            const double ft = rec.at(r, finger_column(f, finger_q::tangential_force));
+            const double ratio = limit > 0.0 ? ft / limit : (ft > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+            if (ratio > worst) worst = ratio, worst_t = rec.at(r, 0);
+          }
+        }
+        res.measured = worst;
+        res.passed = worst <= 1.0 + e.tolerance;
+        res.bound = "<= " + number(1.0 + e.tolerance);
+        res.label = e.label.empty() ? "|F_t| <= mu_s F_n, " + (e.subject.empty() ? std::string("every finger") : e.subject) : e.label;
+        res.detail = "largest |F_t| / (mu_s F_n), at " + number(worst_t) + " s";
+        break;
+      }
+      case Expectation::Kind::held:
+      case Expectation::Kind::slipped: {
+        Expectation rel = e;
+        rel.quantity = e.subject + ".relative_to_fingers_m";
+        res.measured = statistic(series_of(model, rec, rel, a, b), Expectation::Statistic::drift);
+        const bool held = e.kind == Expectation::Kind::held;
+        res.passed = held ? res.measured <= e.tolerance : res.measured > e.tolerance;
+        res.bound = (held ? "<= " : "> ") + number(e.tolerance);
+        res.label = e.label.empty() ? e.subject + (held ? " held " : " slipped ") + interval_text(e) : e.label;
+        res.detail = "motion relative to the fingers' device points (m) " + interval_text(e);
+        break;
+      }
+      case Expectation::Kind::no_penetration: {
+        double worst = -std::numeric_limits<double>::infinity();
+        double worst_t = 0.0;
+        PenetrationProbe probe(model);
+        for (std::size_t r = a; r < b; ++r) {
+          probe.set_row(rec, r);
+          for (std::size_t f = 0; f < model.scene.fingers.size(); ++f) {
+            if (!e.subject.empty() && finger_of(model, e.subject) != f) continue;
+            const double d = probe.deepest_m(rec, f);
+            if (d > worst) worst = d, worst_t = rec.at(r, 0);
+          }
+        }
+        res.measured = std::max(worst, 0.0);
+        res.passed = res.measured <= e.tolerance;
+        res.bound = "<= " + number(e.tolerance);
+        res.label = e.label.empty() ? "no proxy inside an object" : e.label;
+        res.detail = "deepest reach of a proxy sphere into an object (m), at " + number(worst_t) + " s";
+        break;
+      }
+    }
+    out.push_back(res);
+  }
+  return out;
+}
+
+}  // namespace graspsim::scenes

@@ -1,0 +1,46 @@
+#pragma once
+// The expectations of a scene (`graspsim check`), measured on a run's recording: a quantity
+// against a bound at a time or over an interval, the friction cone at every tick, an object held
+// or slipping, no proxy inside an object.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scenes/session/recording.hpp"
+#include "scenes/session/session.hpp"
+
+namespace graspsim::contact {
+class ProximityScene;
+}
+
+namespace graspsim::scenes {
+
+struct ExpectationResult {
+  std::string label;     ///< the scene's label, or the expectation written out
+  bool passed = false;
+  double measured = 0.0;
+  std::string bound;     ///< ">= 0.05", "<= 1e-05", ...
+  std::string detail;    ///< where the measure came from (a time, a finger)
+};
+
+/// Every expectation of the model's scene, in order, measured on `recording`.
+std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, const Recording& recording);
+
+/// How far a finger's proxy sphere reaches into the objects at a recorded row (m; <= 0 when clear),
+/// measured on the true shapes: a sphere's or capsule's radius (not its tessellation), a box's or
+/// hull's planes, a mesh's own triangles.
+class PenetrationProbe {
+ public:
+  explicit PenetrationProbe(const SessionModel& model);
+  ~PenetrationProbe();
+  void set_row(const Recording& recording, std::size_t row);
+  double deepest_m(const Recording& recording, std::size_t finger);
+
+ private:
+  const SessionModel& model_;
+  std::unique_ptr<contact::ProximityScene> scene_;
+  std::vector<sim::Pose> poses_;
+  std::size_t row_ = 0;
+};
+
+}  // namespace graspsim::scenes

@@ -1,0 +1,27 @@
+#pragma once
+// The files a run writes (scenes/README.md documents each column and field):
+// - forces.csv: t_s, then <finger>.<quantity> and <object>.<quantity> columns, one row per tick
+//   or every Nth, SI units, numbers in their shortest exact form;
+// - summary.json: contacts, lift heights, slip events, expectations, tick times.
+#include <string>
+#include <vector>
+
+#include "scenes/session/check.hpp"
+#include "scenes/session/run.hpp"
+
+namespace graspsim::scenes {
+
+/// The CSV text of the recording, one row every `every` ticks.
+std::string forces_csv(const SessionModel& model, const Recording& recording, int every);
+
+/// The summary document (JSON text). Everything in it but its "timing" block is the same on
+/// every run of the same scene and inputs.
+std::string summary_json(const RunResult& run, const std::vector<ExpectationResult>& expectations);
+
+/// The summary's few lines for a terminal.
+std::string summary_text(const RunResult& run, const std::vector<ExpectationResult>& expectations);
+
+/// Writes forces.csv and summary.json into `dir` (created if missing); throws naming the file.
+void write_outputs(const std::string& dir, const RunResult& run, const std::vector<ExpectationResult>& expectations, int every);
+
+}  // namespace graspsim::scenes

@@ -1,0 +1,141 @@
+#pragma once
+// The session: a scene compiled once into a constant SessionModel (shapes, hulls, BVHs, the
+// hand) and the mutable SessionState that the combined 1 kHz tick (docs/architecture.md) changes:
+//   input -> contact -> avatar -> sim -> output -> publish   (session_tick.cpp)
+// The tick allocates nothing, takes no lock, touches no file; the state can be hashed, saved and
+// restored at any tick.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "avatar/controller.hpp"
+#include "avatar/hand_mesh.hpp"
+#include "contact/contact_state.hpp"
+#include "contact/sim_bridge.hpp"
+#include "haptics/device.hpp"
+#include "scenes/session/recording.hpp"
+#include "scenes/format/scene.hpp"
+#include "sim/sim.hpp"
+
+namespace graspsim::scenes {
+
+/// Where the compiler finds the project's data (the hand synergies).
+struct CompileOptions {
+  std::string data_dir;
+};
+
+/// A haptic finger as the tick reads it: the avatar finger it drives and its device's map.
+struct SessionFinger {
+  avatar::Finger finger = avatar::Finger::thumb;
+  DeviceMap map;
+};
+
+/// A kinematic object's path, by the sim body it moves.
+struct KinematicDrive {
+  sim::BodyId body = 0;
+  KinematicPath path;
+};
+
+/// Everything constant about a session. Build it with compile_session. The tick reads only the
+/// compiled parts (sim, contact, hand, fingers, paths, wrenches); `scene` is kept for what comes
+/// before and after the ticks (making the devices, the outputs, the expectations).
+struct SessionModel {
+  SceneDescription scene;
+  std::vector<SessionFinger> fingers;         ///< in column order, one per haptic finger
+  std::vector<KinematicDrive> kinematic;      ///< the kinematic objects' paths
+  std::vector<ScheduledWrench> wrenches;      ///< scheduled forces and torques, by object index
+  std::size_t object_count = 0;               ///< objects, one sim body each, in scene order
+  sim::Model sim;
+  std::unique_ptr<contact::ContactModel> contact;
+  std::optional<avatar::HandModel> hand;
+  std::optional<avatar::HandMesh> hand_mesh;       ///< the skinned hand fitted to `hand` (drawn)
+  glm::dquat palm_orientation{1.0, 0.0, 0.0, 0.0};  ///< the hand's palm frame in the world
+  avatar::HandState hand_start;                      ///< the posture and wrist the run starts from
+  double dt_s = 1e-3;
+  std::uint64_t ticks = 0;                 ///< the run's length: duration / dt
+  std::vector<std::string> column_names;   ///< of the recording (quantities.hpp)
+  std::size_t object_columns = 0;          ///< first column of the objects' block
+};
+
+/// Why the tick stopped feeling: the inputs contact refused (a NaN device point, a diverged
+/// body). The tick then sends zero force and asks the loop to stop.
+enum class SessionStatus {
+  ok,
+  contact_refused_input,
+  hand_refused_input,
+  sim_refused_step,
+  kinematic_refused_pose,
+  wrong_span_sizes,  ///< samples or commands not one per haptic finger: nothing was read or written
+};
+
+/// One finger's clutch: while its button is held the device moves without moving its world
+/// point; the offset it gathered stays after release (the workspace is re-centred).
+struct Clutch {
+  bool held = false;
+  glm::dvec3 frozen_m{0.0};
+  glm::dvec3 offset_m{0.0};
+};
+
+/// Everything the tick changes.
+struct SessionState {
+  explicit SessionState(const SessionModel& model);
+  /// A copy is a save of the whole session at a tick; assigning it back restores it, and the run
+  /// goes on to the same bits. Copying into a state of the same model allocates nothing.
+  SessionState(const SessionState& other);
+  SessionState& operator=(const SessionState& other);
+
+  std::uint64_t tick = 0;
+  sim::State sim;
+  contact::ContactState contact;
+  contact::SimContact bridge;
+  avatar::HandState hand;
+  std::vector<glm::dvec3> device_points_m;  ///< this tick's, world, one per haptic finger
+  std::vector<ScenePose> object_poses;      ///< each object's frame at the tick's start
+  std::vector<Clutch> clutches;
+  sim::StepReport last_step;  ///< what sim's last step said
+  SessionStatus status = SessionStatus::ok;
+  /// What the refusing module said, for explain_status (not hashed: it follows from the rest).
+  struct Refusal {
+    avatar::UpdateStatus hand = avatar::UpdateStatus::ok;
+    sim::MoveStatus move = sim::MoveStatus::ok;
+    sim::BodyId body = 0;  ///< the kinematic body whose target was refused
+    sim::Pose pose;        ///< and that target
+  } refusal;
+};
+
+/// Where a kinematic object's path puts its frame at time t (linear or minimum-jerk between
+/// keyframes, orientations by slerp; before the first keyframe at the first, after the last at
+/// the last, or around again when it loops).
+ScenePose pose_on_path(const KinematicPath& path, double t_s);
+
+/// Compiles a scene: sim bodies (CGAL hulls), contact meshes and BVHs, the hand. Throws
+/// SceneError naming the scene file and the object or finger when a part cannot be built.
+std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const CompileOptions& options);
+
+/// The combined tick (docs/architecture.md): one device sample per haptic finger in, one command per
+/// finger's device out (in its frame), one row of `recording` and a snapshot out.
+SessionStatus tick(const SessionModel& model, SessionState& state, std::span<const haptics::DeviceSample> samples_in,
+                   std::span<haptics::DeviceCommand> commands_out, Recording& recording, SnapshotBuffer& snapshots);
+
+/// Why the tick refused its inputs, in words naming the finger or object (allocates: call it
+/// after a tick returned a status other than ok).
+std::string explain_status(const SessionModel& model, const SessionState& state);
+
+/// Back to the scene's start: objects, hand, clutches and the tick count as compiled. The proxies
+/// restart where they are, as if just placed (contact's forget_motion): the objects' jump pushes
+/// and carries nothing, so a finger resting on an object is released, not dragged along with it.
+/// Allocates (outside the tick).
+void reset_session(const SessionModel& model, SessionState& state);
+
+/// FNV-1a over the whole state: sim's, contact's, the hand's and the session's own.
+std::uint64_t hash_session(const SessionState& state);
+
+/// An empty recording with the model's columns and room for the whole run.
+Recording make_recording(const SessionModel& model);
+/// A snapshot buffer sized for the model.
+void size_snapshots(const SessionModel& model, SnapshotBuffer& snapshots);
+
+}  // namespace graspsim::scenes

@@ -1,0 +1,223 @@
+// Compiling a scene once (MuJoCo's mj_compile): sim's bodies with their hulls, contact's meshes
+// and BVHs, the hand model, the device maps and paths the tick reads, the recording's columns;
+// once, before the first tick.
+#include <cmath>
+#include <stdexcept>
+
+#include "avatar/hand_model.hpp"
+#include "avatar/synergies.hpp"
+#include "contact/contact_model.hpp"
+#include "haptics/file_io.hpp"
+#include "scenes/format/json_reader.hpp"
+#include "scenes/format/quantities.hpp"
+#include "scenes/session/session.hpp"
+
+namespace graspsim::scenes {
+namespace {
+
+constexpr std::size_t kMaxSynergyFileBytes = 1 << 20;
+constexpr std::size_t kMaxHandMeshBytes = std::size_t{64} << 20;
+
+sim::Material sim_material(const SceneMaterial& m) {
+  sim::Material out;
+  out.static_friction = m.static_friction;
+  out.dynamic_friction = m.dynamic_friction;
+  out.restitution = m.restitution;
+  out.rolling_friction_m = m.rolling_friction_m;
+  out.torsional_friction_m = m.torsional_friction_m;
+  return out;
+}
+
+struct ShapeToSim {
+  sim::ShapeSettings operator()(const SphereShape& s) const { return s; }
+  sim::ShapeSettings operator()(const BoxShape& s) const { return s; }
+  sim::ShapeSettings operator()(const CapsuleShape& s) const { return s; }
+  sim::ShapeSettings operator()(const HullShape& s) const { return s; }
+  sim::ShapeSettings operator()(const PlaneShape& s) const { return sim::HalfSpaceSettings{s.half_size_m}; }
+  // a mesh's dynamics: its convex parts when the scene gives them, else its hull
+  sim::ShapeSettings operator()(const MeshShape& s) const {
+    if (s.convex_parts_m.empty()) return sim::ConvexHullSettings{s.vertices_m};
+    sim::CompoundSettings c;
+    for (const auto& part : s.convex_parts_m) c.parts.push_back(sim::ConvexHullSettings{part});
+    return c;
+  }
+};
+
+std::string object_where(const SceneDescription& scene, std::size_t i) {
+  return scene.file + ": /objects/" + std::to_string(i) + " (\"" + scene.objects[i].name + "\")";
+}
+
+sim::Model build_bodies(const SceneDescription& scene) {
+  sim::WorldSettings world;
+  world.gravity_m_per_s2 = scene.gravity_m_per_s2;
+  world.dt_s = scene.time_step_s;
+  sim::ModelBuilder builder(world);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
+    sim::BodySettings b;
+    b.name = o.name;
+    b.shape = std::visit(ShapeToSim{}, o.shape);
+    b.motion = o.motion == Motion::dynamic     ? sim::MotionType::dynamic
+               : o.motion == Motion::kinematic ? sim::MotionType::kinematic
+                                               : sim::MotionType::static_body;
+    b.pose = o.pose;
+    b.linear_velocity_m_per_s = o.velocity_m_per_s;
+    b.angular_velocity_rad_per_s = o.angular_velocity_rad_per_s;
+    b.density_kg_per_m3 = o.density_kg_per_m3;
+    b.mass_kg = o.mass_kg;
+    b.material = sim_material(scene.materials[o.material]);
+    try {
+      builder.add_body(b);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(object_where(scene, i) + ": " + e.what());
+    }
+  }
+  return builder.build();
+}
+
+contact::FingerSettings contact_finger(const SceneDescription& scene, const FingerDescription& f, std::uint32_t material) {
+  contact::FingerSettings out;
+  out.radius_m = f.radius_m;
+  out.stiffness_n_per_m = f.stiffness_n_per_m;
+  out.damping_ns_per_m = f.damping_ns_per_m;
+  out.hysteresis = f.hysteresis;
+  out.material = material;
+  const TorsionPatch& patch = scene.materials[f.material].patch;
+  out.soft.pressure = patch.pressure == TorsionPatch::Pressure::hertz ? contact::PatchPressure::hertz : contact::PatchPressure::uniform;
+  out.soft.patch_coefficient = patch.coefficient;
+  out.soft.patch_exponent = patch.exponent;
+  out.soft.torsional_stiffness_n_m_per_rad = f.torsional_stiffness_n_m_per_rad;
+  out.soft.torsional_damping_n_m_s_per_rad = f.torsional_damping_n_m_s_per_rad;
+  out.soft.limit_curve = f.limit_curve;
+  return out;
+}
+
+std::unique_ptr<contact::ContactModel> build_contact(const SceneDescription& scene, const sim::Model& sim) {
+  std::vector<contact::FingerSettings> fingers;
+  std::vector<contact::Material> finger_materials;
+  for (std::size_t i = 0; i < scene.fingers.size(); ++i) {
+    const FingerDescription& f = scene.fingers[i];
+    fingers.push_back(contact_finger(scene, f, static_cast<std::uint32_t>(i)));
+    const SceneMaterial& m = scene.materials[f.material];
+    finger_materials.push_back({m.static_friction, m.dynamic_friction});
+  }
+  contact::ContactModelSettings settings = contact::contact_settings_from_sim(sim, fingers, finger_materials);
+  // a glTF object is touched on its own triangles, concave or not, carried into sim's body frame
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto* mesh = std::get_if<MeshShape>(&scene.objects[i].shape);
+    if (mesh == nullptr) continue;
+    const sim::Pose& in_body = sim.body(static_cast<sim::BodyId>(i)).shape_in_body;
+    contact::TriangleMesh touched{mesh->vertices_m, mesh->triangles};
+    for (glm::dvec3& v : touched.vertices_m) v = in_body.position_m + in_body.orientation * v;
+    settings.meshes[settings.body_mesh[i]] = std::move(touched);
+  }
+  try {
+    return std::make_unique<contact::ContactModel>(std::move(settings));
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(scene.file + ": " + e.what());
+  }
+}
+
+avatar::HandModel build_hand(const HandDescription& h, const CompileOptions& options, const std::string& file) {
+  avatar::SynergyData data;
+  try {
+    const std::string path = options.data_dir + "/hand/santello_synergies.csv";
+    data = avatar::parse_synergy_csv(haptics::read_regular_file(path, kMaxSynergyFileBytes, "synergy file"), path);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string(e.what()) + " (the hand data of " + file + ")");
+  }
+  avatar::HandSize size;
+  size.scale = h.scale;
+  size.thumb_distal_m = h.thumb_distal_m;
+  size.index_distal_m = h.index_distal_m;
+  avatar::HandModel m = avatar::build_hand_model(h.side == HandDescription::Side::left ? avatar::Side::left : avatar::Side::right,
+                                                 h.synergies, data, size);
+  avatar::ControllerGains& g = m.gains;
+  if (h.spring_n_per_m) g.spring_n_per_m = *h.spring_n_per_m;
+  if (h.synergy_gain_rad_per_n_m) g.synergy_gain_rad_per_n_m = *h.synergy_gain_rad_per_n_m;
+  if (h.damping_m2_per_rad2) g.damping_m2_per_rad2 = *h.damping_m2_per_rad2;
+  if (h.posture_stiffness_n_m_per_rad) g.posture_stiffness_n_m_per_rad = *h.posture_stiffness_n_m_per_rad;
+  if (h.wrist_gain_m_per_n) g.wrist_gain_m_per_n = *h.wrist_gain_m_per_n;
+  if (h.max_stretch_m) g.max_stretch_m = *h.max_stretch_m;
+  return m;
+}
+
+// The WebXR hand of the model's side, fitted to it; each haptic finger tracks its pad less the
+// proxy radius, so that the drawn fingertip rests on what the proxy touches.
+avatar::HandMesh build_hand_mesh(const SceneDescription& scene, avatar::HandModel& hand, const CompileOptions& options) {
+  const std::string path = options.data_dir + "/hand/webxr-generic-hand/" + (hand.side == avatar::Side::left ? "left" : "right") + ".glb";
+  avatar::HandMesh mesh;
+  try {
+    mesh = avatar::load_hand_mesh(haptics::read_regular_file(path, kMaxHandMeshBytes, "hand mesh"), path, hand);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string(e.what()) + " (the hand of " + scene.file + ")");
+  }
+  for (const FingerDescription& f : scene.fingers) {
+    const avatar::FingerPad& pad = mesh.pads[static_cast<std::size_t>(f.finger)];
+    hand.tracked_point_m[static_cast<std::size_t>(f.finger)] = pad.point_m - f.radius_m * pad.normal;
+  }
+  return mesh;
+}
+
+// the wrist in the palm frame and the synergy coordinates the scene starts from
+avatar::HandState start_posture(const HandDescription& h, const avatar::HandModel& hand, const glm::dquat& palm) {
+  avatar::HandState state = avatar::mean_state(hand, glm::conjugate(palm) * h.wrist.position_m);
+  if (!h.start_z.empty()) {
+    for (int k = 0; k < hand.synergy_count; ++k) state.z[k] = h.start_z[static_cast<std::size_t>(k)];
+    state.q = avatar::synergy_posture(hand, state.z);
+  }
+  return state;
+}
+
+std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& object_columns) {
+  std::vector<std::string> out{"t_s"};
+  for (const FingerDescription& f : scene.fingers) {
+    for (const QuantityInfo& q : kFingerQuantities) out.push_back(std::string(kFingerNames[static_cast<std::size_t>(f.finger)]) + "." + std::string(q.name));
+  }
+  object_columns = out.size();
+  for (const SceneObject& o : scene.objects) {
+    for (const QuantityInfo& q : kObjectQuantities) out.push_back(o.name + "." + std::string(q.name));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const CompileOptions& options) {
+  auto m = std::make_unique<SessionModel>();
+  m->sim = build_bodies(scene);
+  m->contact = build_contact(scene, m->sim);
+  if (scene.hand) {
+    m->hand = build_hand(*scene.hand, options, scene.file);
+    m->hand_mesh = build_hand_mesh(scene, *m->hand, options);
+    m->palm_orientation = scene.hand->wrist.orientation;
+    m->hand_start = start_posture(*scene.hand, *m->hand, m->palm_orientation);
+  }
+  for (const FingerDescription& f : scene.fingers) m->fingers.push_back({static_cast<avatar::Finger>(f.finger), f.device.map});
+  for (std::size_t b = 0; b < scene.objects.size(); ++b) {
+    if (scene.objects[b].motion == Motion::kinematic) m->kinematic.push_back({static_cast<sim::BodyId>(b), scene.objects[b].path});
+  }
+  m->wrenches = scene.wrenches;
+  m->object_count = scene.objects.size();
+  m->dt_s = scene.time_step_s;
+  m->ticks = static_cast<std::uint64_t>(std::llround(scene.duration_s / scene.time_step_s));
+  m->column_names = columns_of(scene, m->object_columns);
+  m->scene = std::move(scene);
+  return m;
+}
+
+Recording make_recording(const SessionModel& model) {
+  return Recording(model.column_names, static_cast<std::size_t>(model.ticks) + 1);
+}
+
+void size_snapshots(const SessionModel& model, SnapshotBuffer& snapshots) {
+  Snapshot shape;
+  shape.object_position_m.resize(model.object_count);
+  shape.object_orientation.resize(model.object_count);
+  shape.fingers.resize(model.fingers.size());
+  shape.has_hand = model.hand.has_value();
+  shape.palm_orientation = model.palm_orientation;
+  snapshots.resize_like(shape);
+}
+
+}  // namespace graspsim::scenes

@@ -1,0 +1,152 @@
+// The stages of the combined tick (session_stages.hpp says what each reads and writes).
+#include "scenes/session/session_stages.hpp"
+
+#include <glm/geometric.hpp>
+
+#include "scenes/format/quantities.hpp"
+
+namespace graspsim::scenes::stages {
+namespace {
+
+// the touched body's mu_s: the bound |F_t| <= mu_s F_n that the friction cone keeps
+double friction_limit_n(const SessionModel& model, std::size_t finger, const contact::ProxyRecord& r) {
+  if (!r.in_contact) return 0.0;
+  return model.contact->friction(finger, r.body).static_friction * r.normal_force_n;
+}
+
+// how far the avatar's fingertip is from the proxy it follows (world)
+double hand_error_m(const SessionModel& model, const SessionState& state, std::size_t finger) {
+  if (!model.hand) return 0.0;
+  const glm::dvec3 world = model.palm_orientation * avatar::world_tracked_point(*model.hand, state.hand, model.fingers[finger].finger);
+  return glm::length(world - state.contact.proxies[finger].record.proxy_point_m);
+}
+
+}  // namespace
+
+void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state) {
+  for (std::size_t i = 0; i < model.fingers.size(); ++i) {
+    const DeviceMap& map = model.fingers[i].map;
+    const glm::dvec3 mapped = map.offset_m + map.scale * (map.orientation * samples[i].position_m);
+    Clutch& c = state.clutches[i];
+    const bool held = map.clutch_button >= 0 && ((samples[i].buttons >> map.clutch_button) & 1u) != 0;
+    if (held && !c.held) c.frozen_m = mapped + c.offset_m;  // the point stays where it was
+    if (held) c.offset_m = c.frozen_m - mapped;
+    c.held = held;
+    state.device_points_m[i] = mapped + c.offset_m;
+  }
+  for (std::size_t b = 0; b < state.object_poses.size(); ++b) {
+    state.object_poses[b] = sim::shape_pose(model.sim.body(static_cast<sim::BodyId>(b)), state.sim.pose(static_cast<sim::BodyId>(b)));
+  }
+}
+
+bool drive_objects(const SessionModel& model, SessionState& state) {
+  const double t = static_cast<double>(state.tick) * model.dt_s;
+  bool moved = true;
+  for (const KinematicDrive& k : model.kinematic) {
+    // where the path puts it at the end of this tick's step
+    const sim::Pose target = pose_on_path(k.path, t + model.dt_s);
+    const sim::MoveStatus s = sim::move_kinematic(model.sim, state.sim, k.body, target);
+    if (s != sim::MoveStatus::ok && moved) state.refusal = {.move = s, .body = k.body, .pose = target};
+    moved = s == sim::MoveStatus::ok && moved;
+  }
+  for (const ScheduledWrench& w : model.wrenches) {
+    if (t < w.start_s || t >= w.end_s) continue;
+    const auto body = static_cast<sim::BodyId>(w.object);
+    if (w.point_m) {
+      const ScenePose& p = state.object_poses[w.object];
+      sim::apply_force_at_point(model.sim, state.sim, body, w.force_n, p.position_m + p.orientation * *w.point_m);
+    } else {
+      sim::apply_force(model.sim, state.sim, body, w.force_n);
+    }
+    sim::apply_torque(model.sim, state.sim, body, w.torque_n_m);
+  }
+  return moved;
+}
+
+bool touch_objects(const SessionModel& model, SessionState& state) {
+  if (state.bridge.update(state.sim, state.device_points_m, model.dt_s, state.contact) != contact::ContactStatus::ok) return false;
+  return state.bridge.apply(model.sim, state.sim) == contact::ContactStatus::ok;
+}
+
+avatar::FingerTargets hand_targets(const SessionModel& model, const SessionState& state) {
+  avatar::FingerTargets targets;
+  const glm::dquat to_palm = glm::conjugate(model.palm_orientation);
+  for (std::size_t i = 0; i < model.fingers.size(); ++i) {
+    const auto f = static_cast<std::size_t>(model.fingers[i].finger);
+    targets.active[f] = true;
+    targets.position_m[f] = to_palm * state.contact.proxies[i].record.proxy_point_m;
+  }
+  return targets;
+}
+
+bool follow_with_hand(const SessionModel& model, SessionState& state) {
+  if (!model.hand) return true;
+  const avatar::UpdateStatus s = avatar::update(*model.hand, hand_targets(model, state), state.hand).status;
+  if (s == avatar::UpdateStatus::ok || s == avatar::UpdateStatus::no_active_finger) return true;
+  state.refusal.hand = s;
+  return false;
+}
+
+bool step_objects(const SessionModel& model, SessionState& state) {
+  state.last_step = sim::step(model.sim, state.sim);
+  return state.last_step.status == sim::StepStatus::ok && state.last_step.non_finite_bodies_reset == 0;
+}
+
+void write_outputs(const SessionModel& model, const SessionState& state, std::span<haptics::DeviceCommand> commands) {
+  for (std::size_t i = 0; i < model.fingers.size(); ++i) {
+    const DeviceMap& map = model.fingers[i].map;
+    const glm::dvec3 f = map.force_scale * (glm::conjugate(map.orientation) * state.contact.proxies[i].record.force_n);
+    commands[i].force_n = f;
+  }
+}
+
+static_assert(kFingerQuantities.size() == 17, "publish() writes the finger block in kFingerQuantities' order");
+
+void publish(const SessionModel& model, const SessionState& state, Recording& recording, SnapshotBuffer& snapshots) {
+  const double t = static_cast<double>(state.tick) * model.dt_s;
+  const std::span<double> row = recording.next_row();
+  if (!row.empty()) {
+    std::size_t c = 0;
+    row[c++] = t;
+    for (std::size_t i = 0; i < model.fingers.size(); ++i) {
+      const contact::ProxyRecord& r = state.contact.proxies[i].record;
+      const glm::dvec3 v[3] = {r.device_point_m, r.proxy_point_m, r.force_n};
+      for (const glm::dvec3& x : v) {
+        row[c++] = x.x;
+        row[c++] = x.y;
+        row[c++] = x.z;
+      }
+      row[c++] = r.normal_force_n;
+      row[c++] = glm::length(r.tangential_force_n);
+      row[c++] = friction_limit_n(model, i, r);
+      row[c++] = r.slipping ? 1.0 : 0.0;
+      row[c++] = r.torsion_torque_n_m;
+      row[c++] = r.in_contact ? 1.0 : 0.0;
+      row[c++] = hand_error_m(model, state, i);
+      row[c++] = r.in_contact ? static_cast<double>(r.body) : -1.0;
+    }
+    for (const ScenePose& p : state.object_poses) {
+      const double v[7] = {p.position_m.x, p.position_m.y, p.position_m.z, p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z};
+      for (const double x : v) row[c++] = x;
+    }
+    recording.commit_row();
+  }
+  Snapshot& s = snapshots.back();
+  s.tick = state.tick;
+  s.time_s = t;
+  for (std::size_t b = 0; b < state.object_poses.size(); ++b) {
+    s.object_position_m[b] = state.object_poses[b].position_m;
+    s.object_orientation[b] = state.object_poses[b].orientation;
+  }
+  if (model.hand) {
+    for (int j = 0; j < 20; ++j) s.joint_angles_rad[static_cast<std::size_t>(j)] = state.hand.q[j];
+    s.wrist_m = model.palm_orientation * state.hand.wrist_m;
+  }
+  for (std::size_t i = 0; i < s.fingers.size(); ++i) {
+    const contact::ProxyRecord& r = state.contact.proxies[i].record;
+    s.fingers[i] = {r.device_point_m, r.proxy_point_m, r.contact_point_m, r.normal, r.force_n, r.in_contact, r.slipping};
+  }
+  snapshots.publish();
+}
+
+}  // namespace graspsim::scenes::stages

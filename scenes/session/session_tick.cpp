@@ -1,0 +1,96 @@
+// The combined 1 kHz tick (docs/architecture.md): stages::run_stages (session_stages.hpp), one
+// stage per line; the session state, its hash and the words for a refused input.
+#include <cstring>
+
+#include "scenes/session/session.hpp"
+#include "scenes/session/session_stages.hpp"
+#include "sim/hash.hpp"
+
+namespace graspsim::scenes {
+
+SessionState::SessionState(const SessionModel& model)
+    : sim(sim::make_state(model.sim)),
+      contact(*model.contact),
+      bridge(*model.contact),
+      hand(model.hand_start),
+      device_points_m(model.fingers.size(), glm::dvec3(0.0)),
+      object_poses(model.object_count),
+      clutches(model.fingers.size()) {}
+
+SessionState::SessionState(const SessionState& other) : contact(other.contact), bridge(*other.contact.model) { *this = other; }
+
+SessionState& SessionState::operator=(const SessionState& other) {
+  // the bridge holds only this tick's scratch (poses, wrenches): it is not state
+  tick = other.tick;
+  sim = other.sim;
+  contact = other.contact;
+  hand = other.hand;
+  device_points_m = other.device_points_m;
+  object_poses = other.object_poses;
+  clutches = other.clutches;
+  last_step = other.last_step;
+  status = other.status;
+  refusal = other.refusal;
+  return *this;
+}
+
+void reset_session(const SessionModel& model, SessionState& state) {
+  const SessionState start(model);
+  state.tick = start.tick;
+  state.sim = start.sim;
+  state.hand = start.hand;
+  state.clutches = start.clutches;
+  state.last_step = start.last_step;
+  state.status = SessionStatus::ok;
+  state.refusal = {};
+  state.contact.forget_motion();
+}
+
+SessionStatus tick(const SessionModel& model, SessionState& state, std::span<const haptics::DeviceSample> samples_in,
+                   std::span<haptics::DeviceCommand> commands_out, Recording& recording, SnapshotBuffer& snapshots) {
+  return stages::run_stages(model, state, samples_in, commands_out, recording, snapshots, [](std::size_t) {});
+}
+
+std::string explain_status(const SessionModel& model, const SessionState& state) {
+  switch (state.status) {
+    case SessionStatus::ok:
+      return "";
+    case SessionStatus::contact_refused_input:
+      return state.bridge.explain_bad_input(state.sim, state.device_points_m, model.dt_s, state.contact);
+    case SessionStatus::hand_refused_input:
+      return "the hand controller refused its targets (" + std::string(avatar::to_string(state.refusal.hand)) + "): " +
+             avatar::explain(state.refusal.hand, *model.hand, stages::hand_targets(model, state), state.hand) +
+             "; zero force was sent";
+    case SessionStatus::sim_refused_step:
+      return "the simulation refused to step: " + sim::explain(model.sim, state.sim, state.last_step) + "; zero force was sent";
+    case SessionStatus::wrong_span_sizes:
+      return "tick() was given fewer samples or commands than the scene's " + std::to_string(model.fingers.size()) +
+             " haptic fingers (one of each per haptic finger, in the scene's finger order); nothing was sent";
+    case SessionStatus::kinematic_refused_pose:
+      return "the path of kinematic object '" + model.scene.objects[state.refusal.body].name +
+             "' gave a pose sim refused: " + sim::explain_move(model.sim, state.refusal.body, state.refusal.pose, state.refusal.move) +
+             "; zero force was sent";
+  }
+  return "";
+}
+
+std::uint64_t hash_session(const SessionState& state) {
+  sim::Fnv1a h;
+  h.value_of(state.tick);
+  h.value_of(sim::hash_state(state.sim));
+  h.value_of(state.contact.hash());
+  std::vector<std::uint8_t> hand;  // avatar knows nothing of sim's hash: it gives its bytes
+  avatar::save_state(state.hand, hand);
+  h.bytes(hand.data(), hand.size());
+  for (const Clutch& c : state.clutches) {
+    const unsigned char held = c.held;
+    h.value_of(held);
+    h.bytes(&c.frozen_m.x, sizeof(double) * 3);
+    h.bytes(&c.offset_m.x, sizeof(double) * 3);
+  }
+  const auto status = static_cast<int>(state.status);
+  h.value_of(status);
+  return h.value;
+}
+
+}  // namespace graspsim::scenes

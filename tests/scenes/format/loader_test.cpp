@@ -1,0 +1,130 @@
+// Scene files read as written: rotations in every form the reference allows, defaults, paths
+// relative to the scene, and errors in the one-line form (file: pointer: expected, found).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "scenes/format/json_reader.hpp"
+#include "scenes/format/scene_loader.hpp"
+
+namespace graspsim::scenes {
+namespace {
+
+const char* const kMinimal = R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}]})";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "s.json", "/scenes");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+glm::dquat orientation_of(const std::string& orientation_json) {
+  const std::string text = R"({"objects": [{"name": "b", "shape": {"type": "sphere", "radius_m": 0.02}, "pose": {"orientation": )" +
+                           orientation_json + "}}]}";
+  return parse_scene(text, "s.json", "").objects[0].pose.orientation;
+}
+
+TEST(SceneLoader, TheThreeRotationFormsAgree) {
+  // 90 degrees about z, written three ways; quaternions q and -q are the same rotation
+  const glm::dquat a = orientation_of(R"({"axis": [0, 0, 2], "angle_deg": 90})");
+  const glm::dquat b = orientation_of(R"({"quaternion_wxyz": [0.70710678118654752, 0, 0, 0.70710678118654752]})");
+  const glm::dquat c = orientation_of(R"({"rpy_deg": [0, 0, 90]})");
+  for (const glm::dquat& q : {b, c}) EXPECT_NEAR(std::abs(glm::dot(a, q)), 1.0, 1e-15);
+  const glm::dvec3 x = a * glm::dvec3(1, 0, 0);
+  EXPECT_NEAR(x.y, 1.0, 1e-15);
+  // roll, pitch, yaw about the fixed x, y, z axes in that order: yaw last
+  const glm::dquat rpy = orientation_of(R"({"rpy_deg": [90, 0, 90]})");
+  const glm::dvec3 y = rpy * glm::dvec3(0, 1, 0);  // roll takes y to z, yaw leaves z
+  EXPECT_NEAR(y.z, 1.0, 1e-15);
+  // a quaternion typed with a few digits is normalised; one far from unit length is refused
+  const glm::dquat typed = orientation_of(R"({"quaternion_wxyz": [0.7071, 0, 0, 0.7071]})");
+  EXPECT_NEAR(glm::length(typed), 1.0, 1e-15);
+  EXPECT_NE(error_of(R"({"objects": [{"name": "b", "shape": {"type": "sphere", "radius_m": 0.02}, "pose": {"orientation": {"quaternion_wxyz": [2, 0, 0, 0]}}}]})")
+                .find("/objects/0/pose/orientation/quaternion_wxyz: expected a unit quaternion"),
+            std::string::npos);
+}
+
+TEST(SceneLoader, DefaultsAreTheDocumentedOnes) {
+  const SceneDescription s = parse_scene(kMinimal, "s.json", "");
+  EXPECT_EQ(s.gravity_m_per_s2, glm::dvec3(0.0, 0.0, -9.81));
+  EXPECT_EQ(s.time_step_s, 1e-3);
+  EXPECT_EQ(s.duration_s, 5.0);
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].name, "default");
+  EXPECT_EQ(s.objects[0].motion, Motion::dynamic);
+  EXPECT_EQ(s.objects[0].density_kg_per_m3, 1000.0);
+  EXPECT_FALSE(s.hand.has_value());
+  // mu_d defaults to mu_s when mu_s is below the default mu_d
+  const SceneDescription m = parse_scene(
+      R"({"materials": {"ice": {"static_friction": 0.05}}, "objects": [{"name": "b", "shape": {"type": "plane"}, "material": "ice"}]})",
+      "s.json", "");
+  EXPECT_EQ(m.materials[0].dynamic_friction, 0.05);
+  EXPECT_EQ(m.objects[0].motion, Motion::static_body);  // a plane is static without saying so
+}
+
+TEST(SceneLoader, BoxSizesAndHalfExtentsAgree) {
+  const auto box = [](const std::string& shape) {
+    return std::get<BoxShape>(parse_scene(R"({"objects": [{"name": "b", "shape": )" + shape + "}]}", "s.json", "").objects[0].shape);
+  };
+  EXPECT_EQ(box(R"({"type": "box", "size_m": [0.1, 0.2, 0.3]})").half_extents_m, glm::dvec3(0.05, 0.1, 0.15));
+  EXPECT_EQ(box(R"({"type": "box", "half_extents_m": [0.05, 0.1, 0.15]})").half_extents_m, glm::dvec3(0.05, 0.1, 0.15));
+}
+
+TEST(SceneLoader, TrajectoryFilesAreFoundRelativeToTheSceneAndReadWithIt) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspsim_loader_trajectory";
+  std::filesystem::create_directories(dir / "paths");
+  std::ofstream(dir / "paths" / "tap.csv") << "t,x,y,z,buttons\n0,0,0,0.01,0\n0.5,0,0,-0.002,1\n";
+  const SceneDescription s = parse_scene(
+      R"({"objects": [], "fingers": [{"finger": "index", "device": {"backend": "scripted", "trajectory": "paths/tap.csv"}}]})",
+      "s.json", dir.string());
+  const TrajectoryDescription& t = s.fingers[0].device.trajectory;
+  EXPECT_EQ(t.file, (dir / "paths" / "tap.csv").string());
+  // the loader read the keyframes: the devices are made from them, not from the file
+  ASSERT_EQ(t.keyframes.size(), 2u);
+  EXPECT_EQ(t.keyframes[1].time_s, 0.5);
+  EXPECT_EQ(t.keyframes[1].position_m, glm::dvec3(0, 0, -0.002));
+  EXPECT_EQ(t.keyframes[1].buttons, 1u);
+  // a missing file is the scene's error, naming the scene and the key, before anything is compiled
+  const std::string missing = [&] {
+    try {
+      parse_scene(R"({"objects": [], "fingers": [{"finger": "index", "device": {"backend": "scripted", "trajectory": "paths/gone.json"}}]})",
+                  "s.json", dir.string());
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }();
+  EXPECT_EQ(missing.rfind("s.json: /fingers/0/device/trajectory: ", 0), 0u) << missing;
+  EXPECT_NE(missing.find("gone.json"), std::string::npos) << missing;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SceneLoader, ErrorsNameTheFileThePointerTheExpectedAndTheFound) {
+  EXPECT_EQ(error_of(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": -1}}]})"),
+            "s.json: /objects/0/shape/radius_m: expected a radius from 1e-5 to 10 m, found -1");
+  EXPECT_EQ(error_of(R"({"objects": [], "gravity": [0, 0, -9.81]})"),
+            "s.json: /gravity: unknown key \"gravity\" (did you mean \"gravity_m_per_s2\"?); known keys here: graspsim_scene, "
+            "name, description, gravity_m_per_s2, time_step_s, duration_s, materials, objects, hand, fingers, forces, camera, "
+            "outputs, expect");
+  // a key with '/' or '~' in it is escaped in the pointer (RFC 6901)
+  EXPECT_NE(error_of(R"({"materials": {"a/b~c": {"static_friction": "high"}}, "objects": []})").find("/materials/a~1b~0c/static_friction"),
+            std::string::npos);
+}
+
+TEST(SceneLoader, NearestWordSuggestsOnlyNearMisses) {
+  EXPECT_EQ(nearest_word("materails", {"materials", "objects"}), "materials");
+  EXPECT_EQ(nearest_word("colour", {"color_rgb", "colour", "material"}), "colour");
+  EXPECT_EQ(nearest_word("xyz", {"materials", "objects"}), "");
+  EXPECT_EQ(nearest_word("obejcts", {"materials", "objects"}), "objects");
+}
+
+}  // namespace
+}  // namespace graspsim::scenes
