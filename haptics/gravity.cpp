@@ -3,6 +3,7 @@
 #include "haptics/gravity.hpp"
 #include "haptics/file_io.hpp"
 #include "haptics/finite.hpp"
+#include "haptics/interpolation.hpp"
 #include "haptics/numbers.hpp"
 
 #include <Eigen/Dense>
@@ -177,8 +178,9 @@ DeviceCommand GravityCalibration::tick(const DeviceSample& sample) {
   if (phase_tick_ < move_ticks_) {
     const double s = static_cast<double>(phase_tick_) / static_cast<double>(move_ticks_);
     const double T = static_cast<double>(move_ticks_) * dt_s_;
-    shape = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-    rate = 30.0 * s * s * (1.0 - 2.0 * s + s * s) / T;
+    const Blend b = blend(Interpolation::minimum_jerk, s);
+    shape = b.shape;
+    rate = b.slope / T;
   }
   DeviceCommand out;
   for (int a = 0; a < 3; ++a) {

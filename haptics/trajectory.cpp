@@ -49,34 +49,18 @@ Trajectory::Trajectory(std::vector<Keyframe> keyframes, Interpolation interpolat
 }
 
 TrajectoryPoint Trajectory::evaluate(double t_s) const {
-  const Keyframe& first = keyframes_.front();
-  const Keyframe& last = keyframes_.back();
   TrajectoryPoint out;
-  double t = t_s;
-  if (loop_ && t > last.time_s) t = first.time_s + std::fmod(t - first.time_s, duration_s());
-  if (t <= first.time_s) {
-    out.position_m = first.position_m;
-    out.buttons = first.buttons;
+  const KeyframeSpan at = locate(std::span<const Keyframe>(keyframes_), t_s, loop_, [](const Keyframe& k) { return k.time_s; });
+  if (at.segment == 0 || at.segment == keyframes_.size()) {  // holding the first or the last
+    const Keyframe& k = at.segment == 0 ? keyframes_.front() : keyframes_.back();
+    out.position_m = k.position_m;
+    out.buttons = k.buttons;
     return out;
   }
-  if (t >= last.time_s) {
-    out.position_m = last.position_m;
-    out.buttons = last.buttons;
-    return out;
-  }
-  // the segment [k0, k1) that holds t
-  const auto it = std::upper_bound(keyframes_.begin(), keyframes_.end(), t,
-                                   [](double v, const Keyframe& k) { return v < k.time_s; });
-  const Keyframe& k1 = *it;
-  const Keyframe& k0 = *(it - 1);
-  const double span = k1.time_s - k0.time_s;
-  const double s = (t - k0.time_s) / span;
-  double shape = s, rate = 1.0 / span;  // position fraction and its time derivative
-  if (interpolation_ == Interpolation::minimum_jerk) {
-    const double s2 = s * s, s3 = s2 * s;
-    shape = s3 * (10.0 - 15.0 * s + 6.0 * s2);
-    rate = 30.0 * s2 * (1.0 - 2.0 * s + s2) / span;
-  }
+  const Keyframe& k1 = keyframes_[at.segment];
+  const Keyframe& k0 = keyframes_[at.segment - 1];
+  const Blend b = blend(interpolation_, at.fraction);
+  const double shape = b.shape, rate = b.slope / at.duration_s;  // position fraction and its time derivative
   for (int a = 0; a < 3; ++a) {
     const double delta = k1.position_m[a] - k0.position_m[a];
     out.position_m[a] = k0.position_m[a] + delta * shape;

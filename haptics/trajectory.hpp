@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "haptics/device.hpp"
+#include "haptics/interpolation.hpp"
 
 namespace graspsim::haptics {
 
@@ -19,7 +20,6 @@ struct Keyframe {
   std::uint32_t buttons = 0;  ///< held from this keyframe until the next
 };
 
-enum class Interpolation : std::uint8_t { linear, minimum_jerk };
 
 /// Where the trajectory is at time t; before the first keyframe it waits at the first, after
 /// the last it holds the last (or starts again when looping).

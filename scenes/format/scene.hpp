@@ -13,6 +13,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "haptics/interpolation.hpp"
 #include "sim/shape.hpp"
 #include "sim/types.hpp"
 
@@ -70,7 +71,7 @@ struct PoseKeyframe {
 };
 
 struct KinematicPath {
-  enum class Interpolation { linear, minimum_jerk } interpolation = Interpolation::linear;
+  haptics::Interpolation interpolation = haptics::Interpolation::linear;
   bool loop = false;
   std::vector<PoseKeyframe> keyframes;
 };

@@ -115,7 +115,7 @@ KinematicPath read_path(const JsonValue& v) {
     if (const auto o = k.find("orientation")) key.pose.orientation = read_orientation(*o);
     path.keyframes.push_back(key);
   });
-  path.interpolation = list.minimum_jerk ? KinematicPath::Interpolation::minimum_jerk : KinematicPath::Interpolation::linear;
+  path.interpolation = list.minimum_jerk ? haptics::Interpolation::minimum_jerk : haptics::Interpolation::linear;
   path.loop = list.loop;
   return path;
 }
