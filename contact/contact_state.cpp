@@ -45,6 +45,7 @@ std::uint64_t ContactState::hash() const {
     vec(p.last_device_m);
     h.value_of(p.torsion_proxy_rad);
     h.value_of(p.torsion_relative_rad);
+    h.value_of(p.torsion_rate_rad_per_s);
     quat(p.last_anchor_orientation);
     // what the next update reads of the last record: whether it touched, and along which normal
     h.value_of(static_cast<unsigned char>(p.record.in_contact));

@@ -57,6 +57,7 @@ struct ProxyState {
   double torsion_proxy_rad = 0.0;       ///< the soft finger's torsional proxy angle theta_p
   double torsion_relative_rad = 0.0;    ///< the touched body's twist about n relative to the finger
   bool torsion_slipping = false;        ///< the torsional proxy's state
+  double torsion_rate_rad_per_s = 0.0;  ///< the touched body's twist rate about n at the last update
   glm::dquat last_anchor_orientation{1.0, 0.0, 0.0, 0.0};  ///< the touched body's, at the last update
   ProxyRecord record;                   ///< what the last update did
 };

@@ -88,6 +88,7 @@ void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutco
     ps.torsion_relative_rad = 0.0;
     ps.torsion_proxy_rad = 0.0;
     ps.torsion_slipping = false;
+    ps.torsion_rate_rad_per_s = 0.0;
   }
   if (!o.in_contact) return;
   // the touched body's twist about the normal since the last tick, relative to the finger
@@ -105,7 +106,8 @@ void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutco
                                           ps.torsion_slipping, ps.slipping, glm::length(o.position - o.goal),
                                           o.depth_m);
   const TorsionTorque t =
-      torsion_torque(fs.soft, ps.torsion_proxy_rad, ps.torsion_relative_rad, twist_rate, tau_max);
+      torsion_torque(fs.soft, ps.torsion_proxy_rad, ps.torsion_relative_rad, twist_rate, ps.torsion_rate_rad_per_s, tau_max);
+  ps.torsion_rate_rad_per_s = twist_rate;
   ps.torsion_proxy_rad = t.proxy_angle_rad;
   ps.torsion_slipping = t.slipping;
   ps.record.torsion_slipping = t.slipping;

@@ -44,16 +44,24 @@ double torsion_limit_n_m(const SoftFingerSettings& settings, const FrictionPair&
 }
 
 TorsionTorque torsion_torque(const SoftFingerSettings& settings, double proxy_angle_rad, double relative_angle_rad,
-                             double twist_rate_rad_per_s, double max_torque_n_m) {
+                             double twist_rate_rad_per_s, double last_twist_rate_rad_per_s, double max_torque_n_m) {
   const TorsionStep ts =
       torsion_step(proxy_angle_rad, relative_angle_rad, max_torque_n_m, settings.torsional_stiffness_n_m_per_rad);
-  // damping only while stuck, and never beyond tau_max
-  double torque = ts.torque_n_m;
-  if (!ts.slipping) {
-    torque = std::clamp(torque - settings.torsional_damping_n_m_s_per_rad * twist_rate_rad_per_s, -max_torque_n_m,
-                        max_torque_n_m);
-  }
-  return {ts.proxy_angle_rad, torque, ts.slipping};
+  if (ts.slipping) return {ts.proxy_angle_rad, ts.torque_n_m, true};
+  // damping while stuck, and the whole never beyond tau_max. Where the limit cuts the damper's
+  // share, the proxy angle gives way by that much, so that the spring never stores what friction
+  // could not pass: the damping stays passive through the clamp (cut from the torque alone, it
+  // vanished near the limit and the spring overshot, and a step at 0.9 of the limit slipped for
+  // good once mu_d < 0.9 mu_s). Giving way is a slip (mu_d from the next tick) only while the
+  // twist is not being brought to rest; a transient that the static limit is stopping stays stuck.
+  const double torque = ts.torque_n_m - settings.torsional_damping_n_m_s_per_rad * twist_rate_rad_per_s;
+  if (std::abs(torque) <= max_torque_n_m) return {ts.proxy_angle_rad, torque, false};
+  const double passed = std::copysign(max_torque_n_m, torque);
+  // the spring's torque is k_r (theta_p - theta_rel): theta_p moves by (passed - torque) / k_r
+  const double proxy = ts.proxy_angle_rad + (passed - torque) / settings.torsional_stiffness_n_m_per_rad;
+  const bool not_stopping = twist_rate_rad_per_s * last_twist_rate_rad_per_s > 0.0 &&
+                            std::abs(twist_rate_rad_per_s) >= std::abs(last_twist_rate_rad_per_s);
+  return {proxy, passed, not_stopping};
 }
 
 }  // namespace graspsim::contact

@@ -64,8 +64,11 @@ struct TorsionTorque {
 };
 
 /// torsion_step, plus the damping on the object's twist rate relative to the finger while it
-/// sticks; friction bounds the whole torque by tau_max.
+/// sticks; friction bounds the whole torque by tau_max. Where that bound cuts the damping, the
+/// proxy angle gives way by the torque cut, so that the damping stays passive through the clamp;
+/// it counts as slipping only if the twist rate has not dropped in magnitude since the last tick
+/// (last_twist_rate): a twist that the static limit is stopping stays stuck.
 TorsionTorque torsion_torque(const SoftFingerSettings& settings, double proxy_angle_rad, double relative_angle_rad,
-                             double twist_rate_rad_per_s, double max_torque_n_m);
+                             double twist_rate_rad_per_s, double last_twist_rate_rad_per_s, double max_torque_n_m);
 
 }  // namespace graspsim::contact

@@ -90,6 +90,7 @@ TEST(ContactStateCopy, TheHashSeesEverythingTheNextUpdateReads) {
       [](ContactState& c) { c.proxies[1].last_device_m.x += 1e-12; },
       [](ContactState& c) { c.proxies[0].torsion_proxy_rad += 1e-12; },
       [](ContactState& c) { c.proxies[0].torsion_relative_rad += 1e-12; },
+      [](ContactState& c) { c.proxies[0].torsion_rate_rad_per_s += 1e-12; },
       [](ContactState& c) { c.proxies[0].last_anchor_orientation.x += 1e-12; },
       [](ContactState& c) { c.proxies[0].record.in_contact = !c.proxies[0].record.in_contact; },
       [](ContactState& c) { c.proxies[0].record.normal.z += 1e-12; },
