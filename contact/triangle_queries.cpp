@@ -19,6 +19,9 @@ namespace {
 // Planes merged by the proxy can then be slid along for up to 0.9 mm a tick.
 constexpr double kApproachTolerance = 1e-7;
 constexpr double kMaxGrazeDepth = 4e-11;
+// How far (relative to the largest coordinate) a closest point on an edge or vertex can lie off
+// its exact place by rounding: a few ulps.
+constexpr double kEdgeRounding = 16.0 * 2.220446049250313e-16;
 
 // The approach over the rest of the motion (-n . motion per unit t, times what is left of t)
 // is small enough to call the touch a graze.
@@ -88,6 +91,19 @@ bool contact_normal(const glm::dvec3& p, const ClosestOnTriangle& closest, const
   }
   const double len = glm::length(away);
   if (!(len > 0.0)) return false;
+  // On an edge or a vertex the closest point is rounded to about an ulp of the coordinates; a
+  // point over the face whose difference vector leans off the face normal by no more than that
+  // (a proxy resting on the diagonal of a flat quad, 1e-10 m above it: a 1e-7 rad tilt, and a
+  // frictionless plate pushed sideways) gets the face normal, as its coplanar neighbour does.
+  const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+  const double side = glm::dot(away, n);
+  const double scale = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(a.x), std::abs(a.y),
+                                 std::abs(a.z), std::abs(b.x), std::abs(b.y), std::abs(b.z), std::abs(c.x),
+                                 std::abs(c.y), std::abs(c.z)});
+  if (side != 0.0 && glm::length(away - n * side) <= kEdgeRounding * scale) {
+    normal_out = side > 0.0 ? n : -n;
+    return true;
+  }
   normal_out = away / len;
   return true;
 }

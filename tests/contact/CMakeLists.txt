@@ -13,4 +13,5 @@ graspsim_add_test(NAME contact_tests LABEL contact
     felt_shape_test.cpp
     grasp_test.cpp
     torsion_step_test.cpp
+    crease_test.cpp
   LIBS graspsim::contact)
