@@ -57,7 +57,7 @@ glm::dvec3 couple(const FingerSettings& finger, const glm::dvec3& proxy, const g
   return (proxy - xd) * finger.stiffness_n_per_m + (v_p - v_d) * finger.damping_ns_per_m;
 }
 
-bool record_contact(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd,
+bool record_contact(const ProxyOutcome& o, const glm::dvec3& xd,
                     const glm::dvec3& force, ProxyState& ps) {
   ProxyRecord& rec = ps.record;
   const bool was_on = rec.in_contact && ps.anchor_body == o.body;
@@ -65,7 +65,7 @@ bool record_contact(const FingerSettings& finger, const ProxyOutcome& o, const g
   const double normal_force = o.in_contact ? glm::dot(force, o.normal) : 0.0;
   rec.device_point_m = xd;
   rec.proxy_point_m = o.position;
-  rec.contact_point_m = o.in_contact ? o.position - o.normal * finger.radius_m : o.position;
+  rec.contact_point_m = o.in_contact ? o.contact_point : o.position;
   rec.normal = o.in_contact ? o.normal : glm::dvec3(0.0);
   rec.force_n = force;
   rec.normal_force_n = normal_force;
@@ -114,7 +114,7 @@ void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutco
   ps.record.torsion_torque_n_m = t.torque_n_m;
 }
 
-void add_reactions(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
+void add_reactions(const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
                    const ProximityScene& scene, const ProxyRecord& rec, std::span<BodyWrench> wrenches_out) {
   // -F, split between the touched bodies by how hard the device pushes into each one's planes
   // (usually one body takes it all), at each contact point
@@ -125,7 +125,7 @@ void add_reactions(const FingerSettings& finger, const ProxyOutcome& o, const gl
     for (std::size_t k = 0; k < cs.count; ++k) {
       const double w = std::max(0.0, -glm::dot(cs.items[k].normal, xd - o.position)) / total;
       if (w > 0.0) {
-        add_wrench(wrenches_out, scene, cs.items[k].body, -force * w, o.position - cs.items[k].normal * finger.radius_m);
+        add_wrench(wrenches_out, scene, cs.items[k].body, -force * w, cs.items[k].point);
       }
     }
   } else {
@@ -170,11 +170,11 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
       force = limit_to_cone(coupled, o.normal, ps.slipping ? mu.dynamic_friction : mu.static_friction);
     }
     // 6. what was felt: the force's normal and friction parts, stick or slip
-    const bool was_on = record_contact(finger, o, xd, force, ps);
+    const bool was_on = record_contact(o, xd, force, ps);
     // 7. the soft finger: torsional friction about the normal
     soft_finger(model, i, o, was_on, dt_s, state.scene, ps);
     // 8. the reactions on the touched bodies
-    if (o.in_contact) add_reactions(finger, o, xd, cs, state.scene, ps.record, wrenches_out);
+    if (o.in_contact) add_reactions(o, xd, cs, state.scene, ps.record, wrenches_out);
     // 9. the proxy kept in the frame of the body it rests on
     anchor_proxy(o, xd, state.scene, ps);
   }

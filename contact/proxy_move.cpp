@@ -24,39 +24,67 @@ constexpr double kParallel = 1e-15;
 // the next tick starts from there (1 um, a tenth of the 0.01 mm a proxy may float).
 constexpr double kSlideGap = 1e-6;
 
-// The planes a sphere at x touches: every triangle within reach_m, as unit normals; parallel
-// planes merge (the first by body and triangle id wins), the nearest kMaxConstraints are kept.
+// Beyond the touching band, how far a face the proxy is over may lie and still count as one it
+// rests on (rest_on_faces): a proxy in a concave crease is nanometres off one of the two faces
+// after a push-out or a slide along the other, and a reaction taken from the nearer face alone
+// acted up to r sin(half the crease angle) off the crease. A tenth of the kSlideGap below.
+constexpr double kRestBand = 1e-7;
+// How far in front of such a face the tangent point of a touched face of the same body must be
+// for the pair to be a concave crease: a convex neighbour's shared edge lies on its plane (to
+// rounding), and a proxy sliding over a convex facet's edge rests on that edge alone.
+constexpr double kConcaveMargin = 1e-9;
+
+// The faces a gather found just beyond the touching band (or, at the end of a move, outside the
+// last pass's planes) whose closest point lies inside them: candidates for rest_on_faces.
+struct NearFaces {
+  std::array<Candidate, kMaxConstraints> items;
+  std::size_t count = 0;
+  glm::dvec3 at{0.0};  // where the gather was
+  bool valid = false;
+};
+
+// Adds the plane to the set: a parallel one merges into the first (the lowest body and
+// triangle id), the nearest kMaxConstraints are kept.
+void add_plane(const Constraint& item, ConstraintSet& out) {
+  for (std::size_t k = 0; k < out.count; ++k) {
+    if (glm::dot(out.items[k].normal, item.normal) > 1.0 - kParallel) {
+      out.items[k].distance_m = std::min(out.items[k].distance_m, item.distance_m);
+      return;
+    }
+  }
+  if (out.count < kMaxConstraints) {
+    out.items[out.count++] = item;
+    return;
+  }
+  std::size_t far = 0;
+  for (std::size_t k = 1; k < out.count; ++k) {
+    if (out.items[k].distance_m > out.items[far].distance_m) far = k;
+  }
+  if (item.distance_m < out.items[far].distance_m) out.items[far] = item;
+}
+
+// The planes a sphere at x touches: every triangle within reach_m, as unit normals (add_plane).
+// The gather reaches kRestBand further, and what it finds there inside a face goes to near.
 void collect_constraints(ProximityScene& scene, std::size_t finger, const glm::dvec3& x, double reach_m,
-                         ConstraintSet& out) {
+                         ConstraintSet& out, NearFaces& near) {
   out.count = 0;
-  scene.gather(x, x, reach_m, finger);  // on overflow the gathered ones are still the right kind
+  near = NearFaces{};
+  near.at = x;
+  near.valid = scene.gather(x, x, reach_m + kRestBand, finger);  // on overflow the gathered ones are still the right kind
   const ProximityModel& model = scene.model();
   for (const Candidate& c : scene.gathered()) {
     glm::dvec3 a, b, cc;
     model.triangle_in_body(c.body, c.triangle, a, b, cc);
     const BodyPose& pose = scene.pose(c.body);
     const glm::dvec3 p = to_body(pose, x);
+    const ClosestOnTriangle closest = closest_point_on_triangle(p, a, b, cc);
+    if (c.distance_m > reach_m) {
+      if (closest.on_face_interior && near.count < near.items.size()) near.items[near.count++] = c;
+      continue;
+    }
     glm::dvec3 n(0.0);
-    if (!contact_normal(p, closest_point_on_triangle(p, a, b, cc), a, b, cc, n)) continue;
-    const glm::dvec3 nw = glm::normalize(pose.orientation * n);
-    bool merged = false;
-    for (std::size_t k = 0; k < out.count && !merged; ++k) {
-      if (glm::dot(out.items[k].normal, nw) > 1.0 - kParallel) {
-        out.items[k].distance_m = std::min(out.items[k].distance_m, c.distance_m);
-        merged = true;
-      }
-    }
-    if (merged) continue;
-    const Constraint item{nw, c.body, c.triangle, c.distance_m};
-    if (out.count < kMaxConstraints) {
-      out.items[out.count++] = item;
-    } else {
-      std::size_t far = 0;
-      for (std::size_t k = 1; k < out.count; ++k) {
-        if (out.items[k].distance_m > out.items[far].distance_m) far = k;
-      }
-      if (item.distance_m < out.items[far].distance_m) out.items[far] = item;
-    }
+    if (!contact_normal(p, closest, a, b, cc, n)) continue;
+    add_plane(Constraint{glm::normalize(pose.orientation * n), c.body, c.triangle, c.distance_m}, out);
   }
   for (std::size_t k = 0; k < out.count; ++k) out.normals[k] = out.items[k].normal;
 }
@@ -114,6 +142,120 @@ glm::dvec3 pass_target(const ContactModel& model, std::size_t finger, const glm:
   decided = true;
   ps.slipping = step.slipping;
   return step.target;
+}
+
+// The point u / r below the proxy at which planes with these unit normals, each r from the
+// proxy centre, meet: n_k . u = 1 for each, u in their span (the minimum-norm solution, from the
+// Gram matrix). One plane: its normal; two: their crease's nearest point, (n1 + n2) / (1 + n1.n2);
+// three: their corner. False where the planes are too near parallel (or, for two, opposite) for
+// the point to be well placed.
+bool planes_meet(const glm::dvec3* n, std::size_t count, glm::dvec3& u) {
+  if (count == 1) {
+    u = n[0];
+    return true;
+  }
+  if (count == 2) {
+    const double c = glm::dot(n[0], n[1]);
+    if (!(1.0 + c > 1e-3 && 1.0 - c > 1e-9)) return false;
+    u = (n[0] + n[1]) / (1.0 + c);
+    return true;
+  }
+  // G lambda = (1, 1, 1), u = sum lambda_k n_k, by Cramer's rule on the symmetric Gram matrix
+  const double g01 = glm::dot(n[0], n[1]), g02 = glm::dot(n[0], n[2]), g12 = glm::dot(n[1], n[2]);
+  const double det = 1.0 + 2.0 * g01 * g02 * g12 - g01 * g01 - g02 * g02 - g12 * g12;
+  if (!(det > 1e-6)) return false;
+  const double l0 = (1.0 - g12 * g12) - (g01 - g02 * g12) + (g01 * g12 - g02);
+  const double l1 = (1.0 - g02 * g02) - (g01 - g12 * g02) + (g01 * g02 - g12);
+  const double l2 = (1.0 - g01 * g01) - (g02 - g01 * g12) + (g02 * g01 - g12);
+  u = (n[0] * l0 + n[1] * l1 + n[2] * l2) / det;
+  return true;
+}
+
+// Whether the face (a, b, c) with unit normal n (body frame, towards the proxy at p) has in
+// front of it, by kConcaveMargin, the point nearest p of one of the first `count` planes of
+// `body`: the two make a concave crease.
+bool concave_with(const ProximityModel& model, const ConstraintSet& cs, std::size_t count, std::uint32_t body,
+                  const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& n) {
+  for (std::size_t k = 0; k < count; ++k) {
+    if (cs.items[k].body != body) continue;
+    glm::dvec3 ta, tb, tc;
+    model.triangle_in_body(body, cs.items[k].triangle, ta, tb, tc);
+    if (glm::dot(n, closest_point_on_triangle(p, ta, tb, tc).point - a) > kConcaveMargin) return true;
+  }
+  return false;
+}
+
+// The faces the proxy rests on where it stopped: the last pass's planes, and any face it is over
+// within kRestBand beyond the touching band that makes a concave crease with one of them (from
+// the last pass's gather if that was here, else gathered again: the move's casts keep what that
+// needs); then where each plane's share of the reaction acts.
+// On one face of a body, its tangent point; on several (a concave crease or corner), the point
+// where their planes, r from the proxy centre, meet nearest to it, for all of them: their normal
+// forces all pass through the centre, so a push into the crease acts on it, not at one face's
+// tangent point beside it. The planes are those the device pushes into, the three it pushes
+// hardest at most.
+void rest_on_faces(ProximityScene& scene, std::size_t finger, double r, double reach, const glm::dvec3& xd,
+                   ConstraintSet& cs, NearFaces& near, ProxyOutcome& out) {
+  const glm::dvec3 x = out.position;
+  const ProximityModel& model = scene.model();
+  if (!near.valid || near.at != x) {
+    near = NearFaces{};
+    near.valid = scene.gather(x, x, reach + kRestBand, finger);
+    for (const Candidate& c : scene.gathered()) {
+      bool known = false;
+      for (std::size_t k = 0; k < cs.count && !known; ++k) known = cs.items[k].body == c.body && cs.items[k].triangle == c.triangle;
+      if (!known && near.count < near.items.size()) near.items[near.count++] = c;
+    }
+  }
+  const std::size_t touched = cs.count;
+  for (std::size_t i = 0; i < near.count; ++i) {
+    const Candidate& c = near.items[i];
+    glm::dvec3 a, b, cc;
+    model.triangle_in_body(c.body, c.triangle, a, b, cc);
+    const BodyPose& pose = scene.pose(c.body);
+    const glm::dvec3 p = to_body(pose, x);
+    const ClosestOnTriangle closest = closest_point_on_triangle(p, a, b, cc);
+    glm::dvec3 n(0.0);
+    if (!closest.on_face_interior || !contact_normal(p, closest, a, b, cc, n)) continue;
+    if (!concave_with(model, cs, touched, c.body, p, a, n)) continue;
+    add_plane(Constraint{glm::normalize(pose.orientation * n), c.body, c.triangle, c.distance_m}, cs);
+  }
+  for (std::size_t k = 0; k < cs.count; ++k) {
+    cs.normals[k] = cs.items[k].normal;
+    cs.items[k].point = x - cs.items[k].normal * r;
+  }
+  for (std::size_t k = 0; k < cs.count; ++k) {
+    // the first plane of each body decides for all of its planes
+    bool seen = false;
+    for (std::size_t j = 0; j < k && !seen; ++j) seen = cs.items[j].body == cs.items[k].body;
+    if (seen) continue;
+    std::array<glm::dvec3, 3> pushed;
+    std::array<double, 3> push{};
+    std::size_t count = 0;
+    for (std::size_t j = k; j < cs.count; ++j) {
+      const double p = -glm::dot(cs.items[j].normal, xd - x);
+      if (cs.items[j].body != cs.items[k].body || !(p > 0.0)) continue;
+      // keep the three pushed hardest, in order
+      std::size_t at = std::min<std::size_t>(count, 2);
+      if (count == 3 && !(p > push[2])) continue;
+      while (at > 0 && p > push[at - 1]) {
+        push[at] = push[at - 1];
+        pushed[at] = pushed[at - 1];
+        --at;
+      }
+      push[at] = p;
+      pushed[at] = cs.items[j].normal;
+      count = std::min<std::size_t>(count + 1, 3);
+    }
+    if (count < 2) continue;
+    glm::dvec3 u(0.0);
+    if (!planes_meet(pushed.data(), count, u) && (count == 2 || !planes_meet(pushed.data(), 2, u))) continue;
+    const glm::dvec3 point = x - u * r;
+    for (std::size_t j = k; j < cs.count; ++j) {
+      if (cs.items[j].body == cs.items[k].body) cs.items[j].point = point;
+    }
+    if (cs.items[k].body == out.body) out.contact_point = point;
+  }
 }
 
 }  // namespace
@@ -177,6 +319,8 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, const glm
   const double r = model.finger(finger).radius_m, skin = model.settings().skin_m;
   const double radius = r + skin;
   const double reach = radius + skin;  // touching band: the skin plus as much again
+  const double keep = reach + kRestBand;  // what the next gather asks for (collect_constraints)
+  NearFaces near;
   ProxyOutcome out;
   glm::dvec3 x = start;
   out.visit(x);
@@ -186,7 +330,7 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, const glm
   // has lifted off a surface it slid over
   glm::dvec3 last_normal = ps.record.in_contact ? ps.record.normal : glm::dvec3(0.0);
   for (int pass = 0; pass <= kMaxPasses && !settled; ++pass) {
-    collect_constraints(scene, finger, x, reach, cs);
+    collect_constraints(scene, finger, x, reach, cs, near);
     const bool last = pass == kMaxPasses;  // out of passes: only describe where the proxy is
     // a body moved into the sphere (or rounding ate the skin): push out along the deepest normal
     const std::size_t deepest = deepest_overlap(cs, r + 0.5 * skin);
@@ -194,7 +338,7 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, const glm
       ++push_outs;
       const glm::dvec3 out_to = x + cs.items[deepest].normal * (radius - cs.items[deepest].distance_m);
       const CastHit block =
-          scene.sphere_cast({.start_m = x, .end_m = out_to, .radius_m = r, .cache = finger, .keep_m = reach});
+          scene.sphere_cast({.start_m = x, .end_m = out_to, .radius_m = r, .cache = finger, .keep_m = keep});
       x = block.hit() ? x + (out_to - x) * block.fraction : out_to;
       out.visit(x);
       --pass;
@@ -212,7 +356,7 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, const glm
     if (out.in_contact) last_normal = out.normal;
     // it keeps what the next pass's constraints will need where it stops
     const CastHit hit = scene.sphere_cast({.start_m = x, .end_m = target, .radius_m = radius, .cache = finger,
-                                           .keep_m = reach, .first_window_m = first_window});
+                                           .keep_m = keep, .first_window_m = first_window});
     if (!hit.hit()) {
       x = target;
       out.visit(x);
@@ -228,6 +372,8 @@ ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, const glm
   }
   if (!out.in_contact) ps.slipping = false;
   out.position = x;
+  out.contact_point = x - out.normal * r;
+  if (out.in_contact) rest_on_faces(scene, finger, r, reach, xd, cs, near, out);
   return out;
 }
 

@@ -22,6 +22,9 @@ struct Constraint {
   std::uint32_t body = kNoBody;
   std::uint32_t triangle = 0;
   double distance_m = 0.0;
+  /// Where this plane's share of the reaction acts (world): on its body's crease or corner when
+  /// the proxy rests on several of its faces, else the tangent point.
+  glm::dvec3 point{0.0};
 };
 
 /// The planes of one pass; normals repeats items' normals for the cone projection.
@@ -40,6 +43,7 @@ struct ProxyOutcome {
   double depth_m = 0.0;
   bool in_contact = false;
   std::uint32_t body = kNoBody;
+  glm::dvec3 contact_point{0.0};  ///< the touched body's point of application (Constraint::point)
   int active_count = 0;
   std::array<glm::dvec3, ProxyRecord::kMaxPath> path;  // the first path_length hold the path
   int path_length = 0;
@@ -81,7 +85,8 @@ bool start_proxy(const ContactModel& model, std::size_t finger, const glm::dvec3
 glm::dvec3 carry_proxy(const ContactModel& model, std::size_t finger, ContactState& state);
 
 /// Reads the scene (writes its scratch), the proxy's last record and ps.slipping; writes
-/// ps.slipping (the friction cone's state) and cs (the last pass's planes). Moves the proxy from
+/// ps.slipping (the friction cone's state) and cs (the last pass's planes, with every face the
+/// proxy rests on where it stops, and each plane's point of application). Moves the proxy from
 /// start towards xd against every body, the friction cone deciding each contact pass's target.
 ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, const glm::dvec3& start, const glm::dvec3& xd,
                         ProximityScene& scene, ProxyState& ps, ConstraintSet& cs);
@@ -93,7 +98,7 @@ glm::dvec3 couple(const FingerSettings& finger, const glm::dvec3& proxy, const g
 
 /// Reads ps's last record and anchor; writes ps.record (points, force and its normal and
 /// tangential parts, stick or slip). Returns whether the proxy touched the same body last tick.
-bool record_contact(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd,
+bool record_contact(const ProxyOutcome& o, const glm::dvec3& xd,
                     const glm::dvec3& force, ProxyState& ps);
 
 /// Reads the touched body's orientation; writes the proxy's torsion state and the record's
@@ -103,7 +108,7 @@ void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutco
 
 /// Reads the planes and the record; adds the reaction -F (split between the touched bodies) and
 /// the torsional torque into wrenches_out.
-void add_reactions(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
+void add_reactions(const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
                    const ProximityScene& scene, const ProxyRecord& rec, std::span<BodyWrench> wrenches_out);
 
 /// Writes ps's position (in the touched body's frame, or world), anchor and last points.

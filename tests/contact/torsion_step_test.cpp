@@ -8,12 +8,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 
 #include "contact/contact.hpp"
 #include "contact/soft_finger.hpp"
 #include "sim/sim.hpp"
 #include "helpers.hpp"
+#include "sim_rig.hpp"
 
 namespace graspsim::contact {
 namespace {
@@ -27,54 +27,27 @@ constexpr double kStiffness = 1000.0, kFingerRadius = 0.008;
 // sum(gamma f_n) of the two fingers with mu_s, gamma = (2/3) mu_s a
 double static_limit_n_m() { return 2.0 * (2.0 / 3.0) * kMuS * kPatch * kSqueeze; }
 
-struct HeldObject {
-  sim::Model sim_model;
-  sim::State sim_state;
-  std::unique_ptr<ContactModel> model;
-  std::unique_ptr<ContactState> state;
-  std::unique_ptr<SimContact> bridge;
-  glm::dvec3 devices[2];
-
-  // half_m: the sphere's radius or the cube's half edge; torsional damping as most scenes have it
-  // (0.0002 N m s/rad: a damping ratio of 0.16 on the cube, 0.22 on the sphere)
-  HeldObject(bool cube, double mass_kg, double half_m) {
-    sim::ModelBuilder builder;
-    sim::BodySettings body;
-    if (cube) {
-      body.shape = sim::BoxSettings{glm::dvec3(half_m)};
-    } else {
-      body.shape = sim::SphereSettings{half_m};
-    }
-    body.mass_kg = mass_kg;
-    body.material = {kMuS, kMuD, 0.0};
-    builder.add_body(body);
-    sim_model = builder.build();
-    sim_state = sim::make_state(sim_model);
-    FingerSettings f;
-    f.radius_m = kFingerRadius;
-    f.stiffness_n_per_m = kStiffness;
-    f.damping_ns_per_m = std::sqrt(2.0 * kStiffness * mass_kg);
-    f.soft.patch_coefficient = kPatch;
-    f.soft.torsional_stiffness_n_m_per_rad = kTorsionStiffness;
-    f.soft.torsional_damping_n_m_s_per_rad = 0.0002;
-    model = std::make_unique<ContactModel>(
-        contact_settings_from_sim(sim_model, {f, f}, {Material{kMuS, kMuD}}));
-    state = std::make_unique<ContactState>(*model);
-    bridge = std::make_unique<SimContact>(*model);
-    const glm::dvec3 axis(1.0, 0.0, 0.0);
-    devices[0] = axis * (half_m + kFingerRadius - kSqueeze / kStiffness);
-    devices[1] = -devices[0];
-    state->place_proxy(0, axis * (half_m + kFingerRadius + 2e-5));
-    state->place_proxy(1, -axis * (half_m + kFingerRadius + 2e-5));
+// half_m: the sphere's radius or the cube's half edge; torsional damping as most scenes have it
+// (0.0002 N m s/rad: a damping ratio of 0.16 on the cube, 0.22 on the sphere)
+sim::BodySettings held_body(bool cube, double mass_kg, double half_m) {
+  sim::BodySettings body;
+  if (cube) {
+    body.shape = sim::BoxSettings{glm::dvec3(half_m)};
+  } else {
+    body.shape = sim::SphereSettings{half_m};
   }
+  body.mass_kg = mass_kg;
+  body.material = {kMuS, kMuD, 0.0};
+  return body;
+}
 
-  void tick(double torque_n_m) {
-    ASSERT_EQ(bridge->update(sim_state, devices, 1e-3, *state), ContactStatus::ok);
-    ASSERT_EQ(bridge->apply(sim_model, sim_state), ContactStatus::ok);
-    sim::apply_torque(sim_model, sim_state, 0, glm::dvec3(torque_n_m, 0, 0));
-    sim::step(sim_model, sim_state);
-  }
-};
+FingerSettings soft_finger(double mass_kg) {
+  FingerSettings f = test::finger(kFingerRadius, kStiffness, std::sqrt(2.0 * kStiffness * mass_kg));
+  f.soft.patch_coefficient = kPatch;
+  f.soft.torsional_stiffness_n_m_per_rad = kTorsionStiffness;
+  f.soft.torsional_damping_n_m_s_per_rad = 0.0002;
+  return f;
+}
 
 // 0.5 s to settle, then the torque stepped on for 2 s: the largest turn about the grasp axis
 // from the step on, the turn at the end, and how much of it came in the last 0.5 s.
@@ -82,11 +55,17 @@ struct Turn {
   double largest_rad = 0.0, final_rad = 0.0, last_half_second_rad = 0.0;
 };
 Turn stepped_turn(bool cube, double fraction) {
-  HeldObject h(cube, cube ? 0.06 : 0.05, 0.02);
+  const double mass = cube ? 0.06 : 0.05, half = 0.02;
+  test::SimRig h(held_body(cube, mass, half), {soft_finger(mass), soft_finger(mass)}, Material{kMuS, kMuD});
+  const glm::dvec3 axis(1.0, 0.0, 0.0);
+  const glm::dvec3 devices[2] = {axis * (half + kFingerRadius - kSqueeze / kStiffness),
+                                 -axis * (half + kFingerRadius - kSqueeze / kStiffness)};
+  h.state->place_proxy(0, axis * (half + kFingerRadius + 2e-5));
+  h.state->place_proxy(1, -axis * (half + kFingerRadius + 2e-5));
   double angle = 0.0, at_two_s = 0.0;
   Turn t;
   for (int i = 0; i < 2500; ++i) {
-    h.tick(i >= 500 ? fraction * static_limit_n_m() : 0.0);
+    h.tick(devices, glm::dvec3(0.0), glm::dvec3(i >= 500 ? fraction * static_limit_n_m() : 0.0, 0, 0));
     if (i >= 500) angle += h.sim_state.angular_velocity_rad_per_s[0].x * 1e-3;
     if (i == 1999) at_two_s = angle;
     t.largest_rad = std::max(t.largest_rad, std::abs(angle));
