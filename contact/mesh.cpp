@@ -43,9 +43,10 @@ void validate_mesh(const TriangleMesh& mesh, std::string_view where) {
   }
 }
 
-// Every directed edge must meet its reverse exactly once and itself only once. Kept out of the
-// query code: its std::sort changes how GCC inlines the hot walks there.
-bool closed_surface(const TriangleMesh& mesh) {
+namespace {
+
+// Each vertex's stand-in: the first, in sorted order, of the vertices at its position.
+std::vector<std::uint32_t> merged_vertices(const TriangleMesh& mesh) {
   const auto n = static_cast<std::uint32_t>(mesh.vertices_m.size());
   std::vector<std::uint32_t> order(n), same(n);
   for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
@@ -58,16 +59,69 @@ bool closed_surface(const TriangleMesh& mesh) {
     const bool repeat = i > 0 && mesh.vertices_m[order[i]] == mesh.vertices_m[order[i - 1]];
     same[order[i]] = repeat ? same[order[i - 1]] : order[i];
   }
+  return same;
+}
+
+std::uint64_t edge_key(const std::vector<std::uint32_t>& same, std::uint32_t from, std::uint32_t to) {
+  return std::uint64_t{same[from]} << 32 | same[to];
+}
+
+}  // namespace
+
+// Every directed edge must meet its reverse exactly once and itself only once. Kept out of the
+// query code: its std::sort changes how GCC inlines the hot walks there.
+bool closed_surface(const TriangleMesh& mesh) {
+  const std::vector<std::uint32_t> same = merged_vertices(mesh);
   std::vector<std::uint64_t> edges;
   edges.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) edges.push_back(std::uint64_t{same[t[k]]} << 32 | same[t[(k + 1) % 3]]);
+    for (int k = 0; k < 3; ++k) edges.push_back(edge_key(same, t[k], t[(k + 1) % 3]));
   }
   std::sort(edges.begin(), edges.end());
   if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
   for (const std::uint64_t e : edges) {
     const std::uint64_t reverse = (e << 32) | (e >> 32);
     if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;
+  }
+  return true;
+}
+
+// A closed, connected surface whose every edge is convex or flat bounds a convex body: across
+// each edge, the far corner of one triangle lies behind (or, within 1e-9 of the mesh's size, on)
+// the other's plane.
+bool convex_surface(const TriangleMesh& mesh) {
+  if (!closed_surface(mesh)) return false;
+  const std::vector<std::uint32_t> same = merged_vertices(mesh);
+  const auto count = static_cast<std::uint32_t>(mesh.triangles.size());
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;  // directed edge, its triangle
+  edges.reserve(3 * mesh.triangles.size());
+  for (std::uint32_t t = 0; t < count; ++t) {
+    const auto& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) edges.emplace_back(edge_key(same, tri[k], tri[(k + 1) % 3]), t);
+  }
+  std::sort(edges.begin(), edges.end());
+  double scale = 0.0;
+  for (const glm::dvec3& v : mesh.vertices_m) scale = std::max({scale, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  std::vector<std::uint32_t> root(count);  // union-find over triangles that share an edge
+  for (std::uint32_t t = 0; t < count; ++t) root[t] = t;
+  const auto find = [&root](std::uint32_t t) {
+    while (root[t] != t) t = root[t] = root[root[t]];
+    return t;
+  };
+  for (std::uint32_t t = 0; t < count; ++t) {
+    const auto& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t reverse = edge_key(same, tri[(k + 1) % 3], tri[k]);
+      const auto other = std::lower_bound(edges.begin(), edges.end(), std::make_pair(reverse, std::uint32_t{0}));
+      const auto& o = mesh.triangles[other->second];  // closed: the reverse edge is there, once
+      const glm::dvec3 a = mesh.vertices_m[o[0]];
+      const glm::dvec3 n = glm::normalize(glm::cross(mesh.vertices_m[o[1]] - a, mesh.vertices_m[o[2]] - a));
+      if (glm::dot(n, mesh.vertices_m[tri[(k + 2) % 3]] - a) > 1e-9 * scale) return false;
+      root[find(t)] = find(other->second);
+    }
+  }
+  for (std::uint32_t t = 1; t < count; ++t) {
+    if (find(t) != find(0)) return false;
   }
   return true;
 }

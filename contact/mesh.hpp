@@ -20,4 +20,8 @@ void validate_mesh(const TriangleMesh& mesh, std::string_view where);
 /// often repeat them per face, for normals or texture seams). Only such a mesh has an inside.
 bool closed_surface(const TriangleMesh& mesh);
 
+/// Whether the mesh bounds a convex body: closed, connected, every edge convex or flat (within
+/// 1e-9 of the mesh's size). No proxy can rest in a concave crease of such a mesh.
+bool convex_surface(const TriangleMesh& mesh);
+
 }  // namespace graspsim::contact

@@ -107,6 +107,8 @@ class ProximityModel {
   /// Whether mesh m is a closed, consistently oriented surface (every edge shared by two
   /// triangles, once each way): only such a mesh has an inside (ProximityScene::inside_body).
   bool closed(std::uint32_t mesh) const;
+  /// Whether mesh m bounds a convex body (convex_surface): no proxy rests in a crease of it.
+  bool convex(std::uint32_t mesh) const;
 
   /// The gather hierarchy of mesh m (surface_bvh.hpp; for tests and diagnostics).
   const SurfaceBvh& gather_hierarchy(std::uint32_t mesh) const;

@@ -24,6 +24,7 @@ struct MeshBvhs {
   std::vector<glm::dvec3> bound_centre;  // per mesh, body frame
   std::vector<double> bound_radius_m;    // per mesh
   std::vector<char> closed;              // per mesh: every edge shared by two triangles, once each way
+  std::vector<char> convex;              // per mesh: it bounds a convex body (mesh.hpp)
 };
 
 // What the last sphere cast kept for the point gather that usually follows it (see sphere_cast):

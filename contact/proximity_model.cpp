@@ -65,6 +65,7 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
     bvhs_->bound_centre.push_back(centre);
     bvhs_->bound_radius_m.push_back(radius);
     bvhs_->closed.push_back(closed_surface(mesh) ? 1 : 0);  // mesh.cpp
+    bvhs_->convex.push_back(convex_surface(mesh) ? 1 : 0);
     bvhs_->gather_bvh.emplace_back(bvhs_->device, mesh);
   }
 }
@@ -77,6 +78,8 @@ ProximityModel::~ProximityModel() {
 const SurfaceBvh& ProximityModel::gather_hierarchy(std::uint32_t mesh) const { return bvhs_->gather_bvh.at(mesh); }
 
 bool ProximityModel::closed(std::uint32_t mesh) const { return bvhs_->closed.at(mesh) != 0; }
+
+bool ProximityModel::convex(std::uint32_t mesh) const { return bvhs_->convex.at(mesh) != 0; }
 
 const TriangleMesh* ProximityModel::body_mesh(std::uint32_t body) const {
   if (body >= body_mesh_.size() || body_mesh_[body] == kNoMesh) return nullptr;

@@ -198,7 +198,12 @@ void rest_on_faces(ProximityScene& scene, std::size_t finger, double r, double r
                    ConstraintSet& cs, NearFaces& near, ProxyOutcome& out) {
   const glm::dvec3 x = out.position;
   const ProximityModel& model = scene.model();
-  if (!near.valid || near.at != x) {
+  // a crease is two faces of one body: none on bodies that are convex (the common case)
+  bool creases = false;
+  for (std::size_t k = 0; k < cs.count && !creases; ++k) creases = !model.convex(model.mesh_index_of(cs.items[k].body));
+  if (!creases) {
+    near.count = 0;
+  } else if (!near.valid || near.at != x) {
     near = NearFaces{};
     near.valid = scene.gather(x, x, reach + kRestBand, finger);
     for (const Candidate& c : scene.gathered()) {

@@ -124,6 +124,29 @@ TriangleMesh ring_mesh(double ri, double ro, double hz, int n) {
   return m;
 }
 
+// Only a body that is not convex has creases to search (convex_surface): a box and a finely
+// tessellated sphere are convex; the ring, two boxes in one mesh, an open quad and a box with one
+// vertex pushed in are not.
+TEST(ConcaveCrease, ConvexSurfacesAreToldFromTheOthers) {
+  EXPECT_TRUE(convex_surface(box_mesh({0.02, 0.03, 0.01}, 2)));
+  EXPECT_TRUE(convex_surface(sphere_mesh(0.02, 32, 64)));
+  EXPECT_FALSE(convex_surface(ring_mesh(0.02, 0.035, 0.004, 16)));
+  TriangleMesh two = box_mesh({0.01, 0.01, 0.01}, 1);
+  const TriangleMesh other = box_mesh({0.01, 0.01, 0.01}, 1);
+  const auto base = static_cast<std::uint32_t>(two.vertices_m.size());
+  for (const glm::dvec3& v : other.vertices_m) two.vertices_m.push_back(v + glm::dvec3(0.05, 0, 0));
+  for (const auto& t : other.triangles) two.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  EXPECT_FALSE(convex_surface(two));
+  EXPECT_FALSE(convex_surface(flat_quad()));
+  TriangleMesh dented = box_mesh({0.02, 0.02, 0.02}, 1);  // a corner pushed in, closed still
+  const glm::dvec3 corner = dented.vertices_m[0];
+  for (glm::dvec3& v : dented.vertices_m) {
+    if (v == corner) v *= 0.5;
+  }
+  ASSERT_TRUE(closed_surface(dented));
+  EXPECT_FALSE(convex_surface(dented));
+}
+
 // Two fingers inside the hole of a 30 g ring press outwards into the creases at angle 0 and pi
 // (1 N each, mu 0.8, no torsional friction), the ring's weight taken up over 0.5 s, then lift it
 // 3 cm and hold it. The grasp's axis runs through the centre of mass, so gravity has no lever on
