@@ -282,6 +282,26 @@ def moving_platform():
                    "statistic": "min", "at_least": 0.3}])
 
 
+def rolling_ball():
+    # a 2 cm ball rolling without slip at 3.26 m/s (163 rad/s) on the table, no finger: it should
+    # turn by distance / r. A first-order rotation turns (w dt)^2 / 12 = 0.22 % less.
+    r, v = 0.02, 3.26
+    b = ball(-0.8, r=r)
+    b["velocity_m_per_s"] = [v, 0, 0]
+    b["angular_velocity_rad_per_s"] = [0, v / r, 0]
+    t0, t1 = 0.1, 0.4
+    turn, dist = v / r * (t1 - t0), v * (t1 - t0)
+    s = scene("a rolling ball", "A 2 cm ball rolls without slip at 163 rad/s: omega r = v, so it turns by the distance "
+              "over its radius.", 0.5, [TABLE, b], [], [])
+    s["expect"] = [
+        {"label": f"it turns {turn:g} rad about y from {t0:g} to {t1:g} s (distance / r, within 1e-4)",
+         "quantity": "ball.rotation_about_rad", "axis": [0, 1, 0], "over_s": [t0, t1], "statistic": "final",
+         "at_least": turn * (1 - 1e-4), "at_most": turn * (1 + 1e-4)},
+        {"label": f"while it rolls {dist:g} m (v held within 1e-5)", "quantity": "ball.x_m", "over_s": [t0, t1],
+         "statistic": "drift", "at_least": dist * (1 - 1e-5), "at_most": dist * (1 + 1e-5)}]
+    return s
+
+
 def realtime_two_falcons():
     # each Falcon's workspace (x, y about 0 +- 3 cm, z 0.095 to 0.175 m, y up and z towards the
     # user) mapped 1.5 times larger about the ball: device y -> world z, device z -> world -y
@@ -344,6 +364,7 @@ def main():
     write(os.path.join(reg, "mug_concave_mesh.json"), mug())
     write(os.path.join(reg, "stack_knocked_over.json"), knocked_stack())
     write(os.path.join(reg, "moving_platform.json"), moving_platform())
+    write(os.path.join(reg, "rolling_ball.json"), rolling_ball())
 
 
 main()

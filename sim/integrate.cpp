@@ -1,4 +1,5 @@
-// Semi-implicit (symplectic) Euler: v += dt a, then x += dt v with the new v. The gyroscopic
+// Semi-implicit (symplectic) Euler: v += dt a, then x += dt v with the new v; the orientation
+// turns by the exact exponential map of w dt (the rotation a constant w makes in dt). The gyroscopic
 // term w x (I w) is left out, as Box2D and Jolt do by default: explicit, it gains energy on
 // tumbling bodies; without it a free body keeps its angular velocity.
 #include <cmath>
@@ -7,6 +8,20 @@
 #include "sim/stages.hpp"
 
 namespace graspsim::sim {
+
+glm::dquat rotation_exp(const glm::dvec3& w, double dt) {
+  // exp((dt / 2) (0, w)) = (cos(h), sin(h) w / |w|) with h = |w| dt / 2: the rotation by the
+  // angle |w| dt about w, exactly (the first-order q + (dt / 2) (0, w) q, renormalised, turns
+  // 2 atan(h), short by (|w| dt)^3 / 12 a step). sin(h) / |w| is written as (dt / 2) sin(h) / h,
+  // by its series where h is small, so a slow spin loses no digits.
+  const double speed = glm::length(w);
+  const double h = 0.5 * dt * speed;
+  const double h2 = h * h;
+  // below 1e-3 the series' next term, h^6 / 5040, is under 2e-22
+  const double sinc = h < 1e-3 ? 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0) : std::sin(h) / h;
+  const double k = 0.5 * dt * sinc;
+  return {std::cos(h), k * w.x, k * w.y, k * w.z};
+}
 
 void integrate_velocities(const Model& model, State& s) {
   const WorldSettings& ws = model.settings;
@@ -48,10 +63,8 @@ void integrate_positions(const Model& model, State& s, StepReport& report) {
     const glm::dvec3 spin = w + s.scratch.pseudo_angular_rad_per_s[i];
     if (!is_finite(move) || !is_finite(spin)) continue;
     s.position_m[i] += dt * move;
-    glm::dquat& q = s.orientation[i];
-    // dq/dt = (1/2) (0, w) q, then renormalise
-    const glm::dquat dq = glm::dquat(0.0, spin.x, spin.y, spin.z) * q;
-    q = glm::normalize(glm::dquat(q.w + 0.5 * dt * dq.w, q.x + 0.5 * dt * dq.x, q.y + 0.5 * dt * dq.y, q.z + 0.5 * dt * dq.z));
+    // renormalised so rounding cannot walk |q| away from 1 over a long run
+    s.orientation[i] = glm::normalize(rotation_exp(spin, dt) * s.orientation[i]);
   }
 }
 

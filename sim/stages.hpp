@@ -55,6 +55,8 @@ void solve_velocities(const Model& model, State& state);
 void apply_restitution(const Model& model, State& state);
 /// Writes pseudo velocities only: split impulses that remove penetration without adding energy.
 void solve_positions(const Model& model, State& state);
+/// The rotation a constant angular velocity w makes in dt: the unit quaternion exp((dt/2) (0, w)).
+glm::dquat rotation_exp(const glm::dvec3& w, double dt);
 /// Writes poses from velocities plus pseudo velocities (the second half of semi-implicit
 /// Euler). A body whose velocity is not finite is stopped instead and recorded in the report.
 void integrate_positions(const Model& model, State& state, StepReport& report);

@@ -1,4 +1,5 @@
-// Free fall against semi-implicit Euler's exact discrete solution; F = m a; I^-1 tau.
+// Free fall against semi-implicit Euler's exact discrete solution; a constant spin against the
+// closed-form rotation; F = m a; I^-1 tau.
 #include <gtest/gtest.h>
 
 #include "tests/sim/measured.hpp"
@@ -27,6 +28,48 @@ TEST(FreeBody, FreeFallMatchesDiscreteSemiImplicitEuler) {
   EXPECT_NEAR(state.linear_velocity_m_per_s[id].z, 1.5 + n * g * dt, 1e-12);
   // the continuous answer differs by g dt t / 2 (about 5 mm): the test can tell them apart
   EXPECT_GT(std::abs(state.position_m[id].z - (2.0 + 1.5 + 0.5 * g)), 1e-3);
+}
+
+// Distance between two unit quaternions as rotations (q and -q are the same rotation).
+double rotation_distance(const glm::dquat& a, const glm::dquat& b) {
+  return std::min(glm::length(glm::dvec4(a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z)),
+                  glm::length(glm::dvec4(a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z)));
+}
+
+TEST(FreeBody, ConstantSpinTurnsByTheClosedFormRotation) {
+  WorldSettings world;
+  world.gravity_m_per_s2 = glm::dvec3(0.0);
+  ModelBuilder builder(world);
+  BodySettings s;
+  s.shape = BoxSettings{glm::dvec3(0.01, 0.02, 0.03)};  // three different moments
+  s.pose.orientation = glm::angleAxis(0.7, glm::normalize(glm::dvec3(1.0, 2.0, 3.0)));
+  // 161 rad/s about a skew axis: a 2 cm ball rolling at 3.2 m/s
+  s.angular_velocity_rad_per_s = glm::dvec3(40.0, -100.0, 120.0);
+  const BodyId id = builder.add_body(s);
+  const Model model = builder.build();
+  State state = make_state(model);
+  const glm::dquat q0 = state.orientation[id];
+  const glm::dvec3 w = state.angular_velocity_rad_per_s[id];
+  const double dt = model.settings.dt_s;
+  const int n = 1000;  // 1 s, 161 rad
+  scenes::run(model, state, n);
+  // without torque or gyroscopic term w stays; the rotation is then exactly exp(t w) q0
+  ASSERT_EQ(state.angular_velocity_rad_per_s[id], w);
+  const glm::dvec3 axis = glm::normalize(w);
+  const glm::dquat exact = glm::angleAxis(n * dt * glm::length(w), axis) * q0;
+  print_measured("constant spin |q - exp(t w) q0|", rotation_distance(state.orientation[id], exact));
+  EXPECT_LT(rotation_distance(state.orientation[id], exact), 1e-12);
+  // first order, q + (dt/2) (0, w) q renormalised turns 2 atan(|w| dt / 2) a step, (|w| dt)^3 / 12
+  // short: 0.35 rad in this second. The test can tell the two apart.
+  const glm::dquat first_order = glm::angleAxis(2.0 * n * std::atan(0.5 * dt * glm::length(w)), axis) * q0;
+  EXPECT_GT(rotation_distance(first_order, exact), 0.1);
+  // a slow spin (the series branch of sin(h) / h) is exact as well
+  State slow = make_state(model);
+  slow.angular_velocity_rad_per_s[id] = 1e-3 * w;
+  scenes::run(model, slow, n);
+  const glm::dquat slow_exact = glm::angleAxis(n * dt * glm::length(1e-3 * w), axis) * q0;
+  print_measured("slow spin |q - exp(t w) q0|", rotation_distance(slow.orientation[id], slow_exact));
+  EXPECT_LT(rotation_distance(slow.orientation[id], slow_exact), 1e-14);
 }
 
 TEST(FreeBody, ForceGivesAccelerationFOverM) {

@@ -1,5 +1,5 @@
 // Incline: stick below tan(angle) = mu, slide with a = g (sin - mu cos) above it; a sphere rolls
-// without slipping with a = (5/7) g sin.
+// without slipping with a = (5/7) g sin; a ball rolling on a plane turns by distance / radius.
 #include <gtest/gtest.h>
 
 #include "tests/sim/measured.hpp"
@@ -115,6 +115,34 @@ TEST(Incline, SphereRollsWithoutSlipping) {
   const glm::dvec3 contact_velocity = state.linear_velocity_m_per_s[in.body] +
                                       glm::cross(state.angular_velocity_rad_per_s[in.body], -r * n);
   EXPECT_LT(glm::length(contact_velocity), 1e-3 * v1);
+}
+
+TEST(Rolling, BallOnAPlaneTurnsByDistanceOverRadius) {
+  // 163 rad/s: a first-order rotation would turn (w dt)^2 / 12 = 0.22 % less than v / r
+  const double r = 0.02, v = 3.26;
+  ModelBuilder builder;
+  builder.add_body(scenes::ground());
+  BodySettings ball;
+  ball.shape = SphereSettings{r};
+  ball.pose.position_m = glm::dvec3(0.0, 0.0, r);
+  ball.linear_velocity_m_per_s = glm::dvec3(v, 0.0, 0.0);
+  ball.angular_velocity_rad_per_s = glm::dvec3(0.0, v / r, 0.0);  // rolling: no slip at the contact
+  const BodyId id = builder.add_body(ball);
+  const Model model = builder.build();
+  State state = make_state(model);
+  const double x0 = state.position_m[id].x;
+  double turned = 0.0;  // about y, summed step by step (it passes many turns)
+  for (int i = 0; i < 500; ++i) {
+    const glm::dquat before = state.orientation[id];
+    step(model, state);
+    glm::dquat d = state.orientation[id] * glm::conjugate(before);
+    if (d.w < 0.0) d = -d;
+    turned += 2.0 * std::atan2(d.y, d.w);
+  }
+  const double rolled = (state.position_m[id].x - x0) / r;
+  print_measured("rolling ball angle / (distance / r) - 1", turned / rolled - 1.0);
+  EXPECT_NEAR(turned / rolled, 1.0, 1e-4);
+  EXPECT_NEAR(rolled, 0.5 * v / r, 1e-4 * 0.5 * v / r);  // and it keeps its speed
 }
 
 TEST(Incline, TallBoxTipsOnlyWhenItsCentreOfMassPassesTheEdge) {
