@@ -21,6 +21,7 @@ add_library(graspsim_sim STATIC
   model.cpp
   shape_mesh.cpp
   solver.cpp
+  solver_iterate.cpp
   state.cpp
   step.cpp
   step_report.cpp)

@@ -23,13 +23,17 @@ struct ContactConstraintPoint {
   double normal_mass_kg = 0.0;                  ///< 1 / (J M^-1 J^T) along the normal
   /// J M^-1 J^T of the two tangent rows (1/kg) and its inverse: friction is solved as one block
   Sym2 tangent_inverse_mass, tangent_mass;
+  /// This sub-step's accumulated impulses (each sub-step starts from the last one's)
   double normal_impulse_n_s = 0.0;
   double tangent_impulse_n_s[2] = {0.0, 0.0};
-  double position_impulse_n_s = 0.0;
+  /// The impulses of the sub-steps before this one, summed (the step's total is this plus the above)
+  double normal_impulse_sum_n_s = 0.0;
+  double tangent_impulse_sum_n_s[2] = {0.0, 0.0};
+  double position_impulse_n_s = 0.0;     ///< rigid: split impulse
   double max_normal_impulse_n_s = 0.0;   ///< largest accumulated normal impulse (restitution)
   double relative_velocity_m_per_s = 0.0;  ///< normal approach speed before the solve
-  double separation_m = 0.0;
-  double position_target_m_per_s = 0.0;  ///< split-impulse speed that removes the depth beyond the slop
+  double separation_m = 0.0;             ///< at the start of the step
+  double position_target_m_per_s = 0.0;  ///< rigid: split-impulse speed that removes the depth beyond the slop
   double friction = 0.0;                 ///< mu_s or mu_d, chosen from the sliding speed
 };
 
@@ -43,9 +47,10 @@ struct ContactConstraint {
   double torsion_mass_kg_m2 = 0.0;     ///< 1 / (n^T (I_a^-1 + I_b^-1) n)
   Sym2 rolling_inverse_mass, rolling_mass;  ///< the two rolling rows, solved as one block
   double angular_impulse_n_m_s[3] = {0.0, 0.0, 0.0};
+  double angular_impulse_sum_n_m_s[3] = {0.0, 0.0, 0.0};  ///< of the sub-steps before this one
   double inverse_mass_a = 0.0, inverse_mass_b = 0.0;  ///< 0 for static bodies
   bool dynamic_a = false, dynamic_b = false;
-  bool position_target = false;  ///< a point is deeper than the slop (split impulses to apply)
+  bool position_target = false;  ///< rigid: a point is deeper than the slop (split impulses to apply)
   /// The last velocity pass changed no impulse, when its bodies had these velocity_changes
   /// counts: until one of them changes, another pass would change nothing either.
   bool settled = false;

@@ -23,9 +23,8 @@ glm::dquat rotation_exp(const glm::dvec3& w, double dt) {
   return {std::cos(h), k * w.x, k * w.y, k * w.z};
 }
 
-void integrate_velocities(const Model& model, State& s) {
+void integrate_velocities(const Model& model, State& s, double dt) {
   const WorldSettings& ws = model.settings;
-  const double dt = ws.dt_s;
   // damping as dv/dt = -c v, integrated implicitly (never reverses the velocity)
   const double linear_keep = 1.0 / (1.0 + dt * ws.linear_damping_per_s);
   const double angular_keep = 1.0 / (1.0 + dt * ws.angular_damping_per_s);
@@ -39,14 +38,16 @@ void integrate_velocities(const Model& model, State& s) {
     if (ws.linear_damping_per_s > 0.0) v *= linear_keep;
     if (ws.angular_damping_per_s > 0.0) w *= angular_keep;
   }
-  kinematic_velocities(model, s);
 }
 
-void integrate_positions(const Model& model, State& s, StepReport& report) {
-  const double dt = model.settings.dt_s;
+void integrate_positions(const Model& model, State& s, StepReport& report, double dt, bool last) {
+  StepScratch& scratch = s.scratch;
+  scratch.elapsed_s += dt;
   for (std::size_t i = 0; i < model.body_count(); ++i) {
     if (model.bodies[i].motion == MotionType::static_body) continue;
     if (s.kinematic_target_set[i]) {
+      // within the step the rows see it move at its velocity (fixed speeds); its pose is the target's
+      if (!last) continue;
       // the velocities reach the target; landing on it exactly keeps rounding out of the path
       s.position_m[i] = s.kinematic_target[i].position_m;
       s.orientation[i] = s.kinematic_target[i].orientation;
@@ -59,12 +60,14 @@ void integrate_positions(const Model& model, State& s, StepReport& report) {
       v = w = glm::dvec3(0.0);  // fail safe: stop the body rather than spread NaN
       record_stopped(report, static_cast<BodyId>(i), BodyFault::non_finite_velocity);
     }
-    const glm::dvec3 move = v + s.scratch.pseudo_linear_m_per_s[i];
-    const glm::dvec3 spin = w + s.scratch.pseudo_angular_rad_per_s[i];
+    const glm::dvec3 move = v + scratch.pseudo_linear_m_per_s[i];
+    const glm::dvec3 spin = w + scratch.pseudo_angular_rad_per_s[i];
     if (!is_finite(move) || !is_finite(spin)) continue;
     s.position_m[i] += dt * move;
     // renormalised so rounding cannot walk |q| away from 1 over a long run
     s.orientation[i] = glm::normalize(rotation_exp(spin, dt) * s.orientation[i]);
+    scratch.moved_m[i] += dt * move;
+    scratch.turned_rad[i] += dt * spin;
   }
 }
 

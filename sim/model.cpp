@@ -28,6 +28,9 @@ void check_world(const WorldSettings& w) {
   require_positive(where, "dt_s", w.dt_s, "the default is 0.001 s");
   if (w.velocity_iterations < 1) fail(where, "velocity_iterations must be >= 1 (default 10)");
   if (w.position_iterations < 0) fail(where, "position_iterations must be >= 0 (default 4)");
+  if (w.substeps < 1 || w.substeps > 64) fail(where, "substeps must be from 1 to 64 (default 4)");
+  if (w.soft_iterations < 1) fail(where, "soft_iterations must be >= 1 (default 2, per sub-step)");
+  if (w.relax_iterations < 0) fail(where, "relax_iterations must be >= 0 (default 1, per sub-step)");
   for (auto [name, v] : {std::pair{"linear_damping_per_s", w.linear_damping_per_s},
                          std::pair{"angular_damping_per_s", w.angular_damping_per_s},
                          std::pair{"speculative_distance_m", w.speculative_distance_m},
@@ -37,6 +40,10 @@ void check_world(const WorldSettings& w) {
     if (!(std::isfinite(v) && v >= 0.0)) fail(where, std::string(name) + " must be finite and >= 0");
   if (!(w.position_correction_rate >= 0.0 && w.position_correction_rate <= 1.0))
     fail(where, "position_correction_rate must be in [0, 1] (default 0.2)");
+  require_positive(where, "contact_hertz", w.contact_hertz, "the default is 1000 Hz");
+  require_positive(where, "max_push_speed_m_per_s", w.max_push_speed_m_per_s, "the default is 3 m/s");
+  if (!(std::isfinite(w.contact_damping_ratio) && w.contact_damping_ratio >= 0.0))
+    fail(where, "contact_damping_ratio must be finite and >= 0 (default 10)");
 }
 
 void check_material(const std::string& where, const Material& m) {

@@ -12,21 +12,43 @@
 
 namespace graspsim::sim {
 
+/// How contacts are solved (sim/README.md).
+enum class ContactSolver {
+  /// Sequential impulses over the whole step, penetration removed by split impulses.
+  rigid,
+  /// Box2D v3's soft step: sub-steps, each a soft pass, a move and a rigid relax pass.
+  soft_step,
+};
+
 /// World-wide settings: gravity, time step, solver effort and contact tolerances.
 struct WorldSettings {
   glm::dvec3 gravity_m_per_s2{0.0, 0.0, -9.81};
   double dt_s = 1e-3;
-  int velocity_iterations = 10;  ///< sequential-impulse passes over all contacts
-  int position_iterations = 4;   ///< split-impulse passes (pseudo velocities only)
+  ContactSolver contact_solver = ContactSolver::rigid;
+  int velocity_iterations = 10;  ///< rigid: sequential-impulse passes over all contacts
+  int position_iterations = 4;   ///< rigid: split-impulse passes (pseudo velocities only)
+  /// soft_step: sub-steps per step, each integrating the velocities over dt / substeps, then
+  /// `soft_iterations` soft passes, the move, and `relax_iterations` rigid passes.
+  int substeps = 4;
+  int soft_iterations = 2;
+  int relax_iterations = 1;
   double linear_damping_per_s = 0.0;
   double angular_damping_per_s = 0.0;
   /// Contacts are created this far before touching (speculative contacts, Catto 2013), so a
   /// fast body stops on the surface instead of tunnelling.
   double speculative_distance_m = 2e-3;
-  /// Penetration left uncorrected, so resting contacts stay warm and do not jitter.
+  /// rigid: penetration left uncorrected, so resting contacts stay warm and do not jitter.
+  /// The soft step has none: a slop is a dead band a stack rocks in (with 0.2 mm, a tower of
+  /// 20 boxes of 4 cm leaned 14 mm in 10 s).
   double penetration_slop_m = 2e-4;
-  /// Fraction of the penetration beyond the slop removed per step by the split impulse.
+  /// rigid: fraction of the penetration beyond the slop removed per step by the split impulse.
   double position_correction_rate = 0.2;
+  /// soft_step: penetration is pushed out by a spring-damper of this natural frequency (per
+  /// unit effective mass) and damping ratio (Catto's soft constraints), at most
+  /// `max_push_speed_m_per_s`. The frequency is capped at a quarter of the sub-step rate.
+  double contact_hertz = 1000.0;
+  double contact_damping_ratio = 10.0;
+  double max_push_speed_m_per_s = 3.0;
   /// Approach speeds below this bounce with no restitution (resting contacts stay put).
   double restitution_threshold_m_per_s = 0.05;
   /// A contact point sliding slower than this at the start of a step uses mu_s, else mu_d.

@@ -1,8 +1,10 @@
-// Contact solver: sequential impulses with accumulated clamping and warm starting (Catto 2005,
-// 2014), speculative contacts (Catto 2013), restitution as a separate pass after the velocity
-// iterations (Box2D v3), and split impulses for position correction (Catto 2006; Bullet's
-// split impulse): penetration is removed by pseudo velocities that move the bodies but are
-// then thrown away, so correction adds no kinetic energy.
+// Contact solver: the rows of each manifold, prepared once per step, and what is done with
+// them around the passes (solver_iterate.cpp): warm starting (Catto 2005, 2014), restitution
+// as a separate pass after the velocity passes (Box2D v3), the rigid solver's split impulses
+// for position correction (Catto 2006; Bullet's split impulse: penetration is removed by
+// pseudo velocities that move the bodies but are then thrown away, so correction adds no
+// kinetic energy), and the step's impulses (the soft step's summed over its sub-steps) for
+// the next step and the contact forces.
 //
 // Friction is a circular cone: the two tangent impulses are one 2-D block with its 2x2
 // effective mass, and the impulse is the one of least kinetic energy in the disk of radius
@@ -22,33 +24,6 @@
 #include "sim/stages.hpp"
 
 namespace graspsim::sim {
-namespace {
-
-// A row whose impulse would change by less than its effective mass times this is converged:
-// the change is not applied, and a manifold with none left is skipped until a neighbour moves
-// one of its bodies. 1e-12 m/s of residual speed is 1e-12 m of drift per second.
-constexpr double kConvergedSpeed = 1e-12;
-
-// Torsion about the normal (row 0) and rolling about the tangents (rows 1, 2, one 2-D block
-// clamped to a disk like the friction cone), limited by coefficient * the manifold's normal impulse.
-template <class P>
-void solve_resistance(ContactConstraint& c, P& pv) {
-  double normal = 0.0;
-  for (std::uint32_t k = 0; k < c.point_count; ++k) normal += c.points[k].normal_impulse_n_s;
-  double lambda[3];
-  const double torsion_limit = c.torsional_friction_m * normal;
-  lambda[0] = std::clamp(c.angular_impulse_n_m_s[0] - c.torsion_mass_kg_m2 * pv.spin_speed(c.normal), -torsion_limit,
-                         torsion_limit);
-  lambda[1] = c.angular_impulse_n_m_s[1], lambda[2] = c.angular_impulse_n_m_s[2];
-  solve_disk_impulse(c.rolling_inverse_mass, c.rolling_mass, pv.spin_speed(c.tangent[0]), pv.spin_speed(c.tangent[1]),
-                     c.rolling_friction_m * normal, lambda[1], lambda[2]);
-  for (int d = 0; d < 3; ++d) {
-    pv.apply_angular(c, d, lambda[d] - c.angular_impulse_n_m_s[d]);
-    c.angular_impulse_n_m_s[d] = lambda[d];
-  }
-}
-
-}  // namespace
 
 void prepare_contacts(const Model& model, State& s) {
   StepScratch& w = s.scratch;
@@ -56,6 +31,14 @@ void prepare_contacts(const Model& model, State& s) {
     if (model.bodies[i].motion == MotionType::dynamic)
       w.inverse_inertia_world[i] = rotate_diagonal(s.orientation[i], model.bodies[i].inverse_inertia_per_kg_m2);
   const double slow = model.settings.static_friction_speed_m_per_s;
+  // each sub-step starts from the last one's impulses: the first from the last step's share
+  const bool soft = model.settings.contact_solver == ContactSolver::soft_step;
+  const double share = soft ? 1.0 / model.settings.substeps : 1.0;
+  if (soft) {  // the moves since the step began, which the rows' separations follow
+    std::fill(w.moved_m.begin(), w.moved_m.end(), glm::dvec3(0.0));
+    std::fill(w.turned_rad.begin(), w.turned_rad.end(), glm::dvec3(0.0));
+  }
+  w.elapsed_s = 0.0;
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     const ContactManifold& man = s.manifolds[m];
     ContactConstraint& c = w.constraints[m];
@@ -77,7 +60,10 @@ void prepare_contacts(const Model& model, State& s) {
     const double mu_d = std::sqrt(ba.material.dynamic_friction * bb.material.dynamic_friction);
     c.rolling_friction_m = std::sqrt(ba.material.rolling_friction_m * bb.material.rolling_friction_m);
     c.torsional_friction_m = std::sqrt(ba.material.torsional_friction_m * bb.material.torsional_friction_m);
-    for (int d = 0; d < 3; ++d) c.angular_impulse_n_m_s[d] = glm::dot(man.angular_impulse_n_m_s, direction(c, d));
+    for (int d = 0; d < 3; ++d) {
+      c.angular_impulse_n_m_s[d] = share * glm::dot(man.angular_impulse_n_m_s, direction(c, d));
+      c.angular_impulse_sum_n_m_s[d] = 0.0;
+    }
     if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) {
       for (int d = 0; d < 3; ++d) {
         if (c.dynamic_a) c.angular_spin_a[d] = inv_ia * direction(c, d);
@@ -121,8 +107,12 @@ void prepare_contacts(const Model& model, State& s) {
       q.normal_mass_kg = kn > 0.0 ? 1.0 / kn : 0.0;
       q.tangent_inverse_mass = {inverse_mass(1, 1), inverse_mass(1, 2), inverse_mass(2, 2)};
       q.tangent_mass = q.tangent_inverse_mass.inverse();
-      for (int t = 0; t < 2; ++t) q.tangent_impulse_n_s[t] = glm::dot(p.tangent_impulse_n_s, c.tangent[t]);
-      q.normal_impulse_n_s = p.normal_impulse_n_s;
+      for (int t = 0; t < 2; ++t) {
+        q.tangent_impulse_n_s[t] = share * glm::dot(p.tangent_impulse_n_s, c.tangent[t]);
+        q.tangent_impulse_sum_n_s[t] = 0.0;
+      }
+      q.normal_impulse_n_s = share * p.normal_impulse_n_s;
+      q.normal_impulse_sum_n_s = 0.0;
       q.position_impulse_n_s = 0.0;
       q.max_normal_impulse_n_s = 0.0;
       q.separation_m = p.separation_m;
@@ -137,22 +127,37 @@ void prepare_contacts(const Model& model, State& s) {
   }
 }
 
-void warm_start(const Model& model, State& s) {
-  Velocities vel = real_velocities(s);
+void fixed_speeds(const Model& model, State& s) {
+  const Velocities vel = real_velocities(s);
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     ContactConstraint& c = s.scratch.constraints[m];
-    // a fixed body's part of every row's speed, now that kinematic velocities are set (a
-    // static body has none)
-    if (!c.dynamic_a || !c.dynamic_b) {
-      const BodyId f = c.dynamic_a ? c.body_b : c.body_a;
-      const bool moving = model.bodies[f].motion == MotionType::kinematic;
+    if (c.dynamic_a && c.dynamic_b) continue;
+    // a static body has no speed; a kinematic one keeps its velocity through the step
+    const BodyId f = c.dynamic_a ? c.body_b : c.body_a;
+    const bool moving = model.bodies[f].motion == MotionType::kinematic;
+    for (std::uint32_t k = 0; k < c.point_count; ++k) {
+      ContactConstraintPoint& q = c.points[k];
+      for (int d = 0; d < 3; ++d)
+        q.fixed_speed_m_per_s[d] =
+            moving ? glm::dot(direction(c, d), vel.v[f]) + glm::dot(vel.w[f], c.dynamic_a ? q.arm_b[d] : q.arm_a[d]) : 0.0;
+    }
+  }
+}
+
+void warm_start(const Model& /*model*/, State& s, bool first) {
+  const Velocities vel = real_velocities(s);
+  for (std::size_t m = 0; m < s.manifold_count; ++m) {
+    ContactConstraint& c = s.scratch.constraints[m];
+    const bool resistance = c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0;
+    if (!first) {  // the last sub-step's impulses are done: into the step's sums
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
         ContactConstraintPoint& q = c.points[k];
-        for (int d = 0; d < 3; ++d)
-          q.fixed_speed_m_per_s[d] =
-              moving ? glm::dot(direction(c, d), vel.v[f]) + glm::dot(vel.w[f], c.dynamic_a ? q.arm_b[d] : q.arm_a[d])
-                     : 0.0;
+        q.normal_impulse_sum_n_s += q.normal_impulse_n_s;
+        q.tangent_impulse_sum_n_s[0] += q.tangent_impulse_n_s[0];
+        q.tangent_impulse_sum_n_s[1] += q.tangent_impulse_n_s[1];
       }
+      if (resistance)
+        for (int d = 0; d < 3; ++d) c.angular_impulse_sum_n_m_s[d] += c.angular_impulse_n_m_s[d];
     }
     with_pair<false>(vel, c, [&](auto& pv) {
       for (std::uint32_t k = 0; k < c.point_count; ++k) {
@@ -161,73 +166,15 @@ void warm_start(const Model& model, State& s) {
         pv.apply(c, q, c.tangent[0], 1, q.tangent_impulse_n_s[0]);
         pv.apply(c, q, c.tangent[1], 2, q.tangent_impulse_n_s[1]);
       }
-      if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0)
+      if (resistance)
         for (int d = 0; d < 3; ++d) pv.apply_angular(c, d, c.angular_impulse_n_m_s[d]);
       return true;
     });
   }
 }
 
-void solve_velocities(const Model& model, State& s) {
-  Velocities vel = real_velocities(s);
-  const double inv_dt = 1.0 / model.settings.dt_s;
-  std::vector<std::uint32_t>& changes = s.scratch.velocity_changes;
-  std::fill(changes.begin(), changes.end(), 0u);
-  for (std::size_t m = 0; m < s.manifold_count; ++m) s.scratch.constraints[m].settled = false;
-  for (int it = 0; it < model.settings.velocity_iterations; ++it) {
-    for (std::size_t m = 0; m < s.manifold_count; ++m) {
-      ContactConstraint& c = s.scratch.constraints[m];
-      // a manifold that changed nothing, on bodies nothing has moved since, would change nothing
-      if (c.settled && changes[c.body_a] == c.changes_seen_a && changes[c.body_b] == c.changes_seen_b) continue;
-      bool moved = false;
-      with_pair<false>(vel, c, [&](auto& pv) {
-        if (c.rolling_friction_m > 0.0 || c.torsional_friction_m > 0.0) {
-          solve_resistance(c, pv);
-          moved = true;
-        }
-        // friction first, so non-penetration, solved last, is the most accurate
-        for (std::uint32_t k = 0; k < c.point_count; ++k) {
-          ContactConstraintPoint& q = c.points[k];
-          double t0 = q.tangent_impulse_n_s[0], t1 = q.tangent_impulse_n_s[1];
-          solve_disk_impulse(q.tangent_inverse_mass, q.tangent_mass, pv.speed(q, c.tangent[0], 1),
-                             pv.speed(q, c.tangent[1], 2), q.friction * q.normal_impulse_n_s, t0, t1);
-          const double d0 = t0 - q.tangent_impulse_n_s[0], d1 = t1 - q.tangent_impulse_n_s[1];
-          const double quiet = kConvergedSpeed * q.normal_mass_kg;
-          if (std::abs(d0) <= quiet && std::abs(d1) <= quiet) continue;  // converged: keep the bits
-          pv.apply(c, q, c.tangent[0], 1, d0);
-          pv.apply(c, q, c.tangent[1], 2, d1);
-          q.tangent_impulse_n_s[0] = t0, q.tangent_impulse_n_s[1] = t1;
-          moved = true;
-        }
-        for (std::uint32_t k = 0; k < c.point_count; ++k) {
-          ContactConstraintPoint& q = c.points[k];
-          const double vn = pv.speed(q, c.normal, 0);
-          // speculative: a gap may close this step but not overshoot (Catto 2013)
-          const double target = q.separation_m > 0.0 ? -q.separation_m * inv_dt : 0.0;
-          const double total = std::max(q.normal_impulse_n_s - q.normal_mass_kg * (vn - target), 0.0);
-          if (std::abs(total - q.normal_impulse_n_s) <= kConvergedSpeed * q.normal_mass_kg) {
-            q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, q.normal_impulse_n_s);
-            continue;
-          }
-          pv.apply(c, q, c.normal, 0, total - q.normal_impulse_n_s);
-          q.normal_impulse_n_s = total;
-          q.max_normal_impulse_n_s = std::max(q.max_normal_impulse_n_s, total);
-          moved = true;
-        }
-        return moved;
-      });
-      if (moved) {
-        if (c.dynamic_a) ++changes[c.body_a];
-        if (c.dynamic_b) ++changes[c.body_b];
-      }
-      c.settled = !moved;
-      c.changes_seen_a = changes[c.body_a], c.changes_seen_b = changes[c.body_b];
-    }
-  }
-}
-
 void apply_restitution(const Model& model, State& s) {
-  Velocities vel = real_velocities(s);
+  const Velocities vel = real_velocities(s);
   const double threshold = model.settings.restitution_threshold_m_per_s;
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     ContactConstraint& c = s.scratch.constraints[m];
@@ -290,20 +237,26 @@ void solve_positions(const Model& model, State& s) {
 
 void store_impulses(const Model& model, State& s) {
   const double inv_dt = 1.0 / model.settings.dt_s;
+  const bool soft = model.settings.contact_solver == ContactSolver::soft_step;
   std::fill(s.contact_force_n.begin(), s.contact_force_n.end(), glm::dvec3(0.0));
   std::fill(s.contact_torque_n_m.begin(), s.contact_torque_n_m.end(), glm::dvec3(0.0));
   for (std::size_t m = 0; m < s.manifold_count; ++m) {
     const ContactConstraint& c = s.scratch.constraints[m];
     ContactManifold& man = s.manifolds[m];
-    man.angular_impulse_n_m_s = c.angular_impulse_n_m_s[0] * c.normal + c.angular_impulse_n_m_s[1] * c.tangent[0] +
-                                c.angular_impulse_n_m_s[2] * c.tangent[1];
+    // the step's impulses: the sub-steps' before the last, and the last's (rigid: one step)
+    double angular[3];
+    for (int d = 0; d < 3; ++d)
+      angular[d] = soft ? c.angular_impulse_sum_n_m_s[d] + c.angular_impulse_n_m_s[d] : c.angular_impulse_n_m_s[d];
+    man.angular_impulse_n_m_s = angular[0] * c.normal + angular[1] * c.tangent[0] + angular[2] * c.tangent[1];
     s.contact_torque_n_m[c.body_b] += inv_dt * man.angular_impulse_n_m_s;
     s.contact_torque_n_m[c.body_a] -= inv_dt * man.angular_impulse_n_m_s;
     for (std::uint32_t k = 0; k < c.point_count; ++k) {
       const ContactConstraintPoint& q = c.points[k];
       ContactPoint& p = man.points[k];
-      p.normal_impulse_n_s = q.normal_impulse_n_s;
-      p.tangent_impulse_n_s = q.tangent_impulse_n_s[0] * c.tangent[0] + q.tangent_impulse_n_s[1] * c.tangent[1];
+      double normal = q.normal_impulse_n_s, t0 = q.tangent_impulse_n_s[0], t1 = q.tangent_impulse_n_s[1];
+      if (soft) normal += q.normal_impulse_sum_n_s, t0 += q.tangent_impulse_sum_n_s[0], t1 += q.tangent_impulse_sum_n_s[1];
+      p.normal_impulse_n_s = normal;
+      p.tangent_impulse_n_s = t0 * c.tangent[0] + t1 * c.tangent[1];
       p.position_impulse_n_s = q.position_impulse_n_s;
       const glm::dvec3 force = inv_dt * (p.normal_impulse_n_s * c.normal + p.tangent_impulse_n_s);
       s.contact_force_n[c.body_b] += force;

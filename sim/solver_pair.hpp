@@ -11,7 +11,8 @@
 
 namespace graspsim::sim {
 
-/// Velocities the solver works on: the real ones, or the split-impulse pseudo velocities.
+/// Per-body vectors the solver reads and writes: the velocities, the split-impulse pseudo
+/// velocities (rigid), or the moves since the step began (soft step).
 struct Velocities {
   glm::dvec3* v;
   glm::dvec3* w;
@@ -21,6 +22,7 @@ inline Velocities real_velocities(State& s) { return {s.linear_velocity_m_per_s.
 inline Velocities pseudo_velocities(State& s) {
   return {s.scratch.pseudo_linear_m_per_s.data(), s.scratch.pseudo_angular_rad_per_s.data()};
 }
+inline Velocities moves(State& s) { return {s.scratch.moved_m.data(), s.scratch.turned_rad.data()}; }
 
 /// Row d's direction: 0 the normal, 1 and 2 the tangents.
 inline const glm::dvec3& direction(const ContactConstraint& c, int d) { return d == 0 ? c.normal : c.tangent[d - 1]; }
@@ -32,8 +34,8 @@ struct Pair {
   glm::dvec3 va{0.0}, wa{0.0}, vb{0.0}, wb{0.0};
 
   Pair(const Velocities& vel, const ContactConstraint& c) {
-    if (A || !Pseudo) va = vel.v[c.body_a], wa = vel.w[c.body_a];
-    if (B || !Pseudo) vb = vel.v[c.body_b], wb = vel.w[c.body_b];
+    if constexpr (A) va = vel.v[c.body_a], wa = vel.w[c.body_a];
+    if constexpr (B) vb = vel.v[c.body_b], wb = vel.w[c.body_b];
   }
   void store(const Velocities& vel, const ContactConstraint& c) const {
     if constexpr (A) vel.v[c.body_a] = va, vel.w[c.body_a] = wa;
@@ -45,6 +47,18 @@ struct Pair {
     if constexpr (A && B) return glm::dot(dir, vb - va) + glm::dot(wb, q.arm_b[d]) - glm::dot(wa, q.arm_a[d]);
     else if constexpr (B) return glm::dot(dir, vb) + glm::dot(wb, q.arm_b[d]) - fixed(q, d);
     else return fixed(q, d) - glm::dot(dir, va) - glm::dot(wa, q.arm_a[d]);
+  }
+  /// The point's separation now: at the step's start plus the normal row applied to the bodies'
+  /// moves since (a fixed body moves at its constant speed for `elapsed_s`). First order in the
+  /// turn, which within a step is at most |w| dt: the narrowphase measures it afresh next step.
+  double separation(const ContactConstraintPoint& q, const ContactConstraint& c, const Velocities& moved,
+                    double elapsed_s) const {
+    double gap = q.separation_m;
+    if constexpr (A) gap -= glm::dot(c.normal, moved.v[c.body_a]) + glm::dot(moved.w[c.body_a], q.arm_a[0]);
+    else gap += q.fixed_speed_m_per_s[0] * elapsed_s;
+    if constexpr (B) gap += glm::dot(c.normal, moved.v[c.body_b]) + glm::dot(moved.w[c.body_b], q.arm_b[0]);
+    else gap -= q.fixed_speed_m_per_s[0] * elapsed_s;
+    return gap;
   }
   double spin_speed(const glm::dvec3& axis) const { return glm::dot(axis, wb - wa); }
   /// Angular impulse lambda about row d's axis (I^-1 axis precomputed): b gets +, a gets -.

@@ -35,31 +35,38 @@ std::size_t find_pairs(const Model& model, State& state);
 /// Returns the touching pairs dropped for lack of room.
 std::size_t update_contacts(const Model& model, State& state);
 /// Reads manifolds and velocities; writes the solver rows (effective masses, friction choice;
-/// a fixed body's part is taken by warm_start, once kinematic velocities are set).
+/// a fixed body's part is taken by fixed_speeds, once kinematic velocities are set).
 void prepare_contacts(const Model& model, State& state);
-/// Writes velocities: gravity, external wrench, damping (the first half of semi-implicit Euler),
-/// and the velocities that take each kinematic body given a target onto it.
-void integrate_velocities(const Model& model, State& state);
 /// Writes the velocities of kinematic bodies that have a target (kinematic.cpp).
 void kinematic_velocities(const Model& model, State& state);
 /// The speed of body i's centre this step, as far as the contacts must look ahead: its speed,
 /// or for a kinematic body given a target the faster of that and the speed to the target.
 double speed_bound(const Model& model, const State& state, BodyId i);
-/// Writes velocities: applies the carried-over impulses; takes each fixed (static or
-/// kinematic) body's part of its rows' speeds.
-void warm_start(const Model& model, State& state);
+/// Reads kinematic velocities; writes each fixed (static or kinematic) body's part of its rows'
+/// speeds, constant through the step.
+void fixed_speeds(const Model& model, State& state);
+/// Writes velocities: gravity, external wrench, damping over a sub-step of h seconds (the
+/// first half of semi-implicit Euler).
+void integrate_velocities(const Model& model, State& state, double h);
+/// Writes velocities: applies the sub-step's starting impulses (the last sub-step's, or a share
+/// of the last step's); after the first sub-step, adds the last one's impulses to the sums.
+void warm_start(const Model& model, State& state, bool first);
+/// The passes over the contact rows: the rigid solver's velocity iterations, or within a soft
+/// sub-step a soft pass (penetration pushed out by the soft constraint) or a rigid relax pass.
+enum class Pass { rigid, soft, relax };
 /// Writes velocities and impulses: sequential impulses on friction and non-penetration; rows
 /// that have converged (1e-12 m/s) are left, and manifolds with none left skipped.
-void solve_velocities(const Model& model, State& state);
-/// Writes velocities: bounce at points that were approaching faster than the threshold.
-void apply_restitution(const Model& model, State& state);
-/// Writes pseudo velocities only: split impulses that remove penetration without adding energy.
+void solve_contacts(const Model& model, State& state, Pass pass);
+/// Writes pseudo velocities only (rigid): split impulses that remove penetration without adding energy.
 void solve_positions(const Model& model, State& state);
 /// The rotation a constant angular velocity w makes in dt: the unit quaternion exp((dt/2) (0, w)).
 glm::dquat rotation_exp(const glm::dvec3& w, double dt);
-/// Writes poses from velocities plus pseudo velocities (the second half of semi-implicit
-/// Euler). A body whose velocity is not finite is stopped instead and recorded in the report.
-void integrate_positions(const Model& model, State& state, StepReport& report);
+/// Writes poses from velocities (plus pseudo velocities) over a (sub-)step of h seconds (the
+/// second half of semi-implicit Euler) and the moves since the step began; kinematic bodies given a target land on it at
+/// the last sub-step. A body whose velocity is not finite is stopped instead and recorded.
+void integrate_positions(const Model& model, State& state, StepReport& report, double h, bool last);
+/// Writes velocities: bounce at points that were approaching faster than the threshold.
+void apply_restitution(const Model& model, State& state);
 /// Writes the impulses back into the manifolds and the per-body contact forces.
 void store_impulses(const Model& model, State& state);
 

@@ -102,6 +102,8 @@ void StepScratch::resize_like(const StepScratch& o) {
   size(velocity_changes, o.velocity_changes);
   size(pseudo_linear_m_per_s, o.pseudo_linear_m_per_s);
   size(pseudo_angular_rad_per_s, o.pseudo_angular_rad_per_s);
+  size(moved_m, o.moved_m);
+  size(turned_rad, o.turned_rad);
   size(vertices_m, o.vertices_m);
   size(face_normals, o.face_normals);
   size(edge_arcs, o.edge_arcs);
@@ -147,6 +149,8 @@ State make_state(const Model& model) {
   w.velocity_changes.resize(n);
   w.pseudo_linear_m_per_s.resize(n);
   w.pseudo_angular_rad_per_s.resize(n);
+  w.moved_m.resize(n);
+  w.turned_rad.resize(n);
   w.vertices_m.resize(std::max<std::size_t>(model.max_polytope_vertices, 8));
   w.face_normals.resize(std::max<std::size_t>(model.max_polytope_faces, 6));
   w.edge_arcs.resize(3 * std::max<std::size_t>(model.max_polytope_edges, 12));

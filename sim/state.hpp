@@ -36,8 +36,13 @@ struct StepScratch {
   std::vector<ContactConstraint> constraints;          ///< one per live manifold
   std::vector<glm::dmat3> inverse_inertia_world;       ///< per body, this step
   std::vector<std::uint32_t> velocity_changes;         ///< per body, in this step's solve
-  std::vector<glm::dvec3> pseudo_linear_m_per_s;       ///< split-impulse velocities
+  std::vector<glm::dvec3> pseudo_linear_m_per_s;       ///< split-impulse velocities (rigid)
   std::vector<glm::dvec3> pseudo_angular_rad_per_s;
+  /// soft_step, per body, since the step began: sum of h v and of h w over the sub-steps done, what the
+  /// contact rows' separations have changed by (to first order).
+  std::vector<glm::dvec3> moved_m;
+  std::vector<glm::dvec3> turned_rad;
+  double elapsed_s = 0.0;  ///< sub-steps done, in s (a kinematic body's move is its speed times it)
   std::vector<glm::dvec3> vertices_m;                  ///< one polytope transformed
   std::vector<glm::dvec3> face_normals;                ///< and its face normals
   std::vector<glm::dvec3> edge_arcs;                   ///< and its edges' Gauss-map arcs (3 each)

@@ -56,19 +56,41 @@ StepReport step(const Model& model, State& state) {
   report.dropped_pairs += update_contacts(model, state);
   // 3. solver rows: anchors, effective masses, mu_s or mu_d, approach speeds
   prepare_contacts(model, state);
-  // 4. velocities from gravity and the external wrench (haptic input enters here)
-  integrate_velocities(model, state);
-  // 5. last step's impulses, applied up front
-  warm_start(model, state);
-  // 6. sequential impulses: friction cone and non-penetration
-  solve_velocities(model, state);
-  // 7. restitution
-  apply_restitution(model, state);
-  // 8. split-impulse position correction, on pseudo velocities only
-  solve_positions(model, state);
-  // 9. poses from the new velocities
-  integrate_positions(model, state, report);
-  // 10. impulses into the manifolds, contact forces per body; the wrench is used up
+  // 4. kinematic bodies' velocities to their targets; fixed bodies' part of their rows
+  kinematic_velocities(model, state);
+  fixed_speeds(model, state);
+  const WorldSettings& ws = model.settings;
+  if (ws.contact_solver == ContactSolver::rigid) {
+    // 5. velocities from gravity and the external wrench (haptic input enters here)
+    integrate_velocities(model, state, ws.dt_s);
+    // 6. last step's impulses, applied up front
+    warm_start(model, state, true);
+    // 7. sequential impulses: friction cone and non-penetration
+    solve_contacts(model, state, Pass::rigid);
+    // 8. restitution
+    apply_restitution(model, state);
+    // 9. split-impulse position correction, on pseudo velocities only
+    solve_positions(model, state);
+    // 10. poses from the new velocities
+    integrate_positions(model, state, report, ws.dt_s, true);
+  } else {  // the soft step, in sub-steps of h
+    const double h = ws.dt_s / ws.substeps;
+    for (int k = 0; k < ws.substeps; ++k) {
+      // 5. velocities from gravity and the external wrench over h
+      integrate_velocities(model, state, h);
+      // 6. the last sub-step's impulses (or a share of the last step's), applied up front
+      warm_start(model, state, k == 0);
+      // 7. sequential impulses, soft: friction cone, non-penetration pushing out softly
+      solve_contacts(model, state, Pass::soft);
+      // 8. poses from the new velocities
+      integrate_positions(model, state, report, h, k == ws.substeps - 1);
+      // 9. relax: the same rows rigid, the push-out speed taken back
+      solve_contacts(model, state, Pass::relax);
+    }
+    // 10. restitution
+    apply_restitution(model, state);
+  }
+  // 11. impulses into the manifolds, contact forces per body; the wrench is used up
   store_impulses(model, state);
   std::fill(state.external_force_n.begin(), state.external_force_n.end(), glm::dvec3(0.0));
   std::fill(state.external_torque_n_m.begin(), state.external_torque_n_m.end(), glm::dvec3(0.0));

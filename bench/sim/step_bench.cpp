@@ -23,6 +23,17 @@ void BM_RestingBoxes(benchmark::State& bench) {
 }
 BENCHMARK(BM_RestingBoxes)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
+// The same on the soft step (WorldSettings::contact_solver), to compare with the rigid solver's.
+void BM_RestingBoxesSoftStep(benchmark::State& bench) {
+  WorldSettings world;
+  world.contact_solver = ContactSolver::soft_step;
+  const Model model = scenes::resting_boxes(static_cast<int>(bench.range(0)), world);
+  State state = make_state(model);
+  scenes::run(model, state, 100);
+  run_steps(bench, model, state);
+}
+BENCHMARK(BM_RestingBoxesSoftStep)->Arg(100)->Unit(benchmark::kMicrosecond);
+
 // 100 boxes, spheres and domed hulls resting on the table (issue 17's scene), timed after 1 s
 // of settling.
 void BM_RestingMixed(benchmark::State& bench) {

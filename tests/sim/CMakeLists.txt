@@ -14,5 +14,6 @@ graspsim_add_test(NAME sim_tests LABEL sim
     material_test.cpp
     narrowphase_test.cpp
     resting_test.cpp
+    stack_test.cpp
     step_report_test.cpp
   LIBS graspsim::sim)

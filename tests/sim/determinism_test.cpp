@@ -47,6 +47,35 @@ TEST(Determinism, SameSceneSameHashAndSaveRestoreAtHalfway) {
   EXPECT_NE(hash_state(changed), hash_state(a));
 }
 
+TEST(Determinism, TheSoftStepIsDeterministicAndAllocatesNothing) {
+  WorldSettings world;
+  world.contact_solver = ContactSolver::soft_step;
+  const Model model = scenes::resting_boxes(9, world);
+  const Model pile = [&] {
+    ModelBuilder builder(world);
+    builder.add_body(scenes::ground());
+    for (int i = 0; i < 6; ++i) {
+      BodySettings b;
+      b.shape = BoxSettings{glm::dvec3(0.02, 0.03, 0.025)};
+      b.pose.position_m = glm::dvec3(0.01 * i, 0.0, 0.05 + 0.06 * i);
+      b.pose.orientation = glm::angleAxis(0.3 * i, glm::normalize(glm::dvec3(1.0, 1.0, 0.5)));
+      builder.add_body(b);
+    }
+    return builder.build();
+  }();
+  State a = make_state(pile), b = make_state(pile);
+  run_with_push(pile, a, 0, 20);
+  test::AllocationScope scope;
+  run_with_push(pile, a, 20, 2000);
+  EXPECT_EQ(scope.count(), 0u);
+  run_with_push(pile, b, 0, 2000);
+  EXPECT_EQ(hash_state(a), hash_state(b));
+  EXPECT_GT(a.manifold_count, 3u);
+  State c = make_state(model);
+  scenes::run(model, c, 100);
+  EXPECT_EQ(c.manifold_count, 9u);
+}
+
 TEST(Determinism, RestoreRejectsBytesOfAnotherModel) {
   const Model small = scenes::falling_pile(4), big = scenes::falling_pile(8);
   std::vector<std::uint8_t> bytes;

@@ -50,8 +50,8 @@ inline std::vector<glm::dvec3> sphere_points(int n, double radius, std::uint64_t
 }
 
 /// A table (ground half-space) with n boxes of 10 cm resting on it in a grid, 5 cm apart.
-inline Model resting_boxes(int n) {
-  ModelBuilder builder;
+inline Model resting_boxes(int n, const WorldSettings& world = {}) {
+  ModelBuilder builder(world);
   builder.add_body(ground());
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   for (int i = 0; i < n; ++i) {
