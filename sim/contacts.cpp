@@ -1,6 +1,6 @@
 // Narrowphase stage: a manifold per touching pair (per touching part pair for compounds), with
-// last step's impulses carried over to the points whose feature ids persist (warm starting,
-// Catto 2005).
+// last step's impulses carried over to the points whose feature ids persist, or failing that
+// to the nearest old point (warm starting, Catto 2005).
 #include <cmath>
 #include <utility>
 
@@ -36,6 +36,37 @@ bool part_reaches(const Body& b, const Pose& pb, std::size_t k, const glm::dvec3
   return !glm::any(glm::greaterThan(plo, hi)) && !glm::any(glm::lessThan(phi, lo));
 }
 
+// Last step's impulses onto the new points: by feature id, else from the nearest old point
+// left, within `near`. Where two faces of the same size lie on each other (a tower of equal
+// boxes), a corner is an incident vertex one step and a clipped edge the next as the stack
+// micro-rocks: its id changes, not its place. Without its warm start the soft step's tower of
+// 20 boxes of 4 cm leaned 4.2 mm in 10 s, with it 0.2 mm (issue 27).
+void carry_impulses(const ContactManifold& prev, double near, ContactManifold& m) {
+  bool used[4] = {false, false, false, false};
+  bool found[4] = {false, false, false, false};
+  for (std::uint32_t q = 0; q < m.point_count; ++q)
+    for (std::uint32_t r = 0; r < prev.point_count; ++r)
+      if (!used[r] && prev.points[r].id == m.points[q].id) {
+        used[r] = found[q] = true;
+        m.points[q].normal_impulse_n_s = prev.points[r].normal_impulse_n_s;
+        m.points[q].tangent_impulse_n_s = prev.points[r].tangent_impulse_n_s;
+        break;
+      }
+  for (std::uint32_t q = 0; q < m.point_count; ++q) {
+    if (found[q]) continue;
+    std::uint32_t best = 4;
+    double best_d2 = near * near;
+    for (std::uint32_t r = 0; r < prev.point_count; ++r) {
+      const glm::dvec3 d = prev.points[r].position_m - m.points[q].position_m;
+      if (!used[r] && glm::dot(d, d) <= best_d2) best = r, best_d2 = glm::dot(d, d);
+    }
+    if (best == 4) continue;
+    used[best] = true;
+    m.points[q].normal_impulse_n_s = prev.points[best].normal_impulse_n_s;
+    m.points[q].tangent_impulse_n_s = prev.points[best].tangent_impulse_n_s;
+  }
+}
+
 }  // namespace
 
 std::size_t update_contacts(const Model& model, State& s) {
@@ -43,6 +74,7 @@ std::size_t update_contacts(const Model& model, State& s) {
   const NarrowphaseBuffers buffers{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates};
   const double dt = model.settings.dt_s;
   const double spec = model.settings.speculative_distance_m;
+  const double near = 0.25 * spec;
   std::size_t count = 0, old = 0, dropped = 0;
   ContactManifold spare;  // where pairs go once the cache is full, to be counted
   for (std::size_t p = 0; p < w.pair_count; ++p) {
@@ -81,15 +113,8 @@ std::size_t update_contacts(const Model& model, State& s) {
         }
         m.angular_impulse_n_m_s = glm::dvec3(0.0);
         if (prev_pair) {
-          const ContactManifold& prev = *prev_pair;
-          m.angular_impulse_n_m_s = prev.angular_impulse_n_m_s;
-          for (std::uint32_t q = 0; q < m.point_count; ++q)
-            for (std::uint32_t r = 0; r < prev.point_count; ++r)
-              if (prev.points[r].id == m.points[q].id) {
-                m.points[q].normal_impulse_n_s = prev.points[r].normal_impulse_n_s;
-                m.points[q].tangent_impulse_n_s = prev.points[r].tangent_impulse_n_s;
-                break;
-              }
+          m.angular_impulse_n_m_s = prev_pair->angular_impulse_n_m_s;
+          carry_impulses(*prev_pair, near, m);
         }
         ++count;
       }

@@ -1,6 +1,6 @@
 // Towers (issue 27) on the soft step: 20 boxes of 4 cm, 100 g, mu 0.6, and 6 boxes
 // alternating 10 g and 1 kg, stand for 10 s with no box moving more than 1 mm from where it was
-// placed. The rigid solver lets the first lean 3 cm and drops the second within a second.
+// placed. The rigid solver lets the first lean over 2 cm and drops the second within a second.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -44,6 +44,13 @@ double max_drift(const Model& model, int steps) {
       drift = std::max(drift, glm::length(state.position_m[id] - start.position_m[id]));
   }
   return drift;
+}
+
+TEST(Tower, TwentyBoxesStandTenSecondsWithinAMillimetre) {
+  const Model model = tower(20, [](int) { return 0.1; });
+  const double drift = max_drift(model, 10000);
+  print_measured("tower of 20: largest box drift over 10 s m", drift);
+  EXPECT_LT(drift, 1e-3);
 }
 
 TEST(Tower, SixBoxesAlternatingTenGramsAndOneKilogramStand) {
