@@ -1,9 +1,9 @@
 // Sequential-impulse passes over the contact rows. The rigid solver's are its velocity
 // iterations over the whole step. The soft step's (Box2D v3; Catto's Solver2D study) are, per
-// sub-step, soft passes before the bodies move, in which penetration beyond the slop is pushed out by
-// a soft constraint (softness.hpp), then rigid "relax" passes after the move, which take the
-// push-out speed back out of the velocities, so correction moves the bodies but leaves no
-// kinetic energy (what split impulses did before). The separation a row sees is updated from
+// sub-step, soft passes before the bodies move, in which penetration is pushed out by a soft
+// constraint (softness.hpp), then rigid "relax" passes after the move, which take the push-out
+// speed back out of the velocities, so correction moves the bodies but leaves no kinetic
+// energy (what the rigid solver's split impulses do). The separation a row sees is updated from
 // the bodies' moves within the step, so each sub-step pushes only what is still to push.
 // Speculative contacts (Catto 2013): a gap may close within a sub-step but not overshoot.
 #include <algorithm>
@@ -98,7 +98,8 @@ void solve_contacts(const Model& model, State& s, Pass pass) {
   const Velocities vel = real_velocities(s);
   const Velocities moved = moves(s);
   const double h = pass == Pass::rigid ? ws.dt_s : ws.dt_s / ws.substeps, inv_h = 1.0 / h;
-  // stiffer than a quarter of the sub-step rate, the implicit spring no longer follows (Box2D v3)
+  // capped at a quarter of the sub-step rate, as Box2D v3 does: at half of it both towers of
+  // tests/sim/stack_test.cpp fall (the softness is what lets two passes hold a stack)
   const Softness softness = make_soft(std::min(ws.contact_hertz, 0.25 * inv_h), ws.contact_damping_ratio, h);
   const double elapsed_s = s.scratch.elapsed_s;
   std::vector<std::uint32_t>& changes = s.scratch.velocity_changes;
