@@ -46,31 +46,28 @@ double max_drift(const Model& model, int steps) {
   return drift;
 }
 
-TEST(Tower, TwentyBoxesStandTenSecondsWithinAMillimetre) {
-  const Model model = tower(20, [](int) { return 0.1; });
-  const double drift = max_drift(model, 10000);
-  print_measured("tower of 20: largest box drift over 10 s m", drift);
+double hundred_grams(int) { return 0.1; }
+double ten_grams_then_a_kilogram(int i) { return i % 2 == 0 ? 0.01 : 1.0; }
+
+// The tower stands 10 s on the soft step: no box gets 1 mm from where it was placed.
+void expect_stands(const std::string& name, int n, double (*mass)(int)) {
+  const double drift = max_drift(tower(n, mass), 10000);
+  print_measured(name + ": largest box drift over 10 s m", drift);
   EXPECT_LT(drift, 1e-3);
 }
+
+TEST(Tower, TwentyBoxesStandTenSecondsWithinAMillimetre) { expect_stands("tower of 20", 20, hundred_grams); }
 
 TEST(Tower, SixBoxesAlternatingTenGramsAndOneKilogramStand) {
-  const Model model = tower(6, [](int i) { return i % 2 == 0 ? 0.01 : 1.0; });
-  const double drift = max_drift(model, 10000);
-  print_measured("tower of 6, 10 g / 1 kg: largest box drift over 10 s m", drift);
-  EXPECT_LT(drift, 1e-3);
+  expect_stands("tower of 6, 10 g / 1 kg", 6, ten_grams_then_a_kilogram);
 }
 
-TEST(Tower, TenBoxesStand) {
-  const Model model = tower(10, [](int) { return 0.1; });
-  const double drift = max_drift(model, 10000);
-  print_measured("tower of 10: largest box drift over 10 s m", drift);
-  EXPECT_LT(drift, 1e-3);
-}
+TEST(Tower, TenBoxesStand) { expect_stands("tower of 10", 10, hundred_grams); }
 
 TEST(Tower, TheRigidSolverDoesNotHoldThem) {
   // what the soft step is for: the same towers on the rigid solver (so the tests above can fail)
-  const double twenty = max_drift(tower(20, [](int) { return 0.1; }, ContactSolver::rigid), 10000);
-  const double ratio = max_drift(tower(6, [](int i) { return i % 2 == 0 ? 0.01 : 1.0; }, ContactSolver::rigid), 2000);
+  const double twenty = max_drift(tower(20, hundred_grams, ContactSolver::rigid), 10000);
+  const double ratio = max_drift(tower(6, ten_grams_then_a_kilogram, ContactSolver::rigid), 2000);
   print_measured("rigid tower of 20: largest box drift over 10 s m", twenty);
   print_measured("rigid tower of 6, 10 g / 1 kg: largest box drift over 2 s m", ratio);
   EXPECT_GT(twenty, 1e-2);
