@@ -102,9 +102,12 @@ void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutco
   ps.last_anchor_orientation = q_now;
   const FingerSettings& fs = model.finger(finger);
   if (!(fs.soft.torsional_stiffness_n_m_per_rad > 0.0)) return;
-  const double tau_max = torsion_limit_n_m(fs.soft, model.friction(finger, o.body), fs.stiffness_n_per_m * o.depth_m,
-                                          ps.torsion_slipping, ps.slipping, glm::length(o.position - o.goal),
-                                          o.depth_m);
+  const double tau_max = torsion_limit_n_m(fs.soft, model.friction(finger, o.body),
+                                          {.normal_force_n = fs.stiffness_n_per_m * o.depth_m,
+                                           .torsion_slipping = ps.torsion_slipping,
+                                           .slipping = ps.slipping,
+                                           .cone_offset_m = glm::length(o.position - o.goal),
+                                           .depth_m = o.depth_m});
   const TorsionTorque t =
       torsion_torque(fs.soft, ps.torsion_proxy_rad, ps.torsion_relative_rad, twist_rate, ps.torsion_rate_rad_per_s, tau_max);
   ps.torsion_rate_rad_per_s = twist_rate;

@@ -30,14 +30,13 @@ double twist_about(glm::dquat q, const glm::dvec3& n) {
   return 2.0 * std::atan2(q.x * n.x + q.y * n.y + q.z * n.z, q.w);
 }
 
-double torsion_limit_n_m(const SoftFingerSettings& settings, const FrictionPair& friction, double normal_force_n,
-                         bool torsion_slipping, bool slipping, double cone_offset_m, double depth_m) {
-  const double mu = torsion_slipping ? friction.dynamic_friction : friction.static_friction;
-  double tau_max = torsion_gamma_m(settings, mu, normal_force_n) * normal_force_n;
+double torsion_limit_n_m(const SoftFingerSettings& settings, const FrictionPair& friction, const TorsionContact& c) {
+  const double mu = c.torsion_slipping ? friction.dynamic_friction : friction.static_friction;
+  double tau_max = torsion_gamma_m(settings, mu, c.normal_force_n) * c.normal_force_n;
   // the limit curve's f_t,max is the linear contact's cone
-  const double mu_t = slipping ? friction.dynamic_friction : friction.static_friction;
+  const double mu_t = c.slipping ? friction.dynamic_friction : friction.static_friction;
   if (settings.limit_curve && mu_t > 0.0) {
-    const double ratio = std::min(1.0, cone_offset_m / (mu_t * depth_m));
+    const double ratio = std::min(1.0, c.cone_offset_m / (mu_t * c.depth_m));
     tau_max *= std::sqrt(1.0 - ratio * ratio);
   }
   return tau_max;

@@ -48,13 +48,21 @@ TorsionStep torsion_step(double proxy_angle_rad, double relative_angle_rad, doub
 /// The twist of the rotation q about the unit axis n (swing-twist decomposition), in (-pi, pi].
 double twist_about(glm::dquat q, const glm::dvec3& n);
 
+/// The contact as torsion_limit_n_m reads it.
+struct TorsionContact {
+  double normal_force_n = 0.0;
+  bool torsion_slipping = false;  ///< the torsional proxy slides: gamma with mu_d
+  bool slipping = false;          ///< the linear contact slides: its cone is mu_d's
+  double cone_offset_m = 0.0;     ///< the proxy's distance from its frictionless goal
+  double depth_m = 0.0;           ///< the device point's depth below the proxy's plane
+};
+
 /// tau_max of a contact pressed with normal_force_n: gamma f_n with mu_d while the torsion slips
 /// (torsion_slipping), mu_s while it sticks. With the limit curve, shrunk by
 /// sqrt(1 - (f_t / f_t,max)^2), where f_t / f_t,max = cone_offset_m / (mu depth_m) is the
 /// linear contact's place in its own cone (mu_d while it slides, so a sliding contact holds no
 /// torque).
-double torsion_limit_n_m(const SoftFingerSettings& settings, const FrictionPair& friction, double normal_force_n,
-                         bool torsion_slipping, bool slipping, double cone_offset_m, double depth_m);
+double torsion_limit_n_m(const SoftFingerSettings& settings, const FrictionPair& friction, const TorsionContact& contact);
 
 /// One tick of the torsional proxy and the torque it puts on the object about the normal.
 struct TorsionTorque {
