@@ -63,7 +63,7 @@ std::string read_regular_file(const std::string& path, std::size_t max_bytes, st
   return out;
 }
 
-OutputFile OutputFile::create(const std::string& path, std::string_view what) {
+int open_output(const std::string& path, std::string_view what) {
   // O_NONBLOCK: a FIFO nobody reads fails at once (ENXIO) instead of blocking the open forever;
   // the writes after it block as usual
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NONBLOCK, 0644);
@@ -72,12 +72,17 @@ OutputFile OutputFile::create(const std::string& path, std::string_view what) {
     throw std::runtime_error(where(what, path) + ": cannot create: " + std::strerror(e) +
                              (e == ENXIO ? " (a FIFO that nobody reads; give a file)" : ""));
   }
-  OutputFile out(fd, where(what, path), true);
   const int flags = ::fcntl(fd, F_GETFL);
   if (flags < 0 || ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
-    throw std::runtime_error(where(what, path) + ": cannot set it blocking: " + std::strerror(errno));
+    const int e = errno;
+    ::close(fd);
+    throw std::runtime_error(where(what, path) + ": cannot set it blocking: " + std::strerror(e));
   }
-  return out;
+  return fd;
+}
+
+OutputFile OutputFile::create(const std::string& path, std::string_view what) {
+  return OutputFile(open_output(path, what), where(what, path), true);
 }
 
 OutputFile OutputFile::standard_output() {

@@ -27,6 +27,12 @@ void prepare_output_dir(const std::string& dir, std::string_view what);
 /// throws std::runtime_error as OutputFile::create does.
 void check_can_create(const std::string& path, std::string_view what);
 
+/// Opens `path` for writing (created or truncated) as every output is: without waiting, so that a
+/// FIFO nobody reads is refused at once (ENXIO) instead of hanging in open(), then blocking again
+/// for the writes. Returns the descriptor, the caller's to close; throws std::runtime_error
+/// "<what> '<path>': cannot create: <why>".
+int open_output(const std::string& path, std::string_view what);
+
 /// A file written piece by piece (a CSV export of any length), every write and the close
 /// checked like write_whole_file's; or the standard output, whose errors name it.
 class OutputFile {

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "haptics/file_io.hpp"
+
 namespace graspsim::haptics {
 namespace {
 
@@ -38,10 +40,11 @@ SessionRecorder::SessionRecorder(const std::string& path, const SessionHeader& h
   if (!(config.flush_interval_s > 0.0))
     throw std::invalid_argument(path + ": the recorder's flush interval must be positive");
   const std::vector<std::byte> bytes = encode_session_header(header);
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw std::invalid_argument(path + ": cannot create the session log (" +
-                                std::strerror(errno) + "); check the folder exists and is writable");
+  try {
+    fd_ = open_output(path, "session log");  // a FIFO nobody reads is refused, not waited for
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string(e.what()) + "; check the folder exists and is writable");
+  }
   if (!write_all(fd_, bytes.data(), bytes.size())) {
     const std::string why = std::strerror(errno);
     ::close(fd_);

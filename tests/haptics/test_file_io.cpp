@@ -2,16 +2,21 @@
 // before a byte is read; a write that the disk refuses is an error naming the file.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "haptics/file_io.hpp"
+#include "haptics/recorder.hpp"
 
 namespace graspsim::haptics {
 namespace {
@@ -83,6 +88,39 @@ TEST(FileIo, AFifoThatNobodyReadsIsRefusedAtOnce) {
               std::string::npos)
         << e.what();
   }
+  std::filesystem::remove(fifo);
+}
+
+// The session recorder opened its log with a plain open(): `--record FIFO` (run, devices probe)
+// hung there for ever. It opens it as the other outputs are now. Should the open block again,
+// the guard opens the FIFO's reading end after 10 s, which releases it, and the test fails.
+TEST(FileIo, ASessionLogToAFifoThatNobodyReadsIsRefusedAtOnce) {
+  const std::string fifo = (temp_dir() / "nobody_reads.gslog").string();
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  SessionHeader header;
+  header.device_names = {"scripted:0"};
+  header.device_limits = {DeviceLimits{}};
+  std::atomic<bool> done{false};
+  std::string message;
+  std::thread opener([&] {
+    try {
+      SessionRecorder recorder(fifo, header);
+    } catch (const std::invalid_argument& e) {
+      message = e.what();
+    }
+    done.store(true);
+  });
+  for (int i = 0; i < 1000 && !done.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const bool blocked = !done.load();
+  int reader = -1;
+  if (blocked) reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);  // releases the open
+  opener.join();
+  if (reader >= 0) ::close(reader);
+  EXPECT_FALSE(blocked) << "the recorder's open() waited for a reader";
+  EXPECT_NE(message.find("session log '" + fifo + "': cannot create: No such device or address (a FIFO that nobody reads"),
+            std::string::npos)
+      << message;
   std::filesystem::remove(fifo);
 }
 
