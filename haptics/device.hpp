@@ -72,6 +72,11 @@ class Device {
   virtual DeviceStatus read(DeviceSample& out) = 0;
   virtual DeviceStatus write(const DeviceCommand& command) = 0;
 
+  /// Why the device faulted and what to do, when it knows better than the loop's generic line
+  /// ("check its connection"): e.g. a replayed log that is corrupt. Empty otherwise. Read after
+  /// the run, never in the tick (it allocates).
+  virtual std::string fault_message() const { return {}; }
+
   /// Offline devices (scripted, operator, replay) write all of their mutable state to `out`
   /// and return true, so that a session can save itself at a tick; hardware cannot, and
   /// returns false. Never called in the tick (it allocates).

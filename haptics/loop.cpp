@@ -352,12 +352,14 @@ LoopReport HapticLoop::wait() {
                   zero + " " + milliseconds(r.watchdog_zero_after_s) + " after the last command";
       break;
     }
-    case StopReason::device_fault:
-      r.message = "device '" + devices_[static_cast<std::size_t>(r.device)]->name() +
-                  "' reported " + std::string(haptics::to_string(r.device_status)) +
-                  " after " + std::to_string(r.ticks) + " ticks; " + zero +
-                  "; check its connection (cable, power, USB) and open it again";
+    case StopReason::device_fault: {
+      const Device& d = *devices_[static_cast<std::size_t>(r.device)];
+      const std::string why = d.fault_message();
+      r.message = "device '" + d.name() + "' reported " + std::string(haptics::to_string(r.device_status)) +
+                  " after " + std::to_string(r.ticks) + " ticks; " + zero + "; " +
+                  (why.empty() ? "check its connection (cable, power, USB) and open it again" : why);
       break;
+    }
     case StopReason::tick_error:
       r.message = "the tick function threw (" + tick_error_ + "); " + zero;
       break;

@@ -28,6 +28,8 @@ DeviceLimits ReplayDevice::limits() const { return log_->header.device_limits[de
 
 void ReplayDevice::open() {
   open_ = true;
+  overrun_ = false;
+  status_record_ = -1;
   next_ = 0;
   has_current_ = false;
   compared_ = mismatched_ = 0;
@@ -44,7 +46,26 @@ DeviceStatus ReplayDevice::read(DeviceSample& out) {
   has_current_ = next_ < ticks_;
   current_ = has_current_ ? next_++ : ticks_ - 1;
   out = log_->sample(current_, device_);
+  if (!has_current_) {  // the run outlives the log
+    overrun_ = true;
+    out.status = log_->damage.empty() ? DeviceStatus::disconnected : DeviceStatus::protocol_error;
+  } else if (out.status != DeviceStatus::ok && status_record_ < 0) {
+    status_record_ = static_cast<std::int64_t>(current_);
+  }
   return out.status;
+}
+
+std::string ReplayDevice::fault_message() const {
+  const std::string log = "the session log '" + log_->source + "'";
+  const std::string drove = "; the replay drove " + std::to_string(next_) + " ticks and the run wanted more";
+  if (overrun_ && !log_->damage.empty())
+    return log + " is corrupt: it stops at " + log_->damage + drove + ": record the session again, or run no longer";
+  if (overrun_) return log + " ends after its " + std::to_string(ticks_) + " ticks" + drove + ": run no longer than the recorded session";
+  if (status_record_ >= 0)
+    return log + " records this status for device " + std::to_string(device_) + " at its tick " +
+           std::to_string(log_->tick[static_cast<std::size_t>(status_record_)]) +
+           ": the replay repeats the recorded session, fault included";
+  return {};
 }
 
 DeviceStatus ReplayDevice::write(const DeviceCommand& command) {

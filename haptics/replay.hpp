@@ -3,7 +3,9 @@
 // the recorded sample of tick k, bit for bit; each write() is compared bit for bit with the
 // command recorded at the same tick, so replaying a session through the same tick function
 // proves the commands are reproduced exactly. The log's closing record (written after a stop,
-// watchdog or fault, all zero force) is not replayed.
+// watchdog or fault, all zero force) is not replayed. A run that outlives the log faults
+// (protocol_error when the log stops at a corrupt or torn record, disconnected at its end):
+// no sample is made up, and fault_message() says where the log stops and how many ticks it drove.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,8 +24,9 @@ class ReplayDevice final : public Device {
   DeviceLimits limits() const override;
   void open() override;
   void close() override;
-  /// After the last recorded tick the last sample is held and finished() is true.
+  /// After the last recorded tick: the last sample with the fault status, finished() true.
   DeviceStatus read(DeviceSample& out) override;
+  std::string fault_message() const override;
   DeviceStatus write(const DeviceCommand& command) override;
   bool save_state(std::vector<std::uint8_t>& out) const override;
   /// Also false for a state of a log with fewer replayable ticks than it points at.
@@ -45,6 +48,8 @@ class ReplayDevice final : public Device {
   std::size_t next_ = 0;     ///< the record the next read() returns
   std::size_t current_ = 0;  ///< the record the last read() returned
   bool has_current_ = false;
+  bool overrun_ = false;     ///< read() was called past the last tick
+  std::int64_t status_record_ = -1;  ///< the first record read with a status other than ok
   std::uint64_t compared_ = 0, mismatched_ = 0;
   std::int64_t first_mismatch_ = -1;
 };

@@ -124,6 +124,19 @@ namespace {
 
 bool usable(double v) { return std::isfinite(v) && v >= 0.0; }
 
+// Device d's status byte in a record: after the tick's fields and d device blocks, the
+// device's position, velocity, rotation, timestamp, sequence and buttons.
+constexpr std::size_t status_offset(std::size_t d) { return kTickBytes + d * kDeviceBytes + 9 * 8 + 8 + 8 + 4; }
+
+// The first device whose status byte is no DeviceStatus (a log built or damaged by hand with
+// a good CRC), or -1.
+int bad_status_device(const std::byte* record, std::uint32_t devices) {
+  for (std::uint32_t d = 0; d < devices; ++d)
+    if (std::to_integer<unsigned>(record[status_offset(d)]) > static_cast<unsigned>(DeviceStatus::protocol_error))
+      return static_cast<int>(d);
+  return -1;
+}
+
 }  // namespace
 
 SessionLog parse_session_log(std::string_view bytes, const std::string& path) {
@@ -180,7 +193,18 @@ SessionLog parse_session_log(std::string_view bytes, const std::string& path) {
     const std::byte* r = base + offset;
     std::uint32_t crc;
     std::memcpy(&crc, r + record_bytes - 4, 4);
-    if (crc32({r, record_bytes - 4u}) != crc) break;  // torn record: the readable log ends here
+    const auto at = [&] {
+      return "record " + std::to_string(log.tick.size()) + " (byte offset " + std::to_string(offset) + ")";
+    };
+    if (crc32({r, record_bytes - 4u}) != crc) {  // the readable log ends here
+      log.damage = at() + " fails its CRC-32 check";
+      break;
+    }
+    if (const int d = bad_status_device(r, devices); d >= 0) {
+      log.damage = at() + " holds status byte " + std::to_string(std::to_integer<int>(r[status_offset(d)])) +
+                   " for device " + std::to_string(d) + ", which is no device status";
+      break;
+    }
     log.tick.push_back(get_bytes<std::uint64_t>(r));
     log.time_s.push_back(get_bytes<double>(r));
     log.loop_flags.push_back(get_bytes<std::uint32_t>(r));
@@ -201,6 +225,9 @@ SessionLog parse_session_log(std::string_view bytes, const std::string& path) {
     offset += record_bytes;
   }
   log.trailing_bytes = size - offset;
+  log.source = path;
+  if (log.damage.empty() && log.trailing_bytes > 0)
+    log.damage = "a torn record of " + std::to_string(log.trailing_bytes) + " bytes at byte offset " + std::to_string(offset);
   return log;
 }
 

@@ -46,6 +46,11 @@ struct SessionLog {
   std::vector<DeviceCommand> commands;
   std::vector<std::uint16_t> safety_flags;
   std::size_t trailing_bytes = 0;  ///< bytes after the last whole valid record (a torn tail)
+  std::string source;              ///< the file (or `where`) it was read from, for messages
+  /// Empty, or where and why the readable log stops before its end: "record 4 (byte offset
+  /// 812) fails its CRC-32 check", "... holds status byte 200 for device 0, which is no status",
+  /// or "a torn record of 60 bytes at byte offset 812" (a process killed mid-write).
+  std::string damage;
 
   std::size_t ticks() const { return tick.size(); }
   std::size_t devices() const { return header.device_names.size(); }
@@ -76,7 +81,8 @@ std::uint32_t crc32(std::span<const std::byte> bytes);
 inline constexpr std::size_t kMaxSessionLogBytes = std::size_t{1} << 30;
 
 /// Reads a log (a regular file within kMaxSessionLogBytes), stopping at the first truncated or
-/// corrupt record (counted in trailing_bytes). Throws std::invalid_argument naming the file
+/// corrupt record (counted in trailing_bytes, described in damage): a record whose CRC-32 does
+/// not match, or that holds a status byte which is no DeviceStatus. Throws std::invalid_argument naming the file
 /// when it cannot be read, the header is bad, or a device's limits or the period are not
 /// usable numbers.
 SessionLog read_session_log(const std::string& path);

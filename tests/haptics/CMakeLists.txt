@@ -8,6 +8,7 @@ graspsim_add_test(NAME haptics_tests LABEL haptics
     test_operator.cpp
     test_registry.cpp
     test_safety.cpp
+    test_replay.cpp
     test_session_log.cpp
     test_trajectory.cpp
   LIBS graspsim::haptics)
