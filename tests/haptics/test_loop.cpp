@@ -1,6 +1,8 @@
 // The haptic loop: watchdog, faults, signals, determinism and no allocation in the tick.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstring>
@@ -32,77 +34,40 @@ LoopConfig test_config() {
 
 }  // namespace
 
-namespace {
-
-// One stalled run: the tick stalls at tick 300. Returns the worst time from the stall's start
-// to zero force on a device, or a negative value when the watchdog tripped earlier, on a
-// scheduling gap of the shared machine longer than 5 ms (zero force must be last then too).
-double stalled_run_ms() {
+// The watchdog, by counting events, not by a wall clock (the 5 ms bound asserted in time
+// skipped itself on a busy machine, so a loaded CI asserted nothing; bench/haptics measures the
+// time). The tick stalls at tick 300 until the watchdog has zeroed both devices: whatever the
+// load, the watchdog must trip (on the stall, or earlier on a scheduling gap over its bound),
+// every completed tick wrote exactly one command, the stalled tick wrote none, and every
+// command after the completed ticks is zero.
+TEST(HapticLoop, WatchdogZeroesEveryDeviceAfterTheLastCompletedTick) {
   ProbeDevice a("probe:0"), b("probe:1");
   a.open();
   b.open();
   LoopConfig config = test_config();
   config.safety.watchdog_timeout_s = SafetyConfig{}.watchdog_timeout_s;  // the 5 ms default
   HapticLoop loop({&a, &b}, config);
-  std::atomic<std::int64_t> stall_ns{0};
+  std::atomic<bool> stalled{false};
   loop.start([&](const TickInput& in, std::span<DeviceCommand> out) {
     out[0].force_n = {1.0, 0, 0};
     out[1].force_n = {0, -2.0, 0};
-    if (in.tick == 300) {
-      stall_ns.store(monotonic_ns());
-      std::this_thread::sleep_for(std::chrono::milliseconds(60));  // the stall
-    }
+    if (in.tick != 300) return;
+    stalled.store(true);
+    const std::size_t before = b.write_count();
+    // wait for the watchdog's zero on the second device (a guard of 10 s against a hang)
+    for (int i = 0; i < 10000 && b.write_count() == before; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   });
   const LoopReport r = loop.wait();
-  EXPECT_EQ(r.reason, StopReason::watchdog) << r.message;
+  ASSERT_EQ(r.reason, StopReason::watchdog) << r.message;
   EXPECT_NE(r.message.find("watchdog: no fresh command within the 5.000 ms bound"), std::string::npos) << r.message;
+  EXPECT_LE(r.ticks, 300u);
+  if (stalled.load()) EXPECT_EQ(r.ticks, 300u);  // the stalled tick never completed
   for (ProbeDevice* d : {&a, &b}) {
-    EXPECT_GT(d->write_count(), 0u);
-    if (d->write_count() > 0) {
-      EXPECT_TRUE(is_zero(d->last_write().force_n));  // zero is the last command
-    }
+    ASSERT_GT(d->write_count(), r.ticks) << d->name() << ": the watchdog wrote nothing";
+    // the ramp-in starts from zero; once it is under way every completed tick sent a force
+    for (std::size_t i = 25; i < r.ticks; ++i) EXPECT_FALSE(is_zero(d->write_at(i).force_n)) << d->name() << " tick " << i;
+    for (std::size_t i = r.ticks; i < d->write_count(); ++i) EXPECT_TRUE(is_zero(d->write_at(i).force_n)) << d->name() << " write " << i;
   }
-  if (r.ticks < 300) {
-    std::printf("[ note     ] the watchdog tripped at tick %llu on a scheduling gap, before the stall\n",
-                static_cast<unsigned long long>(r.ticks));
-    return -1.0;
-  }
-  EXPECT_EQ(r.ticks, 300u);  // the stalled tick never wrote
-  double worst_ms = 0.0;
-  for (ProbeDevice* d : {&a, &b}) {
-    EXPECT_GE(d->write_count(), 301u);
-    if (d->write_count() < 301u) return 1e9;
-    EXPECT_FALSE(is_zero(d->write_at(299).force_n));  // forces were on before the stall
-    std::size_t first_zero = d->write_count() - 1;
-    while (first_zero > 0 && is_zero(d->write_at(first_zero - 1).force_n)) --first_zero;
-    const double after_ms = static_cast<double>(d->write_at(first_zero).time_ns - stall_ns.load()) * 1e-6;
-    const double after_last_ms =
-        static_cast<double>(d->write_at(first_zero).time_ns - d->write_at(first_zero - 1).time_ns) * 1e-6;
-    std::printf("[ measured ] %s: zero force %.3f ms after the stall began, %.3f ms after the last command\n",
-                d->name().c_str(), after_ms, after_last_ms);
-    EXPECT_GT(after_ms, 0.0);
-    worst_ms = std::max({worst_ms, after_ms, after_last_ms});
-  }
-  return worst_ms;
-}
-
-}  // namespace
-
-TEST(HapticLoop, WatchdogZeroesEveryDeviceWithin5msOfAStall) {
-  // Up to five runs: a shared virtual machine can deschedule the loop or the watchdog for
-  // milliseconds. One run where they had the CPU shows the bound; every run checks that zero
-  // force was the last command.
-  double best_ms = 1e9;
-  bool reached = false;
-  for (int attempt = 0; attempt < 5 && best_ms > 5.0; ++attempt) {
-    const double ms = stalled_run_ms();
-    if (ms >= 0.0) {
-      reached = true;
-      best_ms = std::min(best_ms, ms);
-    }
-  }
-  if (!reached) GTEST_SKIP() << "every run tripped on a scheduling gap before its stall: the machine is overloaded";
-  EXPECT_LE(best_ms, 5.0);
 }
 
 TEST(HapticLoop, VanishingDeviceGetsZeroLastAClearErrorAndAnIntactLog) {
