@@ -75,6 +75,9 @@ std::unique_ptr<Device> Registry::create(std::string_view name,
     throw DeviceError("no backend '" + parsed.backend + "' for device '" + std::string(name) +
                       "'; registered backends: " + known);
   }
+  // a key the backend would ignore is a typo more often than not: refused for every backend
+  for (const UnknownOption& u : unknown_options(*backend, options))
+    throw DeviceError(std::string(name) + ": " + describe_unknown_option(*backend, u));
   return backend->create(parsed.index, options);
 }
 

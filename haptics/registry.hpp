@@ -17,8 +17,8 @@
 namespace graspsim::haptics {
 
 /// Backend-specific settings given by the user, e.g. {"file": "session.gslog"} for replay,
-/// {"firmware": "/path/to/falcon.bin"} for the Falcon. A backend ignores keys it does not know;
-/// unknown_options() finds them so that the caller can warn or refuse.
+/// {"firmware": "/path/to/falcon.bin"} for the Falcon. Registry::create refuses a key the
+/// backend does not declare (unknown_options() finds them, with the nearest declared key).
 using DeviceOptions = std::map<std::string, std::string, std::less<>>;
 
 /// One option a backend understands.
@@ -89,7 +89,7 @@ class Registry {
                                     std::vector<std::string>* errors_out = nullptr) const;
 
   /// Creates the named device (closed). Throws DeviceError for an unknown backend, listing the
-  /// registered ones.
+  /// registered ones, and for an option the backend does not declare, naming the nearest.
   std::unique_ptr<Device> create(std::string_view name, const DeviceOptions& options = {}) const;
 
  private:

@@ -10,6 +10,7 @@
 
 #include "haptics/file_io.hpp"
 #include "haptics/numbers.hpp"
+#include "haptics/registry.hpp"
 
 namespace graspsim::haptics {
 namespace {
@@ -22,6 +23,26 @@ bool next_line(std::string_view text, std::size_t& at, std::string_view& line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   at = end + 1;
   return true;
+}
+
+// A key of `object` not among `allowed` is a typo more often than not: refused, with the
+// nearest allowed key.
+void expect_keys(const nlohmann::json& object, std::initializer_list<std::string_view> allowed, const std::string& at) {
+  for (const auto& [key, value] : object.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string_view nearest;
+    std::size_t best = 0;
+    std::string list;
+    for (const std::string_view a : allowed) {
+      const std::size_t d = edit_distance(key, a);
+      if (nearest.empty() || d < best) nearest = a, best = d;
+      list += (list.empty() ? "\"" : ", \"") + std::string(a) + "\"";
+    }
+    const bool near = best <= std::max<std::size_t>(2, key.size() / 3);
+    throw std::invalid_argument(at + ": unknown key \"" + key + "\"" +
+                                (near ? " (did you mean \"" + std::string(nearest) + "\"?)" : std::string()) +
+                                "; the keys are " + list);
+  }
 }
 
 bool ends_with(std::string_view s, std::string_view suffix) {
@@ -40,6 +61,12 @@ Trajectory::Trajectory(std::vector<Keyframe> keyframes, Interpolation interpolat
     if (!std::isfinite(k.time_s) || !is_finite(k.position_m))
       throw std::invalid_argument(at + ": keyframe " + std::to_string(i) +
                                   " has a time or position that is not a finite number");
+    if (k.time_s < 0.0)
+      throw std::invalid_argument(at + ": keyframe " + std::to_string(i) + " is at " + std::to_string(k.time_s) +
+                                  " s; times are 0 or later");
+    if (k.buttons > kMaxKeyframeButtons)
+      throw std::invalid_argument(at + ": keyframe " + std::to_string(i) + " holds buttons " + std::to_string(k.buttons) +
+                                  "; a button mask is from 0 to " + std::to_string(kMaxKeyframeButtons));
     if (i > 0 && !(k.time_s > keyframes_[i - 1].time_s))
       throw std::invalid_argument(at + ": keyframe " + std::to_string(i) +
                                   " does not come after the one before; times must increase");
@@ -104,24 +131,43 @@ Trajectory Trajectory::from_json_text(std::string_view text, std::string_view wh
     throw std::invalid_argument(at + ": not valid JSON (" + e.what() + ")");
   }
   try {
+    if (!j.is_object()) throw std::invalid_argument(at + ": needs an object {\"keyframes\": [...]}");
+    expect_keys(j, {"interpolation", "loop", "keyframes"}, at);
     Interpolation interp = Interpolation::linear;
-    const std::string name = j.value("interpolation", std::string("linear"));
-    if (name == "minimum_jerk") interp = Interpolation::minimum_jerk;
-    else if (name != "linear")
-      throw std::invalid_argument(at + ": interpolation '" + name +
-                                  "' is unknown; use \"linear\" or \"minimum_jerk\"");
+    if (j.contains("interpolation")) {
+      const auto& i = j["interpolation"];
+      const std::string name = i.is_string() ? i.get<std::string>() : std::string();
+      if (name == "minimum_jerk") interp = Interpolation::minimum_jerk;
+      else if (name != "linear")
+        throw std::invalid_argument(at + ": /interpolation: " + (i.is_string() ? "'" + name + "' is unknown" : "not a string") +
+                                    "; use \"linear\" or \"minimum_jerk\"");
+    }
+    if (j.contains("loop") && !j["loop"].is_boolean())
+      throw std::invalid_argument(at + ": /loop: not true or false");
     if (!j.contains("keyframes") || !j["keyframes"].is_array())
       throw std::invalid_argument(at + ": needs a \"keyframes\" array of {\"t\", \"p\"} objects");
     std::vector<Keyframe> keys;
     for (std::size_t i = 0; i < j["keyframes"].size(); ++i) {
       const auto& k = j["keyframes"][i];
+      const std::string place = at + ": /keyframes/" + std::to_string(i);
+      if (!k.is_object()) throw std::invalid_argument(place + ": not an object {\"t\", \"p\", \"buttons\"}");
+      expect_keys(k, {"t", "p", "buttons"}, place);
       if (!k.contains("t") || !k.contains("p") || !k["p"].is_array() || k["p"].size() != 3)
-        throw std::invalid_argument(at + ": keyframe " + std::to_string(i) +
-                                    " needs \"t\" (s) and \"p\" ([x, y, z] in m)");
+        throw std::invalid_argument(place + ": needs \"t\" (s) and \"p\" ([x, y, z] in m)");
+      if (!k["t"].is_number()) throw std::invalid_argument(place + "/t: not a number (seconds, 0 or later)");
+      for (int a = 0; a < 3; ++a)
+        if (!k["p"][a].is_number()) throw std::invalid_argument(place + "/p: not three numbers (metres)");
       Keyframe key;
       key.time_s = k["t"].get<double>();
       for (int a = 0; a < 3; ++a) key.position_m[a] = k["p"][a].get<double>();
-      key.buttons = k.value("buttons", 0u);
+      if (k.contains("buttons")) {
+        const auto& b = k["buttons"];
+        // a negative or fractional mask was converted silently (-1 held every button)
+        if (!b.is_number_unsigned() || b.get<std::uint64_t>() > kMaxKeyframeButtons)
+          throw std::invalid_argument(place + "/buttons: " + b.dump() + " is not a button mask from 0 to " +
+                                      std::to_string(kMaxKeyframeButtons) + " (bit i = button i)");
+        key.buttons = b.get<std::uint32_t>();
+      }
       keys.push_back(key);
     }
     return Trajectory(std::move(keys), interp, j.value("loop", false), where);
@@ -174,9 +220,11 @@ Trajectory Trajectory::from_csv_text(std::string_view text, std::string_view whe
     Keyframe k;
     k.time_s = values[0];
     k.position_m = {values[1], values[2], values[3]};
-    if (with_buttons && !parse_uint32(cells[4], k.buttons))
-      throw std::invalid_argument(place + ": buttons='" + std::string(cells[4]) +
-                                  "' is not a whole number from 0 to 4294967295 (bit i = button i)");
+    if (with_buttons && (!parse_uint32(cells[4], k.buttons) || k.buttons > kMaxKeyframeButtons))
+      throw std::invalid_argument(place + ": buttons='" + std::string(cells[4]) + "' is not a whole number from 0 to " +
+                                  std::to_string(kMaxKeyframeButtons) + " (bit i = button i)");
+    if (values[0] < 0.0)
+      throw std::invalid_argument(place + ": t='" + std::string(cells[0]) + "' is negative; times are 0 s or later");
     keys.push_back(k);
   }
   if (!header_seen) throw std::invalid_argument(at + ": empty; needs the header t,x,y,z");

@@ -19,6 +19,9 @@ struct Keyframe {
   std::uint32_t buttons = 0;  ///< held from this keyframe until the next
 };
 
+/// The largest button mask of a keyframe: 16 buttons, as a scene's inline keyframes allow.
+inline constexpr std::uint32_t kMaxKeyframeButtons = 65535;
+
 enum class Interpolation : std::uint8_t { linear, minimum_jerk };
 
 /// Where the trajectory is at time t; before the first keyframe it waits at the first, after
@@ -31,8 +34,9 @@ struct TrajectoryPoint {
 
 class Trajectory {
  public:
-  /// Throws std::invalid_argument when there are no keyframes, times do not strictly
-  /// increase, or a value is not finite; `where` names the source in the message.
+  /// Throws std::invalid_argument when there are no keyframes, a time is negative, times do not
+  /// strictly increase, a value is not finite or a button mask is over kMaxKeyframeButtons;
+  /// `where` names the source in the message.
   Trajectory(std::vector<Keyframe> keyframes, Interpolation interpolation, bool loop,
              std::string_view where = "trajectory");
 
@@ -40,7 +44,9 @@ class Trajectory {
   static constexpr std::size_t max_file_bytes = std::size_t{16} << 20;
 
   /// JSON: {"interpolation": "linear"|"minimum_jerk", "loop": false,
-  ///        "keyframes": [{"t": 0.0, "p": [x, y, z], "buttons": 0}, ...]}
+  ///        "keyframes": [{"t": 0.0, "p": [x, y, z], "buttons": 0}, ...]}, as strict as a
+  ///        scene's inline keyframes: no other key, t a number of seconds from 0, p three
+  ///        numbers, buttons a whole number from 0 to 65535, interpolation a string, loop a boolean.
   /// CSV: a header line "t,x,y,z" or "t,x,y,z,buttons", then one keyframe per line
   ///      (linear interpolation, no loop). Chosen by the extension (.json / .csv).
   static Trajectory from_file(const std::string& path);

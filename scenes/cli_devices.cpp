@@ -47,20 +47,11 @@ struct DevicesArgs {
 
 DeviceOptions parse_options(const std::vector<std::string>& raw);
 
-// A key the device's backend does not know is a typo more often than not: say so, go on.
-void warn_unknown_options(const haptics::Registry& registry, const std::string& device, const DeviceOptions& options) {
-  const haptics::Backend* backend = registry.find(haptics::parse_device_name(device).backend);
-  if (backend == nullptr) return;  // create() names the registered backends
-  for (const haptics::UnknownOption& u : haptics::unknown_options(*backend, options))
-    std::fprintf(stderr, "graspsim: warning: --option %s: %s\n", u.key.c_str(),
-                 haptics::describe_unknown_option(*backend, u).c_str());
-}
-
 std::unique_ptr<haptics::Device> open_device(const DevicesArgs& args) {
   const haptics::Registry registry = scenes::program_registry();
   try {
     const DeviceOptions options = parse_options(args.options);
-    warn_unknown_options(registry, args.name, options);
+    // create() refuses a key the device's backend does not know
     std::unique_ptr<haptics::Device> device = registry.create(args.name, options);
     device->open();
     if (args.home) device->home();

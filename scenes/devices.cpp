@@ -32,6 +32,11 @@ haptics::Trajectory trajectory_of(const DeviceDescription& d) {
 
 std::unique_ptr<haptics::Device> make_one(const DeviceDescription& d, const std::string& name, double dt_s,
                                           const haptics::Registry& registry) {
+  // these two take their settings from "trajectory" and "operator": an option would be ignored
+  if ((d.backend == "scripted" || d.backend == "operator") && !d.options.empty())
+    throw SceneError(d.where + "/options/" + d.options.front().first + ": the " + d.backend +
+                     " backend takes no options in a scene; give its settings in \"trajectory\"" +
+                     (d.backend == "operator" ? " and \"operator\"" : ""));
   if (d.backend == "scripted") {
     return std::make_unique<haptics::ScriptedDevice>(name, trajectory_of(d), haptics::virtual_device_limits(), dt_s);
   }

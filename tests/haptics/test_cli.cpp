@@ -67,14 +67,13 @@ TEST(DevicesCli, JsonNamesEveryBackend) {
   EXPECT_TRUE(j["backends"][0]["available"].get<bool>());
 }
 
-TEST(DevicesCli, UnknownOptionsAreWarnedAboutNamingTheKnownOnes) {
-  const CliRun r = run_graspsim("devices probe operator:0 --seconds 0.01 --option mass_gk=0.1 --option colour=blue", true);
-  EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: --option mass_gk: unknown option 'mass_gk' for backend operator (did you mean "
-                       "'mass_kg'?); its options: trajectory, mass_kg, stiffness_n_per_m, damping_ns_per_m"),
-            std::string::npos)
-      << r.out;
-  EXPECT_NE(r.out.find("warning: --option colour: unknown option 'colour'"), std::string::npos) << r.out;
+// An option the backend does not know was only warned about, and the probe ran without it.
+TEST(DevicesCli, UnknownOptionsAreErrorsNamingTheKnownOnes) {
+  expect_user_error("devices probe operator:0 --seconds 0.01 --option mass_gk=0.1",
+                    "operator:0: unknown option 'mass_gk' for backend operator (did you mean 'mass_kg'?); its options: "
+                    "trajectory, mass_kg, stiffness_n_per_m, damping_ns_per_m");
+  expect_user_error("devices probe scripted:0 --seconds 0.01 --option colour=blue",
+                    "scripted:0: unknown option 'colour' for backend scripted; its options: trajectory");
   const CliRun list = run_graspsim("devices --option fiel=x.gslog", true);
   EXPECT_NE(list.out.find("warning: --option fiel: no backend has this option; known: scripted:trajectory"),
             std::string::npos)
@@ -303,4 +302,35 @@ TEST(Process, RunsWithoutAShellAndSaysWhatWentWrong) {
   EXPECT_THROW(graspsim::cli::run_program({"cmp", "-s", "-", file}, "something else\n"), std::runtime_error);
   EXPECT_TRUE(graspsim::cli::program_on_path("sh"));
   EXPECT_FALSE(graspsim::cli::program_on_path(missing));
+}
+
+namespace {
+
+// A one-finger scene whose scripted or operator device carries `options`.
+std::string scene_with_device_options(const std::string& backend, const std::string& name) {
+  const std::string path = ::testing::TempDir() + name;
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fprintf(f, R"({"graspsim_scene": 1, "name": "options", "gravity_m_per_s2": [0, 0, -9.81],
+ "time_step_s": 0.001, "duration_s": 0.01,
+ "materials": {"table": {"static_friction": 0.5, "dynamic_friction": 0.4}},
+ "objects": [{"name": "table", "shape": {"type": "plane", "half_size_m": 1.0}, "material": "table"}],
+ "fingers": [{"finger": "index", "radius_m": 0.008, "stiffness_n_per_m": 1000.0, "damping_ns_per_m": 8.0,
+   "material": "table",
+   "device": {"backend": "%s", "options": {"trajectory": "press"}, "trajectory": "still"}}]})",
+               backend.c_str());
+  std::fclose(f);
+  return path;
+}
+
+}  // namespace
+
+// A scene's scripted and operator devices read none of their options, so anything passed.
+TEST(DevicesCli, AScenesScriptedOrOperatorDeviceWithOptionsIsRefused) {
+  const std::string out = ::testing::TempDir() + "cli_options_out";
+  expect_user_error("run " + scene_with_device_options("scripted", "cli_scripted_options.json") + " --out " + out,
+                    "/fingers/0/device/options/trajectory: the scripted backend takes no options in a scene; give "
+                    "its settings in \"trajectory\"");
+  expect_user_error("run " + scene_with_device_options("operator", "cli_operator_options.json") + " --out " + out,
+                    "/fingers/0/device/options/trajectory: the operator backend takes no options in a scene; give "
+                    "its settings in \"trajectory\" and \"operator\"");
 }

@@ -108,6 +108,21 @@ TEST(Registry, UnknownOptionsComeWithTheNearestDeclaredKey) {
   EXPECT_TRUE(unknown_options(*r.find("replay"), {{"file", "x.gslog"}}).empty());
 }
 
+// scripted and operator read none of the keys they do not know, so anything passed
+TEST(Registry, CreateRefusesAnOptionTheBackendDoesNotKnow) {
+  const Registry r = default_registry();
+  for (const char* name : {"scripted:0", "operator:0", "replay:0"}) {
+    try {
+      r.create(name, {{"colour", "blue"}});
+      ADD_FAILURE() << name << ": created";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(name) + ": unknown option 'colour' for backend "), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_NE(r.create("operator:0", {{"trajectory", "still"}, {"mass_kg", "0.1"}}), nullptr);
+}
+
 TEST(Registry, RefusesAnOptionDeclaredTwice) {
   Registry r;
   const auto none = [](const DeviceOptions&) { return std::vector<DeviceInfo>{}; };

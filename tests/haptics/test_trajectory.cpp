@@ -127,9 +127,44 @@ TEST(Trajectory, BadInputNamesThePlaceAndTheFix) {
   EXPECT_EQ(message([] { Trajectory::from_csv_text("t,x,y,z\n0,1e999,0,0\n", "j.csv"); }),
             "j.csv:2: x='1e999' is not a finite number (seconds and metres, e.g. 0.5)");
   EXPECT_EQ(message([] { Trajectory::from_csv_text("t,x,y,z,buttons\n0,0,0,0,-1\n", "k.csv"); }),
-            "k.csv:2: buttons='-1' is not a whole number from 0 to 4294967295 (bit i = button i)");
+            "k.csv:2: buttons='-1' is not a whole number from 0 to 65535 (bit i = button i)");
   EXPECT_EQ(message([] { Trajectory::from_csv_text("t,x,y,z\n0,0,0\n", "l.csv"); }),
             "l.csv:2: expected 4 comma-separated values, got 3");
+}
+
+// A .json trajectory file took a misspelt key, a negative time or a button mask of -1 (every
+// button held) without a word; it is now as strict as a scene's inline keyframes.
+TEST(Trajectory, AJsonFileIsAsStrictAsInlineKeyframes) {
+  const auto message = [](std::string_view text) {
+    try {
+      Trajectory::from_json_text(text, "t.json");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0], "buton": 1}]})"),
+            "t.json: /keyframes/0: unknown key \"buton\" (did you mean \"buttons\"?); the keys are \"t\", \"p\", \"buttons\"");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0]}], "interpolaton": "linear"})"),
+            "t.json: unknown key \"interpolaton\" (did you mean \"interpolation\"?); the keys are \"interpolation\", "
+            "\"loop\", \"keyframes\"");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": -0.5, "p": [0, 0, 0]}, {"t": 1, "p": [0, 0, 0]}]})"),
+            "t.json: keyframe 0 is at -0.500000 s; times are 0 or later");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0], "buttons": -1}]})"),
+            "t.json: /keyframes/0/buttons: -1 is not a button mask from 0 to 65535 (bit i = button i)");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0], "buttons": 65536}]})"),
+            "t.json: /keyframes/0/buttons: 65536 is not a button mask from 0 to 65535 (bit i = button i)");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0], "buttons": 1.5}]})"),
+            "t.json: /keyframes/0/buttons: 1.5 is not a button mask from 0 to 65535 (bit i = button i)");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": "0", "p": [0, 0, 0]}]})"), "t.json: /keyframes/0/t: not a number (seconds, 0 or later)");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0]}], "loop": 1})"), "t.json: /loop: not true or false");
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0]}], "interpolation": 3})"),
+            "t.json: /interpolation: not a string; use \"linear\" or \"minimum_jerk\"");
+  EXPECT_EQ(message(R"([1, 2])"), "t.json: needs an object {\"keyframes\": [...]}");
+  // the CSV reader and the constructor hold the same limits
+  EXPECT_EQ(message(R"({"keyframes": [{"t": 0, "p": [0, 0, 0], "buttons": 65535}]})"), "no error");
+  EXPECT_THROW(Trajectory::from_csv_text("t,x,y,z\n-1,0,0,0\n", "n.csv"), std::invalid_argument);
+  EXPECT_THROW(Trajectory({{0.0, {0, 0, 0}, 65536}}, Interpolation::linear, false, "c"), std::invalid_argument);
 }
 
 TEST(ScriptedDevice, SamplesAreTheTrajectoryAtTickTimes) {
