@@ -42,6 +42,8 @@ void FalconDevice::open() {
   homed_ = false;
   firmware_loaded_ = false;
   silent_reads_ = 0;
+  errors_in_row_ = 0;
+  transient_errors_ = 0;
   sample_ = DeviceSample{};
   try {
     falcon_set_normal_mode(*transport_, name_);
@@ -189,12 +191,24 @@ DeviceStatus FalconDevice::read(DeviceSample& out) {
     IoStatus io = IoStatus::ok;
     if (receive(reply, io)) {
       silent_reads_ = 0;
+      errors_in_row_ = 0;
       if (homed_) update_kinematics(reply);
     } else if (io == IoStatus::no_device) {
       fault(DeviceStatus::disconnected, "the Falcon vanished (LIBUSB_ERROR_NO_DEVICE): zero force sent; "
                                         "plug it back in and open it again");
     } else if (io == IoStatus::error) {
-      fault(DeviceStatus::io_error, "a USB read failed: zero force sent; replug the Falcon and open it again");
+      // one failed transfer (a CRC error on the bus, an FTDI overrun) need not end a session:
+      // ride out a few with zero force, as long as the watchdog would allow a stall
+      if (++errors_in_row_ > options_.max_transient_errors) {
+        char what[160];
+        std::snprintf(what, sizeof what,
+                      "%d USB reads in a row failed, more than the %d a session rides out: zero force sent; "
+                      "replug the Falcon and open it again",
+                      errors_in_row_, options_.max_transient_errors);
+        fault(DeviceStatus::io_error, what);
+      } else {
+        ++transient_errors_;
+      }
     } else if (++silent_reads_ > options_.max_silent_reads) {
       fault(DeviceStatus::io_error, "no packets from the Falcon: zero force sent; check the cable and power");
     }
@@ -207,7 +221,9 @@ DeviceStatus FalconDevice::read(DeviceSample& out) {
 DeviceStatus FalconDevice::write(const DeviceCommand& command) {
   if (!transport_) return DeviceStatus::not_open;
   FalconPacket cmd;
-  if (status_ == DeviceStatus::ok) {
+  if (status_ == DeviceStatus::ok && errors_in_row_ > 0) {
+    cmd.flags = kFalconFlagLedGreen;  // zero force until a reply shows the stream is back
+  } else if (status_ == DeviceStatus::ok) {
     const FalconMotorCommand m = falcon_force_to_motor(position_jacobian_, command.force_n, options_.max_torque_n_m);
     cmd.values = m.motor;  // a NaN force maps to zero torque
     cmd.flags = kFalconFlagLedGreen;

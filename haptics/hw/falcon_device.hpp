@@ -22,6 +22,9 @@ struct FalconOptions {
   unsigned read_timeout_ms = 1;          ///< one IN transfer per tick
   unsigned write_timeout_ms = 2;
   int max_silent_reads = 200;            ///< ticks without a reply before io_error
+  /// Failed IN transfers in a row ridden out with zero force before io_error: 3 ticks at 1 kHz,
+  /// inside the loop's 5 ms watchdog bound (SafetyConfig::watchdog_timeout_s). A reply ends the run.
+  int max_transient_errors = 3;
   int fk_iterations_per_tick = 8;        ///< Newton steps, warm-started
   double max_torque_n_m = kFalconMaxTorqueNewtonMetres;
   double velocity_filter = 0.2;          ///< weight of the newest finite difference
@@ -52,6 +55,8 @@ class FalconDevice final : public Device {
   /// The motor commands of the newest packet written (for tests and the probe command).
   const FalconPacket& last_command() const { return last_command_; }
   bool firmware_was_loaded() const { return firmware_loaded_; }
+  /// Failed IN transfers ridden out since open() (each tick of one sent zero force).
+  std::uint64_t transient_errors() const { return transient_errors_; }
 
  private:
   IoStatus send(const FalconPacket& packet);
@@ -69,6 +74,8 @@ class FalconDevice final : public Device {
   bool homed_ = false;
   bool firmware_loaded_ = false;
   int silent_reads_ = 0;
+  int errors_in_row_ = 0;  ///< failed IN transfers since the last reply: zero force while > 0
+  std::uint64_t transient_errors_ = 0;
   DeviceSample sample_{};
   Mat3 position_jacobian_{};  ///< dx/dtheta1 at the newest position
   FalconPacket last_command_{};

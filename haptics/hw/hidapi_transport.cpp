@@ -2,7 +2,12 @@
 
 #include <hidapi.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 #include "haptics/device.hpp"
 #include "haptics/hw/spacemouse_report.hpp"
@@ -32,7 +37,37 @@ class HidapiTransport final : public HidTransport {
   std::uint16_t vid_, pid_;
 };
 
+// hidapi speaks wchar_t; its messages are ASCII
+std::string narrow(const wchar_t* w) {
+  std::string out;
+  for (; w != nullptr && *w != L'\0' && out.size() < 200; ++w) out.push_back(*w < 0x80 ? static_cast<char>(*w) : '?');
+  return out;
+}
+
 }  // namespace
+
+std::string describe_hid_open_failure(std::string_view name, const std::string& path, int e, std::string_view said) {
+  std::string out = std::string(name) + ": cannot open " + path + " (";
+  if (e == 0) return out + "hidapi: " + (said.empty() ? std::string("no reason given") : std::string(said)) +
+                     "): replug the SpaceMouse and retry";
+  out += std::strerror(e);
+  out += "): ";
+  switch (e) {
+    case EACCES:
+    case EPERM:
+      return out + "no permission on the hidraw node: add a udev rule for 3Dconnexion devices "
+                   "(KERNEL==\"hidraw*\", ATTRS{idVendor}==\"256f\", MODE=\"0660\", GROUP=\"plugdev\"; 046d for the "
+                   "older models), be a member of that group, and replug it";
+    case ENOENT:
+    case ENODEV:
+    case ENXIO:
+      return out + "the node went away (unplugged) after it was listed: plug it back in and retry";
+    case EBUSY:
+      return out + "another program holds the node: close it and retry";
+    default:
+      return out + "replug the SpaceMouse and retry";
+  }
+}
 
 std::vector<HidDeviceInfo> list_spacemice() {
   std::vector<HidDeviceInfo> out;
@@ -57,11 +92,13 @@ std::vector<HidDeviceInfo> list_spacemice() {
 std::unique_ptr<HidTransport> open_hid_path(const std::string& path, std::string_view name, std::uint16_t vid,
                                             std::uint16_t pid) {
   if (hid_init() != 0) throw DeviceError(std::string(name) + ": hidapi could not start");
+  // hidapi's hidraw backend opens the node read-write; doing so first tells errno, which its
+  // own error text (hid_error) does not always keep
+  const int probe = ::open(path.c_str(), O_RDWR | O_CLOEXEC | O_NONBLOCK);
+  if (probe < 0) throw DeviceError(describe_hid_open_failure(name, path, errno, ""));
+  ::close(probe);
   hid_device* d = hid_open_path(path.c_str());
-  if (!d)
-    throw DeviceError(std::string(name) + ": cannot open " + path +
-                      ": check its permissions (a udev rule for 3Dconnexion devices, or the plugdev group) "
-                      "and that spacenavd does not hold it exclusively");
+  if (!d) throw DeviceError(describe_hid_open_failure(name, path, 0, narrow(hid_error(nullptr))));
   return std::make_unique<HidapiTransport>(d, vid, pid);
 }
 

@@ -22,7 +22,14 @@ struct HidDeviceInfo {
 /// DeviceError when hidapi cannot start.
 std::vector<HidDeviceInfo> list_spacemice();
 
-/// Opens a hidraw path of a device with these USB ids; throws DeviceError naming the fix.
+/// The one-line error of a hidraw node that would not open: what failed (errno of open(2) on the
+/// node, or, when the node opens, hidapi's own words) and the fix for that error. spacenavd is
+/// never the cause: it grabs the input event node, not hidraw.
+std::string describe_hid_open_failure(std::string_view device_name, const std::string& path, int open_errno,
+                                      std::string_view hidapi_said);
+
+/// Opens a hidraw path of a device with these USB ids; throws DeviceError naming what failed
+/// and the fix (describe_hid_open_failure).
 std::unique_ptr<HidTransport> open_hid_path(const std::string& path, std::string_view device_name,
                                             std::uint16_t vendor_id, std::uint16_t product_id);
 

@@ -131,6 +131,39 @@ class LibusbTransport final : public UsbTransport {
 
 }  // namespace
 
+UsbFailure usb_failure_of(int e) {
+  switch (e) {
+    case LIBUSB_ERROR_BUSY: return UsbFailure::busy;
+    case LIBUSB_ERROR_ACCESS: return UsbFailure::access;
+    case LIBUSB_ERROR_NO_DEVICE:
+    case LIBUSB_ERROR_NOT_FOUND: return UsbFailure::not_found;
+    default: return UsbFailure::other;
+  }
+}
+
+std::string describe_falcon_usb_failure(std::string_view who, std::string_view step, std::string_view where, int e) {
+  std::string fix;
+  switch (usb_failure_of(e)) {
+    case UsbFailure::busy:
+      fix = "another program holds its interface (a second graspsim, libnifalcon, Novint's driver): close it and retry";
+      break;
+    case UsbFailure::access:
+      fix = "no permission on its USB node: add a udev rule for 0403:cb48 (MODE=\"0660\", GROUP=\"plugdev\"), "
+            "be a member of that group, and replug it";
+      break;
+    case UsbFailure::not_found:
+      fix = step == "claim" ? "it went away or has no interface 0 (is it a Falcon? see `lsusb -v -d 0403:cb48`): "
+                              "replug it and retry"
+                            : "it went away (unplugged or reset) after it was listed: plug it back in and retry";
+      break;
+    case UsbFailure::other:
+      fix = "replug it and retry; if it persists, LIBUSB_DEBUG=4 shows what libusb tried";
+      break;
+  }
+  return std::string(who) + ": cannot " + std::string(step) + " the Falcon at " + std::string(where) + " (" +
+         libusb_error_name(e) + ": " + libusb_strerror(e) + "): " + fix;
+}
+
 std::string UsbLocation::describe() const {
   std::string s = "bus ";
   s += std::to_string(bus);
@@ -173,18 +206,12 @@ std::unique_ptr<UsbTransport> open_falcon_usb(std::size_t index, std::string_vie
   const int rc = libusb_open(falcons[index].second, &h);
   const std::string where = falcons[index].first.describe();
   libusb_free_device_list(list, 1);
-  if (rc != 0) {
-    std::string fix = rc == LIBUSB_ERROR_ACCESS
-                          ? "no permission: add a udev rule for 0403:cb48 (MODE=\"0666\") or run as a member of plugdev"
-                          : "replug the Falcon";
-    throw DeviceError(who + ": cannot open the Falcon at " + where + " (" + libusb_error_name(rc) + "): " + fix);
-  }
+  if (rc != 0) throw DeviceError(describe_falcon_usb_failure(who, "open", where, rc));
   libusb_set_auto_detach_kernel_driver(h, 1);  // ftdi_sio would otherwise hold the interface
   const int claim = libusb_claim_interface(h, kInterface);
   if (claim != 0) {
     libusb_close(h);
-    throw DeviceError(who + ": cannot claim the Falcon at " + where + " (" + libusb_error_name(claim) +
-                      "): another program (a second graspsim, a Novint driver) holds it; close it");
+    throw DeviceError(describe_falcon_usb_failure(who, "claim", where, claim));
   }
   return std::make_unique<LibusbTransport>(std::move(ctx), h);
 }

@@ -4,9 +4,13 @@ add_library(graspsim_haptics_hw_emulators STATIC falcon_emulator.cpp)
 target_include_directories(graspsim_haptics_hw_emulators PUBLIC ${GRASPSIM_INCLUDE_ROOT})
 target_link_libraries(graspsim_haptics_hw_emulators PUBLIC graspsim::haptics_hw)
 
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)  # the error codes, for open_errors_test
 graspsim_add_test(NAME haptics_hw_tests LABEL haptics
-  SOURCES falcon_codec_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp backends_test.cpp
-  LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators)
+  SOURCES falcon_codec_test.cpp open_errors_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp
+    falcon_transient_test.cpp
+    backends_test.cpp
+  LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::LIBUSB)
 
 # Layer 3: the real libusb/hidapi transports against umockdev testbeds. The program runs with
 # libumockdev-preload (umockdev-wrapper), for discovery and for every test.
