@@ -11,6 +11,7 @@ add_library(graspsim_haptics_hw STATIC
   falcon_kinematics.cpp
   falcon_firmware.cpp
   falcon_device.cpp
+  spacemouse_keys.cpp
   spacemouse_report.cpp
   spacemouse_mapping.cpp
   spacemouse_device.cpp

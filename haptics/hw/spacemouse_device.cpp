@@ -1,5 +1,6 @@
 #include "haptics/hw/spacemouse_device.hpp"
 
+#include <chrono>
 #include <cstdio>
 
 #include "haptics/hw/monotonic.hpp"
@@ -17,13 +18,20 @@ DeviceLimits spacemouse_limits(const SpaceMouseMapping& m) {
 SpaceMouseDevice::SpaceMouseDevice(std::string name, HidTransportFactory factory, SpaceMouseOptions options)
     : name_(std::move(name)), factory_(std::move(factory)), options_(options) {}
 
+SpaceMouseDevice::~SpaceMouseDevice() { close(); }
+
 void SpaceMouseDevice::open() {
   if (transport_ && status_ == DeviceStatus::ok) return;
+  stop_finder();
   transport_.reset();  // after a fault: open the node afresh
   transport_ = factory_();
   if (!transport_) throw DeviceError(name_ + ": no transport (the HID device could not be opened)");
+  vendor_id_ = transport_->vendor_id();
+  product_id_ = transport_->product_id();
+  reconnections_ = 0;
   const auto id = identify_spacemouse(transport_->vendor_id(), transport_->product_id());
   swap_negate_yz_ = options_.swap_negate_yz.value_or(id ? id->swap_negate_yz : true);
+  keys_ = spacemouse_keys(transport_->vendor_id(), transport_->product_id());
   if (id && id->generic && !generic_said_) {
     std::fprintf(stderr,
                  "graspsim: warning: %s: %s is not in the SpaceMouse model table; reading it with the newer "
@@ -38,11 +46,56 @@ void SpaceMouseDevice::open() {
   sample_.position_m = pose_.position_m;
   error_[0] = '\0';
   status_ = DeviceStatus::ok;
+  if (options_.reconnect) {
+    stop_.store(false);
+    finder_ = std::thread([this] { finder_main(); });
+  }
 }
 
 void SpaceMouseDevice::close() {
+  stop_finder();
   transport_.reset();
   status_ = DeviceStatus::not_open;
+}
+
+void SpaceMouseDevice::stop_finder() {
+  if (finder_.joinable()) {
+    stop_.store(true, std::memory_order_release);
+    finder_.join();
+  }
+  delete lost_.exchange(nullptr);
+  delete found_.exchange(nullptr);
+  searching_.store(false);
+}
+
+void SpaceMouseDevice::finder_main() {
+  const auto poll = std::chrono::duration<double>(options_.reconnect_poll_s);
+  while (!stop_.load(std::memory_order_acquire)) {
+    std::this_thread::sleep_for(poll);
+    delete lost_.exchange(nullptr, std::memory_order_acq_rel);  // hid_close, off the tick
+    if (!searching_.load(std::memory_order_acquire) || found_.load(std::memory_order_acquire) != nullptr) continue;
+    try {
+      std::unique_ptr<HidTransport> t = factory_();  // enumerates again: the node may have a new number
+      if (t && t->vendor_id() == vendor_id_ && t->product_id() == product_id_)
+        found_.store(t.release(), std::memory_order_release);
+    } catch (const std::exception&) {
+      // not back yet: look again at the next poll
+    }
+  }
+}
+
+void SpaceMouseDevice::lose_transport() {
+  lost_.store(transport_.release(), std::memory_order_release);
+  raw_ = SpaceMouseRaw{};  // the puck as released: no deflection, no button
+  searching_.store(true, std::memory_order_release);
+}
+
+void SpaceMouseDevice::adopt_found() {
+  HidTransport* t = found_.exchange(nullptr, std::memory_order_acq_rel);
+  if (t == nullptr) return;
+  transport_.reset(t);  // transport_ is empty while searching: nothing is closed here
+  searching_.store(false, std::memory_order_release);
+  ++reconnections_;
 }
 
 void SpaceMouseDevice::home() {
@@ -58,9 +111,14 @@ void SpaceMouseDevice::fault(DeviceStatus s, const char* what) {
 }
 
 DeviceStatus SpaceMouseDevice::read(DeviceSample& out) {
-  if (status_ == DeviceStatus::ok) {
+  if (status_ == DeviceStatus::ok && searching_.load(std::memory_order_acquire)) adopt_found();
+  if (status_ == DeviceStatus::ok && !searching_.load(std::memory_order_relaxed)) {
     for (int i = 0; i < options_.max_reports_per_read; ++i) {
       const IoResult r = transport_->read_report(report_.data(), report_.size(), options_.read_timeout_ms);
+      if (r.status == IoStatus::no_device && options_.reconnect) {
+        lose_transport();
+        break;
+      }
       if (r.status == IoStatus::no_device) {
         fault(DeviceStatus::disconnected, "the SpaceMouse vanished: plug it back in and open it again");
         break;
@@ -82,7 +140,7 @@ DeviceStatus SpaceMouseDevice::read(DeviceSample& out) {
     sample_.position_m = pose_.position_m;
     sample_.velocity_m_per_s = pose_.velocity_m_per_s;
     sample_.rotation_rad = pose_.rotation_rad;
-    sample_.buttons = raw_.all_buttons();
+    sample_.buttons = spacemouse_buttons(raw_, keys_);
     sample_.timestamp_s = now;
     ++sample_.sequence;
   } else {

@@ -3,11 +3,14 @@
 // 6): a 6-DoF input, no force output. read() drains every pending HID report without waiting
 // and maps the newest axes to a pose; write() takes no force.
 #include <array>
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <thread>
 
 #include "haptics/device.hpp"
 #include "haptics/hw/spacemouse_mapping.hpp"
@@ -25,6 +28,12 @@ struct SpaceMouseOptions {
   /// -1 = hidapi's blocking read() without poll(): only for nodes that never block, i.e. the
   /// umockdev testbed, whose emulated hidraw node answers read() but never signals POLLIN.
   int read_timeout_ms = 0;
+  /// After an unplug the device holds its pose (puck released: zero deflection, no buttons)
+  /// with status ok while a helper thread looks for it again every reconnect_poll_s (by its
+  /// name's index, the same USB ids), and the tick takes it back once found: an input-only
+  /// device can wait. false: the unplug faults it (disconnected), as every other HID error does.
+  bool reconnect = true;
+  double reconnect_poll_s = 0.2;
 };
 
 using HidTransportFactory = std::function<std::unique_ptr<HidTransport>()>;
@@ -34,6 +43,9 @@ DeviceLimits spacemouse_limits(const SpaceMouseMapping& m);
 class SpaceMouseDevice final : public Device {
  public:
   SpaceMouseDevice(std::string name, HidTransportFactory factory, SpaceMouseOptions options = {});
+  ~SpaceMouseDevice() override;
+  SpaceMouseDevice(const SpaceMouseDevice&) = delete;
+  SpaceMouseDevice& operator=(const SpaceMouseDevice&) = delete;
 
   const std::string& name() const override { return name_; }
   DeviceLimits limits() const override { return spacemouse_limits(options_.mapping); }
@@ -51,9 +63,17 @@ class SpaceMouseDevice final : public Device {
   /// Whether Y and Z are swapped and negated, as open() resolved it from the model.
   bool swaps_yz() const { return swap_negate_yz_; }
   const SpaceMouseRaw& raw() const { return raw_; }
+  /// Unplugged now, and looked for (SpaceMouseOptions::reconnect).
+  bool searching() const { return searching_.load(std::memory_order_acquire); }
+  /// Times the device came back after an unplug since open().
+  std::uint64_t reconnections() const { return reconnections_; }
 
  private:
   void fault(DeviceStatus s, const char* what);
+  void lose_transport();  ///< tick: hand the dead node to the finder, start looking
+  void adopt_found();     ///< tick: take the node the finder opened, if any
+  void finder_main();
+  void stop_finder();
 
   std::string name_;
   HidTransportFactory factory_;
@@ -66,8 +86,18 @@ class SpaceMouseDevice final : public Device {
   DeviceStatus status_ = DeviceStatus::not_open;
   std::uint64_t malformed_reports_ = 0;
   bool swap_negate_yz_ = true;
+  std::span<const SpaceMouseKey> keys_;  ///< the model's key map, from its USB ids
   bool generic_said_ = false;
   char error_[256] = {};
+  // the reconnection: the tick and the finder thread trade transports through these, so that
+  // the tick neither opens (enumerates, allocates) nor closes a node
+  std::uint16_t vendor_id_ = 0, product_id_ = 0;  ///< of the device opened; a found one must match
+  std::atomic<HidTransport*> found_{nullptr};     ///< finder -> tick
+  std::atomic<HidTransport*> lost_{nullptr};      ///< tick -> finder, which closes it
+  std::atomic<bool> searching_{false};
+  std::atomic<bool> stop_{false};
+  std::uint64_t reconnections_ = 0;
+  std::thread finder_;
 };
 
 }  // namespace graspsim::haptics::hw

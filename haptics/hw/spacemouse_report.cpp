@@ -1,5 +1,6 @@
 // SpaceMouse report parsing (REFERENCES.md section 6; ids and axis flags from spacenavd's
-// device table, src/dev.c; report 0x1c as the SpaceMouse Enterprise sends it).
+// device table, src/dev.c; report 0x1c as the SpaceMouse Enterprise's report descriptor declares
+// it: six 16-bit Button usages, an array).
 #include "haptics/hw/spacemouse_report.hpp"
 
 #include <algorithm>
@@ -79,16 +80,26 @@ SpaceMouseReport apply_spacemouse_report(const std::uint8_t* r, std::size_t size
     }
     case 0x1c: {
       if (size < 3) return SpaceMouseReport::malformed;
-      std::uint32_t b = 0;
-      for (std::size_t at = 1; at + 1 < size && at <= 11; at += 2) {
-        const auto code = static_cast<std::uint16_t>(r[at] | (r[at + 1] << 8));
-        if (code >= 1 && code <= 32) b |= 1u << (code - 1);
-      }
-      s.coded_buttons = b;
+      s.held_usages.fill(0);  // the array names every usage held: the rest are released
+      for (std::size_t k = 0; k < s.held_usages.size() && 2 * k + 3 <= size; ++k)  // entry k: bytes 1 + 2k, 2 + 2k
+        s.held_usages[k] = static_cast<std::uint16_t>(r[1 + 2 * k] | (r[2 + 2 * k] << 8));
       return SpaceMouseReport::button_codes;
     }
     default: return SpaceMouseReport::ignored;
   }
+}
+
+std::uint32_t spacemouse_buttons(const SpaceMouseRaw& raw, std::span<const SpaceMouseKey> keys) {
+  std::uint32_t out = 0;
+  const auto hold = [&](std::uint16_t usage) {
+    const int i = spacemouse_key_index(keys, usage);
+    if (i >= 0 && i < 32) out |= 1u << i;
+  };
+  for (std::uint16_t u = 1; u <= 32; ++u)
+    if ((raw.buttons >> (u - 1)) & 1u) hold(u);
+  for (const std::uint16_t u : raw.held_usages)
+    if (u != 0) hold(u);
+  return out;
 }
 
 SpaceMouseAxes normalise_spacemouse(const SpaceMouseRaw& raw, bool swap_negate_yz, int dead_band) {

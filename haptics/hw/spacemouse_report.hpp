@@ -5,8 +5,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+
+#include "haptics/hw/spacemouse_keys.hpp"
 
 namespace graspsim::haptics::hw {
 
@@ -40,10 +43,9 @@ inline constexpr double kSpaceMouseFullScale = 350.0;  ///< raw counts at full d
 struct SpaceMouseRaw {
   std::array<std::int16_t, 3> translation{0, 0, 0};  ///< X, Y, Z
   std::array<std::int16_t, 3> rotation{0, 0, 0};     ///< Rx, Ry, Rz
-  std::uint32_t buttons = 0;        ///< report 3: a bitmask, bit i = button i
-  std::uint32_t coded_buttons = 0;  ///< report 0x1c (Enterprise): code c pressed sets bit c - 1
-  /// Every button pressed, whichever report said so.
-  std::uint32_t all_buttons() const { return buttons | coded_buttons; }
+  std::uint32_t buttons = 0;  ///< report 3: a bitmap, bit i = Button usage i + 1
+  /// Report 0x1c (Enterprise): the Button usages held, up to six, 0 = none.
+  std::array<std::uint16_t, 6> held_usages{};
 };
 
 enum class SpaceMouseReport : std::uint8_t {
@@ -51,13 +53,17 @@ enum class SpaceMouseReport : std::uint8_t {
   translation_rotation,  ///< report 1 with all 6 axes (13 bytes; newer models)
   rotation,              ///< report 2
   buttons,               ///< report 3
-  button_codes,          ///< report 0x1c: up to six little-endian 16-bit codes of pressed buttons
+  button_codes,          ///< report 0x1c: up to six little-endian 16-bit Button usages held
   ignored,               ///< another report id (LEDs, battery...)
   malformed              // a known id with too few bytes
 };
 
 /// Applies one input report (report id first, as hidraw delivers it) to state.
 SpaceMouseReport apply_spacemouse_report(const std::uint8_t* report, std::size_t size, SpaceMouseRaw& state);
+
+/// DeviceSample::buttons from both button reports: each usage held, through `keys` (a model's
+/// key map, spacemouse_keys.hpp), or as bit usage - 1 when the model has none.
+std::uint32_t spacemouse_buttons(const SpaceMouseRaw& raw, std::span<const SpaceMouseKey> keys);
 
 /// Axes in the output convention: X kept, Y and Z swapped and negated (spacenavd's convention
 /// for most models), each divided by the full scale and clamped to [-1, 1]; counts within the

@@ -7,8 +7,8 @@ target_link_libraries(graspsim_haptics_hw_emulators PUBLIC graspsim::haptics_hw)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)  # the error codes, for open_errors_test
 graspsim_add_test(NAME haptics_hw_tests LABEL haptics
-  SOURCES falcon_codec_test.cpp open_errors_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp
-    falcon_transient_test.cpp
+  SOURCES falcon_codec_test.cpp open_errors_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp spacemouse_enterprise_test.cpp
+    falcon_transient_test.cpp spacemouse_reconnect_test.cpp
     backends_test.cpp
   LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::LIBUSB)
 

@@ -46,25 +46,15 @@ TEST(SpaceMouseReport, ParsesEachReportKind) {
   EXPECT_EQ(apply_spacemouse_report(r3, 1, s), SpaceMouseReport::malformed);
 }
 
-// Recorded bytes of an Enterprise's report 0x1c with two buttons held (codes 5 and 12), then
-// released; report 3's bitmask and the codes add up.
-TEST(SpaceMouseReport, EnterpriseButtonsComeAsCodesInReport0x1c) {
+// Report 0x1c names the Button usages held, up to six; a later one replaces the list.
+TEST(SpaceMouseReport, Report0x1cListsTheUsagesHeld) {
   SpaceMouseRaw s;
-  const std::uint8_t held[] = {0x1c, 0x05, 0x00, 0x0c, 0x00, 0, 0, 0, 0, 0, 0, 0, 0};
+  const std::uint8_t held[] = {0x1c, 0x05, 0x00, 0x24, 0x01, 0, 0, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(apply_spacemouse_report(held, sizeof held, s), SpaceMouseReport::button_codes);
-  EXPECT_EQ(s.coded_buttons, (1u << 4) | (1u << 11));
-  const std::uint8_t menu[] = {3, 0x01, 0x00};
-  apply_spacemouse_report(menu, sizeof menu, s);
-  EXPECT_EQ(s.all_buttons(), 1u | (1u << 4) | (1u << 11));
-  const std::uint8_t six[] = {0x1c, 1, 0, 2, 0, 3, 0, 4, 0, 0x1f, 0, 0x20, 0};  // six codes, 31 and 32 included
-  apply_spacemouse_report(six, sizeof six, s);
-  EXPECT_EQ(s.coded_buttons, 0xfu | (1u << 30) | (1u << 31));
-  const std::uint8_t odd[] = {0x1c, 0x21, 0x00, 0x00, 0x00};  // code 33 has no bit: ignored
-  apply_spacemouse_report(odd, sizeof odd, s);
-  EXPECT_EQ(s.coded_buttons, 0u);
-  const std::uint8_t released[] = {0x1c, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  apply_spacemouse_report(released, sizeof released, s);
-  EXPECT_EQ(s.all_buttons(), 1u);
+  EXPECT_EQ(s.held_usages, (std::array<std::uint16_t, 6>{5, 0x124, 0, 0, 0, 0}));
+  const std::uint8_t three[] = {0x1c, 7, 0};  // a short list: the rest are released
+  apply_spacemouse_report(three, sizeof three, s);
+  EXPECT_EQ(s.held_usages, (std::array<std::uint16_t, 6>{7, 0, 0, 0, 0, 0}));
   EXPECT_EQ(apply_spacemouse_report(held, 2, s), SpaceMouseReport::malformed);
 }
 
@@ -238,17 +228,19 @@ TEST(SpaceMouseDevice, EnterpriseButtonsReachTheSample) {
   test::ScriptedHidTransport* hid = nullptr;
   SpaceMouseDevice dev = make_model_device(hid, 0x256f, 0xc633);
   dev.open();
-  hid->push(test::spacemouse_button_codes_report({5, 12}));  // e.g. Enter and V1
-  hid->push(spacemouse_button_report(0x2));
+  hid->push(test::spacemouse_button_codes_report({36, 103}));  // ENTER and V1
+  hid->push(spacemouse_button_report(0x2));                     // FIT
   DeviceSample s;
   ASSERT_EQ(dev.read(s), DeviceStatus::ok);
-  EXPECT_EQ(s.buttons, 0x2u | (1u << 4) | (1u << 11));
+  EXPECT_EQ(s.buttons, (1u << 13) | (1u << 23) | (1u << 27));  // spacenavd's numbers
 }
 
 // One short report ended an input-only device's session for good: it is dropped and counted.
 TEST(SpaceMouseDevice, AShortReportIsDroppedAndCountedNotFatal) {
   test::ScriptedHidTransport* hid = nullptr;
-  SpaceMouseDevice dev = make_model_device(hid, 0x046d, 0xc626);
+  SpaceMouseOptions no_reconnect;
+  no_reconnect.reconnect = false;  // the unplug below faults
+  SpaceMouseDevice dev = make_model_device(hid, 0x046d, 0xc626, no_reconnect);
   dev.open();
   hid->push({1, 0x64, 0x00});  // report 1 cut after one axis
   hid->push({2});
@@ -286,9 +278,11 @@ TEST(SpaceMouseDevice, RateControlFollowsTheSampleClock) {
   EXPECT_NEAR(s.velocity_m_per_s[1], 0.2, 1e-9);
 }
 
-TEST(SpaceMouseDevice, UnplugIsAClearErrorAndNoCrash) {
+TEST(SpaceMouseDevice, UnplugWithoutReconnectIsAClearErrorAndNoCrash) {
   test::ScriptedHidTransport* hid = nullptr;
-  SpaceMouseDevice dev = make_device(hid, {});
+  SpaceMouseOptions no_reconnect;
+  no_reconnect.reconnect = false;
+  SpaceMouseDevice dev = make_device(hid, no_reconnect);
   dev.open();
   DeviceSample s;
   hid->push(spacemouse_axes_report(1, 100, 0, 0));

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <iterator>
 
+#include "tests/haptics/hw/spacemouse_descriptors.hpp"
+
 namespace graspsim::haptics::hw::test {
 namespace {
 
@@ -28,6 +30,9 @@ constexpr std::uint8_t kDescriptor[] = {
 
 UmockdevSpaceMouse::UmockdevSpaceMouse(UmockdevTestbed& testbed, std::uint16_t vid, std::uint16_t pid, int index)
     : testbed_(testbed), handler_(umockdev_ioctl_base_new()), vendor_id_(vid), product_id_(pid) {
+  // the Enterprise's real descriptor; the short SpaceNavigator-like one for the others
+  if (vid == 0x256f && pid == 0xc633) descriptor_ = kSpaceMouseEnterpriseDescriptor;
+  else descriptor_ = kDescriptor;
   char buf[128];
   std::snprintf(buf, sizeof buf, "/dev/hidraw%d", index);
   devnode_ = buf;
@@ -52,7 +57,7 @@ UmockdevSpaceMouse::UmockdevSpaceMouse(UmockdevTestbed& testbed, std::uint16_t v
   std::snprintf(name, sizeof name, "0003:%04X:%04X.%04d", vid, pid, index + 1);
   gchar* hid = umockdev_testbed_add_device(tb, "hid", name, intf, nullptr, "HID_ID", hid_id, "HID_NAME", hid_name,
                                            "HID_UNIQ", "", nullptr);
-  std::vector<guint8> desc(std::begin(kDescriptor), std::end(kDescriptor));
+  std::vector<guint8> desc(descriptor_.begin(), descriptor_.end());
   umockdev_testbed_set_attribute_binary(tb, hid, "report_descriptor", desc.data(), static_cast<int>(desc.size()));
   // the node itself needs add_from_string: add_device creates no file under /dev
   const std::string hid_path = std::string(hid).substr(std::strlen("/sys"));
@@ -96,7 +101,7 @@ int UmockdevSpaceMouse::on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client
   UMockdevIoctlData* arg = umockdev_ioctl_client_get_arg(client);
   if (request == HIDIOCGRDESCSIZE) {
     UMockdevIoctlData* d = umockdev_ioctl_data_resolve(arg, 0, sizeof(int), nullptr);
-    const int size = sizeof kDescriptor;
+    const int size = static_cast<int>(self->descriptor_.size());
     std::memcpy(d->data, &size, sizeof size);
     umockdev_ioctl_data_unref(d);
     umockdev_ioctl_client_complete(client, 0, 0);
@@ -105,8 +110,8 @@ int UmockdevSpaceMouse::on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client
   if (request == HIDIOCGRDESC) {
     UMockdevIoctlData* d = umockdev_ioctl_data_resolve(arg, 0, sizeof(hidraw_report_descriptor), nullptr);
     auto* desc = reinterpret_cast<hidraw_report_descriptor*>(d->data);
-    desc->size = sizeof kDescriptor;
-    std::memcpy(desc->value, kDescriptor, sizeof kDescriptor);
+    desc->size = static_cast<__u32>(self->descriptor_.size());
+    std::memcpy(desc->value, self->descriptor_.data(), self->descriptor_.size());
     umockdev_ioctl_data_unref(d);
     umockdev_ioctl_client_complete(client, 0, 0);
     return TRUE;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,7 @@ class UmockdevSpaceMouse {
   UMockdevIoctlBase* handler_;
   std::string devnode_;
   std::uint16_t vendor_id_, product_id_;
+  std::span<const std::uint8_t> descriptor_;  ///< served by HIDIOCGRDESC and sysfs
   mutable std::mutex mutex_;
   std::deque<std::vector<std::uint8_t>> reports_;
   bool gone_ = false;

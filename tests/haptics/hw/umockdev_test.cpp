@@ -219,6 +219,7 @@ SpaceMouseOptions umockdev_spacemouse_options(SpaceMouseControl control) {
   opt.mapping.center_m = {0.0, 0.0, 0.1};
   opt.mapping.range_m = 0.035;
   opt.read_timeout_ms = -1;  // the emulated node answers read() but never signals POLLIN
+  opt.reconnect = false;     // a vanished node stays listed in the testbed: the unplug faults
   return opt;
 }
 
@@ -264,12 +265,12 @@ TEST_F(Umockdev, SpaceMouseEnterpriseButtonsAndAShortReportOverHidapi) {
   test::UmockdevSpaceMouse hid(bed, 0x256f, 0xc633, 0);
   auto dev = make_spacemouse("spacemouse:0", umockdev_spacemouse_options(SpaceMouseControl::position));
   dev->open();
-  hid.push(test::spacemouse_button_codes_report({5, 12}));
+  hid.push(test::spacemouse_button_codes_report({176, 78}));  // SPACE and 12: usages above 32
   hid.push({1, 0x10});  // short: dropped and counted
   hid.push(test::spacemouse_axes_report(1, 350, 0, 0));
   DeviceSample s;
   ASSERT_EQ(dev->read(s), DeviceStatus::ok);
-  EXPECT_EQ(s.buttons, (1u << 4) | (1u << 11));
+  EXPECT_EQ(s.buttons, (1u << 26) | (1u << 11));  // spacenavd's numbers
   EXPECT_NEAR(s.position_m[0], 0.035, 1e-15);
   EXPECT_EQ(static_cast<SpaceMouseDevice&>(*dev).malformed_reports(), 1u);
   dev->close();
