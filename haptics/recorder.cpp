@@ -43,7 +43,7 @@ SessionRecorder::SessionRecorder(const std::string& path, const SessionHeader& h
   try {
     fd_ = open_output(path, "session log");  // a FIFO nobody reads is refused, not waited for
   } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(std::string(e.what()) + "; check the folder exists and is writable");
+    throw std::invalid_argument(e.what());  // the path and errno's words: a missing folder, a FIFO
   }
   if (!write_all(fd_, bytes.data(), bytes.size())) {
     const std::string why = std::strerror(errno);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -333,4 +334,14 @@ TEST(DevicesCli, AScenesScriptedOrOperatorDeviceWithOptionsIsRefused) {
   expect_user_error("run " + scene_with_device_options("operator", "cli_operator_options.json") + " --out " + out,
                     "/fingers/0/device/options/trajectory: the operator backend takes no options in a scene; give "
                     "its settings in \"trajectory\" and \"operator\"");
+}
+
+// `--record` to a FIFO nobody reads hung in open(); it is refused at once, as other outputs are.
+TEST(DevicesCli, RecordingToAFifoNobodyReadsIsRefused) {
+  const std::string fifo = ::testing::TempDir() + "cli_record_fifo.gslog";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_user_error("devices probe scripted:0 --seconds 0.05 --record " + fifo,
+                    "session log '" + fifo + "': cannot create: No such device or address (a FIFO that nobody reads; give a file)");
+  std::filesystem::remove(fifo);
 }

@@ -58,6 +58,12 @@ LoopReport replay_for(const std::string& path, std::uint64_t ticks) {
   return loop.run_offline(ticks, [](const TickInput&, std::span<DeviceCommand>) {});
 }
 
+// The loop's message says `text`, and blames no cable.
+void expect_says(const LoopReport& r, const std::string& text) {
+  EXPECT_NE(r.message.find(text), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find("cable"), std::string::npos) << r.message;
+}
+
 TEST(Replay, ACorruptRecordEndsTheRunSayingWhereAndHowManyTicksItDrove) {
   const std::string path = ::testing::TempDir() + "flipped.gslog";
   const std::size_t header = write_log(path);
@@ -72,13 +78,9 @@ TEST(Replay, ACorruptRecordEndsTheRunSayingWhereAndHowManyTicksItDrove) {
   EXPECT_EQ(r.reason, StopReason::device_fault) << r.message;
   EXPECT_EQ(r.device_status, DeviceStatus::protocol_error);
   EXPECT_EQ(r.ticks, 4u);
-  EXPECT_NE(r.message.find("device 'replay:0' reported protocol_error after 4 ticks; zero force was sent to every "
-                           "device; the session log '" + path + "' is corrupt: it stops at record 4 (byte offset " +
-                           std::to_string(record4) + ") fails its CRC-32 check; the replay drove 4 ticks and the run "
-                           "wanted more"),
-            std::string::npos)
-      << r.message;
-  EXPECT_EQ(r.message.find("cable"), std::string::npos) << r.message;
+  expect_says(r, "device 'replay:0' reported protocol_error after 4 ticks; zero force was sent to every device; the "
+                 "session log '" + path + "' is corrupt: it stops at record 4 (byte offset " + std::to_string(record4) +
+                 ") fails its CRC-32 check; the replay drove 4 ticks and the run wanted more");
 }
 
 TEST(Replay, ATornTailIsWhereTheLogStops) {
@@ -87,10 +89,8 @@ TEST(Replay, ATornTailIsWhereTheLogStops) {
   std::filesystem::resize_file(path, header + 10 * session_record_bytes(1) + 60);
   const LoopReport r = replay_for(path, kTicks);
   EXPECT_EQ(r.ticks, 10u);
-  EXPECT_NE(r.message.find("it stops at a torn record of 60 bytes at byte offset " +
-                           std::to_string(header + 10 * session_record_bytes(1)) + "; the replay drove 10 ticks"),
-            std::string::npos)
-      << r.message;
+  expect_says(r, "it stops at a torn record of 60 bytes at byte offset " +
+                 std::to_string(header + 10 * session_record_bytes(1)) + "; the replay drove 10 ticks");
 }
 
 // A status byte that is no status, under a good CRC (a log made or mended by hand).
@@ -108,11 +108,8 @@ TEST(Replay, AStatusByteThatIsNoStatusIsACorruptLogNotACable) {
   put_bytes_of(path, bytes);
   const LoopReport r = replay_for(path, kTicks);
   EXPECT_EQ(r.ticks, 9u);
-  EXPECT_NE(r.message.find("is corrupt: it stops at record 9 (byte offset " + std::to_string(record9) +
-                           ") holds status byte 200 for device 0, which is no device status"),
-            std::string::npos)
-      << r.message;
-  EXPECT_EQ(r.message.find("cable"), std::string::npos) << r.message;
+  expect_says(r, "is corrupt: it stops at record 9 (byte offset " + std::to_string(record9) +
+                 ") holds status byte 200 for device 0, which is no device status");
 }
 
 TEST(Replay, ARunLongerThanAWholeLogFaultsAtItsEnd) {
@@ -123,10 +120,8 @@ TEST(Replay, ARunLongerThanAWholeLogFaultsAtItsEnd) {
   EXPECT_EQ(r.reason, StopReason::device_fault);
   EXPECT_EQ(r.device_status, DeviceStatus::disconnected);
   EXPECT_EQ(r.ticks, kTicks);
-  EXPECT_NE(r.message.find("the session log '" + path + "' ends after its 200 ticks; the replay drove 200 ticks and "
-                           "the run wanted more: run no longer than the recorded session"),
-            std::string::npos)
-      << r.message;
+  expect_says(r, "the session log '" + path + "' ends after its 200 ticks; the replay drove 200 ticks and "
+                 "the run wanted more: run no longer than the recorded session");
 }
 
 // A recorded fault status is replayed as recorded, and said to be the log's.
@@ -136,10 +131,7 @@ TEST(Replay, ARecordedFaultIsSaidToBeTheRecordings) {
   const LoopReport r = replay_for(path, kTicks);
   EXPECT_EQ(r.ticks, 7u);
   EXPECT_EQ(r.device_status, DeviceStatus::io_error);
-  EXPECT_NE(r.message.find("records this status for device 0 at its tick 7: the replay repeats the recorded session"),
-            std::string::npos)
-      << r.message;
-  EXPECT_EQ(r.message.find("cable"), std::string::npos) << r.message;
+  expect_says(r, "records this status for device 0 at its tick 7: the replay repeats the recorded session");
 }
 
 }  // namespace

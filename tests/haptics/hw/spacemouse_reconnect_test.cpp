@@ -14,15 +14,6 @@
 namespace graspsim::haptics::hw {
 namespace {
 
-// The USB bus as the device's factory sees it: a SpaceMouse plugged in or not; each open gives
-// a new node. The transports' destructors note the thread they ran on.
-struct Bus {
-  std::atomic<bool> plugged{true};
-  std::atomic<int> opens{0};
-  std::atomic<test::ScriptedHidTransport*> newest{nullptr};
-  std::atomic<std::uint16_t> pid{0xc626};
-};
-
 class NotedTransport final : public HidTransport {
  public:
   NotedTransport(std::uint16_t pid, std::atomic<std::thread::id>* closed_on) : inner_(0x046d, pid), closed_on_(closed_on) {}
@@ -36,21 +27,34 @@ class NotedTransport final : public HidTransport {
   std::atomic<std::thread::id>* closed_on_;
 };
 
-TEST(SpaceMouseReconnect, AnUnpluggedSpaceMouseHoldsItsPoseAndIsFoundAgain) {
-  Bus bus;
+// The USB bus as the device's factory sees it: a SpaceMouse plugged in or not; each open gives
+// a new node, whose destructor notes the thread it ran on.
+struct Bus {
+  std::atomic<bool> plugged{true};
+  std::atomic<int> opens{0};
+  std::atomic<std::uint16_t> pid{0xc626};
   std::atomic<std::thread::id> closed_on{};
   std::atomic<NotedTransport*> current{nullptr};
+  HidTransportFactory factory() {
+    return [this]() -> std::unique_ptr<HidTransport> {
+      if (!plugged.load()) throw DeviceError("spacemouse:0: no such SpaceMouse (0 connected)");
+      ++opens;
+      auto t = std::make_unique<NotedTransport>(pid.load(), &closed_on);
+      current.store(t.get());
+      return t;
+    };
+  }
+};
+
+TEST(SpaceMouseReconnect, AnUnpluggedSpaceMouseHoldsItsPoseAndIsFoundAgain) {
+  Bus bus;
+  std::atomic<std::thread::id>& closed_on = bus.closed_on;
+  std::atomic<NotedTransport*>& current = bus.current;
   SpaceMouseOptions opt;
   opt.mapping.control = SpaceMouseControl::position;
   opt.mapping.range_m = 0.035;
   opt.reconnect_poll_s = 0.005;
-  SpaceMouseDevice dev("spacemouse:0", [&]() -> std::unique_ptr<HidTransport> {
-    if (!bus.plugged.load()) throw DeviceError("spacemouse:0: no such SpaceMouse (0 connected)");
-    ++bus.opens;
-    auto t = std::make_unique<NotedTransport>(bus.pid.load(), &closed_on);
-    current.store(t.get());
-    return t;
-  }, opt);
+  SpaceMouseDevice dev("spacemouse:0", bus.factory(), opt);
   dev.open();
   DeviceSample s;
   current.load()->inner_.push(test::spacemouse_axes_report(1, 350, 0, 0));
@@ -93,19 +97,12 @@ TEST(SpaceMouseReconnect, AnUnpluggedSpaceMouseHoldsItsPoseAndIsFoundAgain) {
 
 TEST(SpaceMouseReconnect, AnotherModelAtTheSameIndexIsNotTakenForIt) {
   Bus bus;
-  std::atomic<std::thread::id> closed_on{};
-  std::atomic<NotedTransport*> current{nullptr};
   SpaceMouseOptions opt;
   opt.reconnect_poll_s = 0.002;
-  SpaceMouseDevice dev("spacemouse:0", [&]() -> std::unique_ptr<HidTransport> {
-    ++bus.opens;
-    auto t = std::make_unique<NotedTransport>(bus.pid.load(), &closed_on);
-    current.store(t.get());
-    return t;
-  }, opt);
+  SpaceMouseDevice dev("spacemouse:0", bus.factory(), opt);
   dev.open();
   bus.pid.store(0xc62b);  // a SpaceMouse Pro now answers at index 0
-  current.load()->inner_.vanish();
+  bus.current.load()->inner_.vanish();
   DeviceSample s;
   ASSERT_EQ(dev.read(s), DeviceStatus::ok);
   for (int i = 0; i < 2000 && bus.opens.load() < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
