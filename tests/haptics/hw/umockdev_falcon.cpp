@@ -100,8 +100,13 @@ bool UmockdevFalcon::handle(UMockdevIoctlClient* client) {
       return true;
     }
     case USBDEVFS_CLAIMINTERFACE:
+    case USBDEVFS_DISCONNECT_CLAIM:  // libusb's claim with the kernel driver auto-detached
+      if (const int e = claim_errno_.load(); e != 0) {
+        umockdev_ioctl_client_complete(client, -1, e);
+        return true;
+      }
+      [[fallthrough]];
     case USBDEVFS_RELEASEINTERFACE:
-    case USBDEVFS_DISCONNECT_CLAIM:
     case USBDEVFS_SETINTERFACE:
     case USBDEVFS_CLEAR_HALT:
     case USBDEVFS_RESET:

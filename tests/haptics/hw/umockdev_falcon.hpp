@@ -5,6 +5,7 @@
 // FTDI status bytes), in the way libusb's own tests/umockdev.c emulates URBs. The process must
 // run with libumockdev-preload (umockdev-wrapper).
 #include <array>
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -46,6 +47,9 @@ class UmockdevFalcon {
   // The cable is pulled: the emulator vanishes (URBs fail with ENODEV) and the device leaves
   // the testbed (udev "remove", which libusb's hotplug thread sees).
   void unplug();
+  // USBDEVFS_CLAIMINTERFACE fails with this errno from now on (EBUSY: another program holds
+  // the interface), 0 to let it succeed again.
+  void refuse_claim(int error) { claim_errno_.store(error); }
 
  private:
   static int on_ioctl(UMockdevIoctlBase* handler, UMockdevIoctlClient* client, void* self);
@@ -62,6 +66,7 @@ class UmockdevFalcon {
   std::array<UMockdevIoctlData*, 64> completed_{};
   std::size_t completed_head_ = 0, completed_size_ = 0;
   std::uint64_t submitted_ = 0;
+  std::atomic<int> claim_errno_{0};
 };
 
 }  // namespace graspsim::haptics::hw::test

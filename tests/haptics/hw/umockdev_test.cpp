@@ -2,6 +2,8 @@
 // against URB-level emulated Falcons. Runs under umockdev-wrapper (LD_PRELOAD).
 #include <gtest/gtest.h>
 
+#include <cerrno>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -121,6 +123,31 @@ TEST_F(Umockdev, FalconVanishingMidStreamGivesNoDeviceZeroForceAndNoCrash) {
   std::printf("after the unplug: %.*s\n", static_cast<int>(falcon->error_message().size()), falcon->error_message().data());
   EXPECT_NE(falcon->error_message().find("LIBUSB_ERROR_NO_DEVICE"), std::string_view::npos);
   f.dev->close();
+}
+
+// The claim's failure through libusb: the errno of the usbfs ioctl reaches the message as
+// libusb names it, with its own fix (every one said "another program holds it"). libusb maps
+// the other errnos of its claim path to LIBUSB_ERROR_OTHER; their texts are open_errors_test's.
+TEST_F(Umockdev, FalconClaimFailuresSayWhatLibusbSaid) {
+  test::UmockdevTestbed bed;
+  FalconEmulator emu(test::resident_falcon());
+  test::UmockdevFalcon usb(bed, emu, 3, 1);
+  const std::pair<int, const char*> cases[] = {
+      {EBUSY, "(LIBUSB_ERROR_BUSY: Resource busy): another program holds its interface"},
+      {EIO, "(LIBUSB_ERROR_OTHER: Other error): replug it and retry"}};
+  for (const auto& [error, said] : cases) {
+    usb.refuse_claim(error);
+    auto dev = make_falcon("falcon:0");
+    try {
+      dev->open();
+      ADD_FAILURE() << "opened with the claim refused (" << error << ")";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find("falcon:0: cannot claim the Falcon at bus 1 port 1"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(said), std::string::npos) << error << ": " << e.what();
+    }
+  }
+  usb.refuse_claim(0);
+  EXPECT_NO_THROW(make_falcon("falcon:0")->open());
 }
 
 TEST_F(Umockdev, FalconUnpluggedFromTheTestbedMidStream) {
