@@ -102,6 +102,11 @@ bool FalconDevice::receive(FalconPacket& newest, IoStatus& io) {
   return got;
 }
 
+std::string FalconDevice::fault_message() const {
+  const std::string_view e = error_;
+  return std::string(e.substr(e.size() > name_.size() + 2 && e.substr(0, name_.size()) == name_ ? name_.size() + 2 : 0));
+}
+
 void FalconDevice::fault(DeviceStatus s, const char* what) {
   if (status_ == DeviceStatus::disconnected || status_ == DeviceStatus::io_error ||
       status_ == DeviceStatus::protocol_error)

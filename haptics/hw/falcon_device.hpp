@@ -52,6 +52,8 @@ class FalconDevice final : public Device {
 
   /// Why the device faulted, naming the fix; empty while healthy. No allocation.
   std::string_view error_message() const { return error_; }
+  /// error_message() without the name, for the loop's report (it names the device).
+  std::string fault_message() const override;
   /// The motor commands of the newest packet written (for tests and the probe command).
   const FalconPacket& last_command() const { return last_command_; }
   bool firmware_was_loaded() const { return firmware_loaded_; }

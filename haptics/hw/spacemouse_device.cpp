@@ -104,6 +104,11 @@ void SpaceMouseDevice::home() {
   sample_.rotation_rad = {0, 0, 0};
 }
 
+std::string SpaceMouseDevice::fault_message() const {
+  const std::string_view e = error_;
+  return std::string(e.substr(e.size() > name_.size() + 2 && e.substr(0, name_.size()) == name_ ? name_.size() + 2 : 0));
+}
+
 void SpaceMouseDevice::fault(DeviceStatus s, const char* what) {
   if (status_ != DeviceStatus::ok) return;
   status_ = s;

@@ -57,6 +57,8 @@ class SpaceMouseDevice final : public Device {
   DeviceStatus write(const DeviceCommand& command) override;
 
   std::string_view error_message() const { return error_; }
+  /// error_message() without the name, for the loop's report (it names the device).
+  std::string fault_message() const override;
   /// Reports dropped since open() for being too short for their id (an input-only device
   /// goes on without them rather than stopping the session).
   std::uint64_t malformed_reports() const { return malformed_reports_; }

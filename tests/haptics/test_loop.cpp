@@ -61,7 +61,9 @@ TEST(HapticLoop, WatchdogZeroesEveryDeviceAfterTheLastCompletedTick) {
   ASSERT_EQ(r.reason, StopReason::watchdog) << r.message;
   EXPECT_NE(r.message.find("watchdog: no fresh command within the 5.000 ms bound"), std::string::npos) << r.message;
   EXPECT_LE(r.ticks, 300u);
-  if (stalled.load()) EXPECT_EQ(r.ticks, 300u);  // the stalled tick never completed
+  if (stalled.load()) {
+    EXPECT_EQ(r.ticks, 300u);  // the stalled tick never completed
+  }
   for (ProbeDevice* d : {&a, &b}) {
     ASSERT_GT(d->write_count(), r.ticks) << d->name() << ": the watchdog wrote nothing";
     // the ramp-in starts from zero; once it is under way every completed tick sent a force

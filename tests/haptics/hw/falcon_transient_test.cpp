@@ -5,8 +5,10 @@
 #include <array>
 
 #include "haptics/hw/falcon_device.hpp"
+#include "haptics/loop.hpp"
 #include "tests/haptics/hw/falcon_emulator.hpp"
 #include "tests/haptics/hw/falcon_reference.hpp"
+#include "tests/haptics/loop_config.hpp"
 
 namespace graspsim::haptics::hw {
 namespace {
@@ -80,6 +82,22 @@ TEST(FalconTransientErrors, OneMoreThanTheBoundFaultsWithZeroForce) {
             "falcon:0: 4 USB reads in a row failed, more than the 3 a session rides out: zero force sent; replug "
             "the Falcon and open it again");
   EXPECT_EQ(f.tick(), DeviceStatus::io_error);  // for good, until opened again
+}
+
+// In a session the loop's report says what the Falcon said, not a generic "check its cable".
+TEST(FalconTransientErrors, TheLoopReportsWhatTheFalconSaid) {
+  FlakyFalcon f;
+  HapticLoop loop({&f.dev}, graspsim::haptics::test::quiet_loop_config());
+  f.fail = 4;
+  const LoopReport r = loop.run_offline(100, [](const TickInput&, std::span<DeviceCommand> out) {
+    out[0].force_n = {2.0, -1.0, 3.0};
+  });
+  EXPECT_EQ(r.reason, StopReason::device_fault);
+  EXPECT_EQ(r.ticks, 3u);  // three ridden out, the fourth faulted
+  EXPECT_NE(r.message.find("device 'falcon:0' reported io_error after 3 ticks; zero force was sent to every device; 4 "
+                           "USB reads in a row failed, more than the 3 a session rides out"),
+            std::string::npos)
+      << r.message;
 }
 
 }  // namespace
