@@ -64,9 +64,9 @@ Trajectory::Trajectory(std::vector<Keyframe> keyframes, Interpolation interpolat
     if (k.time_s < 0.0)
       throw std::invalid_argument(at + ": keyframe " + std::to_string(i) + " is at " + std::to_string(k.time_s) +
                                   " s; times are 0 or later");
-    if (k.buttons > kMaxKeyframeButtons)
+    if (k.buttons > max_keyframe_buttons)
       throw std::invalid_argument(at + ": keyframe " + std::to_string(i) + " holds buttons " + std::to_string(k.buttons) +
-                                  "; a button mask is from 0 to " + std::to_string(kMaxKeyframeButtons));
+                                  "; a button mask is from 0 to " + std::to_string(max_keyframe_buttons));
     if (i > 0 && !(k.time_s > keyframes_[i - 1].time_s))
       throw std::invalid_argument(at + ": keyframe " + std::to_string(i) +
                                   " does not come after the one before; times must increase");
@@ -163,9 +163,9 @@ Trajectory Trajectory::from_json_text(std::string_view text, std::string_view wh
       if (k.contains("buttons")) {
         const auto& b = k["buttons"];
         // a negative or fractional mask was converted silently (-1 held every button)
-        if (!b.is_number_unsigned() || b.get<std::uint64_t>() > kMaxKeyframeButtons)
+        if (!b.is_number_unsigned() || b.get<std::uint64_t>() > max_keyframe_buttons)
           throw std::invalid_argument(place + "/buttons: " + b.dump() + " is not a button mask from 0 to " +
-                                      std::to_string(kMaxKeyframeButtons) + " (bit i = button i)");
+                                      std::to_string(max_keyframe_buttons) + " (bit i = button i)");
         key.buttons = b.get<std::uint32_t>();
       }
       keys.push_back(key);
@@ -220,9 +220,9 @@ Trajectory Trajectory::from_csv_text(std::string_view text, std::string_view whe
     Keyframe k;
     k.time_s = values[0];
     k.position_m = {values[1], values[2], values[3]};
-    if (with_buttons && (!parse_uint32(cells[4], k.buttons) || k.buttons > kMaxKeyframeButtons))
+    if (with_buttons && (!parse_uint32(cells[4], k.buttons) || k.buttons > max_keyframe_buttons))
       throw std::invalid_argument(place + ": buttons='" + std::string(cells[4]) + "' is not a whole number from 0 to " +
-                                  std::to_string(kMaxKeyframeButtons) + " (bit i = button i)");
+                                  std::to_string(max_keyframe_buttons) + " (bit i = button i)");
     if (values[0] < 0.0)
       throw std::invalid_argument(place + ": t='" + std::string(cells[0]) + "' is negative; times are 0 s or later");
     keys.push_back(k);

@@ -19,9 +19,6 @@ struct Keyframe {
   std::uint32_t buttons = 0;  ///< held from this keyframe until the next
 };
 
-/// The largest button mask of a keyframe: 16 buttons, as a scene's inline keyframes allow.
-inline constexpr std::uint32_t kMaxKeyframeButtons = 65535;
-
 enum class Interpolation : std::uint8_t { linear, minimum_jerk };
 
 /// Where the trajectory is at time t; before the first keyframe it waits at the first, after
@@ -35,13 +32,15 @@ struct TrajectoryPoint {
 class Trajectory {
  public:
   /// Throws std::invalid_argument when there are no keyframes, a time is negative, times do not
-  /// strictly increase, a value is not finite or a button mask is over kMaxKeyframeButtons;
+  /// strictly increase, a value is not finite or a button mask is over max_keyframe_buttons;
   /// `where` names the source in the message.
   Trajectory(std::vector<Keyframe> keyframes, Interpolation interpolation, bool loop,
              std::string_view where = "trajectory");
 
   /// Largest trajectory file read: 16 MiB (about 300 000 CSV keyframes).
   static constexpr std::size_t max_file_bytes = std::size_t{16} << 20;
+  /// The largest button mask of a keyframe: 16 buttons, as a scene's inline keyframes allow.
+  static constexpr std::uint32_t max_keyframe_buttons = 65535;
 
   /// JSON: {"interpolation": "linear"|"minimum_jerk", "loop": false,
   ///        "keyframes": [{"t": 0.0, "p": [x, y, z], "buttons": 0}, ...]}, as strict as a

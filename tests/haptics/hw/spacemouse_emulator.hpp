@@ -54,7 +54,7 @@ class ScriptedHidTransport final : public HidTransport {
   std::uint16_t vid_ = 0, pid_ = 0;
 };
 
-// Report 0x1c of the SpaceMouse Enterprise: the codes of the pressed buttons, little-endian.
+// Report 0x1c of the SpaceMouse Enterprise: the Button usages held, 16 bits little-endian each.
 inline std::vector<std::uint8_t> spacemouse_button_codes_report(const std::vector<std::uint16_t>& codes) {
   std::vector<std::uint8_t> r{0x1c};
   for (std::uint16_t c : codes) {
