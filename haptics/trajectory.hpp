@@ -31,16 +31,21 @@ struct TrajectoryPoint {
 
 class Trajectory {
  public:
-  /// Throws std::invalid_argument when there are no keyframes, times do not strictly
-  /// increase, or a value is not finite; `where` names the source in the message.
+  /// Throws std::invalid_argument when there are no keyframes, a time is negative, times do not
+  /// strictly increase, a value is not finite or a button mask is over max_keyframe_buttons;
+  /// `where` names the source in the message.
   Trajectory(std::vector<Keyframe> keyframes, Interpolation interpolation, bool loop,
              std::string_view where = "trajectory");
 
   /// Largest trajectory file read: 16 MiB (about 300 000 CSV keyframes).
   static constexpr std::size_t max_file_bytes = std::size_t{16} << 20;
+  /// The largest button mask of a keyframe: 16 buttons, as a scene's inline keyframes allow.
+  static constexpr std::uint32_t max_keyframe_buttons = 65535;
 
   /// JSON: {"interpolation": "linear"|"minimum_jerk", "loop": false,
-  ///        "keyframes": [{"t": 0.0, "p": [x, y, z], "buttons": 0}, ...]}
+  ///        "keyframes": [{"t": 0.0, "p": [x, y, z], "buttons": 0}, ...]}, as strict as a
+  ///        scene's inline keyframes: no other key, t a number of seconds from 0, p three
+  ///        numbers, buttons a whole number from 0 to 65535, interpolation a string, loop a boolean.
   /// CSV: a header line "t,x,y,z" or "t,x,y,z,buttons", then one keyframe per line
   ///      (linear interpolation, no loop). Chosen by the extension (.json / .csv).
   static Trajectory from_file(const std::string& path);

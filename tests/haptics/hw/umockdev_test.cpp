@@ -2,6 +2,8 @@
 // against URB-level emulated Falcons. Runs under umockdev-wrapper (LD_PRELOAD).
 #include <gtest/gtest.h>
 
+#include <cerrno>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -123,6 +125,31 @@ TEST_F(Umockdev, FalconVanishingMidStreamGivesNoDeviceZeroForceAndNoCrash) {
   f.dev->close();
 }
 
+// The claim's failure through libusb: the errno of the usbfs ioctl reaches the message as
+// libusb names it, with its own fix (every one said "another program holds it"). libusb maps
+// the other errnos of its claim path to LIBUSB_ERROR_OTHER; their texts are open_errors_test's.
+TEST_F(Umockdev, FalconClaimFailuresSayWhatLibusbSaid) {
+  test::UmockdevTestbed bed;
+  FalconEmulator emu(test::resident_falcon());
+  test::UmockdevFalcon usb(bed, emu, 3, 1);
+  const std::pair<int, const char*> cases[] = {
+      {EBUSY, "(LIBUSB_ERROR_BUSY: Resource busy): another program holds its interface"},
+      {EIO, "(LIBUSB_ERROR_OTHER: Other error): replug it and retry"}};
+  for (const auto& [error, said] : cases) {
+    usb.refuse_claim(error);
+    auto dev = make_falcon("falcon:0");
+    try {
+      dev->open();
+      ADD_FAILURE() << "opened with the claim refused (" << error << ")";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find("falcon:0: cannot claim the Falcon at bus 1 port 1"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(said), std::string::npos) << error << ": " << e.what();
+    }
+  }
+  usb.refuse_claim(0);
+  EXPECT_NO_THROW(make_falcon("falcon:0")->open());
+}
+
 TEST_F(Umockdev, FalconUnpluggedFromTheTestbedMidStream) {
   test::UmockdevTestbed bed;
   HomedFalcon f(bed, "falcon:0", test::lissajous_trajectory(500).script, 8, 5);
@@ -219,6 +246,7 @@ SpaceMouseOptions umockdev_spacemouse_options(SpaceMouseControl control) {
   opt.mapping.center_m = {0.0, 0.0, 0.1};
   opt.mapping.range_m = 0.035;
   opt.read_timeout_ms = -1;  // the emulated node answers read() but never signals POLLIN
+  opt.reconnect = false;     // a vanished node stays listed in the testbed: the unplug faults
   return opt;
 }
 
@@ -264,12 +292,12 @@ TEST_F(Umockdev, SpaceMouseEnterpriseButtonsAndAShortReportOverHidapi) {
   test::UmockdevSpaceMouse hid(bed, 0x256f, 0xc633, 0);
   auto dev = make_spacemouse("spacemouse:0", umockdev_spacemouse_options(SpaceMouseControl::position));
   dev->open();
-  hid.push(test::spacemouse_button_codes_report({5, 12}));
+  hid.push(test::spacemouse_button_codes_report({176, 78}));  // SPACE and 12: usages above 32
   hid.push({1, 0x10});  // short: dropped and counted
   hid.push(test::spacemouse_axes_report(1, 350, 0, 0));
   DeviceSample s;
   ASSERT_EQ(dev->read(s), DeviceStatus::ok);
-  EXPECT_EQ(s.buttons, (1u << 4) | (1u << 11));
+  EXPECT_EQ(s.buttons, (1u << 26) | (1u << 11));  // spacenavd's numbers
   EXPECT_NEAR(s.position_m[0], 0.035, 1e-15);
   EXPECT_EQ(static_cast<SpaceMouseDevice&>(*dev).malformed_reports(), 1u);
   dev->close();
