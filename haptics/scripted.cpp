@@ -9,7 +9,7 @@ namespace graspsim::haptics {
 
 DeviceLimits virtual_device_limits() {
   DeviceLimits l;
-  l.peak_force_n = 8.0;  // Novint Falcon, REFERENCES.md section 4
+  l.peak_force_n = 8.0;  // Novint Falcon, docs/references.md section 4
   l.stiffness_n_per_m = 3000.0;
   l.damping_ns_per_m = 20.0;
   l.workspace_radius_m = 0.04;

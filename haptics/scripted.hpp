@@ -9,7 +9,7 @@
 
 namespace graspsim::haptics {
 
-/// Limits of the virtual devices: a Novint Falcon's (REFERENCES.md section 4, CHAI3D's numbers),
+/// Limits of the virtual devices: a Novint Falcon's (docs/references.md section 4, CHAI3D's numbers),
 /// so scenes tuned offline keep working on the real device.
 DeviceLimits virtual_device_limits();
 

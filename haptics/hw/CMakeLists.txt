@@ -1,5 +1,5 @@
 # graspsim::haptics_hw: the Novint Falcon (libusb) and 3Dconnexion SpaceMouse (hidapi) backends,
-# built on graspsim::haptics; the program registers them (register.hpp). Layers (REFERENCES.md section 7): transports, pure codecs and
+# built on graspsim::haptics; the program registers them (register.hpp). Layers (docs/references.md section 7): transports, pure codecs and
 # kinematics, devices.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)

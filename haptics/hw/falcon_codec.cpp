@@ -1,4 +1,4 @@
-// Falcon packet codec and stream parser (REFERENCES.md section 5, after libnifalcon's
+// Falcon packet codec and stream parser (docs/references.md section 5, after libnifalcon's
 // FalconFirmwareNovintSDK packet layout).
 #include "haptics/hw/falcon_codec.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-// The Novint Falcon's runtime packet codec and the IN-stream parser (REFERENCES.md section 5;
+// The Novint Falcon's runtime packet codec and the IN-stream parser (docs/references.md section 5;
 // protocol as documented by libnifalcon, BSD-3). Pure, allocation-free.
 //
 // A packet is 16 bytes each way: '<', three int16 values as 4 nibbles each (least significant

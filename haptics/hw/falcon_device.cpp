@@ -1,4 +1,4 @@
-// Novint Falcon backend (REFERENCES.md section 5). libnifalcon does not handle hot-unplug:
+// Novint Falcon backend (docs/references.md section 5). libnifalcon does not handle hot-unplug:
 // here LIBUSB_ERROR_NO_DEVICE faults the device, a zero command is attempted and the status
 // says why.
 #include "haptics/hw/falcon_device.hpp"

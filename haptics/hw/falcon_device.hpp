@@ -1,5 +1,5 @@
 #pragma once
-// The Novint Falcon as a graspsim Device (issue 5 backend 4; REFERENCES.md section 5):
+// The Novint Falcon as a graspsim Device (issue 5 backend 4; docs/references.md section 5):
 // firmware check/load and normal mode in open(), homing in home(), then one lock-step packet
 // exchange per tick: read() takes the newest reply (encoders -> forward kinematics), write()
 // maps the force through the Jacobian transpose to motor commands.
@@ -34,7 +34,7 @@ struct FalconOptions {
 /// Opens the transport; called by open() (may throw DeviceError naming the fix).
 using UsbTransportFactory = std::function<std::unique_ptr<UsbTransport>()>;
 
-/// Limits used by CHAI3D for the Falcon (REFERENCES.md section 4).
+/// Limits used by CHAI3D for the Falcon (docs/references.md section 4).
 DeviceLimits falcon_limits();
 
 class FalconDevice final : public Device {

@@ -1,4 +1,4 @@
-// Falcon firmware loading and mode switching (REFERENCES.md section 5; sequence as in
+// Falcon firmware loading and mode switching (docs/references.md section 5; sequence as in
 // libnifalcon, BSD-3, FalconCommLibUSB.cpp and FalconFirmwareNovintSDK.cpp).
 #include "haptics/hw/falcon_firmware.hpp"
 

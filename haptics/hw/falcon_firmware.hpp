@@ -1,6 +1,6 @@
 #pragma once
 // Falcon start-up over the FTDI bridge: the firmware-load handshake and the switch to normal
-// (1.5 Mbaud, 1 ms latency) streaming mode (REFERENCES.md section 5, after libnifalcon's
+// (1.5 Mbaud, 1 ms latency) streaming mode (docs/references.md section 5, after libnifalcon's
 // FalconCommLibUSB::setFirmwareMode / setNormalMode and FalconFirmware loading). These run in
 // open(), never in the tick: they block and throw DeviceError.
 #include <cstddef>

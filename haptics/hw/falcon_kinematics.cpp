@@ -1,4 +1,4 @@
-// Novint Falcon kinematics (REFERENCES.md section 5; geometry and equations as published in
+// Novint Falcon kinematics (docs/references.md section 5; geometry and equations as published in
 // libnifalcon, BSD-3, Martin & Hillier 2009; the Jz correction is checked by finite
 // differences in tests/haptics/hw/falcon_kinematics_test.cpp).
 #include "haptics/hw/falcon_kinematics.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Novint Falcon kinematics: the delta-like parallel mechanism of three legs (REFERENCES.md
+// Novint Falcon kinematics: the delta-like parallel mechanism of three legs (docs/references.md
 // section 5, after libnifalcon's FalconKinematicStamper, Martin & Hillier 2009). Pure
 // functions of constants; no state, no allocation.
 #include <array>
@@ -39,7 +39,7 @@ std::int16_t falcon_theta1_rad_to_encoder(double theta1_rad);
 /// lies outside the reachable set (an acos or sqrt argument leaves its domain).
 std::optional<FalconAngles> falcon_inverse_kinematics(const FalconGeometry& g, const glm::dvec3& position_m);
 
-/// d(theta1_i)/d(x_j): row i is leg i's Jx, Jy, Jz of REFERENCES.md section 5, with the
+/// d(theta1_i)/d(x_j): row i is leg i's Jx, Jy, Jz of docs/references.md section 5, with the
 /// corrected Jz = sin(theta2) sin(theta3) / den (libnifalcon squares sin(theta2)).
 Mat3 falcon_angle_jacobian(const FalconGeometry& g, const FalconAngles& angles);
 

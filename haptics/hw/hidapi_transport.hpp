@@ -1,5 +1,5 @@
 #pragma once
-// HidTransport over hidapi (hidraw backend) for the SpaceMouse (REFERENCES.md section 6).
+// HidTransport over hidapi (hidraw backend) for the SpaceMouse (docs/references.md section 6).
 #include <cstdint>
 #include <memory>
 #include <string>

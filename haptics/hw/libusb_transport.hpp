@@ -1,5 +1,5 @@
 #pragma once
-// UsbTransport over libusb-1.0 for the Falcon's FTDI bridge (REFERENCES.md section 5): bulk
+// UsbTransport over libusb-1.0 for the Falcon's FTDI bridge (docs/references.md section 5): bulk
 // OUT 0x02, bulk IN 0x81, interface 0, kernel driver auto-detached. Transfers are allocated
 // once when the device is opened and resubmitted per call, so the tick allocates no transfer.
 #include <cstdint>

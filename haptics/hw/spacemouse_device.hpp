@@ -1,5 +1,5 @@
 #pragma once
-// The 3Dconnexion SpaceMouse as a graspsim Device (issue 5 backend 5; REFERENCES.md section
+// The 3Dconnexion SpaceMouse as a graspsim Device (issue 5 backend 5; docs/references.md section
 // 6): a 6-DoF input, no force output. read() drains every pending HID report without waiting
 // and maps the newest axes to a pose; write() takes no force.
 #include <array>

@@ -1,4 +1,4 @@
-// SpaceMouse report parsing (REFERENCES.md section 6; ids and axis flags from spacenavd's
+// SpaceMouse report parsing (docs/references.md section 6; ids and axis flags from spacenavd's
 // device table, src/dev.c; report 0x1c as the SpaceMouse Enterprise's report descriptor declares
 // it: six 16-bit Button usages, an array).
 #include "haptics/hw/spacemouse_report.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// 3Dconnexion SpaceMouse HID input reports (REFERENCES.md section 6; report layout as handled
+// 3Dconnexion SpaceMouse HID input reports (docs/references.md section 6; report layout as handled
 // by spacenavd and the Linux hid-generic driver). Pure, allocation-free.
 #include <array>
 #include <cstddef>

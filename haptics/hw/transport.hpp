@@ -1,5 +1,5 @@
 #pragma once
-// Byte transports under the hardware backends (REFERENCES.md section 7, layer 1): the device
+// Byte transports under the hardware backends (docs/references.md section 7, layer 1): the device
 // logic talks to these interfaces only, so the same code runs on libusb/hidapi, on umockdev and
 // on an in-process emulator.
 #include <cstddef>

@@ -86,7 +86,13 @@ DeviceDescription read_device(const Context& c, const JsonValue& v) {
   if (const auto i = v.find("index")) d.index = i->integer_in(0, 255, "a device index from 0 to 255");
   if (const auto o = v.find("options")) {
     if (!o->is_object()) o->fail("an object of backend options, e.g. {\"firmware\": \"falcon.bin\"}");
-    for (const auto& item : o->raw().items()) d.options.emplace_back(item.key(), option_text(o->at(item.key(), "")));
+    for (const auto& item : o->raw().items()) {
+      std::string value = option_text(o->at(item.key(), ""));
+      // the options that name a file (a replayed log, the Falcon's firmware) are found beside
+      // the scene, as every file a scene names is, not in whatever folder the program runs in
+      if (item.key() == "file" || item.key() == "firmware") value = c.resolve(value);
+      d.options.emplace_back(item.key(), std::move(value));
+    }
   }
   const bool scripted = d.backend == "scripted" || d.backend == "operator";
   if (const auto t = v.find("trajectory")) {

@@ -1,5 +1,5 @@
 #pragma once
-// An emulated Novint Falcon at the USB level (REFERENCES.md section 5): the FTDI control
+// An emulated Novint Falcon at the USB level (docs/references.md section 5): the FTDI control
 // requests, the bootloader handshake and byte-for-byte firmware echo, homing, and lock-step
 // 16-byte replies behind 2 modem-status bytes. Used in-process behind UsbTransport (layer 2
 // tests) and behind umockdev's usbfs ioctls (layer 3). Thread-safe: umockdev calls it from its

@@ -1,5 +1,5 @@
 #pragma once
-// Emulated Falcons for libusb through umockdev (REFERENCES.md section 7, layer 3): each is a
+// Emulated Falcons for libusb through umockdev (docs/references.md section 7, layer 3): each is a
 // USB device 0403:cb48 in a umockdev testbed whose usbfs node is served by an ioctl handler
 // that turns URBs into calls on a FalconEmulator (control requests, bulk OUT, bulk IN with the
 // FTDI status bytes), in the way libusb's own tests/umockdev.c emulates URBs. The process must

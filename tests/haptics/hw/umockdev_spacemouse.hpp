@@ -1,5 +1,5 @@
 #pragma once
-// A scripted SpaceMouse hidraw node in a umockdev testbed (REFERENCES.md section 7, layer 3):
+// A scripted SpaceMouse hidraw node in a umockdev testbed (docs/references.md section 7, layer 3):
 // the sysfs chain usb_device -> usb_interface -> hid -> hidraw that hidapi's hidraw backend
 // enumerates, an ioctl handler answering the report-descriptor and raw-info ioctls (without
 // them hid_open_path fails), and read() calls served from a queue of scripted reports.

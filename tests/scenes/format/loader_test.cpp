@@ -107,6 +107,17 @@ TEST(SceneLoader, TrajectoryFilesAreFoundRelativeToTheSceneAndReadWithIt) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SceneLoader, DeviceOptionsThatNameAFileAreFoundBesideTheScene) {
+  // a replayed log and the Falcon's firmware were opened from the current folder, not the scene's
+  const SceneDescription s = parse_scene(
+      R"({"objects": [], "fingers": [{"finger": "index", "device": {"backend": "replay", "options": {"file": "logs/a.gslog"}}},)"
+      R"( {"finger": "thumb", "device": {"backend": "falcon", "options": {"firmware": "fw/falcon.bin", "index_hint": 2}}}]})",
+      "s.json", "/data/scenes");
+  EXPECT_EQ(s.fingers[0].device.options.at(0), (std::pair<std::string, std::string>("file", "/data/scenes/logs/a.gslog")));
+  EXPECT_EQ(s.fingers[1].device.options.at(0), (std::pair<std::string, std::string>("firmware", "/data/scenes/fw/falcon.bin")));
+  EXPECT_EQ(s.fingers[1].device.options.at(1).second, "2");  // other options as written
+}
+
 TEST(SceneLoader, ErrorsNameTheFileThePointerTheExpectedAndTheFound) {
   EXPECT_EQ(error_of(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": -1}}]})"),
             "s.json: /objects/0/shape/radius_m: expected a radius from 1e-5 to 10 m, found -1");
