@@ -18,6 +18,7 @@ add_library(graspsim_contact STATIC
   explain_bad_input.cpp
   proxy_move.cpp
   contact_update.cpp
+  coupling_solve.cpp
   primitive_meshes.cpp
   sim_bridge.cpp
 )

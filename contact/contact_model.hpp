@@ -18,8 +18,9 @@ namespace graspsim::contact {
 /// Stability at 1 kHz (Colgate & Schenkel 1997): the sampled virtual wall is passive when the
 /// device's own physical damping b_dev > k T / 2 + |b| with T = 1 ms. For an omega.3
 /// (k = 5000 N/m usable) that asks b_dev > 2.5 Ns/m + b; keep k <= the device's rated stiffness
-/// (Falcon 3000, Touch 400 N/m) and b small. The same spring also drives the touched body: with
-/// body mass m its explicit coupling needs omega T = sqrt(k / m) T well below 2 and b T / m < 1.
+/// (Falcon 3000, Touch 400 N/m) and b small. The same spring also drives the touched body; on a
+/// dynamic body it is solved with the body's response (contact/README.md, "Coupling"), so any
+/// mass, inertia, k and b stay stable (explicitly, sqrt(k / m) T and b T / m had to stay below 2).
 struct FingerSettings {
   double radius_m = 0.0;              ///< the proxy sphere's radius r, in [0, 1) m
   double stiffness_n_per_m = 1000.0;  ///< k of the coupling

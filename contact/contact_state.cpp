@@ -9,7 +9,9 @@ ContactState::ContactState(const ContactModel& model)
     : proxies(model.finger_count()),
       scene(model.proximity(), 1u << 14, model.finger_count()),
       model(&model),
-      last_poses(model.body_count()) {}
+      last_poses(model.body_count()),
+      coupling(model.finger_count(), model.body_count()),
+      predictions(model.body_count()) {}
 
 void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
   ProxyState& ps = proxies[i];
@@ -22,6 +24,7 @@ void ContactState::place_proxy(std::size_t i, const glm::dvec3& world_point_m) {
 
 void ContactState::forget_motion() {
   have_last_poses = false;
+  for (BodyPrediction& p : predictions) p.valid = false;
   // each proxy starts again where it was, as if just placed: no velocity across the jump, and the
   // start rule, since a body may have landed on it (or its own may have moved off under it)
   for (std::size_t i = 0; i < proxies.size(); ++i) {
@@ -55,6 +58,17 @@ std::uint64_t ContactState::hash() const {
   for (std::uint32_t b = 0; b < last_poses.size(); ++b) {
     vec(scene.pose(b).position_m);
     quat(scene.pose(b).orientation);
+  }
+  // and the coupling solve its predictions
+  // (only those it made: a state that never solved hashes as before there was a solve)
+  for (std::uint32_t b = 0; b < predictions.size(); ++b) {
+    const BodyPrediction& p = predictions[b];
+    if (!p.valid) continue;
+    h.value_of(b);
+    vec(p.start_linear_m_per_s);
+    vec(p.start_angular_rad_per_s);
+    vec(p.end_linear_m_per_s);
+    vec(p.end_angular_rad_per_s);
   }
   return h.value;
 }

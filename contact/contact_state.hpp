@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include "contact/contact_model.hpp"
+#include "contact/coupling.hpp"
 #include "contact/proximity.hpp"
 
 namespace graspsim::contact {
@@ -21,7 +22,9 @@ struct ProxyRecord {
   glm::dvec3 proxy_point_m{0.0};       ///< the proxy sphere's centre
   glm::dvec3 contact_point_m{0.0};     ///< on the touched surface (= proxy point for r = 0)
   glm::dvec3 normal{0.0};              ///< contact normal, from the surface towards the proxy
-  glm::dvec3 force_n{0.0};             ///< to the device: k (x_p - x_d) + b (v_p - v_d)
+  /// to the device: k (x_p - x_d) + b (v_p - v_d); on a body that answers (update() given its
+  /// response), with x_p and v_p at the end of the coming step (contact/README.md, "Coupling")
+  glm::dvec3 force_n{0.0};
   double normal_force_n = 0.0;         ///< force . normal
   glm::dvec3 tangential_force_n{0.0};  ///< force - normal part
   std::uint32_t body = kNoBody;        ///< the touched body (the one the proxy rides on)
@@ -87,6 +90,10 @@ class ContactState {
   /// During an update, the poses of the update before (scratch, sized once).
   std::vector<BodyPose> last_poses;
   bool have_last_poses = false;  ///< false before the first update and after forget_motion()
+  /// During an update, the reactions' splits and the coupling solve's system (scratch).
+  CouplingScratch coupling;
+  /// Per body, what the last update's coupling solve predicted (hashed: the next solve reads it).
+  std::vector<BodyPrediction> predictions;
 
   /// Puts proxy i at a world point with no contact. A point inside a body or too near a surface
   /// is not kept: the next update() waits, and places it at the first device point that is clear
@@ -111,11 +118,21 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
                      std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state,
                      std::span<BodyWrench> wrenches_out);
 
+/// The same, with each body's response over the coming step (one per body, in body order;
+/// SimContact reads them from sim): the couplings of the fingers on a body that answers are
+/// solved with its response (implicitly), so that a light body, a stiff coupling or a strong
+/// damper stays stable; the fingers on a body that does not answer (zero inverse mass) are
+/// coupled as update() above does. An empty span is that update(); a non-finite response is
+/// taken as a body that does not answer.
+ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
+                     std::span<const BodyResponse> responses_in, std::span<const glm::dvec3> device_points_in,
+                     double dt_s, ContactState& state, std::span<BodyWrench> wrenches_out);
+
 /// Why update() would refuse these inputs (bad_input), in words that name the body, finger or
 /// argument and what to do; empty if it would take them. Allocates: call it after a refusal,
 /// outside the tick.
 std::string explain_bad_input(const ContactModel& model, std::span<const BodyPose> poses_in,
                               std::span<const glm::dvec3> device_points_in, double dt_s, const ContactState& state,
-                              std::span<const BodyWrench> wrenches_out);
+                              std::span<const BodyWrench> wrenches_out, std::span<const BodyResponse> responses_in = {});
 
 }  // namespace graspsim::contact

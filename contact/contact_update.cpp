@@ -17,11 +17,12 @@ namespace graspsim::contact {
 
 InputProblem check_inputs(const ContactModel& model, std::span<const BodyPose> poses,
                           std::span<const glm::dvec3> devices, double dt_s, const ContactState& state,
-                          std::span<const BodyWrench> wrenches) {
+                          std::span<const BodyWrench> wrenches, std::span<const BodyResponse> responses) {
   if (state.model != &model || state.proxies.size() != model.finger_count()) return {InputProblem::Kind::state_model};
   if (poses.size() != model.body_count()) return {InputProblem::Kind::pose_count};
   if (devices.size() != model.finger_count()) return {InputProblem::Kind::device_count};
   if (wrenches.size() != model.body_count()) return {InputProblem::Kind::wrench_count};
+  if (!responses.empty() && responses.size() != model.body_count()) return {InputProblem::Kind::response_count};
   if (!(dt_s >= kMinTimeStep && dt_s <= kMaxTimeStep)) return {InputProblem::Kind::time_step};
   for (std::size_t b = 0; b < poses.size(); ++b) {
     const glm::dquat& q = poses[b].orientation;
@@ -47,14 +48,23 @@ void add_wrench(std::span<BodyWrench> wrenches, const ProximityScene& scene, std
 }  // namespace
 
 glm::dvec3 couple(const FingerSettings& finger, const glm::dvec3& proxy, const glm::dvec3& xd, double dt_s,
-                  ProxyState& ps) {
+                  ProxyState& ps, ReactionSplit& split) {
   // the first tick after a placement has no device velocity yet, and (x_d - placement) / dt
   // would be a damping spike of b / dt times the offset
   const bool moving = ps.has_velocity;
   ps.has_velocity = true;
   const glm::dvec3 v_p = moving ? (proxy - ps.last_proxy_world_m) / dt_s : glm::dvec3(0.0);
   const glm::dvec3 v_d = moving ? (xd - ps.last_device_m) / dt_s : glm::dvec3(0.0);
+  split.proxy_velocity_m_per_s = v_p;
+  split.device_velocity_m_per_s = v_d;
   return (proxy - xd) * finger.stiffness_n_per_m + (v_p - v_d) * finger.damping_ns_per_m;
+}
+
+void set_record_force(const glm::dvec3& force, ProxyRecord& rec) {
+  const double normal_force = rec.in_contact ? glm::dot(force, rec.normal) : 0.0;
+  rec.force_n = force;
+  rec.normal_force_n = normal_force;
+  rec.tangential_force_n = rec.in_contact ? force - rec.normal * normal_force : glm::dvec3(0.0);
 }
 
 bool record_contact(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd,
@@ -112,25 +122,42 @@ void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutco
   ps.record.torsion_torque_n_m = t.torque_n_m;
 }
 
-void add_reactions(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
-                   const ProximityScene& scene, const ProxyRecord& rec, std::span<BodyWrench> wrenches_out) {
+void split_reaction(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
+                    const ProxyRecord& rec, ReactionSplit& split) {
+  static_assert(ReactionSplit::kMaxPoints == kMaxConstraints, "a reaction point per plane");
   // -F, split between the touched bodies by how hard the device pushes into each one's planes
   // (usually one body takes it all), at each contact point
-  const glm::dvec3& force = rec.force_n;
+  split.count = 0;
   double total = 0.0;
   for (std::size_t k = 0; k < cs.count; ++k) total += std::max(0.0, -glm::dot(cs.items[k].normal, xd - o.position));
   if (total > 0.0) {
     for (std::size_t k = 0; k < cs.count; ++k) {
       const double w = std::max(0.0, -glm::dot(cs.items[k].normal, xd - o.position)) / total;
       if (w > 0.0) {
-        add_wrench(wrenches_out, scene, cs.items[k].body, -force * w, o.position - cs.items[k].normal * finger.radius_m);
+        split.body[split.count] = cs.items[k].body;
+        split.share[split.count] = w;
+        split.point[split.count] = o.position - cs.items[k].normal * finger.radius_m;
+        ++split.count;
       }
     }
   } else {
-    add_wrench(wrenches_out, scene, o.body, -force, rec.contact_point_m);
+    split.body[0] = o.body;
+    split.share[0] = 1.0;
+    split.point[0] = rec.contact_point_m;
+    split.count = 1;
   }
+}
+
+void add_reaction_forces(const ReactionSplit& split, const ProximityScene& scene, const ProxyRecord& rec,
+                         std::span<BodyWrench> wrenches_out) {
+  for (std::size_t k = 0; k < split.count; ++k) {
+    add_wrench(wrenches_out, scene, split.body[k], -rec.force_n * split.share[k], split.point[k]);
+  }
+}
+
+void add_torsion(const ProxyRecord& rec, std::span<BodyWrench> wrenches_out) {
   // the torsional torque acts on the touched body about the normal
-  wrenches_out[o.body].torque_n_m += o.normal * rec.torsion_torque_n_m;
+  wrenches_out[rec.body].torque_n_m += rec.normal * rec.torsion_torque_n_m;
 }
 
 void anchor_proxy(const ProxyOutcome& o, const glm::dvec3& xd, const ProximityScene& scene, ProxyState& ps) {
@@ -143,8 +170,25 @@ void anchor_proxy(const ProxyOutcome& o, const glm::dvec3& xd, const ProximitySc
 ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
                      std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state,
                      std::span<BodyWrench> wrenches_out) {
+  return update(model, poses_in, {}, device_points_in, dt_s, state, wrenches_out);
+}
+
+bool answers(std::span<const BodyResponse> responses, std::uint32_t body) {
+  if (responses.empty()) return false;
+  const BodyResponse& r = responses[body];
+  const glm::dmat3& i = r.inverse_inertia_world;
+  return r.inverse_mass_per_kg > 0.0 && std::isfinite(r.inverse_mass_per_kg) && sim::is_finite(i[0]) &&
+         sim::is_finite(i[1]) && sim::is_finite(i[2]) && sim::is_finite(r.free_linear_m_per_s) &&
+         sim::is_finite(r.free_angular_rad_per_s) && sim::is_finite(r.linear_m_per_s) &&
+         sim::is_finite(r.angular_rad_per_s);
+}
+
+ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_in,
+                     std::span<const BodyResponse> responses_in, std::span<const glm::dvec3> device_points_in,
+                     double dt_s, ContactState& state, std::span<BodyWrench> wrenches_out) {
   // 0. refuse what cannot be meant, before anything is written
-  if (check_inputs(model, poses_in, device_points_in, dt_s, state, wrenches_out).kind != InputProblem::Kind::none) {
+  if (check_inputs(model, poses_in, device_points_in, dt_s, state, wrenches_out, responses_in).kind !=
+      InputProblem::Kind::none) {
     return ContactStatus::bad_input;
   }
   // 1. the bodies to this tick's poses, keeping the last ones to tell which bodies moved
@@ -152,6 +196,8 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
   ConstraintSet cs;
   for (std::size_t i = 0; i < model.finger_count(); ++i) {
     ProxyState& ps = state.proxies[i];
+    ReactionSplit& split = state.coupling.splits[i];
+    split.solved = false;
     const FingerSettings& finger = model.finger(i);
     const glm::dvec3 xd = device_points_in[i];
     // 2. a proxy starts only outside every body and clear of its skin; until then nothing is felt
@@ -161,7 +207,7 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     // 4. the god-object move towards the device point, the friction cone deciding each contact pass
     const ProxyOutcome o = move_proxy(model, i, start, xd, state.scene, ps, cs);
     // 5. the visco-elastic coupling: the force to the device, as much of it as the contact passes
-    const glm::dvec3 coupled = couple(finger, o.position, xd, dt_s, ps);
+    const glm::dvec3 coupled = couple(finger, o.position, xd, dt_s, ps, split);
     glm::dvec3 force = coupled;
     if (o.in_contact) {
       const FrictionPair mu = model.friction(i, o.body);
@@ -171,11 +217,18 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     const bool was_on = record_contact(finger, o, xd, force, ps);
     // 7. the soft finger: torsional friction about the normal
     soft_finger(model, i, o, was_on, dt_s, state.scene, ps);
-    // 8. the reactions on the touched bodies
-    if (o.in_contact) add_reactions(finger, o, xd, cs, state.scene, ps.record, wrenches_out);
+    // 8. the reactions on the touched bodies; on a body that answers, after its fingers' solve
+    if (o.in_contact) {
+      split_reaction(finger, o, xd, cs, ps.record, split);
+      split.solved = answers(responses_in, o.body);
+      if (!split.solved) add_reaction_forces(split, state.scene, ps.record, wrenches_out);
+      add_torsion(ps.record, wrenches_out);
+    }
     // 9. the proxy kept in the frame of the body it rests on
     anchor_proxy(o, xd, state.scene, ps);
   }
+  // 10. the couplings on each body that answers, solved with its response over the coming step
+  solve_couplings(model, responses_in, dt_s, state, wrenches_out);
   state.have_last_poses = true;
   return ContactStatus::ok;
 }

@@ -12,8 +12,8 @@ namespace graspsim::contact {
 
 std::string explain_bad_input(const ContactModel& model, std::span<const BodyPose> poses_in,
                               std::span<const glm::dvec3> device_points_in, double dt_s, const ContactState& state,
-                              std::span<const BodyWrench> wrenches_out) {
-  const InputProblem p = check_inputs(model, poses_in, device_points_in, dt_s, state, wrenches_out);
+                              std::span<const BodyWrench> wrenches_out, std::span<const BodyResponse> responses_in) {
+  const InputProblem p = check_inputs(model, poses_in, device_points_in, dt_s, state, wrenches_out, responses_in);
   const std::size_t bodies = model.body_count(), fingers = model.finger_count();
   char text[320] = "";
   switch (p.kind) {
@@ -48,6 +48,12 @@ std::string explain_bad_input(const ContactModel& model, std::span<const BodyPos
                     c.wanted, c.units, c.fix);
       break;
     }
+    case InputProblem::Kind::response_count:
+      std::snprintf(text, sizeof text,
+                    "contact update: %zu body responses for a model of %zu bodies: pass none, or one per contact body "
+                    "in body order (sim::mobility of each)",
+                    responses_in.size(), bodies);
+      break;
     case InputProblem::Kind::time_step:
       std::snprintf(text, sizeof text,
                     "contact update: time step %.9g s: it must be positive and finite, in seconds, from %g to %g "

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "contact/primitive_meshes.hpp"
+#include "sim/mobility.hpp"
 #include "sim/step.hpp"
 
 namespace graspsim::contact {
@@ -104,17 +105,24 @@ void read_poses(const sim::State& sim_state, std::span<BodyPose> out) {
   for (std::size_t b = 0; b < out.size(); ++b) out[b] = sim_state.pose(static_cast<sim::BodyId>(b));
 }
 
+void read_responses(const sim::Model& sim_model, const sim::State& sim_state, std::span<BodyResponse> out) {
+  for (std::size_t b = 0; b < out.size(); ++b) out[b] = sim::mobility(sim_model, sim_state, static_cast<sim::BodyId>(b));
+}
+
 }  // namespace
 
 SimContact::SimContact(const ContactModel& model)
-    : model_(model), poses_(model.body_count()), wrenches_(model.body_count()) {}
+    : model_(model), poses_(model.body_count()), responses_(model.body_count()), wrenches_(model.body_count()) {}
 
-ContactStatus SimContact::update(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,
-                                 double dt_s, ContactState& state) {
+ContactStatus SimContact::update(const sim::Model& sim_model, const sim::State& sim_state,
+                                 std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state) {
   for (BodyWrench& w : wrenches_) w = BodyWrench{};
-  if (sim_state.position_m.size() != poses_.size()) return ContactStatus::bad_input;
+  if (sim_state.position_m.size() != poses_.size() || sim_model.body_count() != poses_.size()) {
+    return ContactStatus::bad_input;
+  }
   read_poses(sim_state, poses_);
-  return contact::update(model_, poses_, device_points_in, dt_s, state, wrenches_);
+  read_responses(sim_model, sim_state, responses_);
+  return contact::update(model_, poses_, responses_, device_points_in, dt_s, state, wrenches_);
 }
 
 std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,
@@ -126,7 +134,7 @@ std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span
   }
   std::vector<BodyPose> poses(poses_.size());
   read_poses(sim_state, poses);
-  return contact::explain_bad_input(model_, poses, device_points_in, dt_s, state, wrenches_);
+  return contact::explain_bad_input(model_, poses, device_points_in, dt_s, state, wrenches_, responses_);
 }
 
 ContactStatus SimContact::apply(const sim::Model& sim_model, sim::State& sim_state) const {

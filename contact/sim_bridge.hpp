@@ -34,15 +34,17 @@ ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vec
                                                const std::vector<Material>& finger_materials,
                                                double max_radial_error_m = 1e-5);
 
-/// The contact update with the body poses read from sim's state (copied into a buffer sized
-/// once; no allocation).
+/// The contact update with the body poses and responses read from sim's state (copied into
+/// buffers sized once; no allocation): the fingers on a dynamic body are coupled to it
+/// implicitly, with its mass and inertia (contact/README.md, "Coupling").
 class SimContact {
  public:
   /// Sized once for the model's bodies.
   explicit SimContact(const ContactModel& model);
   /// dt_s: the step sim takes (sim_model.settings.dt_s); the coupling's damping divides by it.
-  ContactStatus update(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in, double dt_s,
-                       ContactState& state);
+  /// bad_input, as contact::update, or if the sim model or state has another number of bodies.
+  ContactStatus update(const sim::Model& sim_model, const sim::State& sim_state,
+                       std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state);
   /// Why update() would refuse these inputs, in words (see contact::explain_bad_input); empty if
   /// it would take them. Allocates: call it after a refusal, outside the tick.
   std::string explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,
@@ -57,6 +59,7 @@ class SimContact {
  private:
   const ContactModel& model_;
   std::vector<BodyPose> poses_;       // read from sim's state each tick
+  std::vector<BodyResponse> responses_;  // and how each body answers a force over the coming step
   std::vector<BodyWrench> wrenches_;  // this tick's reactions
 };
 

@@ -56,15 +56,17 @@ inline constexpr double kMinTimeStep = 1e-6, kMaxTimeStep = 0.1;
 /// or finger it is in. Plain values, so update() checks every tick without allocating;
 /// explain_bad_input() turns it into words.
 struct InputProblem {
-  enum class Kind { none, state_model, pose_count, device_count, wrench_count, time_step, position, orientation, device };
+  enum class Kind {
+    none, state_model, pose_count, device_count, wrench_count, response_count, time_step, position, orientation, device
+  };
   Kind kind = Kind::none;
   std::size_t index = 0;
 };
 
-/// Reads every input; writes nothing.
+/// Reads every input; writes nothing. responses: none, or one per body.
 InputProblem check_inputs(const ContactModel& model, std::span<const BodyPose> poses,
                           std::span<const glm::dvec3> devices, double dt_s, const ContactState& state,
-                          std::span<const BodyWrench> wrenches);
+                          std::span<const BodyWrench> wrenches, std::span<const BodyResponse> responses = {});
 
 /// Writes state.last_poses (the scene's poses so far) and the scene's poses (poses_in, unit
 /// quaternions).
@@ -86,10 +88,10 @@ glm::dvec3 carry_proxy(const ContactModel& model, std::size_t finger, ContactSta
 ProxyOutcome move_proxy(const ContactModel& model, std::size_t finger, const glm::dvec3& start, const glm::dvec3& xd,
                         ProximityScene& scene, ProxyState& ps, ConstraintSet& cs);
 
-/// Reads ps's last points and has_velocity; writes has_velocity. The force to the device,
-/// k (x_p - x_d) + b (v_p - v_d).
+/// Reads ps's last points and has_velocity; writes has_velocity and split's velocities (v_p,
+/// v_d). The force to the device, k (x_p - x_d) + b (v_p - v_d).
 glm::dvec3 couple(const FingerSettings& finger, const glm::dvec3& proxy, const glm::dvec3& xd, double dt_s,
-                  ProxyState& ps);
+                  ProxyState& ps, ReactionSplit& split);
 
 /// Reads ps's last record and anchor; writes ps.record (points, force and its normal and
 /// tangential parts, stick or slip). Returns whether the proxy touched the same body last tick.
@@ -101,10 +103,32 @@ bool record_contact(const FingerSettings& finger, const ProxyOutcome& o, const g
 void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutcome& o, bool was_on, double dt_s,
                  const ProximityScene& scene, ProxyState& ps);
 
-/// Reads the planes and the record; adds the reaction -F (split between the touched bodies) and
-/// the torsional torque into wrenches_out.
-void add_reactions(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
-                   const ProximityScene& scene, const ProxyRecord& rec, std::span<BodyWrench> wrenches_out);
+/// Reads the planes; writes split's points and shares: where the reaction -F goes (split between
+/// the touched bodies by how hard the device pushes into each one's planes).
+void split_reaction(const FingerSettings& finger, const ProxyOutcome& o, const glm::dvec3& xd, const ConstraintSet& cs,
+                    const ProxyRecord& rec, ReactionSplit& split);
+
+/// Reads the split and the record's force; adds the reaction -F at the split's points into
+/// wrenches_out.
+void add_reaction_forces(const ReactionSplit& split, const ProximityScene& scene, const ProxyRecord& rec,
+                         std::span<BodyWrench> wrenches_out);
+
+/// Reads the record; adds the torsional torque about the normal on the touched body into
+/// wrenches_out.
+void add_torsion(const ProxyRecord& rec, std::span<BodyWrench> wrenches_out);
+
+/// Reads the records and splits of the fingers marked solved (writes their marks), the responses
+/// and the explicit wrenches so far; writes those fingers' records (the force and its parts, solved
+/// with their body's response, coupling_solve.cpp) and adds their reactions into wrenches_out.
+void solve_couplings(const ContactModel& model, std::span<const BodyResponse> responses, double dt_s,
+                     ContactState& state, std::span<BodyWrench> wrenches_out);
+
+/// Whether a body answers the fingers' forces: responses given, its own finite, with a mass to
+/// move (a static or kinematic body does not).
+bool answers(std::span<const BodyResponse> responses, std::uint32_t body);
+
+/// The record's force and its normal and tangential parts set to force.
+void set_record_force(const glm::dvec3& force, ProxyRecord& rec);
 
 /// Writes ps's position (in the touched body's frame, or world), anchor and last points.
 void anchor_proxy(const ProxyOutcome& o, const glm::dvec3& xd, const ProximityScene& scene, ProxyState& ps);

@@ -319,6 +319,52 @@ def realtime_spacemouse():
     return s
 
 
+def steady(quantity, t_from, t_to, tol):
+    return {"label": f"{quantity} steady within {tol:g} N from {t_from:g} to {t_to:g} s (no buzz)", "quantity": quantity,
+            "over_s": [t_from, t_to], "statistic": "drift", "at_most": tol}
+
+def ping_pong(side):
+    mirror = 1.0 if side == "left" else -1.0
+    path = pinch_path(0.0, 0.0, 0.02, 0.001, 0.10, 2.0)
+    obj = ball(mass=0.0027, colour="#f4f1e8")
+    fingers = [finger("thumb", keyframes(path, -1, mirror)), finger("index", keyframes(path, 1, mirror))]
+    expect = [lifted("ball", 3.5, 5.5, 0.095), held("ball", 4.0, 5.5),
+              steady("thumb.force_z_n", 4.0, 5.5, 1e-6), steady("index.force_z_n", 4.0, 5.5, 1e-6),
+              {"label": "thumb F_n never beyond 1.1 N (the squeeze is 1 N)", "quantity": "thumb.normal_force_n",
+               "over_s": [0, path[-1][0]], "statistic": "max", "at_most": 1.1},
+              {"label": "the ball never faster than 0.5 m/s", "quantity": "ball.speed_m_per_s",
+               "over_s": [0, path[-1][0]], "statistic": "max", "at_most": 0.5}]
+    return scene(f"ping-pong ball pinch, {side} hand",
+                      "Thumb and index pinch a 2.7 g ball of radius 2 cm (a ping-pong ball's weight) with 1 N each, lift it "
+                      "10 cm and hold it 2 s: the coupling is solved with the ball's response, so it neither buzzes nor is "
+                      "squeezed out.", path[-1][0], [TABLE, obj], fingers, expect, hand(side, (0.0, 0.09)))
+
+def tripod():
+    """Three fingers at 120 degrees in a horizontal ring squeeze a 30 g sphere of radius 3 cm, lift and hold it."""
+    r, mass = 0.03, 0.03
+    squeeze = 0.5  # N each, 4 x the slip squeeze m g / (3 mu)
+    apart = r + FINGER_R - squeeze / K
+    open_r = r + FINGER_R + 0.02
+    times = [(0.0, 0.09, open_r), (1.0, r, open_r), (1.8, r, apart), (2.3, r, apart), (3.5, r + 0.1, apart), (5.5, r + 0.1, apart),
+             (6.7, r, apart), (7.2, r, open_r), (8.0, 0.09, open_r)]
+    fingers = []
+    for name, a_deg in (("thumb", 270.0), ("index", 30.0), ("middle", 150.0)):
+        a = math.radians(a_deg)
+        kf = [{"t_s": t, "position_m": [round(d * math.cos(a), 6), round(d * math.sin(a), 6), round(z, 6)]} for t, z, d in times]
+        f = finger(name, kf)
+        fingers.append(f)
+    obj = ball(mass=mass, r=r, colour="#9fd356")
+    expect = [lifted("ball", 3.5, 5.5, 0.095), held("ball", 4.0, 5.5)]
+    expect += [steady(f"{n}.force_z_n", 4.0, 5.5, 1e-6) for n in ("thumb", "index", "middle")]
+    expect += [{"label": "the ball turns less than 1e-4 rad about the vertical while held", "quantity": "ball.rotation_about_rad",
+                "axis": [0, 0, 1], "over_s": [4.0, 5.5], "statistic": "max", "at_most": 1e-4}]
+    return scene("light sphere held by three fingers",
+                      "Thumb, index and middle at 120 degrees squeeze a 30 g sphere of radius 3 cm with 0.5 N each (4 x "
+                      "m g / (3 mu)), lift it 10 cm and hold it 2 s. Its turning mode has 3 b dt / (I / R^2) = 2, the "
+                      "explicit coupling's limit: solved with the sphere's response it stays still.",
+                      times[-1][0], [TABLE, obj], fingers, expect)
+
+
 def write(path, s):
     with open(path, "w") as f:
         json.dump(s, f, indent=1)
@@ -344,6 +390,8 @@ def main():
     write(os.path.join(reg, "mug_concave_mesh.json"), mug())
     write(os.path.join(reg, "stack_knocked_over.json"), knocked_stack())
     write(os.path.join(reg, "moving_platform.json"), moving_platform())
+    write(os.path.join(reg, "ping_pong_pinch_left.json"), ping_pong("left"))
+    write(os.path.join(reg, "light_sphere_three_fingers.json"), tripod())
 
 
 main()

@@ -69,7 +69,7 @@ bool drive_objects(const SessionModel& model, SessionState& state) {
 }
 
 bool touch_objects(const SessionModel& model, SessionState& state) {
-  if (state.bridge.update(state.sim, state.device_points_m, model.dt_s, state.contact) != contact::ContactStatus::ok) return false;
+  if (state.bridge.update(model.sim, state.sim, state.device_points_m, model.dt_s, state.contact) != contact::ContactStatus::ok) return false;
   return state.bridge.apply(model.sim, state.sim) == contact::ContactStatus::ok;
 }
 

@@ -18,6 +18,7 @@ add_library(graspsim_sim STATIC
   integrate.cpp
   kinematic.cpp
   mass_properties.cpp
+  mobility.cpp
   model.cpp
   shape_mesh.cpp
   solver.cpp

@@ -12,4 +12,5 @@ graspsim_add_test(NAME contact_tests LABEL contact
     state_copy_test.cpp
     felt_shape_test.cpp
     grasp_test.cpp
+    coupling_test.cpp
   LIBS graspsim::contact)

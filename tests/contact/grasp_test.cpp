@@ -85,7 +85,7 @@ struct Pinch {
   }
 
   void tick() {
-    ASSERT_EQ(bridge->update(sim_state, devices, 1e-3, *state), ContactStatus::ok);
+    ASSERT_EQ(bridge->update(sim_model, sim_state, devices, 1e-3, *state), ContactStatus::ok);
     ASSERT_EQ(bridge->apply(sim_model, sim_state), ContactStatus::ok);
     sim::apply_torque(sim_model, sim_state, 0, glm::dvec3(applied_torque_n_m, 0, 0));
     sim::step(sim_model, sim_state);
@@ -120,20 +120,20 @@ bool pinch_holds(double factor) {
 TEST(Pinch, BridgeExplainsWhatItRefuses) {
   Pinch p(1.0, 0.0);
   EXPECT_EQ(p.bridge->explain_bad_input(p.sim_state, p.devices, 1e-3, *p.state), "");
-  EXPECT_EQ(p.bridge->update(p.sim_state, p.devices, 1e-3, *p.state), ContactStatus::ok);
+  EXPECT_EQ(p.bridge->update(p.sim_model, p.sim_state, p.devices, 1e-3, *p.state), ContactStatus::ok);
   glm::dvec3 lost[2] = {p.devices[0], p.devices[1]};
   lost[0].x = NAN;
-  EXPECT_EQ(p.bridge->update(p.sim_state, lost, 1e-3, *p.state), ContactStatus::bad_input);
+  EXPECT_EQ(p.bridge->update(p.sim_model, p.sim_state, lost, 1e-3, *p.state), ContactStatus::bad_input);
   EXPECT_NE(p.bridge->explain_bad_input(p.sim_state, lost, 1e-3, *p.state).find("finger 0's device point (nan"), std::string::npos);
   sim::State other = p.sim_state;
   other.position_m.push_back(glm::dvec3(0.0));
-  EXPECT_EQ(p.bridge->update(other, p.devices, 1e-3, *p.state), ContactStatus::bad_input);
+  EXPECT_EQ(p.bridge->update(p.sim_model, other, p.devices, 1e-3, *p.state), ContactStatus::bad_input);
   EXPECT_NE(p.bridge->explain_bad_input(other, p.devices, 1e-3, *p.state).find("the sim state holds 2 bodies and the contact model 1"),
             std::string::npos);
   // apply() with a state or model of another size writes nothing (it wrote past the end before);
   // finger 0 pressed 0.2 mm deeper than finger 1, so the ball has a net force to receive
   const glm::dvec3 pushed[2] = {p.devices[0] * (1.0 - 0.0002 / glm::length(p.devices[0])), p.devices[1]};
-  ASSERT_EQ(p.bridge->update(p.sim_state, pushed, 1e-3, *p.state), ContactStatus::ok);
+  ASSERT_EQ(p.bridge->update(p.sim_model, p.sim_state, pushed, 1e-3, *p.state), ContactStatus::ok);
   sim::State bigger = p.sim_state;
   bigger.position_m.push_back(glm::dvec3(0.0));
   bigger.external_force_n.push_back(glm::dvec3(0.0));
@@ -150,9 +150,11 @@ TEST(Pinch, BridgeExplainsWhatItRefuses) {
   EXPECT_EQ(p.bridge->apply(other_model, other_state), ContactStatus::bad_input);
   EXPECT_EQ(glm::length(other_state.external_force_n[0]), 0.0);
   EXPECT_EQ(p.bridge->apply(p.sim_model, p.sim_state), ContactStatus::ok);
-  // k * 0.2 mm, and the damping of a device that moved 0.2 mm in the tick
-  const double b = std::sqrt(2.0 * kStiffness * kMass);
-  EXPECT_NEAR(glm::length(p.sim_state.external_force_n[0]), kStiffness * 0.0002 + b * 0.0002 / 1e-3, 1e-6);
+  // the reactions of both fingers: minus the forces they felt (solved with the ball's response,
+  // less than the explicit k * 0.2 mm + b * 0.2 m/s = 2.2 N)
+  const glm::dvec3 felt = p.state->proxies[0].record.force_n + p.state->proxies[1].record.force_n;
+  EXPECT_GT(glm::length(felt), 0.1);
+  EXPECT_NEAR(glm::length(p.sim_state.external_force_n[0] + felt), 0.0, 1e-12);
 }
 
 // sim's ground (a half-space, drawn as one square) is a closed slab for contact: a device that
@@ -174,18 +176,18 @@ TEST(Pinch, TheGroundHasAnInsideForContact) {
   ContactState state(model);
   SimContact bridge(model);
   const glm::dvec3 below(0.1, 0.2, 0.69);
-  ASSERT_EQ(bridge.update(sim_state, std::span(&below, 1), 1e-3, state), ContactStatus::ok);
+  ASSERT_EQ(bridge.update(sim_model, sim_state, std::span(&below, 1), 1e-3, state), ContactStatus::ok);
   EXPECT_TRUE(state.proxies[0].record.waiting_outside);
   for (int i = 1; i <= 20; ++i) {
     const glm::dvec3 device = below + glm::dvec3(0.0, 0.0, 0.001 * i);  // up to 1 cm above the top
-    ASSERT_EQ(bridge.update(sim_state, std::span(&device, 1), 1e-3, state), ContactStatus::ok);
+    ASSERT_EQ(bridge.update(sim_model, sim_state, std::span(&device, 1), 1e-3, state), ContactStatus::ok);
   }
   EXPECT_FALSE(state.proxies[0].record.in_contact);
   EXPECT_EQ(glm::length(state.proxies[0].record.force_n), 0.0);
   // and it is a surface: pressed 2 mm in, the proxy rests on it with k * 2 mm
   for (int i = 0; i <= 12; ++i) {
     const glm::dvec3 device(0.1, 0.2, 0.71 - 0.012 * i / 12.0);
-    ASSERT_EQ(bridge.update(sim_state, std::span(&device, 1), 1e-3, state), ContactStatus::ok);
+    ASSERT_EQ(bridge.update(sim_model, sim_state, std::span(&device, 1), 1e-3, state), ContactStatus::ok);
   }
   EXPECT_TRUE(state.proxies[0].record.in_contact);
   EXPECT_NEAR(state.proxies[0].record.normal_force_n, kStiffness * 0.002, 1e-6 * kStiffness * 0.002);
@@ -317,22 +319,8 @@ TEST(Pinch, OnTheSimulatedSurfaceNineTenthsOfTheSlipForceSlips) {
   EXPECT_LT(p.ball_relative_to_devices().z, -kRadius);
 }
 
-// Bisects the factor in [0.8, 1.2] at which `holds` turns true (to 0.1 %); it must fail at 0.8
-// and hold at 1.2 (for torsion: holds(f) is whether 2.0 - f is held).
-template <class Holds>
-double sweep_threshold(Holds holds) {
-  double fails = 0.8, held = 1.2;
-  EXPECT_FALSE(holds(fails));
-  EXPECT_TRUE(holds(held));
-  while (held - fails > 0.002) {
-    const double mid = 0.5 * (fails + held);
-    (holds(mid) ? held : fails) = mid;
-  }
-  return 0.5 * (fails + held);
-}
-
 TEST(Pinch, SweepFindsTheThresholdWithinTwoPercent) {
-  const double found = sweep_threshold(pinch_holds);
+  const double found = test::bisect_threshold(pinch_holds);
   std::printf("pinch threshold: %.4f x m g / (2 mu) = %.5f N\n", found, found * pinch_threshold_n());
   EXPECT_NEAR(found, 1.0, 0.02);
 }
@@ -370,7 +358,7 @@ TEST(Torsion, SweepFindsTheThresholdWithinTwoPercent) {
   const double t_max = torsion_threshold_n_m(kPatchRadius);
   // a larger torque turns it: sweep over 2 - factor so that "holds" grows with the argument
   const auto holds = [&](double f) { return turned_angle((2.0 - f) * t_max, kPatchRadius) < 0.5; };
-  const double found = 2.0 - sweep_threshold(holds);
+  const double found = 2.0 - test::bisect_threshold(holds);
   std::printf("torsion threshold: %.4f x sum(gamma f_n) = %.6f N m\n", found, found * t_max);
   EXPECT_NEAR(found, 1.0, 0.02);
 }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "contact/contact_model.hpp"
 #include "contact/contact_state.hpp"
 #include "contact/primitive_meshes.hpp"
@@ -55,6 +57,20 @@ struct Driver {
   ContactStatus tick(const glm::dvec3& device, double dt_s = 1e-3) { return tick(std::span(&device, 1), dt_s); }
   const ProxyRecord& record(std::size_t i = 0) const { return state.proxies[i].record; }
 };
+
+/// Bisects the factor in [0.8, 1.2] at which `holds` turns true (to 0.1 %); it must fail at 0.8
+/// and hold at 1.2.
+template <class Holds>
+double bisect_threshold(Holds holds) {
+  double fails = 0.8, held = 1.2;
+  EXPECT_FALSE(holds(fails));
+  EXPECT_TRUE(holds(held));
+  while (held - fails > 0.002) {
+    const double mid = 0.5 * (fails + held);
+    (holds(mid) ? held : fails) = mid;
+  }
+  return 0.5 * (fails + held);
+}
 
 /// Prints the state hash at the end of a seeded run, so that a change meant to keep every answer
 /// (a refactor) can be checked bit for bit: grep the test output for "state hash".
