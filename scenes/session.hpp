@@ -27,6 +27,11 @@ struct CompileOptions {
   std::string data_dir;
 };
 
+/// A dynamic object whose fastest point (|v| + |w| times its bounding radius) moves faster than
+/// this has diverged: nothing a hand grasps or throws moves at 100 m/s. A scene that starts an
+/// object faster gets twice its start speed on top (SessionModel::diverged_speed_m_per_s).
+inline constexpr double kDivergedSpeed = 100.0;
+
 /// Everything constant about a session. Build it with compile_session.
 struct SessionModel {
   SceneDescription scene;
@@ -39,11 +44,21 @@ struct SessionModel {
   std::uint64_t ticks = 0;                 ///< the run's length: duration / dt
   std::vector<std::string> column_names;   ///< of the recording (quantities.hpp)
   std::size_t object_columns = 0;          ///< first column of the objects' block
+  /// kDivergedSpeed plus twice the fastest start speed of a dynamic object (a fault beyond it)
+  double diverged_speed_m_per_s = kDivergedSpeed;
 };
 
-/// Why the tick stopped feeling: the inputs contact refused (a NaN device point, a diverged
-/// body). The tick then sends zero force and asks the loop to stop.
-enum class SessionStatus { ok, contact_refused_input, hand_refused_input, sim_refused_step, kinematic_refused_pose };
+/// Why the tick stopped feeling: the inputs contact refused (a NaN device point), a body that
+/// diverged. The tick then sends zero force and asks the loop to stop.
+enum class SessionStatus {
+  ok,
+  contact_refused_input,
+  hand_refused_input,
+  sim_refused_step,
+  kinematic_refused_pose,
+  body_diverged,  ///< a dynamic object's fastest point beyond SessionModel::diverged_speed_m_per_s
+};
+
 
 /// One finger's clutch: while its button is held the device moves without moving its world
 /// point; the offset it gathered stays after release (the workspace is re-centred).
@@ -51,6 +66,14 @@ struct Clutch {
   bool held = false;
   glm::dvec3 frozen_m{0.0};
   glm::dvec3 offset_m{0.0};
+};
+
+/// The object that diverged (SessionStatus::body_diverged): which, how fast its fastest point
+/// moved (m/s), at which tick.
+struct DivergedBody {
+  std::uint32_t object = 0;
+  double speed_m_per_s = 0.0;
+  std::uint64_t tick = 0;
 };
 
 /// Everything the tick changes.
@@ -71,6 +94,7 @@ struct SessionState {
   std::vector<Clutch> clutches;
   sim::StepReport last_step;  ///< what sim's last step said
   SessionStatus status = SessionStatus::ok;
+  DivergedBody diverged;       ///< for body_diverged
 };
 
 /// Where a kinematic object's path puts its frame at time t (linear or minimum-jerk between

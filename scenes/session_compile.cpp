@@ -1,5 +1,6 @@
 // Compiling a scene once (MuJoCo's mj_compile): sim's bodies with their hulls, contact's meshes
 // and BVHs, the hand model, the recording's columns. Nothing here runs in the tick.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include "scenes/json_reader.hpp"
 #include "scenes/quantities.hpp"
 #include "scenes/session.hpp"
+#include "scenes/session_stages.hpp"
 
 namespace graspsim::scenes {
 namespace {
@@ -201,6 +203,13 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
   m->dt_s = scene.time_step_s;
   m->ticks = static_cast<std::uint64_t>(std::llround(scene.duration_s / scene.time_step_s));
   m->column_names = columns_of(scene, m->object_columns);
+  // a scene may start an object fast (a throw): only what it reaches beyond twice that diverges
+  for (sim::BodyId b = 0; b < m->sim.body_count(); ++b) {
+    const sim::Body& body = m->sim.body(b);
+    if (body.motion != sim::MotionType::dynamic) continue;
+    const double start = stages::fastest_point_speed(body, body.initial_linear_velocity_m_per_s, body.initial_angular_velocity_rad_per_s);
+    m->diverged_speed_m_per_s = std::max(m->diverged_speed_m_per_s, kDivergedSpeed + 2.0 * start);
+  }
   m->scene = std::move(scene);
   return m;
 }

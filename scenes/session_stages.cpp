@@ -24,6 +24,11 @@ double hand_error_m(const SessionModel& model, const SessionState& state, std::s
 
 }  // namespace
 
+double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm::dvec3& w) {
+  const double reach = glm::length(body.local_bounds_center_m) + glm::length(body.local_bounds_half_m);
+  return glm::length(v) + glm::length(w) * reach;
+}
+
 void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state) {
   const auto& fingers = model.scene.fingers;
   for (std::size_t i = 0; i < fingers.size(); ++i) {
@@ -89,6 +94,19 @@ bool follow_with_hand(const SessionModel& model, SessionState& state) {
 bool step_objects(const SessionModel& model, SessionState& state) {
   state.last_step = sim::step(model.sim, state.sim);
   return state.last_step.status == sim::StepStatus::ok && state.last_step.non_finite_bodies_reset == 0;
+}
+
+bool check_objects(const SessionModel& model, SessionState& state) {
+  for (sim::BodyId b = 0; b < model.sim.body_count(); ++b) {
+    const sim::Body& body = model.sim.body(b);
+    if (body.motion != sim::MotionType::dynamic) continue;
+    const double speed = fastest_point_speed(body, state.sim.linear_velocity_m_per_s[b], state.sim.angular_velocity_rad_per_s[b]);
+    if (!(speed <= model.diverged_speed_m_per_s)) {
+      state.diverged = {b, speed, state.tick};
+      return false;
+    }
+  }
+  return true;
 }
 
 void write_outputs(const SessionModel& model, const SessionState& state, std::span<haptics::DeviceCommand> commands) {

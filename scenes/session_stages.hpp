@@ -9,6 +9,10 @@
 
 namespace graspsim::scenes::stages {
 
+/// How fast a body's fastest point can move: |v| + |w| times the reach of its bounds from its
+/// centre of mass.
+double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm::dvec3& w);
+
 /// Reads the device samples, the device maps and sim's poses; writes the world device points,
 /// the clutches, and the poses as this tick sees them (the recording's object block).
 void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state);
@@ -24,6 +28,9 @@ bool follow_with_hand(const SessionModel& model, SessionState& state);
 /// Writes sim's bodies: one step under gravity, body contacts and the reactions. False if the
 /// step refused a body's pose or had to stop a body whose motion went non-finite.
 bool step_objects(const SessionModel& model, SessionState& state);
+/// Reads sim's velocities; writes the fault's object and speed. False if a dynamic object's
+/// fastest point moves faster than model.diverged_speed_m_per_s (or not finitely): it diverged.
+bool check_objects(const SessionModel& model, SessionState& state);
 /// Reads the proxies' forces; writes one command per finger's device, in the device's frame.
 void write_outputs(const SessionModel& model, const SessionState& state, std::span<haptics::DeviceCommand> commands);
 /// Reads the whole state; writes the tick's row of the recording and the newest snapshot.

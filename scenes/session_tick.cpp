@@ -1,5 +1,6 @@
 // The combined 1 kHz tick of DESIGN.md, one stage per line; the session state, its hash and the
 // words for a refused input.
+#include <cstdio>
 #include <cstring>
 
 #include "scenes/session.hpp"
@@ -49,6 +50,7 @@ SessionState& SessionState::operator=(const SessionState& other) {
   clutches = other.clutches;
   last_step = other.last_step;
   status = other.status;
+  diverged = other.diverged;
   return *this;
 }
 
@@ -60,6 +62,7 @@ void reset_session(const SessionModel& model, SessionState& state) {
   state.clutches = start.clutches;
   state.last_step = start.last_step;
   state.status = SessionStatus::ok;
+  state.diverged = {};
   state.contact.forget_motion();
 }
 
@@ -75,8 +78,14 @@ SessionStatus tick(const SessionModel& model, SessionState& state, std::span<con
   if (ok(state) && !stages::follow_with_hand(model, state)) fail(state, SessionStatus::hand_refused_input);
   // 4. sim: one step under gravity, body contacts and the reactions
   if (ok(state) && !stages::step_objects(model, state)) fail(state, SessionStatus::sim_refused_step);
+  // a body that diverged is a fault, not a motion: zero force from this tick on
+  if (ok(state) && !stages::check_objects(model, state)) fail(state, SessionStatus::body_diverged);
   // 5. output: forces into each device's frame; zero once anything was refused
-  if (ok(state)) stages::write_outputs(model, state, commands_out);
+  if (ok(state)) {
+    stages::write_outputs(model, state, commands_out);
+  } else {
+    for (haptics::DeviceCommand& c : commands_out) c.force_n = glm::dvec3(0.0);
+  }
   // 6. publish: the tick's row and the newest snapshot
   stages::publish(model, state, recording, snapshots);
   state.tick += 1;
@@ -95,6 +104,15 @@ std::string explain_status(const SessionModel& model, const SessionState& state)
       return "the simulation refused to step: " + sim::explain(model.sim, state.sim, state.last_step) + "; zero force was sent";
     case SessionStatus::kinematic_refused_pose:
       return "a kinematic object's path gave a pose sim refused (not finite); zero force was sent";
+    case SessionStatus::body_diverged: {
+      const std::size_t o = state.diverged.object;
+      char speed[160];
+      std::snprintf(speed, sizeof speed, "moved at %.6g m/s at tick %llu, beyond the %.6g m/s nothing in a grasp reaches",
+                    state.diverged.speed_m_per_s, static_cast<unsigned long long>(state.diverged.tick), model.diverged_speed_m_per_s);
+      return "object " + std::to_string(o) + " (\"" + model.scene.objects[o].name + "\") diverged: its fastest point " +
+             speed + "; zero force was sent. Its motion blew up: check its mass and the forces on it (a scheduled " +
+             "force, a finger's stiffness and damping), or give the scene a smaller time step";
+    }
   }
   return "";
 }
@@ -115,6 +133,7 @@ std::uint64_t hash_session(const SessionState& state) {
   }
   const auto status = static_cast<int>(state.status);
   h.value_of(status);
+  if (state.status == SessionStatus::body_diverged) h.value_of(state.diverged.object);
   return h.value;
 }
 

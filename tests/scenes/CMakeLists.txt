@@ -7,6 +7,7 @@ if(TARGET graspsim)
       session_test.cpp
       realtime_test.cpp
       bench_test.cpp
+      divergence_test.cpp
     LIBS graspsim::scenes)
   target_compile_definitions(scenes_tests PRIVATE GRASPSIM_EXE="$<TARGET_FILE:graspsim>")
   add_dependencies(scenes_tests graspsim)

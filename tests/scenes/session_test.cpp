@@ -19,18 +19,13 @@
 #include "scenes/quantities.hpp"
 #include "scenes/run.hpp"
 #include "scenes/scene_loader.hpp"
+#include "tests/scenes/offline_options.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace graspsim::scenes {
 namespace {
 
-RunOptions offline() {
-  static const haptics::Registry registry = haptics::default_registry();
-  RunOptions o;
-  o.compile.data_dir = GRASPSIM_DATA_DIR;
-  o.registry = &registry;
-  return o;
-}
+using test::offline;
 
 double column(const RunResult& r, std::size_t row, const std::string& name) {
   const int c = r.recording.column(name);
