@@ -49,14 +49,7 @@ struct RingGrasp {
   std::vector<glm::dvec3> devices;
 
   explicit RingGrasp(const Spec& s) : spec(s) {
-    sim::ModelBuilder builder;
-    sim::BodySettings ball;
-    ball.shape = sim::SphereSettings{s.radius_m};
-    ball.mass_kg = s.mass_kg;
-    ball.material = {kMu, kMu, 0.0};
-    ball.name = "ball";
-    builder.add_body(ball);
-    sim_model = builder.build();
+    sim_model = test::ball_model(s.radius_m, s.mass_kg, kMu);
     sim_state = sim::make_state(sim_model);
     FingerSettings f;
     f.radius_m = s.finger_radius_m;

@@ -40,14 +40,7 @@ struct Pinch {
   // simulated_surface: touch the surface contact_settings_from_sim gives the ball, not a finer one;
   // axis_world: the grasp axis (horizontal; zero: the shape's x axis)
   Pinch(double squeeze_n, double patch_m, bool simulated_surface = false, glm::dvec3 axis_world = glm::dvec3(0.0)) {
-    sim::ModelBuilder builder;
-    sim::BodySettings ball;
-    ball.shape = sim::SphereSettings{kRadius};
-    ball.mass_kg = kMass;
-    ball.material = {kMu, kMu, 0.0};
-    ball.name = "ball";
-    builder.add_body(ball);
-    sim_model = builder.build();
+    sim_model = test::ball_model(kRadius, kMass, kMu);
     sim_state = sim::make_state(sim_model);
 
     FingerSettings f;

@@ -10,6 +10,7 @@
 #include "contact/contact_model.hpp"
 #include "contact/contact_state.hpp"
 #include "contact/primitive_meshes.hpp"
+#include "sim/sim.hpp"
 
 namespace graspsim::contact::test {
 
@@ -57,6 +58,18 @@ struct Driver {
   ContactStatus tick(const glm::dvec3& device, double dt_s = 1e-3) { return tick(std::span(&device, 1), dt_s); }
   const ProxyRecord& record(std::size_t i = 0) const { return state.proxies[i].record; }
 };
+
+/// sim's model of one free sphere named "ball" (mu_s = mu_d = mu, no restitution).
+inline sim::Model ball_model(double radius_m, double mass_kg, double mu) {
+  sim::ModelBuilder builder;
+  sim::BodySettings ball;
+  ball.shape = sim::SphereSettings{radius_m};
+  ball.mass_kg = mass_kg;
+  ball.material = {mu, mu, 0.0};
+  ball.name = "ball";
+  builder.add_body(ball);
+  return builder.build();
+}
 
 /// Bisects the factor in [0.8, 1.2] at which `holds` turns true (to 0.1 %); it must fail at 0.8
 /// and hold at 1.2.
