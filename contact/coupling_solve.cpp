@@ -92,16 +92,13 @@ bool solve_modes(const Body& body, std::span<SolveMember> group, const ContactSt
   double* rhs = scratch.rhs.data();
   for (const SolveMember& g : group) {
     const glm::dvec3& normal = state.proxies[g.finger].record.normal;
-    for (std::size_t i = 0; i < unknowns(g); ++i) {
-      const glm::dvec3 e = row(g, normal, i);
-      const std::size_t r = g.offset + i;
-      rhs[r] = glm::dot(e, g.target);
-      for (const SolveMember& h : group) {
-        for (std::size_t j = 0; j < unknowns(h); ++j) {
-          const glm::dvec3 b = basis(h, j);
-          const glm::dvec3 column = (&g == &h ? b : glm::dvec3(0.0)) + g.gain_ns_per_m * body.mobility(g, h, b);
-          a[r * n + h.offset + j] = glm::dot(e, column);
-        }
+    for (std::size_t i = 0; i < unknowns(g); ++i) rhs[g.offset + i] = glm::dot(row(g, normal, i), g.target);
+    // each column of g's rows once: how g's proxy answers h's unknown
+    for (const SolveMember& h : group) {
+      for (std::size_t j = 0; j < unknowns(h); ++j) {
+        const glm::dvec3 b = basis(h, j);
+        const glm::dvec3 column = (&g == &h ? b : glm::dvec3(0.0)) + g.gain_ns_per_m * body.mobility(g, h, b);
+        for (std::size_t i = 0; i < unknowns(g); ++i) a[(g.offset + i) * n + h.offset + j] = glm::dot(row(g, normal, i), column);
       }
     }
   }
