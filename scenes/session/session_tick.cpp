@@ -1,5 +1,6 @@
 // The combined 1 kHz tick (docs/architecture.md): stages::run_stages (session_stages.hpp), one
 // stage per line; the session state, its hash and the words for a refused input.
+#include <cstdio>
 #include <cstring>
 
 #include "scenes/session/session.hpp"
@@ -31,6 +32,7 @@ SessionState& SessionState::operator=(const SessionState& other) {
   last_step = other.last_step;
   status = other.status;
   refusal = other.refusal;
+  diverged = other.diverged;
   return *this;
 }
 
@@ -43,6 +45,7 @@ void reset_session(const SessionModel& model, SessionState& state) {
   state.last_step = start.last_step;
   state.status = SessionStatus::ok;
   state.refusal = {};
+  state.diverged = {};
   state.contact.forget_motion();
 }
 
@@ -70,6 +73,15 @@ std::string explain_status(const SessionModel& model, const SessionState& state)
       return "the path of kinematic object '" + model.scene.objects[state.refusal.body].name +
              "' gave a pose sim refused: " + sim::explain_move(model.sim, state.refusal.body, state.refusal.pose, state.refusal.move) +
              "; zero force was sent";
+    case SessionStatus::body_diverged: {
+      const std::size_t o = state.diverged.object;
+      char speed[160];
+      std::snprintf(speed, sizeof speed, "moved at %.6g m/s at tick %llu, beyond the %.6g m/s nothing in a grasp reaches",
+                    state.diverged.speed_m_per_s, static_cast<unsigned long long>(state.diverged.tick), model.diverged_speed_m_per_s);
+      return "object " + std::to_string(o) + " (\"" + model.scene.objects[o].name + "\") diverged: its fastest point " +
+             speed + "; zero force was sent. Its motion blew up: check its mass and the forces on it (a scheduled " +
+             "force, a finger's stiffness and damping), or give the scene a smaller time step";
+    }
   }
   return "";
 }
@@ -90,6 +102,7 @@ std::uint64_t hash_session(const SessionState& state) {
   }
   const auto status = static_cast<int>(state.status);
   h.value_of(status);
+  if (state.status == SessionStatus::body_diverged) h.value_of(state.diverged.object);
   return h.value;
 }
 

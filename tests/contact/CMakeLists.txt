@@ -14,4 +14,5 @@ graspsim_add_test(NAME contact_tests LABEL contact
     grasp_test.cpp
     torsion_step_test.cpp
     crease_test.cpp
+    coupling_test.cpp
   LIBS graspsim::contact)
