@@ -11,7 +11,7 @@ configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cp
 
 add_library(graspsim_scenes STATIC
   json_reader.cpp
-  gltf_mesh.cpp
+  gltf_mesh.cpp gltf_json.cpp gltf_files.cpp gltf_nodes.cpp
   scene_loader.cpp
   scene_loader_objects.cpp
   scene_loader_fingers.cpp

@@ -46,3 +46,15 @@ if(GRASPSIM_MUJOCO_FOUND AND TARGET graspsim)
       ${PROJECT_SOURCE_DIR}/bench/mujoco/pinch_report.cpp
     LIBS graspsim::scenes graspsim_mujoco)
 endif()
+
+# The hostile glTF corpus (gltf_hostile/, make_hostile_gltf.py writes it): each mesh refused in one
+# line, no file opened outside its folder; the second test watches the opens with strace.
+graspsim_add_test(NAME gltf_tests LABEL scenes SOURCES gltf_hostile_test.cpp LIBS graspsim::scenes)
+add_executable(gltf_load_meshes gltf_load_meshes.cpp)
+target_link_libraries(gltf_load_meshes PRIVATE graspsim::scenes)
+find_program(STRACE strace)
+if(STRACE)
+  add_test(NAME scenes.gltf_opens_traced COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/gltf_trace_opens.sh
+    $<TARGET_FILE:gltf_load_meshes> ${STRACE} ${CMAKE_CURRENT_SOURCE_DIR}/gltf_hostile)
+  set_tests_properties(scenes.gltf_opens_traced PROPERTIES LABELS "scenes;fuzz")
+endif()

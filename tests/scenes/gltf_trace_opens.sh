@@ -1,0 +1,26 @@
+#!/bin/sh
+# Runs gltf_load_meshes over every mesh of the hostile glTF corpus under strace, from a folder
+# that holds a cwd_only.bin, and fails if any file outside the corpus's mesh/ folder was opened
+# (outside.bin, /etc/passwd, the current folder's file; the program's own libraries aside).
+#   gltf_trace_opens.sh LOADER STRACE CORPUS
+set -eu
+loader=$1 strace=$2 corpus=$(realpath "$3")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp "$corpus/mesh/inside.bin" "$work/cwd_only.bin"
+cd "$work"
+# the sanitizers' leak check cannot run under ptrace; the corpus replays with it in gltf_tests
+ASAN_OPTIONS=detect_leaks=0 "$strace" -f -qq -e trace=open,openat,openat2,creat -o "$work/trace" "$loader" "$corpus"/mesh/*.gltf "$corpus"/mesh/*.glb > "$work/out"
+# every path opened, whether the open succeeded or not
+sed -n 's/^[0-9]* *\(open\|openat\|openat2\|creat\)([^"]*"\([^"]*\)".*/\2/p' "$work/trace" > "$work/opened"
+meshes=$(grep -c "^$corpus/mesh/" "$work/opened" || true)
+outside=$(grep -v "^$corpus/mesh/" "$work/opened" | grep -E "gltf_hostile|passwd|cwd_only|outside" || true)
+loaded=$(grep -c '^ok ' "$work/out" || true)
+refused=$(grep -c '^refused ' "$work/out" || true)
+echo "$loaded meshes loaded, $refused refused; $meshes opens inside mesh/, $(printf '%s' "$outside" | grep -c . || true) outside"
+if [ -n "$outside" ]; then
+  echo "opened outside the mesh folder:" >&2
+  printf '%s\n' "$outside" >&2
+  exit 1
+fi
+[ "$meshes" -gt 0 ] || { echo "strace saw no opens: the trace is broken" >&2; exit 1; }
