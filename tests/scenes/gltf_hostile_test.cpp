@@ -17,6 +17,7 @@
 #include "scenes/gltf_mesh.hpp"
 #include "scenes/json_reader.hpp"
 #include "scenes/scene_loader.hpp"
+#include "tests/scenes/corpus_list.hpp"
 
 namespace fs = std::filesystem;
 using namespace graspsim::scenes;
@@ -33,13 +34,7 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.mesh; }
 
 std::vector<Case> cases() {
   std::vector<Case> out;
-  std::ifstream in(corpus() / "cases.txt");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::size_t tab = line.find('\t');
-    out.push_back({line.substr(0, tab), line.substr(tab + 1)});
-  }
+  for (auto& [mesh, expected] : graspsim::test::read_corpus_list((corpus() / "cases.txt").string())) out.push_back({mesh, expected});
   return out;
 }
 

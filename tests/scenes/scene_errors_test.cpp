@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/scenes/corpus_list.hpp"
 #include "tests/scenes/run_graspsim.hpp"
 
 namespace {
@@ -23,13 +24,7 @@ std::string corpus_dir() { return GRASPSIM_SOURCE_DIR "/tests/scenes/bad"; }
 
 std::vector<BadInput> corpus() {
   std::vector<BadInput> out;
-  std::ifstream in(corpus_dir() + "/errors.txt");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::size_t tab = line.find('\t');
-    out.push_back({line.substr(0, tab), line.substr(tab + 1)});
-  }
+  for (auto& [argument, expected] : graspsim::test::read_corpus_list(corpus_dir() + "/errors.txt")) out.push_back({argument, expected});
   return out;
 }
 
