@@ -10,11 +10,16 @@ trap 'rm -rf "$work"' EXIT
 cp "$corpus/mesh/inside.bin" "$work/cwd_only.bin"
 cd "$work"
 # the sanitizers' leak check cannot run under ptrace; the corpus replays with it in gltf_tests
-ASAN_OPTIONS=detect_leaks=0 "$strace" -f -qq -e trace=open,openat,openat2,creat -o "$work/trace" "$loader" "$corpus"/mesh/*.gltf "$corpus"/mesh/*.glb > "$work/out"
+ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" "$strace" -f -qq -e trace=open,openat,openat2,creat -o "$work/trace" "$loader" "$corpus"/mesh/*.gltf "$corpus"/mesh/*.glb > "$work/out"
 # every path opened, whether the open succeeded or not
 sed -n 's/^[0-9]* *\(open\|openat\|openat2\|creat\)([^"]*"\([^"]*\)".*/\2/p' "$work/trace" > "$work/opened"
-meshes=$(grep -c "^$corpus/mesh/" "$work/opened" || true)
-outside=$(grep -v "^$corpus/mesh/" "$work/opened" | grep -E "gltf_hostile|passwd|cwd_only|outside" || true)
+# each path as the system resolved it (a symlink in mesh/ to a file outside is outside)
+while IFS= read -r p; do
+  case "$p" in /*) ;; *) p="$work/$p" ;; esac
+  realpath -m -- "$p"
+done < "$work/opened" > "$work/resolved"
+meshes=$(grep -c "^$corpus/mesh/" "$work/resolved" || true)
+outside=$(grep -v "^$corpus/mesh/" "$work/resolved" | grep -E "gltf_hostile|passwd|cwd_only|outside" || true)
 loaded=$(grep -c '^ok ' "$work/out" || true)
 refused=$(grep -c '^refused ' "$work/out" || true)
 echo "$loaded meshes loaded, $refused refused; $meshes opens inside mesh/, $(printf '%s' "$outside" | grep -c . || true) outside"
