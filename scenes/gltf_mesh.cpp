@@ -3,14 +3,13 @@
 
 #include <tiny_gltf.h>
 
-#include <cstdint>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include <glm/geometric.hpp>
