@@ -16,7 +16,7 @@ packages=(
   libembree-dev
   libusb-1.0-0-dev libhidapi-dev umockdev libumockdev-dev
   libosmesa6-dev libpng-dev libturbojpeg0-dev libcpp-httplib-dev
-  gnuplot-nox ffmpeg
+  gnuplot-nox ffmpeg strace
   chromium
 )
 

@@ -40,7 +40,7 @@ struct SimRig {
   }
 
   void tick(std::span<const glm::dvec3> devices, const glm::dvec3& force_n, const glm::dvec3& torque_n_m) {
-    ASSERT_EQ(bridge->update(sim_state, devices, 1e-3, *state), ContactStatus::ok);
+    ASSERT_EQ(bridge->update(sim_model, sim_state, devices, 1e-3, *state), ContactStatus::ok);
     ASSERT_EQ(bridge->apply(sim_model, sim_state), ContactStatus::ok);
     sim::apply_force(sim_model, sim_state, 0, force_n);
     sim::apply_torque(sim_model, sim_state, 0, torque_n_m);
