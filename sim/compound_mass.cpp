@@ -5,6 +5,8 @@
 // touch (a shared face) cost one clip each; parts apart cost a box test. Build time only.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "sim/mass_properties.hpp"
 #include "sim/math.hpp"
@@ -89,8 +91,8 @@ struct Convex {
   glm::dvec3 lo, hi;
 };
 
-// piece minus q, appended to out as disjoint convex pieces
-void subtract(const Piece& piece, const Convex& q, double eps, std::vector<Piece>& out) {
+// piece minus q, appended to out as disjoint convex pieces; `clips` counts the work
+void subtract(const Piece& piece, const Convex& q, double eps, std::vector<Piece>& out, std::size_t& clips) {
   glm::dvec3 lo, hi;
   bounds(piece, lo, hi);
   if (glm::any(glm::greaterThan(lo, q.hi - eps)) || glm::any(glm::lessThan(hi, q.lo + eps))) {
@@ -99,6 +101,7 @@ void subtract(const Piece& piece, const Convex& q, double eps, std::vector<Piece
   }
   Piece inside = piece;
   for (const Plane& p : q.planes) {
+    clips += 2;
     Piece outside = clip(inside, Plane{-p.normal, -p.offset}, eps);
     if (!outside.empty()) out.push_back(std::move(outside));
     inside = clip(inside, p, eps);
@@ -115,14 +118,23 @@ MassProperties union_mass_properties(const std::vector<TriangleMesh>& parts) {
   const double eps = 1e-12 * std::max(size, 1e-300);
   std::vector<Piece> pieces;
   std::vector<Convex> done;
-  for (const TriangleMesh& m : parts) {
+  std::size_t clips = 0;
+  for (std::size_t index = 0; index < parts.size(); ++index) {
+    const TriangleMesh& m = parts[index];
     Piece part;
     for (const auto& t : m.triangles) part.push_back({m.vertices_m[t[0]], m.vertices_m[t[1]], m.vertices_m[t[2]]});
     std::vector<Piece> left{part}, next;
     for (const Convex& q : done) {
       next.clear();
-      for (const Piece& p : left) subtract(p, q, eps, next);
+      for (const Piece& p : left) subtract(p, q, eps, next, clips);
       std::swap(left, next);
+      // parts that overlap many others multiply the slices (each cut of a piece by a part can
+      // leave one slice per face): refuse before the work runs away, rather than after hours
+      if (clips > kMaxUnionClips) {
+        throw std::invalid_argument("the union of the convex parts needs more than " + std::to_string(kMaxUnionClips) +
+                                    " polygon clips (" + std::to_string(clips) + " by part " + std::to_string(index) + " of " +
+                                    std::to_string(parts.size()) + "): give fewer or less overlapping parts");
+      }
     }
     pieces.insert(pieces.end(), left.begin(), left.end());
     Convex c;

@@ -1,5 +1,6 @@
 #pragma once
 // Exact volume, centre of mass and inertia tensor of every shape (internal header).
+#include <cstddef>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -23,7 +24,11 @@ MassProperties capsule_mass_properties(double radius_m, double half_height_m);
 /// tetrahedra (Mirtich 1996; covariance form of Blow & Binstock 2004).
 MassProperties mesh_mass_properties(const TriangleMesh& mesh);
 
-/// The union of closed convex meshes, each overlap counted once (compound_mass.cpp).
+/// Most polygon clips union_mass_properties does (a few seconds of work): overlapping parts
+/// multiply the slices, so the work is not bounded by the number of parts alone.
+inline constexpr std::size_t kMaxUnionClips = 4'000'000;
+/// The union of closed convex meshes, each overlap counted once (compound_mass.cpp). Throws
+/// std::invalid_argument naming kMaxUnionClips when the overlaps need more work than that.
 MassProperties union_mass_properties(const std::vector<TriangleMesh>& convex_parts);
 
 /// Eigen-decomposition of a symmetric inertia tensor by cyclic Jacobi rotations:

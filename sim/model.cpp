@@ -96,7 +96,11 @@ void build_shape(const std::string& where, const ShapeSettings& shape, Body& b, 
       b.mesh.vertices_m.insert(b.mesh.vertices_m.end(), m.vertices_m.begin(), m.vertices_m.end());
       for (const auto& t : m.triangles) b.mesh.triangles.push_back({first + t[0], first + t[1], first + t[2]});
     }
-    mp = union_mass_properties(parts);
+    try {
+      mp = union_mass_properties(parts);
+    } catch (const std::invalid_argument& e) {
+      fail(where, e.what());
+    }
   } else if (const auto* s = std::get_if<HalfSpaceSettings>(&shape)) {
     require_positive(where, "half-space mesh_half_size_m", s->mesh_half_size_m, "give the rendered half size in metres");
     b.kind = ShapeKind::half_space;

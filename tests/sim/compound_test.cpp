@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "sim/mass_properties.hpp"
 #include "sim/math.hpp"
 #include "tests/sim/measured.hpp"
 #include "tests/sim/sim_scenes.hpp"
@@ -359,6 +360,33 @@ TEST(Compound, BadPartsAreNamed) {
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("compound part 1"), std::string::npos) << e.what();
+  }
+}
+
+// Cubes about one centre, each turned a little further: every part cuts every piece the earlier
+// ones left, so the slices multiply with the parts. The scene format's maximum (256 parts) used
+// to run for hours in union_mass_properties; the work is now counted and refused at its limit.
+TEST(Compound, OverlappingPartsPastTheWorkLimitAreRefusedNamingIt) {
+  CompoundSettings many;
+  const glm::dvec3 axis = glm::normalize(glm::dvec3(1.0, 2.0, 3.0));
+  for (int k = 0; k < 256; ++k) {
+    const glm::dquat turn = glm::angleAxis(0.37 * k, axis) * glm::angleAxis(0.11 * k, glm::dvec3(1.0, 0.0, 0.0));
+    std::vector<glm::dvec3> p = box_points(glm::dvec3(-0.05), glm::dvec3(0.05));
+    for (glm::dvec3& v : p) v = turn * v;
+    many.parts.push_back(ConvexHullSettings{p});
+  }
+  ModelBuilder builder;
+  BodySettings s;
+  s.name = "mug";
+  s.shape = many;
+  try {
+    builder.add_body(s);
+    ADD_FAILURE() << "256 overlapping parts were accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("'mug'"), std::string::npos) << m;
+    EXPECT_NE(m.find("more than " + std::to_string(kMaxUnionClips) + " polygon clips"), std::string::npos) << m;
+    EXPECT_NE(m.find("of 256"), std::string::npos) << m;
   }
 }
 
