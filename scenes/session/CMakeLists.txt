@@ -3,6 +3,7 @@
 add_library(graspsim_session STATIC
   recording.cpp
   session_compile.cpp
+  session_budget.cpp
   session_stages.cpp
   session_tick.cpp
   kinematic_path.cpp

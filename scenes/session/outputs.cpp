@@ -104,6 +104,7 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
   j["time_step_s"] = model.dt_s;
   j["duration_s"] = static_cast<double>(model.ticks) * model.dt_s;
   j["ticks"] = rec.rows();
+  j["dropped_rows"] = rec.dropped_rows();  // ticks the full recording could not hold: not in forces.csv
   j["stopped"] = {{"reason", std::string(haptics::to_string(run.loop.reason))}, {"message", run.loop.message}};
   if (!run.session_error.empty()) j["stopped"]["session"] = run.session_error;
   char hash[20];
@@ -140,7 +141,8 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
   j["timing"] = {{"tick_us", {{"median", run.times.median_us}, {"p99", run.times.p99_us}, {"p999", run.times.p999_us}, {"max", run.times.max_us}}},
                  {"wall_s", run.wall_s},
                  {"simulated_s_per_wall_s", run.wall_s > 0.0 ? static_cast<double>(rec.rows()) * model.dt_s / run.wall_s : 0.0}};
-  return j.dump(2) + "\n";
+  // a file or device name that is not UTF-8 is written with U+FFFD in its place, not thrown on
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string summary_text(const RunResult& run, const std::vector<ExpectationResult>& expectations) {
@@ -170,6 +172,10 @@ std::string summary_text(const RunResult& run, const std::vector<ExpectationResu
   if (!expectations.empty()) {
     const auto passed = std::count_if(expectations.begin(), expectations.end(), [](const ExpectationResult& e) { return e.passed; });
     out += "  expectations: " + std::to_string(passed) + " of " + std::to_string(expectations.size()) + " passed\n";
+  }
+  if (rec.dropped_rows() > 0) {
+    out += "  recording full: " + std::to_string(rec.dropped_rows()) + " ticks after the first " + std::to_string(rec.rows()) +
+           " are missing from forces.csv\n";
   }
   if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
     out += "  stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error) + "\n";

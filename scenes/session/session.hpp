@@ -111,6 +111,20 @@ struct SessionState {
 /// the last, or around again when it loops).
 ScenePose pose_on_path(const KinematicPath& path, double t_s);
 
+/// The most memory a run's recording may take (bytes): every tick of the run is held in memory
+/// (ticks x recording_columns doubles); compile_session refuses a scene past it.
+inline constexpr std::size_t kMaxRecordingBytes = std::size_t{2} << 30;
+/// The most triangles contact may touch, summed over the objects (about 120 bytes each in the
+/// meshes and BVHs: some 1 GB); compile_session refuses a scene past it.
+inline constexpr std::size_t kMaxContactTriangles = 8'000'000;
+/// Columns of the recording: t_s, 17 per haptic finger, 7 per object.
+std::size_t recording_columns(const SceneDescription& scene);
+/// The bytes the recording of the whole run takes.
+double recording_bytes(const SceneDescription& scene);
+/// Refuses (SceneError naming the limit and the estimate) a scene whose recording or contact
+/// triangles would pass kMaxRecordingBytes or kMaxContactTriangles; session_budget.cpp.
+void check_scene_cost(const SceneDescription& scene);
+
 /// Compiles a scene: sim bodies (CGAL hulls), contact meshes and BVHs, the hand. Throws
 /// SceneError naming the scene file and the object or finger when a part cannot be built.
 std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const CompileOptions& options);

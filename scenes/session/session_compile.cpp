@@ -184,6 +184,7 @@ std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& 
 }  // namespace
 
 std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const CompileOptions& options) {
+  check_scene_cost(scene);
   auto m = std::make_unique<SessionModel>();
   m->sim = build_bodies(scene);
   m->contact = build_contact(scene, m->sim);
