@@ -202,6 +202,10 @@ void run_track(const TrackOptions& o) {
   std::printf("max joint range violation: %.3g rad\n", run.max_limit_violation_rad);
 }
 
+// targets x ticks: 30 controller runs each (15 synergy counts, with and without the ranges);
+// 20 x 1000 take 14 s on one core here, so the limit is some 10 minutes
+constexpr long long kMaxEvaluateTargetTicks = 1'000'000;
+
 struct EvaluateOptions {
   std::string side = "right";
   int targets = 200;
@@ -255,6 +259,13 @@ void print_evaluation(const EvaluateOptions& o, const std::vector<avatar::Evalua
 void run_evaluate(const EvaluateOptions& o) {
   if (o.targets < 1 || o.targets > 100000) throw CliError("--targets must be 1 to 100000");
   if (o.ticks < 1 || o.ticks > 100000) throw CliError("--ticks must be 1 to 100000");
+  // each target is tracked for --ticks ticks at every synergy count, with and without the joint
+  // ranges: the work is the product, and both maxima together asked for days
+  const long long work = static_cast<long long>(o.targets) * o.ticks;
+  if (work > kMaxEvaluateTargetTicks) {
+    throw CliError("--targets x --ticks is " + std::to_string(work) + ", more than the limit of " +
+                   std::to_string(kMaxEvaluateTargetTicks) + " (the default 200 x 1000 takes about 2 minutes): fewer targets or ticks");
+  }
   load_model(o.side, 1);  // checks the data file
   const std::string dat = o.out_dir.empty() ? std::string() : prepare_out_dir(o.out_dir);
   constexpr std::uint64_t kSeed = 20100627;  // fixed: the same targets on every run

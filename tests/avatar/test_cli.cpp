@@ -87,4 +87,15 @@ TEST(AvatarCli, BadInputGetsOneLineAndExitCode2) {
   }
 }
 
+// Both maxima together (1e5 targets x 1e5 ticks) used to start a run of days; the product is
+// refused up front naming its limit, and the smallest refused product is one past it.
+TEST(AvatarCli, EvaluateRefusesWorkPastItsLimitBeforeStarting) {
+  for (const char* args : {"hand evaluate --targets 100000 --ticks 100000", "hand evaluate --targets 1000 --ticks 1001"}) {
+    const CliRun r = run(args, true);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.out.find("more than the limit of 1000000"), std::string::npos) << args << ": " << r.out;
+    EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << args << ": not one line: " << r.out;
+  }
+}
+
 }  // namespace
