@@ -169,7 +169,7 @@ SceneDescription parse_scene(std::string_view text, const std::string& file, con
   const nlohmann::json doc = parse_json(text, file);
   SceneDescription scene;
   scene.file = file;
-  loader::Context c{scene, base_dir};
+  loader::Context c{scene, base_dir, {}, 0};
   const JsonValue top(doc, "", scene.file);
   top.expect_keys({"graspsim_scene", "name", "description", "gravity_m_per_s2", "time_step_s", "duration_s",
                    "materials", "objects", "hand", "fingers", "forces", "camera", "outputs", "expect"});

@@ -34,7 +34,12 @@ MeshShape read_mesh(const Context& c, const JsonValue& v) {
   const JsonValue file = v.at("file", "the path of a glTF 2.0 file (.glb or .gltf), relative to the scene");
   m.file = c.resolve(file.string("a file path"));
   if (const auto s = v.find("scale")) m.scale = s->number_in(1e-4, 1e4, "a scale factor from 1e-4 to 1e4");
-  LoadedMesh loaded = load_gltf_mesh(m.file);
+  auto cached = c.meshes.find(m.file);
+  if (cached == c.meshes.end()) {
+    cached = c.meshes.emplace(m.file, load_gltf_mesh(m.file)).first;
+    ++c.mesh_reads;
+  }
+  LoadedMesh loaded = cached->second;  // a copy: each object scales its own
   for (glm::dvec3& x : loaded.vertices_m) x *= m.scale;
   require_solid_mesh(loaded, m.file);
   m.vertices_m = std::move(loaded.vertices_m);

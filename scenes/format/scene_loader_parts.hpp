@@ -1,11 +1,14 @@
 #pragma once
 // The pieces of the scene loader (internal header): one reader per section of the file, each
 // reading its JSON into the description and failing with the value's JSON pointer.
+#include <cstddef>
 #include <functional>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "scenes/format/gltf_mesh.hpp"
 #include "scenes/format/json_reader.hpp"
 #include "scenes/format/scene.hpp"
 
@@ -15,6 +18,10 @@ namespace graspsim::scenes::loader {
 struct Context {
   SceneDescription& scene;
   std::string base_dir;
+  /// Each mesh file read once, by its resolved path: objects sharing a mesh share the read
+  /// (a scene of many copies of one mesh read it per object).
+  mutable std::map<std::string, LoadedMesh> meshes;
+  mutable std::size_t mesh_reads = 0;  ///< files read into `meshes` (what the tests count)
   std::string resolve(const std::string& relative) const;
 };
 

@@ -11,6 +11,7 @@
 
 #include "scenes/format/json_reader.hpp"
 #include "scenes/format/scene_loader.hpp"
+#include "scenes/format/scene_loader_parts.hpp"
 
 namespace graspsim::scenes {
 namespace {
@@ -124,6 +125,35 @@ TEST(SceneLoader, NearestWordSuggestsOnlyNearMisses) {
   EXPECT_EQ(nearest_word("colour", {"color_rgb", "colour", "material"}), "colour");
   EXPECT_EQ(nearest_word("xyz", {"materials", "objects"}), "");
   EXPECT_EQ(nearest_word("obejcts", {"materials", "objects"}), "objects");
+}
+
+}  // namespace
+}  // namespace graspsim::scenes
+
+namespace graspsim::scenes {
+namespace {
+
+// Objects naming one mesh file share one read of it (each used to read it again: a scene of
+// 100 copies of a 250 MiB mesh read 25 GB); a second file is a second read; each object keeps
+// its own scale.
+TEST(SceneLoader, AMeshSharedByObjectsIsReadOnce) {
+  const std::string mug = std::string(GRASPSIM_SOURCE_DIR) + "/scenes/examples/meshes/mug.glb";
+  const std::string objects = R"({"objects": [
+    {"name": "a", "shape": {"type": "mesh", "file": ")" + mug + R"("}},
+    {"name": "b", "shape": {"type": "mesh", "file": ")" + mug + R"(", "scale": 2}},
+    {"name": "c", "shape": {"type": "mesh", "file": ")" + mug + R"("}}]})";
+  const nlohmann::json doc = nlohmann::json::parse(objects);
+  SceneDescription scene;
+  scene.materials.emplace_back();
+  loader::Context c{scene, "", {}, 0};
+  loader::read_objects(c, JsonValue(doc, "", "shared.json").at("objects", ""));
+  ASSERT_EQ(scene.objects.size(), 3u);
+  EXPECT_EQ(c.mesh_reads, 1u);
+  const auto& a = std::get<MeshShape>(scene.objects[0].shape);
+  const auto& b = std::get<MeshShape>(scene.objects[1].shape);
+  ASSERT_EQ(a.vertices_m.size(), b.vertices_m.size());
+  EXPECT_EQ(b.vertices_m[5], a.vertices_m[5] * 2.0);
+  EXPECT_EQ(std::get<MeshShape>(scene.objects[2].shape).vertices_m, a.vertices_m);
 }
 
 }  // namespace
