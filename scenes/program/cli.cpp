@@ -1,5 +1,9 @@
 // What every subcommand shares.
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+
+#include <CLI/CLI.hpp>
 
 #include "scenes/program/cli.hpp"
 
@@ -9,6 +13,34 @@ std::string data_dir() {
   // an empty value is not a folder: it means the one built in, as an unset one does
   if (const char* dir = std::getenv("GRASPSIM_DATA_DIR"); dir != nullptr && *dir != '\0') return dir;
   return GRASPSIM_DATA_DIR;
+}
+
+CLI::Validator non_empty() {
+  return CLI::Validator([](std::string& value) { return value.empty() ? std::string("an empty value: give one, or leave the option out") : std::string(); },
+                        "", "NONEMPTY");
+}
+
+std::string printable(std::string_view text, std::size_t max_bytes) {
+  std::string out;
+  const std::size_t kept = std::min(text.size(), max_bytes);
+  for (std::size_t i = 0; i < kept; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (kept < text.size()) out += "... (" + std::to_string(text.size() - kept) + " more bytes not shown)";
+  return out;
 }
 
 }  // namespace graspsim::cli

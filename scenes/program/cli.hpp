@@ -3,10 +3,13 @@
 // itself on the top-level app. A command reports a user error by throwing CliError (exit 2), a
 // command that ran and failed by throwing CommandFailed (exit 1); main prints it on one line.
 #include <stdexcept>
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace graspsim::cli {
@@ -23,6 +26,15 @@ struct CommandFailed : std::runtime_error {
 /// The project's data folder (the hand's synergies and meshes): $GRASPSIM_DATA_DIR where set,
 /// else the source tree's data/ as built in.
 std::string data_dir();
+
+/// `text` as one printable line: control characters written as \n, \t, \r or \xNN (a label or
+/// file name with a newline cannot forge a line of output), and past `max_bytes` cut, saying how
+/// much was left out (an error must not echo a 16 MB data URI).
+std::string printable(std::string_view text, std::size_t max_bytes = 4096);
+
+/// Refuses an empty value: `--record ""` is a mistake (an unset variable in a script), not
+/// "not given", and must not quietly mean the default.
+CLI::Validator non_empty();
 
 void add_hand_commands(CLI::App& app);     // cli_hand.cpp
 void add_devices_commands(CLI::App& app);  // cli_devices.cpp

@@ -221,16 +221,19 @@ void sweep_command(const BenchArgs& a) {
 void add_bench_commands(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* bench = app.add_subcommand("bench", "time the combined tick offline (default: the paper demo's pinch), or sweep scene sizes");
-  bench->add_option("scene", args->scene, "a scene file (.json); none: the built-in pinch of the paper demo");
-  bench->add_option("--ticks", args->ticks, "ticks measured after the warm-up (default 10000; 3000 per sweep scene)");
+  bench->add_option("scene", args->scene, "a scene file (.json); none: the built-in pinch of the paper demo")->check(non_empty());
+  bench->add_option("--ticks", args->ticks, "ticks measured after the warm-up (default 10000; 3000 per sweep scene)")
+      ->check(non_empty());
   bench->add_option("--warmup", args->warmup, "ticks run before measuring (default: 2300 for the pinch, until it holds; 1000 for a scene file)")
+      ->check(non_empty())
       ->check(CLI::Range(std::uint64_t{0}, kMaxTicks));
   bench->add_flag("--json", args->json, "print the results as JSON");
   bench->add_flag("--realtime-priority", args->realtime_priority,
                   "measure at SCHED_FIFO 80, as the real-time loop runs the tick (if the system permits)");
   bench->add_flag("--sweep", args->sweep, "sweep mesh size, objects, fingers and synergies; a table and a plot each");
   bench->add_option("--only", args->only, "with --sweep: only these sweeps (mesh, objects, fingers, synergies)")->delimiter(',');
-  bench->add_option("--out", args->out, "with --sweep: the folder for the tables (.csv) and plots (.png) (default out/bench)");
+  bench->add_option("--out", args->out, "with --sweep: the folder for the tables (.csv) and plots (.png) (default out/bench)")
+      ->check(non_empty());
   bench->callback([args] {
     if (args->sweep) sweep_command(*args);
     else bench_command(*args);

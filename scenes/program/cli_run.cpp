@@ -7,15 +7,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "haptics/file_io.hpp"
+#include "haptics/numbers.hpp"
 #include "haptics/registry.hpp"
 #include "scenes/session/check.hpp"
 #include "scenes/program/cli.hpp"
@@ -83,7 +86,11 @@ RunOptions run_options(const RunArgs& a, const haptics::Registry& registry) {
 void run_command(const RunArgs& a) {
   if (a.realtime && !a.replay.empty()) throw CliError("--replay feeds recorded samples offline; drop --realtime");
   SceneDescription scene = scene_of(a);
-  if (a.duration_s) scene.duration_s = *a.duration_s;
+  if (a.duration_s) {
+    // CLI11's range lets NaN through (every comparison with it is false)
+    if (!std::isfinite(*a.duration_s)) throw CliError("--duration: a number of seconds from 0 to " + haptics::format_number(kMaxDurationS) + ", found " + haptics::format_number(*a.duration_s));
+    scene.duration_s = *a.duration_s;
+  }
   const int every = a.log_every.value_or(scene.outputs.log_every);
   const haptics::Registry registry = program_registry();
   render::PictureOptions pictures = a.pictures;
@@ -111,6 +118,10 @@ void run_command(const RunArgs& a) {
   write_outputs(a.out, run, expectations, every);
   const render::Shown shown_files = shown->finish(run);
   for (const std::string& w : shown_files.warnings) std::fprintf(stderr, "graspsim: warning: %s\n", w.c_str());
+  if (run.recording.dropped_rows() > 0) {
+    std::fprintf(stderr, "graspsim: warning: the recording was full: %llu ticks are missing from forces.csv\n",
+                 static_cast<unsigned long long>(run.recording.dropped_rows()));
+  }
   if (a.json) {
     std::fputs(summary_json(run, expectations).c_str(), stdout);
   } else {
@@ -132,7 +143,14 @@ std::vector<std::string> scene_files(const std::vector<std::string>& args) {
       std::vector<std::string> found;
       for (const auto& e : std::filesystem::directory_iterator(a)) {
         if (e.path().extension() != ".json" || !e.is_regular_file()) continue;
-        if (load_scene(e.path().string()).expectations.empty()) continue;
+        // a folder may hold other JSON (convex parts, trajectories): skipped and named, not fatal
+        try {
+          if (load_scene(e.path().string()).expectations.empty()) continue;
+        } catch (const SceneError& err) {
+          std::fprintf(stderr, "graspsim: check: skipped %s: not a scene (%s)\n", printable(e.path().string()).c_str(),
+                       printable(err.what(), 300).c_str());
+          continue;
+        }
         found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
@@ -149,6 +167,15 @@ void check_command(const RunArgs& a) {
   const haptics::Registry registry = program_registry();
   std::size_t failed = 0, total = 0;
   nlohmann::ordered_json report = nlohmann::ordered_json::array();
+  // where the results go is checked before the runs, as run's --out is
+  if (a.check_out) {
+    try {
+      haptics::prepare_output_dir(a.out, "--out");
+    } catch (const std::runtime_error& e) {
+      throw CliError(e.what());
+    }
+  }
+  std::set<std::string> out_dirs;
   for (const std::string& file : scene_files(a.scenes)) {
     RunArgs one = a;
     one.scene = file;
@@ -158,29 +185,35 @@ void check_command(const RunArgs& a) {
     const RunResult run = run_scene(std::move(scene), run_options(one, registry));
     const std::vector<ExpectationResult> results = evaluate_expectations(*run.model, run.recording);
     if (a.check_out) {
-      write_outputs((std::filesystem::path(a.out) / std::filesystem::path(file).stem()).string(), run, results,
-                    run.model->scene.outputs.log_every);
+      // two scenes of one file name (a/x.json, b/x.json) get x and x_2, not one folder written twice
+      const std::string stem = std::filesystem::path(file).stem().string();
+      std::string name = stem;
+      for (int k = 2; !out_dirs.insert(name).second; ++k) name = stem + "_" + std::to_string(k);
+      write_outputs((std::filesystem::path(a.out) / name).string(), run, results, run.model->scene.outputs.log_every);
     }
     const bool stopped = run.loop.reason != haptics::StopReason::requested || !run.session_error.empty();
     nlohmann::ordered_json js = {{"scene", file}, {"stopped_early", stopped}, {"expectations", nlohmann::ordered_json::array()}};
-    if (!a.json) std::printf("%s\n", file.c_str());
+    // every name and message escaped: a label with a newline must not print a line of its own
+    if (!a.json) std::printf("%s\n", printable(file).c_str());
     if (stopped) {
       ++failed;
       ++total;
-      if (!a.json) std::printf("  FAIL the run stopped early: %s %s\n", run.loop.message.c_str(), run.session_error.c_str());
+      if (!a.json)
+        std::printf("  FAIL the run stopped early: %s %s\n", printable(run.loop.message).c_str(), printable(run.session_error).c_str());
     }
     for (const ExpectationResult& r : results) {
       ++total;
       if (!r.passed) ++failed;
       if (!a.json) {
-        std::printf("  %s %s: %.6g (%s; %s)\n", r.passed ? "pass" : "FAIL", r.label.c_str(), r.measured, r.bound.c_str(), r.detail.c_str());
+        std::printf("  %s %s: %.6g (%s; %s)\n", r.passed ? "pass" : "FAIL", printable(r.label).c_str(), r.measured,
+                    printable(r.bound).c_str(), printable(r.detail).c_str());
       }
       js["expectations"].push_back({{"label", r.label}, {"passed", r.passed}, {"measured", r.measured}, {"bound", r.bound}});
     }
     report.push_back(js);
   }
   if (a.json) {
-    std::fputs((report.dump(2) + "\n").c_str(), stdout);
+    std::fputs((report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n").c_str(), stdout);
   } else {
     std::printf("%zu of %zu checks passed\n", total - failed, total);
   }
@@ -192,13 +225,14 @@ void check_command(const RunArgs& a) {
 void add_run_commands(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "run a scene (default: the paper's demo) and write forces.csv and summary.json");
-  run->add_option("scene", args->scene, "a scene file (.json); none: the built-in paper demo");
-  run->add_option("--out", args->out, "the folder to write forces.csv and summary.json into (default out)");
+  run->add_option("scene", args->scene, "a scene file (.json); none: the built-in paper demo")->check(non_empty());
+  run->add_option("--out", args->out, "the folder to write forces.csv and summary.json into (default out)")->check(non_empty());
   run->add_option("--duration", args->duration_s, "simulated seconds (default: the scene's duration_s)")
       ->check(CLI::Range(0.0, kMaxDurationS));
   run->add_flag("--realtime", args->realtime, "real devices on the 1 kHz clock with the watchdog (default: offline)");
-  run->add_option("--record", args->record, "record the devices' samples and commands to a session log");
-  run->add_option("--replay", args->replay, "feed the fingers from a recorded session log instead of their devices");
+  run->add_option("--record", args->record, "record the devices' samples and commands to a session log")->check(non_empty());
+  run->add_option("--replay", args->replay, "feed the fingers from a recorded session log instead of their devices")
+      ->check(non_empty());
   run->add_option("--log-every", args->log_every, "write every Nth tick to forces.csv (default 1)")->check(CLI::Range(1, 1000000));
   run->add_option("--side", args->side, "the built-in demo's hand (default left, as the paper's operator)")
       ->check(CLI::IsMember({"left", "right"}));
@@ -207,20 +241,21 @@ void add_run_commands(CLI::App& app) {
                 "PNG frames at the scene's frame rate in DIR/frames/, DIR/video.mp4 (with ffmpeg) and DIR/contact_sheet.png "
                 "(default on; --no-frames for none)");
   run->add_flag("--plots,!--no-plots", args->pictures.plots, "per-finger plots in DIR/plots/ with gnuplot (default on)");
-  run->add_option("--size", args->size, "frame size WIDTHxHEIGHT in pixels (default 640x480)");
+  run->add_option("--size", args->size, "frame size WIDTHxHEIGHT in pixels (default 640x480)")->check(non_empty());
   run->add_flag("--markers", args->pictures.markers, "draw device points, proxies and force arrows in the frames");
-  run->add_option("--gltf", args->pictures.gltf, "write the run as an animated glTF 2.0 file (.glb or .gltf)");
+  run->add_option("--gltf", args->pictures.gltf, "write the run as an animated glTF 2.0 file (.glb or .gltf)")->check(non_empty());
   run->add_option("--view", args->pictures.view_port,
                   "serve the live view on http://127.0.0.1:PORT/ (default 8080; 0: any free port); offline runs then go at "
                   "real-time pace")
+      ->check(non_empty())
       ->expected(0, 1)
       ->default_str("8080");
   run->callback([args] { run_command(*args); });
 
   auto cargs = std::make_shared<RunArgs>();
   CLI::App* check = app.add_subcommand("check", "run scenes offline and check their expectations (exit 1 if any fails)");
-  check->add_option("scenes", cargs->scenes, "scene files, or folders of them")->required();
-  check->add_option("--out", cargs->out, "also write each scene's outputs into DIR/<scene>/")->each([cargs](const std::string&) {
+  check->add_option("scenes", cargs->scenes, "scene files, or folders of them")->required()->check(non_empty());
+  check->add_option("--out", cargs->out, "also write each scene's outputs into DIR/<scene>/")->check(non_empty())->each([cargs](const std::string&) {
     cargs->check_out = true;
   });
   check->add_flag("--json", cargs->json, "print the results as JSON");

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <exception>
 #include <string>
+#include <string_view>
 
 #include "scenes/program/bench_cli.hpp"
 #include "scenes/program/cli.hpp"
@@ -79,6 +80,14 @@ int main(int argc, char** argv) {
   graspsim::cli::add_devices_commands(app);
   graspsim::cli::add_run_commands(app);
   graspsim::cli::add_bench_commands(app);
+  // CLI11 takes `--view ""` for `--view` (its value is optional): an empty port is refused here
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view word = argv[i];
+    if (word == "--view=" || (word == "--view" && i + 1 < argc && argv[i + 1][0] == '\0')) {
+      std::fprintf(stderr, "graspsim: error: --view: an empty value: give a port, or no value for 8080\n");
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -87,19 +96,19 @@ int main(int argc, char** argv) {
       const int code = app.exit(e);
       return standard_output_ok() ? code : 1;
     }
-    std::fprintf(stderr, "graspsim: error: %s\n", explain(app, e).c_str());
+    std::fprintf(stderr, "graspsim: error: %s\n", graspsim::cli::printable(explain(app, e)).c_str());
     return 2;
   } catch (const graspsim::cli::CliError& e) {
-    std::fprintf(stderr, "graspsim: error: %s\n", e.what());
+    std::fprintf(stderr, "graspsim: error: %s\n", graspsim::cli::printable(e.what()).c_str());
     return 2;
   } catch (const graspsim::scenes::SceneError& e) {
-    std::fprintf(stderr, "graspsim: error: %s\n", e.what());
+    std::fprintf(stderr, "graspsim: error: %s\n", graspsim::cli::printable(e.what()).c_str());
     return 2;
   } catch (const graspsim::cli::CommandFailed& e) {
-    std::fprintf(stderr, "graspsim: %s\n", e.what());
+    std::fprintf(stderr, "graspsim: %s\n", graspsim::cli::printable(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "graspsim: error: %s\n", e.what());
+    std::fprintf(stderr, "graspsim: error: %s\n", graspsim::cli::printable(e.what()).c_str());
     return 1;
   }
   return standard_output_ok() ? 0 : 1;

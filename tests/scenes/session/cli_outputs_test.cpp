@@ -1,0 +1,122 @@
+// The run and check command lines against hostile values: empty strings are errors, not "not
+// given"; a label or name with control characters cannot forge a line of check's output; check's
+// outputs keep two scenes of one file name apart and are checked before the runs; a folder's
+// JSON that is not a scene is skipped and named.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "tests/support/run_graspsim.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string scratch(const std::string& name) {
+  const fs::path p = fs::path(testing::TempDir()) / ("graspsim_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+void write(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path) << text;
+}
+
+// A ball at rest on nothing for 10 ms: a scene that runs in no time, with one expectation.
+std::string tiny_scene(const std::string& label) {
+  return R"({"duration_s": 0.01, "gravity_m_per_s2": [0, 0, 0],
+    "objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+    "expect": [{"label": ")" + label + R"(", "quantity": "ball.lift_m", "statistic": "max", "over_s": [0, 0.01], "at_most": 0.01}]})";
+}
+
+graspsim::test::ProgramRun graspsim_run(std::vector<std::string> args) {
+  args.insert(args.begin(), GRASPSIM_EXE);
+  return graspsim::test::run_program(args);
+}
+
+void expect_one_line_error(const graspsim::test::ProgramRun& r, const std::string& has, const std::string& what) {
+  EXPECT_EQ(r.exit_code, 2) << what << ": " << r.err;
+  EXPECT_EQ(r.err.rfind("graspsim: error: ", 0), 0u) << what << ": " << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << what << ": not one line: " << r.err;
+  EXPECT_NE(r.err.find(has), std::string::npos) << what << ": " << r.err;
+}
+
+TEST(CliInputs, AnEmptyValueIsAnErrorNotTheDefault) {
+  const std::string out = scratch("empty");
+  const std::vector<std::string> quick{"--duration", "0.01", "--no-frames", "--no-plots", "--out", out};
+  const std::vector<std::vector<std::string>> cases{
+      {"run", ""}, {"run", "--record", ""}, {"run", "--gltf", ""}, {"run", "--view", ""}, {"run", "--out", ""}};
+  for (std::vector<std::string> args : cases) {
+    const std::string what = args.back().empty() ? args[args.size() - 2] + " \"\"" : args.back();
+    args.insert(args.end(), quick.begin(), quick.end());
+    expect_one_line_error(graspsim_run(args), "an empty value", what);
+  }
+  expect_one_line_error(graspsim_run({"bench", "--ticks", ""}), "an empty value", "bench --ticks \"\"");
+  expect_one_line_error(graspsim_run({"check", ""}), "an empty value", "check \"\"");
+  EXPECT_FALSE(fs::exists(out + "/forces.csv"));
+}
+
+TEST(CliInputs, ADurationOfNanIsNamedAsSuch) {
+  expect_one_line_error(graspsim_run({"run", "--duration", "nan", "--no-frames", "--no-plots", "--out", scratch("nan")}),
+                        "--duration: a number of seconds from 0 to 600, found nan", "--duration nan");
+}
+
+// A command name with an escape character is printed escaped, not sent to the terminal raw.
+TEST(CliInputs, AControlCharacterInACommandNameIsPrintedEscaped) {
+  const auto r = graspsim_run({"ru\x1b[2Jn"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ru\\x1b[2Jn"), std::string::npos) << r.err;
+}
+
+// A label holding "\n  pass ..." used to print a pass line of its own under a failing check.
+TEST(CheckOutput, ALabelWithANewlineCannotForgeALine) {
+  const std::string dir = scratch("forge");
+  write(dir + "/forge.json", tiny_scene(R"(ok\n  pass everything is fine: 0 (at most 1; forged))"));
+  const auto r = graspsim_run({"check", dir + "/forge.json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("\n  pass everything is fine"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  pass ok\\n  pass everything is fine"), std::string::npos) << r.out;
+}
+
+TEST(CheckOutput, TwoScenesOfOneFileNameKeepBothOutputs) {
+  const std::string dir = scratch("same_name");
+  write(dir + "/a/x.json", tiny_scene("a"));
+  write(dir + "/b/x.json", tiny_scene("b"));
+  const auto r = graspsim_run({"check", dir + "/a/x.json", dir + "/b/x.json", "--out", dir + "/out"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/out/x/summary.json"));
+  EXPECT_TRUE(fs::exists(dir + "/out/x_2/summary.json"));
+  std::ifstream second(dir + "/out/x_2/summary.json");
+  const std::string text((std::istreambuf_iterator<char>(second)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("b/x.json"), std::string::npos) << text;
+}
+
+TEST(CheckOutput, AFoldersJsonThatIsNotASceneIsSkippedAndNamed) {
+  const std::string dir = scratch("not_a_scene");
+  write(dir + "/scene.json", tiny_scene("ok"));
+  write(dir + "/parts.json", "[[[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]]");
+  const auto r = graspsim_run({"check", dir});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("skipped " + dir + "/parts.json: not a scene"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("1 of 1 checks passed"), std::string::npos) << r.out;
+}
+
+TEST(CheckOutput, AnUnwritableOutIsRefusedBeforeTheRuns) {
+  const std::string dir = scratch("bad_out");
+  write(dir + "/scene.json", tiny_scene("ok"));
+  write(dir + "/file", "a file, not a folder");
+  const auto r = graspsim_run({"check", dir + "/scene.json", "--out", dir + "/file/sub"});
+  expect_one_line_error(r, "--out", "check --out onto a file");
+  // the folder given is named, not the scene's folder inside it that the first run would write
+  EXPECT_EQ(r.err.find("sub/scene"), std::string::npos) << "the scene ran before --out was checked: " << r.err;
+}
+
+}  // namespace
