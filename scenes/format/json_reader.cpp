@@ -1,5 +1,7 @@
 #include "scenes/format/json_reader.hpp"
 
+#include "haptics/numbers.hpp"
+
 #include "haptics/registry.hpp"
 
 #include <algorithm>
@@ -76,7 +78,13 @@ nlohmann::json parse_json(std::string_view text, const std::string& file) {
     // a number beyond a double's range ("number overflow parsing '1e999'") has no position
     std::string what = e.what();
     if (const std::size_t bracket = what.find("] "); bracket != std::string::npos) what = what.substr(bracket + 2);
-    throw SceneError(file + ": not valid JSON: " + what);
+    // ...so the line is found from the number it quotes
+    std::string where;
+    if (const std::size_t q = what.find('\''), r = what.rfind('\''); q != std::string::npos && r > q + 1) {
+      if (const std::size_t at = text.find(what.substr(q + 1, r - q - 1)); at != std::string_view::npos)
+        where = "line " + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + ": ";
+    }
+    throw SceneError(file + ": " + where + "not valid JSON: " + what);
   }
 }
 
@@ -92,9 +100,8 @@ std::string describe_json(const nlohmann::json& v) {
     case nlohmann::json::value_t::number_unsigned:
       return v.dump();
     case nlohmann::json::value_t::number_float: {
-      char text[40];
-      std::snprintf(text, sizeof text, "%.9g", v.get<double>());
-      return text;
+      // the shortest form that reads back exactly: 600.0000001 past a limit of 600 is not "600"
+      return haptics::format_number(v.get<double>());
     }
     case nlohmann::json::value_t::array:
       return v.empty() ? "an empty array" : "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values");
@@ -149,7 +156,9 @@ std::optional<JsonValue> JsonValue::find(std::string_view key) const {
 }
 
 std::vector<JsonValue> JsonValue::elements(std::string_view expected, std::size_t min, std::size_t max) const {
-  if (!value_->is_array() || value_->size() < min || value_->size() > max) fail(expected);
+  if (!value_->is_array() || value_->size() < min) fail(expected);
+  // a count over the limit names the limit, not only what was expected
+  if (value_->size() > max) fail(std::string(expected) + " (at most " + std::to_string(max) + ")");
   std::vector<JsonValue> out;
   out.reserve(value_->size());
   for (std::size_t i = 0; i < value_->size(); ++i) out.emplace_back((*value_)[i], pointer_ + "/" + std::to_string(i), file());

@@ -120,6 +120,18 @@ TEST(SceneLoader, ErrorsNameTheFileThePointerTheExpectedAndTheFound) {
             std::string::npos);
 }
 
+// The messages of values just past a limit: the value that broke it, as given (not rounded to
+// the limit it broke), a count's limit, the line of a number too large for a double.
+TEST(SceneLoader, ErrorsSayTheValueAndTheLimitThatItBroke) {
+  EXPECT_EQ(error_of(R"({"objects": [], "duration_s": 600.0000001})"),
+            "s.json: /duration_s: expected a duration from 0 to 600 s, found 600.0000001");
+  std::string many = R"({"objects": [], "forces": [)";
+  for (int i = 0; i <= 10000; ++i) many += std::string(i ? "," : "") + "{}";
+  EXPECT_NE(error_of(many + "]}").find("(at most 10000), found an array of 10001 values"), std::string::npos) << error_of(many + "]}");
+  EXPECT_EQ(error_of("{\"objects\": [],\n \"duration_s\": 1e999}"),
+            "s.json: line 2: not valid JSON: number overflow parsing '1e999'");
+}
+
 TEST(SceneLoader, NearestWordSuggestsOnlyNearMisses) {
   EXPECT_EQ(nearest_word("materails", {"materials", "objects"}), "materials");
   EXPECT_EQ(nearest_word("colour", {"color_rgb", "colour", "material"}), "colour");
