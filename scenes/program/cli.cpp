@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 
@@ -18,6 +20,17 @@ std::string data_dir() {
 CLI::Validator non_empty() {
   return CLI::Validator([](std::string& value) { return value.empty() ? std::string("an empty value: give one, or leave the option out") : std::string(); },
                         "", "NONEMPTY");
+}
+
+void refuse_outputs_onto_inputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  for (const NamedPath& out : outputs) {
+    for (const NamedPath& in : inputs) {
+      std::error_code ec;  // an output that does not exist yet cannot be an input that was read
+      if (out.path.empty() || in.path.empty() || !std::filesystem::equivalent(out.path, in.path, ec)) continue;
+      throw CliError(out.option + " " + printable(out.path) + " is " + in.option + " (" + printable(in.path) +
+                     "): writing it would destroy it; write the output elsewhere");
+    }
+  }
 }
 
 std::string printable(std::string_view text, std::size_t max_bytes) {

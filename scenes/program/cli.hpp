@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -35,6 +36,15 @@ std::string printable(std::string_view text, std::size_t max_bytes = 4096);
 /// Refuses an empty value: `--record ""` is a mistake (an unset variable in a script), not
 /// "not given", and must not quietly mean the default.
 CLI::Validator non_empty();
+
+/// A file the command line names, by the option that names it ("--record", "the scene").
+struct NamedPath {
+  std::string option;
+  std::string path;
+};
+/// Throws CliError, before anything is written, when an output is one of the inputs: the same
+/// file by any spelling, hard link or symbolic link (`--record scene.json` erased the scene).
+void refuse_outputs_onto_inputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs);
 
 void add_hand_commands(CLI::App& app);     // cli_hand.cpp
 void add_devices_commands(CLI::App& app);  // cli_devices.cpp

@@ -95,6 +95,15 @@ void run_command(const RunArgs& a) {
   const haptics::Registry registry = program_registry();
   render::PictureOptions pictures = a.pictures;
   parse_size(a.size, pictures);
+  std::vector<NamedPath> inputs{{"the scene", a.scene}, {"the --replay log", a.replay}};
+  for (const SceneObject& o : scene.objects)
+    if (const auto* m = std::get_if<MeshShape>(&o.shape)) inputs.push_back({"the mesh of \"" + o.name + "\"", m->file});
+  const std::filesystem::path out_dir(a.out);
+  refuse_outputs_onto_inputs({{"--record", a.record},
+                              {"--gltf", pictures.gltf},
+                              {"--out's forces.csv", (out_dir / "forces.csv").string()},
+                              {"--out's summary.json", (out_dir / "summary.json").string()}},
+                             inputs);
   // where the results go is checked before the run: a session of minutes must not end unwritten
   try {
     haptics::prepare_output_dir(a.out, "--out");

@@ -63,6 +63,31 @@ TEST(CliInputs, AnEmptyValueIsAnErrorNotTheDefault) {
   EXPECT_FALSE(fs::exists(out + "/forces.csv"));
 }
 
+// --record onto the scene used to erase it after the run; --gltf onto the mesh, the mesh.
+TEST(CliInputs, AnOutputThatNamesAnInputIsRefusedBeforeAnythingIsWritten) {
+  const std::string dir = scratch("onto_input");
+  const std::string scene = dir + "/scene.json", mug = dir + "/mug.glb";
+  fs::copy_file(std::string(GRASPSIM_SOURCE_DIR) + "/scenes/examples/meshes/mug.glb", mug);
+  const std::string text = R"({"duration_s": 0.01, "objects": [{"name": "cup", "shape": {"type": "mesh", "file": "mug.glb"}}]})";
+  write(scene, text);
+  const auto size_of_mug = fs::file_size(mug);
+  const std::vector<std::string> quick{"--no-frames", "--no-plots", "--out", dir + "/out"};
+  std::vector<std::string> args{"run", scene, "--record", dir + "/./scene.json"};
+  args.insert(args.end(), quick.begin(), quick.end());
+  expect_one_line_error(graspsim_run(args), "--record " + dir + "/./scene.json is the scene", "--record onto the scene");
+  args = {"run", scene, "--gltf", mug};
+  args.insert(args.end(), quick.begin(), quick.end());
+  expect_one_line_error(graspsim_run(args), "is the mesh of \"cup\"", "--gltf onto the mesh");
+  args = {"run", dir + "/out/summary.json", "--out", dir + "/out", "--no-frames", "--no-plots"};
+  fs::create_directories(dir + "/out");
+  write(dir + "/out/summary.json", tiny_scene("ok"));
+  expect_one_line_error(graspsim_run(args), "--out's summary.json", "--out holding the scene");
+  std::ifstream back(scene);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(back)), std::istreambuf_iterator<char>()), text);
+  EXPECT_EQ(fs::file_size(mug), size_of_mug);
+  EXPECT_FALSE(fs::exists(dir + "/out/forces.csv"));
+}
+
 TEST(CliInputs, ADurationOfNanIsNamedAsSuch) {
   expect_one_line_error(graspsim_run({"run", "--duration", "nan", "--no-frames", "--no-plots", "--out", scratch("nan")}),
                         "--duration: a number of seconds from 0 to 600, found nan", "--duration nan");
