@@ -88,6 +88,26 @@ TEST(CliInputs, AnOutputThatNamesAnInputIsRefusedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir + "/out/forces.csv"));
 }
 
+// A scene file named with a byte that is not UTF-8 used to end the run with nlohmann's type
+// error 316 and no summary.json; the name is written with U+FFFD in place of the byte.
+TEST(CliOutputs, ANonUtf8FileNameIsWrittenReplacedInSummaryJson) {
+  const std::string dir = scratch("non_utf8");
+  write(dir + "/\xff.json", tiny_scene("ok"));
+  const auto r = graspsim_run({"run", dir + "/\xff.json", "--no-frames", "--no-plots", "--out", dir + "/out"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(dir + "/out/summary.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("/\xef\xbf\xbd.json\""), std::string::npos) << text;
+}
+
+// An error quoting a huge value is cut, saying how much was left out: one readable line.
+TEST(CliInputs, AnErrorQuotingAHugeValueIsCut) {
+  const auto r = graspsim_run({std::string(100000, 'x')});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_LT(r.err.size(), 4300u);
+  EXPECT_NE(r.err.find("more bytes not shown)"), std::string::npos) << r.err.substr(0, 200);
+}
+
 TEST(CliInputs, ADurationOfNanIsNamedAsSuch) {
   expect_one_line_error(graspsim_run({"run", "--duration", "nan", "--no-frames", "--no-plots", "--out", scratch("nan")}),
                         "--duration: a number of seconds from 0 to 600, found nan", "--duration nan");
