@@ -18,8 +18,10 @@ std::string data_dir() {
 }
 
 CLI::Validator non_empty() {
-  return CLI::Validator([](std::string& value) { return value.empty() ? std::string("an empty value: give one, or leave the option out") : std::string(); },
-                        "", "NONEMPTY");
+  const auto check = [](std::string& value) {
+    return value.empty() ? std::string("an empty value: give one, or leave the option out") : std::string();
+  };
+  return CLI::Validator(check, "", "NONEMPTY");
 }
 
 void refuse_outputs_onto_inputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {

@@ -88,7 +88,10 @@ void run_command(const RunArgs& a) {
   SceneDescription scene = scene_of(a);
   if (a.duration_s) {
     // CLI11's range lets NaN through (every comparison with it is false)
-    if (!std::isfinite(*a.duration_s)) throw CliError("--duration: a number of seconds from 0 to " + haptics::format_number(kMaxDurationS) + ", found " + haptics::format_number(*a.duration_s));
+    if (!std::isfinite(*a.duration_s)) {
+      throw CliError("--duration: a number of seconds from 0 to " + haptics::format_number(kMaxDurationS) + ", found " +
+                     haptics::format_number(*a.duration_s));
+    }
     scene.duration_s = *a.duration_s;
   }
   const int every = a.log_every.value_or(scene.outputs.log_every);
@@ -264,9 +267,9 @@ void add_run_commands(CLI::App& app) {
   auto cargs = std::make_shared<RunArgs>();
   CLI::App* check = app.add_subcommand("check", "run scenes offline and check their expectations (exit 1 if any fails)");
   check->add_option("scenes", cargs->scenes, "scene files, or folders of them")->required()->check(non_empty());
-  check->add_option("--out", cargs->out, "also write each scene's outputs into DIR/<scene>/")->check(non_empty())->each([cargs](const std::string&) {
-    cargs->check_out = true;
-  });
+  check->add_option("--out", cargs->out, "also write each scene's outputs into DIR/<scene>/")
+      ->check(non_empty())
+      ->each([cargs](const std::string&) { cargs->check_out = true; });
   check->add_flag("--json", cargs->json, "print the results as JSON");
   check->callback([cargs] { check_command(*cargs); });
 }
