@@ -193,7 +193,9 @@ struct Expectation {
   double from_s = 0.0, to_s = 0.0; ///< interval; at: from_s == to_s
   std::optional<double> at_least, at_most;
   std::string subject;  ///< finger or object name for the cone, held, slipped; "" = all
-  double tolerance = 0.0;
+  double tolerance = 0.0;      ///< the cone's relative tolerance, or held/slipped/no_penetration's distance (m)
+  double tolerance_rad = 0.0;  ///< held / slipped: the rotation bound (rad)
+  double tolerance_n = 0.0;    ///< friction_cone: tangential forces up to this count as none (N)
 };
 
 struct SceneDescription {

@@ -76,7 +76,7 @@ std::string read_subject(const Context& c, const JsonValue& v, bool fingers) {
 
 Expectation read_expectation(const Context& c, const JsonValue& v) {
   v.expect_keys({"label", "quantity", "axis", "at_s", "over_s", "statistic", "at_least", "at_most", "friction_cone",
-                 "held", "slipped", "no_penetration", "tolerance", "tolerance_m"});
+                 "held", "slipped", "no_penetration", "tolerance", "tolerance_m", "tolerance_n", "tolerance_rad"});
   Expectation e;
   const int kinds = int(v.has("quantity")) + int(v.has("friction_cone")) + int(v.has("held")) + int(v.has("slipped")) +
                     int(v.has("no_penetration"));
@@ -115,7 +115,7 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
     if (const auto b = v.find("at_most")) e.at_most = b->number("a bound");
     if (!e.at_least && !e.at_most) v.fail_with("missing key \"at_least\" or \"at_most\": the bound to compare with");
     if (e.at_least && e.at_most && *e.at_least > *e.at_most) v.fail_with("\"at_least\" is above \"at_most\"");
-    if (v.has("tolerance") || v.has("tolerance_m")) v.fail_with("a quantity's bounds are \"at_least\" and \"at_most\"; remove the tolerance");
+    if (v.has("tolerance") || v.has("tolerance_m") || v.has("tolerance_n") || v.has("tolerance_rad")) v.fail_with("a quantity's bounds are \"at_least\" and \"at_most\"; remove the tolerance");
     return e;
   }
   for (const char* key : {"axis", "statistic", "at_least", "at_most"}) {
@@ -125,21 +125,28 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
     e.kind = Expectation::Kind::friction_cone;
     e.subject = read_subject(c, *s, true);
     e.tolerance = 1e-9;
+    e.tolerance_n = 1e-9;
     if (const auto t = v.find("tolerance")) e.tolerance = t->number_in(0.0, 1.0, "a relative tolerance from 0 to 1");
+    if (const auto t = v.find("tolerance_n")) e.tolerance_n = t->number_in(0.0, 1.0, "a force from 0 to 1 N");
     if (v.has("tolerance_m")) v.at("tolerance_m", "").fail_with("the cone's tolerance is relative: use \"tolerance\"");
+    if (v.has("tolerance_rad")) v.at("tolerance_rad", "").fail_with("\"tolerance_rad\" is for held and slipped");
     return e;
   }
   if (const auto s = v.find("no_penetration")) {
     e.kind = Expectation::Kind::no_penetration;
     e.subject = read_subject(c, *s, true);
     e.tolerance = 1e-6;
+    if (v.has("tolerance_rad")) v.at("tolerance_rad", "").fail_with("\"tolerance_rad\" is for held and slipped");
   } else {
     const bool held = v.has("held");
     e.kind = held ? Expectation::Kind::held : Expectation::Kind::slipped;
     e.subject = read_subject(c, held ? v.at("held", "") : v.at("slipped", ""), false);
     if (!v.has("over_s")) v.fail_with(std::string("missing key \"over_s\": the interval the object is ") + (held ? "held" : "slipping"));
     e.tolerance = held ? 1e-4 : 1e-3;
+    e.tolerance_rad = held ? 0.01 : 0.1;
+    if (const auto t = v.find("tolerance_rad")) e.tolerance_rad = t->number_in(0.0, 3.14159, "an angle from 0 to pi rad");
   }
+  if (v.has("tolerance_n")) v.at("tolerance_n", "").fail_with("\"tolerance_n\" is for friction_cone");
   if (const auto t = v.find("tolerance_m")) e.tolerance = t->number_in(0.0, 1.0, "a distance from 0 to 1 m");
   if (v.has("tolerance")) v.at("tolerance", "").fail_with("this tolerance is a distance: use \"tolerance_m\"");
   return e;

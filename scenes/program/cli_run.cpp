@@ -175,7 +175,7 @@ void check_command(const RunArgs& a) {
       if (!a.json) {
         std::printf("  %s %s: %.6g (%s; %s)\n", r.passed ? "pass" : "FAIL", r.label.c_str(), r.measured, r.bound.c_str(), r.detail.c_str());
       }
-      js["expectations"].push_back({{"label", r.label}, {"passed", r.passed}, {"measured", r.measured}, {"bound", r.bound}});
+      js["expectations"].push_back(expectation_json(r));
     }
     report.push_back(js);
   }

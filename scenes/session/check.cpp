@@ -200,7 +200,24 @@ double polytope_clearance(const sim::ConvexPolytope& poly, const glm::dvec3& p) 
   return best;
 }
 
+// The largest angle the object turned from its orientation at row a, over rows [a, b): the angle
+// of q(r) q(a)^-1, 2 atan2(|v|, |w|), in [0, pi].
+double turned_rad(const Recording& rec, std::size_t qw_column, std::size_t a, std::size_t b) {
+  const glm::dquat q0 = glm::conjugate(quat_at(rec, a, qw_column));
+  double worst = 0.0;
+  for (std::size_t r = a; r < b; ++r) {
+    const glm::dquat d = quat_at(rec, r, qw_column) * q0;
+    worst = std::max(worst, 2.0 * std::atan2(glm::length(glm::dvec3(d.x, d.y, d.z)), std::abs(d.w)));
+  }
+  return worst;
+}
+
 }  // namespace
+
+double friction_ratio(double tangential_n, double limit_n, double tolerance_n) {
+  if (!(tangential_n > tolerance_n)) return 0.0;
+  return limit_n > 0.0 ? tangential_n / limit_n : std::numeric_limits<double>::infinity();
+}
 
 PenetrationProbe::PenetrationProbe(const SessionModel& model)
     : model_(model), scene_(std::make_unique<contact::ProximityScene>(model.contact->proximity())),
@@ -282,7 +299,7 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
             if (rec.at(r, finger_column(f, finger_q::in_contact)) == 0.0) continue;
             const double limit = rec.at(r, finger_column(f, finger_q::friction_limit));
             const double ft = rec.at(r, finger_column(f, finger_q::tangential_force));
-            const double ratio = limit > 0.0 ? ft / limit : (ft > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+            const double ratio = friction_ratio(ft, limit, e.tolerance_n);
             if (ratio > worst) worst = ratio, worst_t = rec.at(r, 0);
           }
         }
@@ -290,7 +307,7 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         res.passed = worst <= 1.0 + e.tolerance;
         res.bound = "<= " + number(1.0 + e.tolerance);
         res.label = e.label.empty() ? "|F_t| <= mu_s F_n, " + (e.subject.empty() ? std::string("every finger") : e.subject) : e.label;
-        res.detail = "largest |F_t| / (mu_s F_n), at " + number(worst_t) + " s";
+        res.detail = "largest |F_t| / (mu_s F_n) of |F_t| > " + number(e.tolerance_n) + " N, at " + number(worst_t) + " s";
         break;
       }
       case Expectation::Kind::held:
@@ -298,11 +315,15 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         Expectation rel = e;
         rel.quantity = e.subject + ".relative_to_fingers_m";
         res.measured = statistic(series_of(model, rec, rel, a, b), Expectation::Statistic::drift);
+        // the fingers' points carry no orientation: the turn is the object's own, in the world
+        const double turned = turned_rad(rec, object_column(model, object_of(model, e.subject), object_q::qw), a, b);
+        res.measured_rad = turned;
         const bool held = e.kind == Expectation::Kind::held;
-        res.passed = held ? res.measured <= e.tolerance : res.measured > e.tolerance;
-        res.bound = (held ? "<= " : "> ") + number(e.tolerance);
+        res.passed = held ? res.measured <= e.tolerance && turned <= e.tolerance_rad
+                          : res.measured > e.tolerance || turned > e.tolerance_rad;
+        res.bound = (held ? "<= " : "> ") + number(e.tolerance) + " m" + (held ? " and <= " : " or > ") + number(e.tolerance_rad) + " rad";
         res.label = e.label.empty() ? e.subject + (held ? " held " : " slipped ") + interval_text(e) : e.label;
-        res.detail = "motion relative to the fingers' device points (m) " + interval_text(e);
+        res.detail = "motion relative to the fingers' device points (m), turned " + number(turned) + " rad, " + interval_text(e);
         break;
       }
       case Expectation::Kind::no_penetration: {

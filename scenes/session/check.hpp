@@ -3,6 +3,7 @@
 // against a bound at a time or over an interval, the friction cone at every tick, an object held
 // or slipping, no proxy inside an object.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,9 +20,18 @@ struct ExpectationResult {
   std::string label;     ///< the scene's label, or the expectation written out
   bool passed = false;
   double measured = 0.0;
+  std::optional<double> measured_rad;  ///< held / slipped: the largest turn over the interval (rad)
   std::string bound;     ///< ">= 0.05", "<= 1e-05", ...
   std::string detail;    ///< where the measure came from (a time, a finger)
 };
+
+/// abs(F_t) / (mu_s F_n) at one recorded tick. A tangential force up to `tolerance_n` counts as
+/// none (0: rounding in a frictionless contact is no violation); one beyond it with a zero limit
+/// (mu_s = 0 or F_n = 0) gives infinity.
+double friction_ratio(double tangential_n, double limit_n, double tolerance_n);
+
+/// The default absolute tolerance of `friction_cone` and of summary.json's max_friction_ratio (N).
+inline constexpr double kConeToleranceN = 1e-9;
 
 /// Every expectation of the model's scene, in order, measured on `recording`.
 std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, const Recording& recording);

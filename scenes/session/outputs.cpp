@@ -8,8 +8,6 @@
 #include <filesystem>
 #include <set>
 
-#include <nlohmann/json.hpp>
-
 #include "haptics/file_io.hpp"
 #include "scenes/format/quantities.hpp"
 
@@ -52,7 +50,7 @@ FingerStats finger_stats(const SessionModel& model, const Recording& rec, std::s
       s.touched.insert(object_name(model, rec.at(r, c + finger_q::touching)));
       s.max_normal_force_n = std::max(s.max_normal_force_n, rec.at(r, c + finger_q::normal_force));
       const double limit = rec.at(r, c + finger_q::friction_limit);
-      if (limit > 0.0) s.max_friction_ratio = std::max(s.max_friction_ratio, rec.at(r, c + finger_q::tangential_force) / limit);
+      s.max_friction_ratio = std::max(s.max_friction_ratio, friction_ratio(rec.at(r, c + finger_q::tangential_force), limit, kConeToleranceN));
     }
     if (slipping && !was_slipping) ++s.slip_events;
     was_slipping = slipping;
@@ -66,6 +64,25 @@ double max_lift_m(const SessionModel& model, const Recording& rec, std::size_t o
   for (std::size_t r = 0; r < rec.rows(); ++r) lift = std::max(lift, rec.at(r, z) - rec.at(0, z));
   return lift;
 }
+
+}  // namespace
+
+nlohmann::ordered_json json_number(double v) {
+  // JSON has no infinity or NaN (nlohmann would write null): say them as strings
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0.0 ? "inf" : "-inf";
+  return v;
+}
+
+nlohmann::ordered_json expectation_json(const ExpectationResult& e) {
+  nlohmann::ordered_json j = {{"label", e.label}, {"passed", e.passed}, {"measured", json_number(e.measured)}};
+  if (e.measured_rad) j["measured_rad"] = json_number(*e.measured_rad);
+  j["bound"] = e.bound;
+  j["detail"] = e.detail;
+  return j;
+}
+
+namespace {
 
 std::string fixed(double v, int digits) {
   char text[40];
@@ -118,7 +135,7 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
     jf["touched"] = std::vector<std::string>(s.touched.begin(), s.touched.end());
     jf["slip_events"] = s.slip_events;
     jf["max_normal_force_n"] = s.max_normal_force_n;
-    jf["max_friction_ratio"] = s.max_friction_ratio;
+    jf["max_friction_ratio"] = json_number(s.max_friction_ratio);
     fingers[std::string(kFingerNames[static_cast<std::size_t>(model.scene.fingers[f].finger)])] = jf;
   }
   j["fingers"] = fingers;
@@ -130,7 +147,7 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
   j["objects"] = objects;
   nlohmann::ordered_json ex = nlohmann::ordered_json::array();
   for (const ExpectationResult& e : expectations) {
-    ex.push_back({{"label", e.label}, {"passed", e.passed}, {"measured", e.measured}, {"bound", e.bound}, {"detail", e.detail}});
+    ex.push_back(expectation_json(e));
   }
   j["expectations"] = ex;
   if (run.replay_compared > 0) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "scenes/session/check.hpp"
 #include "scenes/session/run.hpp"
 
@@ -17,6 +19,12 @@ std::string forces_csv(const SessionModel& model, const Recording& recording, in
 /// The summary document (JSON text). Everything in it but its "timing" block is the same on
 /// every run of the same scene and inputs.
 std::string summary_json(const RunResult& run, const std::vector<ExpectationResult>& expectations);
+
+/// A number for JSON, which has no infinity or NaN: those become the strings "inf", "-inf", "nan".
+nlohmann::ordered_json json_number(double v);
+
+/// One expectation's result as summary.json and `graspsim check --json` write it.
+nlohmann::ordered_json expectation_json(const ExpectationResult& e);
 
 /// The summary's few lines for a terminal.
 std::string summary_text(const RunResult& run, const std::vector<ExpectationResult>& expectations);

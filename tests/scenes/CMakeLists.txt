@@ -5,7 +5,7 @@ if(TARGET graspsim)
     SOURCES format/scene_errors_test.cpp format/loader_test.cpp
     LIBS graspsim::scene_format)
   graspsim_add_test(NAME session_tests LABEL scenes
-    SOURCES session/session_test.cpp session/realtime_test.cpp
+    SOURCES session/session_test.cpp session/realtime_test.cpp session/check_test.cpp
     LIBS graspsim::session)
   graspsim_add_test(NAME scene_bench_tests LABEL scenes
     SOURCES bench/bench_test.cpp
