@@ -9,10 +9,12 @@ namespace graspsim::scenes {
 struct QuantityInfo {
   std::string_view name;         ///< the column is "<finger or object>.<name>"
   std::string_view description;  ///< for scenes/README.md and `graspsim run --help`
+  bool vector = false;           ///< derived: a world vector (an expectation may project it on an "axis")
+  std::size_t first = 0;         ///< derived finger vectors: the block index of its x column
 };
 
 /// Per haptic finger, in column order (world frame).
-inline constexpr std::array<QuantityInfo, 17> kFingerQuantities = {{
+inline constexpr std::array<QuantityInfo, 23> kFingerQuantities = {{
     {"device_x_m", "device point mapped to the world, x (m)"},
     {"device_y_m", "device point, y (m)"},
     {"device_z_m", "device point, z (m)"},
@@ -29,6 +31,12 @@ inline constexpr std::array<QuantityInfo, 17> kFingerQuantities = {{
     {"torsion_torque_n_m", "soft-finger torque about the normal on the touched object (N m)"},
     {"in_contact", "1 while the proxy touches an object"},
     {"hand_error_m", "distance from the point the avatar drives (its finger pad less the proxy radius) to the proxy (m; 0 without a hand)"},
+    {"normal_x", "contact normal, from the touched surface towards the proxy, x (0 while free)"},
+    {"normal_y", "contact normal, y"},
+    {"normal_z", "contact normal, z"},
+    {"contact_x_m", "the reaction's point of application on the touched surface, x (m; 0 while free)"},
+    {"contact_y_m", "point of application, y (m)"},
+    {"contact_z_m", "point of application, z (m)"},
     {"touching", "the touched object's name (empty when free)"},
 }};
 
@@ -36,10 +44,20 @@ inline constexpr std::array<QuantityInfo, 17> kFingerQuantities = {{
 namespace finger_q {
 enum : std::size_t {
   device_x, device_y, device_z, proxy_x, proxy_y, proxy_z, force_x, force_y, force_z, normal_force, tangential_force,
-  friction_limit, slipping, torsion_torque, in_contact, hand_error, touching, count
+  friction_limit, slipping, torsion_torque, in_contact, hand_error, normal_x, normal_y, normal_z, contact_x, contact_y,
+  contact_z, touching, count
 };
 }
 static_assert(finger_q::count == kFingerQuantities.size() && kFingerQuantities[finger_q::touching].name == "touching");
+
+/// Per haptic finger, computed from the columns by `graspsim check`: world vectors of three columns.
+inline constexpr std::array<QuantityInfo, 5> kDerivedFingerQuantities = {{
+    {"device_m", "device point (m, a vector)", true, finger_q::device_x},
+    {"proxy_m", "proxy centre (m, a vector)", true, finger_q::proxy_x},
+    {"force_n", "force sent to the device (N, a vector)", true, finger_q::force_x},
+    {"normal", "contact normal (a unit vector; zero while free)", true, finger_q::normal_x},
+    {"contact_m", "the reaction's point of application (m, a vector)", true, finger_q::contact_x},
+}};
 
 /// Per object, in column order: the pose of the frame the scene gives the object in.
 inline constexpr std::array<QuantityInfo, 7> kObjectQuantities = {{
@@ -59,12 +77,14 @@ enum : std::size_t { x, y, z, qw, qx, qy, qz, count };
 static_assert(object_q::count == kObjectQuantities.size() && kObjectQuantities[object_q::qz].name == "qz");
 
 /// Per object, computed from the columns by `graspsim check` (not written to forces.csv).
-inline constexpr std::array<QuantityInfo, 4> kDerivedObjectQuantities = {{
+inline constexpr std::array<QuantityInfo, 6> kDerivedObjectQuantities = {{
     {"lift_m", "height gained since the start, z - z(0) (m)"},
     {"relative_to_fingers_m", "position relative to the mean device point of the haptic fingers (m, a vector: "
-                              "its statistics use its length, drift its change)"},
+                              "its statistics use its length, drift its change)", true},
     {"rotation_about_rad", "rotation since the interval's start about the expectation's world \"axis\" (rad)"},
     {"speed_m_per_s", "speed of its position (m/s)"},
+    {"position_m", "position (m, a vector)", true},
+    {"velocity_m_per_s", "velocity of its position, by the difference of consecutive rows (m/s, a vector)", true},
 }};
 
 }  // namespace graspsim::scenes

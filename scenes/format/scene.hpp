@@ -161,6 +161,13 @@ struct FingerDescription {
 
 /// An external force and torque on an object over [start_s, end_s) (world frame; the force acts
 /// at the object's centre of mass, or at `point_m` of the object's frame when given).
+/// A keyframe of a scheduled force's magnitude: at time t_s (of the scene) the force and torque
+/// are `scale` times their given values.
+struct RampKey {
+  double t_s = 0.0;
+  double scale = 1.0;
+};
+
 struct ScheduledWrench {
   std::uint32_t object = 0;
   double start_s = 0.0;
@@ -168,6 +175,9 @@ struct ScheduledWrench {
   glm::dvec3 force_n{0.0};
   glm::dvec3 torque_n_m{0.0};
   std::optional<glm::dvec3> point_m;
+  /// keyframed magnitude, times strictly increasing: linear between keys, the first key's scale
+  /// before it and the last one's after it; empty: a constant scale of 1
+  std::vector<RampKey> ramp;
 };
 
 struct Camera {
@@ -186,16 +196,23 @@ struct Outputs {
 /// One line of `graspsim check`: a quantity against a bound.
 struct Expectation {
   enum class Kind { quantity, friction_cone, held, slipped, no_penetration } kind = Kind::quantity;
-  enum class Statistic { at, min, max, mean, final, drift } statistic = Statistic::at;
+  /// slope / acceleration: of a least-squares line / parabola through the interval's values;
+  /// difference: the value at to_s less the value at from_s
+  enum class Statistic { at, min, max, mean, final, drift, slope, acceleration, difference } statistic = Statistic::at;
   std::string label;     ///< as written, for the report
   std::string quantity;  ///< a forces.csv column or a derived quantity
-  glm::dvec3 axis{0.0, 0.0, 1.0};  ///< for rotation_about
+  glm::dvec3 axis{0.0, 0.0, 1.0};  ///< for rotation_about, or the axis a vector quantity is projected on
+  bool project = false;            ///< a vector quantity projected on `axis` (a signed scalar)
   double from_s = 0.0, to_s = 0.0; ///< interval; at: from_s == to_s
   std::optional<double> at_least, at_most;
   std::string subject;  ///< finger or object name for the cone, held, slipped; "" = all
   double tolerance = 0.0;      ///< the cone's relative tolerance, or held/slipped/no_penetration's distance (m)
   double tolerance_rad = 0.0;  ///< held / slipped: the rotation bound (rad)
   double tolerance_n = 0.0;    ///< friction_cone: tangential forces up to this count as none (N)
+  /// quantity: the scene turned about gravity by each of these angles gives the same measure,
+  /// within `within` (empty: the scene as written only)
+  std::vector<double> turned_about_gravity_rad;
+  double within = 0.0;
 };
 
 struct SceneDescription {

@@ -8,18 +8,21 @@ namespace graspsim::scenes::loader {
 namespace {
 
 // "ball.z_m" or "thumb.normal_force_n": a subject of this scene and one of its quantities.
-void check_quantity(const Context& c, const JsonValue& v, const std::string& q) {
+// True when the quantity is a vector.
+bool check_quantity(const Context& c, const JsonValue& v, const std::string& q) {
   const std::size_t dot = q.find('.');
   const std::string subject = q.substr(0, dot == std::string::npos ? q.size() : dot);
   const std::string name = dot == std::string::npos ? "" : q.substr(dot + 1);
   std::vector<std::string_view> subjects;
   std::vector<std::string_view> known;
+  std::vector<std::string_view> vectors;
   bool found = false;
   for (const FingerDescription& f : c.scene.fingers) {
     subjects.push_back(kFingerNames[static_cast<std::size_t>(f.finger)]);
     if (subject == kFingerNames[static_cast<std::size_t>(f.finger)]) {
       found = true;
       for (const QuantityInfo& info : kFingerQuantities) known.push_back(info.name);
+      for (const QuantityInfo& info : kDerivedFingerQuantities) known.push_back(info.name), vectors.push_back(info.name);
     }
   }
   for (const SceneObject& o : c.scene.objects) {
@@ -27,7 +30,10 @@ void check_quantity(const Context& c, const JsonValue& v, const std::string& q) 
     if (subject == o.name) {
       found = true;
       for (const QuantityInfo& info : kObjectQuantities) known.push_back(info.name);
-      for (const QuantityInfo& info : kDerivedObjectQuantities) known.push_back(info.name);
+      for (const QuantityInfo& info : kDerivedObjectQuantities) {
+        known.push_back(info.name);
+        if (info.vector) vectors.push_back(info.name);
+      }
     }
   }
   if (!found) {
@@ -42,6 +48,7 @@ void check_quantity(const Context& c, const JsonValue& v, const std::string& q) 
     v.fail_with("\"" + q + "\": \"" + subject + "\" has no quantity \"" + name + "\"" +
                 (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)"));
   }
+  return std::find(vectors.begin(), vectors.end(), name) != vectors.end();
 }
 
 std::pair<double, double> read_interval(const Context& c, const JsonValue& v) {
@@ -76,14 +83,17 @@ std::string read_subject(const Context& c, const JsonValue& v, bool fingers) {
 
 Expectation read_expectation(const Context& c, const JsonValue& v) {
   v.expect_keys({"label", "quantity", "axis", "at_s", "over_s", "statistic", "at_least", "at_most", "friction_cone",
-                 "held", "slipped", "no_penetration", "tolerance", "tolerance_m", "tolerance_n", "tolerance_rad"});
+                 "between_s", "held", "slipped", "no_penetration", "tolerance", "tolerance_m", "tolerance_n", "tolerance_rad",
+                 "turned_about_gravity_deg", "within"});
   Expectation e;
   const int kinds = int(v.has("quantity")) + int(v.has("friction_cone")) + int(v.has("held")) + int(v.has("slipped")) +
                     int(v.has("no_penetration"));
   if (kinds != 1) v.fail("an expectation with exactly one of \"quantity\", \"friction_cone\", \"held\", \"slipped\", \"no_penetration\"");
   if (const auto l = v.find("label")) e.label = l->string("a label");
   e.to_s = c.scene.duration_s;
-  if (v.has("at_s") && v.has("over_s")) v.fail_with("give \"at_s\" or \"over_s\", not both");
+  if (int(v.has("at_s")) + int(v.has("over_s")) + int(v.has("between_s")) > 1) {
+    v.fail_with("give one of \"at_s\", \"over_s\" and \"between_s\"");
+  }
   if (const auto t = v.find("at_s")) {
     e.from_s = e.to_s = t->number_in(0.0, c.scene.duration_s, "a time within the scene's duration");
   }
@@ -91,7 +101,7 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
   if (const auto q = v.find("quantity")) {
     e.kind = Expectation::Kind::quantity;
     e.quantity = q->string("<finger or object>.<quantity>");
-    check_quantity(c, *q, e.quantity);
+    const bool vector = check_quantity(c, *q, e.quantity);
     if (const auto a = v.find("axis")) {
       e.axis = a->vec3("a world axis");
       if (!(glm::length(e.axis) > 1e-12)) a->fail("a non-zero axis");
@@ -99,26 +109,48 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
     }
     const bool rotation = e.quantity.size() > 19 && e.quantity.ends_with(".rotation_about_rad");
     if (rotation && !v.has("axis")) v.fail_with("missing key \"axis\": rotation_about_rad is about a world axis");
-    if (!rotation && v.has("axis")) v.at("axis", "").fail_with("\"axis\" is only for rotation_about_rad");
-    if (const auto s = v.find("statistic")) {
-      const std::string st = s->choice({"min", "max", "mean", "final", "drift"});
+    if (!rotation && !vector && v.has("axis")) {
+      v.at("axis", "").fail_with("\"axis\" is for rotation_about_rad and for projecting a vector quantity (scenes/README.md)");
+    }
+    e.project = vector && v.has("axis");
+    if (const auto d = v.find("between_s")) {
+      // the change from the first time to the second, the later
+      const auto t = d->elements("two times [t1_s, t2_s]", 2, 2);
+      e.from_s = t[0].number_in(0.0, c.scene.duration_s, "a time within the scene's duration");
+      e.to_s = t[1].number_in(0.0, c.scene.duration_s, "a time within the scene's duration");
+      if (!(e.to_s > e.from_s)) t[1].fail("a time after the first");
+      if (v.has("statistic")) v.at("statistic", "").fail_with("\"between_s\" is a difference: remove the statistic");
+      e.statistic = Expectation::Statistic::difference;
+    } else if (const auto s = v.find("statistic")) {
+      const std::string st = s->choice({"min", "max", "mean", "final", "drift", "slope", "acceleration"});
       if (!v.has("over_s")) s->fail_with("a statistic is taken over an interval: add \"over_s\": [from_s, to_s]");
       e.statistic = st == "min" ? Expectation::Statistic::min : st == "max" ? Expectation::Statistic::max
                     : st == "mean" ? Expectation::Statistic::mean : st == "final" ? Expectation::Statistic::final
-                                   : Expectation::Statistic::drift;
+                    : st == "drift" ? Expectation::Statistic::drift : st == "slope" ? Expectation::Statistic::slope
+                                    : Expectation::Statistic::acceleration;
     } else {
-      if (v.has("over_s")) v.fail_with("an interval needs a \"statistic\": min, max, mean, final or drift");
-      if (!v.has("at_s")) v.fail_with("missing key \"at_s\" or \"over_s\": when to compare");
+      if (v.has("over_s")) v.fail_with("an interval needs a \"statistic\": min, max, mean, final, drift, slope or acceleration");
+      if (!v.has("at_s")) v.fail_with("missing key \"at_s\", \"over_s\" or \"between_s\": when to compare");
       e.statistic = Expectation::Statistic::at;
     }
     if (const auto b = v.find("at_least")) e.at_least = b->number("a bound");
     if (const auto b = v.find("at_most")) e.at_most = b->number("a bound");
     if (!e.at_least && !e.at_most) v.fail_with("missing key \"at_least\" or \"at_most\": the bound to compare with");
     if (e.at_least && e.at_most && *e.at_least > *e.at_most) v.fail_with("\"at_least\" is above \"at_most\"");
+    if (const auto t = v.find("turned_about_gravity_deg")) {
+      for (const JsonValue& a : t->elements("an array of angles in degrees", 1, 360)) {
+        e.turned_about_gravity_rad.push_back(a.number_in(-360.0, 360.0, "an angle from -360 to 360 degrees") * (3.14159265358979323846 / 180.0));
+      }
+      if (!v.has("within")) v.fail_with("missing key \"within\": how far the turned scenes' measures may spread");
+    }
+    if (const auto w = v.find("within")) {
+      e.within = w->non_negative("the largest spread of the turned scenes' measures");
+      if (!v.has("turned_about_gravity_deg")) w->fail_with("\"within\" is the spread over \"turned_about_gravity_deg\": add the angles");
+    }
     if (v.has("tolerance") || v.has("tolerance_m") || v.has("tolerance_n") || v.has("tolerance_rad")) v.fail_with("a quantity's bounds are \"at_least\" and \"at_most\"; remove the tolerance");
     return e;
   }
-  for (const char* key : {"axis", "statistic", "at_least", "at_most"}) {
+  for (const char* key : {"axis", "statistic", "at_least", "at_most", "between_s", "turned_about_gravity_deg", "within"}) {
     if (v.has(key)) v.at(key, "").fail_with(std::string("\"") + key + "\" is for quantity expectations only");
   }
   if (const auto s = v.find("friction_cone")) {
@@ -156,7 +188,7 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
 
 void read_wrenches(Context& c, const JsonValue& v) {
   for (const JsonValue& w : v.elements("an array of scheduled forces", 0, 10000)) {
-    w.expect_keys({"object", "start_s", "end_s", "force_n", "torque_n_m", "point_m"});
+    w.expect_keys({"object", "start_s", "end_s", "force_n", "torque_n_m", "point_m", "ramp"});
     ScheduledWrench s;
     s.object = read_object_name(c, w.at("object", "the name of a dynamic object"), true);
     s.start_s = w.at("start_s", "when the force starts, s").non_negative("a time in seconds");
@@ -167,6 +199,15 @@ void read_wrenches(Context& c, const JsonValue& v) {
     if (const auto t = w.find("torque_n_m")) s.torque_n_m = t->vec3("a torque in N m, world frame");
     if (const auto p = w.find("point_m")) s.point_m = p->vec3("a point of the object's frame, metres");
     if (!w.has("force_n") && !w.has("torque_n_m")) w.fail_with("missing key \"force_n\" or \"torque_n_m\"");
+    if (const auto r = w.find("ramp")) {
+      for (const JsonValue& k : r->elements("an array of keyframes {\"t_s\", \"scale\"}", 1, 100000)) {
+        k.expect_keys({"t_s", "scale"});
+        const JsonValue t = k.at("t_s", "the keyframe's time in the scene, s");
+        const RampKey key{t.non_negative("a time in seconds"), k.at("scale", "the magnitude's factor").number("a factor")};
+        if (!s.ramp.empty() && !(key.t_s > s.ramp.back().t_s)) t.fail("a time after the previous keyframe's");
+        s.ramp.push_back(key);
+      }
+    }
     c.scene.wrenches.push_back(s);
   }
 }

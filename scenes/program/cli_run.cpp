@@ -21,6 +21,7 @@
 #include "scenes/program/cli.hpp"
 #include "scenes/format/default_scene.hpp"
 #include "scenes/format/json_reader.hpp"
+#include "scenes/session/check_variants.hpp"
 #include "scenes/session/outputs.hpp"
 #include "scenes/program/program_registry.hpp"
 #include "scenes/render/renderer.hpp"
@@ -155,8 +156,10 @@ void check_command(const RunArgs& a) {
     one.json = true;  // no progress bar per scene
     SceneDescription scene = load_scene(file);
     if (scene.expectations.empty()) throw CliError(file + ": /expect: the scene has no expectations to check");
+    const SceneDescription as_written = scene;  // the variants are turned from it
     const RunResult run = run_scene(std::move(scene), run_options(one, registry));
-    const std::vector<ExpectationResult> results = evaluate_expectations(*run.model, run.recording);
+    std::vector<ExpectationResult> results = evaluate_expectations(*run.model, run.recording);
+    check_variants(as_written, run_options(one, registry), results);
     if (a.check_out) {
       write_outputs((std::filesystem::path(a.out) / std::filesystem::path(file).stem()).string(), run, results,
                     run.model->scene.outputs.log_every);

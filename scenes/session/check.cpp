@@ -73,13 +73,48 @@ std::pair<std::size_t, std::size_t> rows_between(const Recording& rec, double dt
 // fill all three components; scalars only x.
 struct Series {
   bool vector = false;
+  std::vector<double> t_s;  ///< the rows' times
   std::vector<glm::dvec3> values;
 };
+
+// Velocity of an object's position by the difference with the row before (zero at row 0).
+glm::dvec3 velocity_at(const Recording& rec, std::size_t pos, std::size_t r) {
+  const std::size_t p = r == 0 ? 0 : r - 1;
+  const double dt = rec.at(r, 0) - rec.at(p, 0);
+  return dt > 0.0 ? (vec_at(rec, r, pos) - vec_at(rec, p, pos)) / dt : glm::dvec3(0.0);
+}
+
+// The quantity's values as the expectation reads them: with their times, a vector projected on
+// the expectation's axis when it asks (a signed scalar).
+Series finish(Series s, const Recording& rec, const Expectation& e, std::size_t a, std::size_t b) {
+  for (std::size_t r = a; r < b; ++r) s.t_s.push_back(rec.at(r, 0));
+  if (s.vector && e.project) {
+    for (glm::dvec3& v : s.values) v = {glm::dot(v, e.axis), 0.0, 0.0};
+    s.vector = false;
+  }
+  return s;
+}
 
 // Twist of q about unit axis n, in (-pi, pi].
 double twist(glm::dquat q, const glm::dvec3& n) {
   if (q.w < 0.0) q = -q;
   return 2.0 * std::atan2(q.x * n.x + q.y * n.y + q.z * n.z, q.w);
+}
+
+Series series_of(const SessionModel& model, const Recording& rec, const Expectation& e, std::size_t a, std::size_t b);
+
+// A derived quantity of a haptic finger: a vector of three of its columns.
+bool finger_series(const SessionModel& model, const Recording& rec, const std::string& subject, const std::string& q,
+                   std::size_t a, std::size_t b, Series& s) {
+  const std::size_t f = finger_of(model, subject);
+  if (f >= model.scene.fingers.size()) return false;
+  for (const QuantityInfo& info : kDerivedFingerQuantities) {
+    if (info.name != q) continue;
+    s.vector = true;
+    for (std::size_t r = a; r < b; ++r) s.values.push_back(vec_at(rec, r, finger_column(f, info.first)));
+    return true;
+  }
+  return false;
 }
 
 Series series_of(const SessionModel& model, const Recording& rec, const Expectation& e, std::size_t a, std::size_t b) {
@@ -90,8 +125,9 @@ Series series_of(const SessionModel& model, const Recording& rec, const Expectat
   const int column = rec.column(e.quantity);
   if (column >= 0) {
     for (std::size_t r = a; r < b; ++r) s.values.emplace_back(rec.at(r, static_cast<std::size_t>(column)), 0.0, 0.0);
-    return s;
+    return finish(std::move(s), rec, e, a, b);
   }
+  if (finger_series(model, rec, subject, q, a, b, s)) return finish(std::move(s), rec, e, a, b);
   const std::size_t o = object_of(model, subject);
   const std::size_t pos = object_column(model, o, 0);
   if (q == "lift_m") {
@@ -111,14 +147,47 @@ Series series_of(const SessionModel& model, const Recording& rec, const Expectat
       if (r > a) angle += twist(quat_at(rec, r, pos + object_q::qw) * glm::conjugate(quat_at(rec, r - 1, pos + object_q::qw)), e.axis);
       s.values.emplace_back(angle, 0.0, 0.0);
     }
+  } else if (q == "position_m") {
+    s.vector = true;
+    for (std::size_t r = a; r < b; ++r) s.values.push_back(vec_at(rec, r, pos));
+  } else if (q == "velocity_m_per_s") {
+    s.vector = true;
+    for (std::size_t r = a; r < b; ++r) s.values.push_back(velocity_at(rec, pos, r));
   } else {  // speed_m_per_s
-    for (std::size_t r = a; r < b; ++r) {
-      const std::size_t p = r == 0 ? 0 : r - 1;
-      const double dt = rec.at(r, 0) - rec.at(p, 0);
-      s.values.emplace_back(dt > 0.0 ? glm::length(vec_at(rec, r, pos) - vec_at(rec, p, pos)) / dt : 0.0, 0.0, 0.0);
+    for (std::size_t r = a; r < b; ++r) s.values.emplace_back(glm::length(velocity_at(rec, pos, r)), 0.0, 0.0);
+  }
+  return finish(std::move(s), rec, e, a, b);
+}
+
+// The derivative of a least-squares polynomial (degree 1: the slope; 2: the second derivative,
+// 2 c2) through the series, each component alone. Times are centred on their mean so that the
+// normal equations stay well conditioned; NaN with fewer rows than coefficients.
+glm::dvec3 fitted_derivative(const Series& s, int degree) {
+  const std::size_t n = s.values.size();
+  if (n < static_cast<std::size_t>(degree) + 1) return glm::dvec3(std::numeric_limits<double>::quiet_NaN());
+  double mean_t = 0.0;
+  for (const double t : s.t_s) mean_t += t;
+  mean_t /= static_cast<double>(n);
+  double m[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // sums of tau^k
+  glm::dvec3 y[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};  // sums of tau^k v
+  for (std::size_t i = 0; i < n; ++i) {
+    const double tau = s.t_s[i] - mean_t;
+    double p = 1.0;
+    for (int k = 0; k < 5; ++k) {
+      if (k < 3) y[k] += p * s.values[i];
+      m[k] += p;
+      p *= tau;
     }
   }
-  return s;
+  if (degree == 1) return (y[1] - m[1] / m[0] * y[0]) / (m[2] - m[1] * m[1] / m[0]);
+  // [m0 m1 m2; m1 m2 m3; m2 m3 m4] c = y, solved for c2 by Cramer's rule
+  const auto det3 = [](double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+  };
+  const double det = det3(m[0], m[1], m[2], m[1], m[2], m[3], m[2], m[3], m[4]);
+  glm::dvec3 c2;
+  for (int k = 0; k < 3; ++k) c2[k] = det3(m[0], m[1], y[0][k], m[1], m[2], y[1][k], m[2], m[3], y[2][k]) / det;
+  return 2.0 * c2;
 }
 
 double statistic(const Series& s, Expectation::Statistic st) {
@@ -147,6 +216,9 @@ double statistic(const Series& s, Expectation::Statistic st) {
       for (const auto& v : s.values) m = std::max(m, glm::length(v - s.values.front()));
       return m;
     }
+    case Expectation::Statistic::slope: return value(fitted_derivative(s, 1));
+    case Expectation::Statistic::acceleration: return value(fitted_derivative(s, 2));
+    case Expectation::Statistic::difference: return value(s.values.back() - s.values.front());
   }
   return 0.0;
 }
@@ -159,11 +231,15 @@ const char* statistic_name(Expectation::Statistic st) {
     case Expectation::Statistic::mean: return "mean";
     case Expectation::Statistic::final: return "final";
     case Expectation::Statistic::drift: return "drift";
+    case Expectation::Statistic::slope: return "slope";
+    case Expectation::Statistic::acceleration: return "acceleration";
+    case Expectation::Statistic::difference: return "difference";
   }
   return "";
 }
 
 std::string interval_text(const Expectation& e) {
+  if (e.statistic == Expectation::Statistic::difference) return "between " + number(e.from_s) + " and " + number(e.to_s) + " s";
   return e.from_s == e.to_s ? "at " + number(e.from_s) + " s" : "over " + number(e.from_s) + "-" + number(e.to_s) + " s";
 }
 
@@ -284,7 +360,8 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         if (e.at_least) res.bound = ">= " + number(*e.at_least);
         if (e.at_most) res.bound += std::string(res.bound.empty() ? "" : ", ") + "<= " + number(*e.at_most);
         // "ball.z_m at 5 s", "ball.lift_m min over 3.5-5.5 s"
-        res.detail = e.quantity + (e.statistic == Expectation::Statistic::at ? "" : std::string(" ") + statistic_name(e.statistic)) +
+        const std::string along = e.project ? " along (" + number(e.axis.x) + ", " + number(e.axis.y) + ", " + number(e.axis.z) + ")" : "";
+        res.detail = e.quantity + along + (e.statistic == Expectation::Statistic::at ? "" : std::string(" ") + statistic_name(e.statistic)) +
                      " " + interval_text(e);
         res.label = e.label.empty() ? res.detail : e.label;
         break;

@@ -39,6 +39,21 @@ struct KinematicDrive {
   KinematicPath path;
 };
 
+/// One piece of a ramp: scale(t) = scale + slope (t - start_s) from start_s to end_s.
+struct RampSegment {
+  double start_s = 0.0, end_s = 0.0;
+  double scale = 1.0, slope = 0.0;
+};
+
+/// A scheduled force and torque compiled for the tick: its keyframed magnitude as segments.
+struct WrenchDrive {
+  ScheduledWrench wrench;          ///< its `ramp` is left empty: the tick reads `segments`
+  std::vector<RampSegment> segments;  ///< sorted by start; empty: a constant scale of 1
+  /// The scale at time t: the segment holding t, the first one's start before it, the last
+  /// one's end after it. No allocation.
+  double scale_at(double t_s) const;
+};
+
 /// Everything constant about a session. Build it with compile_session. The tick reads only the
 /// compiled parts (sim, contact, hand, fingers, paths, wrenches); `scene` is kept for what comes
 /// before and after the ticks (making the devices, the outputs, the expectations).
@@ -46,7 +61,7 @@ struct SessionModel {
   SceneDescription scene;
   std::vector<SessionFinger> fingers;         ///< in column order, one per haptic finger
   std::vector<KinematicDrive> kinematic;      ///< the kinematic objects' paths
-  std::vector<ScheduledWrench> wrenches;      ///< scheduled forces and torques, by object index
+  std::vector<WrenchDrive> wrenches;          ///< scheduled forces and torques, by object index
   std::size_t object_count = 0;               ///< objects, one sim body each, in scene order
   sim::Model sim;
   std::unique_ptr<contact::ContactModel> contact;

@@ -181,7 +181,36 @@ std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& 
   return out;
 }
 
+// The ramp's keyframes as linear segments, each with its slope, so that the tick only evaluates
+// one line; a single key is a constant (a segment of zero length, holding its scale).
+WrenchDrive compile_wrench(ScheduledWrench w) {
+  WrenchDrive d;
+  const std::vector<RampKey>& k = w.ramp;
+  if (k.size() == 1) d.segments.push_back({k[0].t_s, k[0].t_s, k[0].scale, 0.0});
+  for (std::size_t i = 1; i < k.size(); ++i) {
+    d.segments.push_back({k[i - 1].t_s, k[i].t_s, k[i - 1].scale, (k[i].scale - k[i - 1].scale) / (k[i].t_s - k[i - 1].t_s)});
+  }
+  w.ramp.clear();
+  d.wrench = std::move(w);
+  return d;
+}
+
 }  // namespace
+
+double WrenchDrive::scale_at(double t_s) const {
+  if (segments.empty()) return 1.0;
+  const RampSegment& first = segments.front();
+  const RampSegment& last = segments.back();
+  if (t_s <= first.start_s) return first.scale;
+  if (t_s >= last.end_s) return last.scale + last.slope * (last.end_s - last.start_s);
+  // the last segment starting at or before t (binary search: a ramp may have many keys)
+  std::size_t lo = 0, hi = segments.size() - 1;
+  while (lo < hi) {
+    const std::size_t mid = hi - (hi - lo) / 2;
+    if (segments[mid].start_s <= t_s) lo = mid; else hi = mid - 1;
+  }
+  return segments[lo].scale + segments[lo].slope * (t_s - segments[lo].start_s);
+}
 
 std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const CompileOptions& options) {
   auto m = std::make_unique<SessionModel>();
@@ -197,7 +226,7 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
   for (std::size_t b = 0; b < scene.objects.size(); ++b) {
     if (scene.objects[b].motion == Motion::kinematic) m->kinematic.push_back({static_cast<sim::BodyId>(b), scene.objects[b].path});
   }
-  m->wrenches = scene.wrenches;
+  for (const ScheduledWrench& w : scene.wrenches) m->wrenches.push_back(compile_wrench(w));
   m->object_count = scene.objects.size();
   m->dt_s = scene.time_step_s;
   m->ticks = static_cast<std::uint64_t>(std::llround(scene.duration_s / scene.time_step_s));

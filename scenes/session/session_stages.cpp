@@ -49,16 +49,18 @@ bool drive_objects(const SessionModel& model, SessionState& state) {
     if (s != sim::MoveStatus::ok && moved) state.refusal = {.move = s, .body = k.body, .pose = target};
     moved = s == sim::MoveStatus::ok && moved;
   }
-  for (const ScheduledWrench& w : model.wrenches) {
+  for (const WrenchDrive& d : model.wrenches) {
+    const ScheduledWrench& w = d.wrench;
     if (t < w.start_s || t >= w.end_s) continue;
     const auto body = static_cast<sim::BodyId>(w.object);
+    const double scale = d.scale_at(t);
     if (w.point_m) {
       const ScenePose& p = state.object_poses[w.object];
-      sim::apply_force_at_point(model.sim, state.sim, body, w.force_n, p.position_m + p.orientation * *w.point_m);
+      sim::apply_force_at_point(model.sim, state.sim, body, scale * w.force_n, p.position_m + p.orientation * *w.point_m);
     } else {
-      sim::apply_force(model.sim, state.sim, body, w.force_n);
+      sim::apply_force(model.sim, state.sim, body, scale * w.force_n);
     }
-    sim::apply_torque(model.sim, state.sim, body, w.torque_n_m);
+    sim::apply_torque(model.sim, state.sim, body, scale * w.torque_n_m);
   }
   return moved;
 }
@@ -100,7 +102,7 @@ void write_outputs(const SessionModel& model, const SessionState& state, std::sp
   }
 }
 
-static_assert(kFingerQuantities.size() == 17, "publish() writes the finger block in kFingerQuantities' order");
+static_assert(kFingerQuantities.size() == 23, "publish() writes the finger block in kFingerQuantities' order");
 
 void publish(const SessionModel& model, const SessionState& state, Recording& recording, SnapshotBuffer& snapshots) {
   const double t = static_cast<double>(state.tick) * model.dt_s;
@@ -123,6 +125,9 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
       row[c++] = r.torsion_torque_n_m;
       row[c++] = r.in_contact ? 1.0 : 0.0;
       row[c++] = hand_error_m(model, state, i);
+      // the normal and the point of application mean something only while touching
+      const glm::dvec3 n = r.in_contact ? r.normal : glm::dvec3(0.0), p = r.in_contact ? r.contact_point_m : glm::dvec3(0.0);
+      for (const double x : {n.x, n.y, n.z, p.x, p.y, p.z}) row[c++] = x;
       row[c++] = r.in_contact ? static_cast<double>(r.body) : -1.0;
     }
     for (const ScenePose& p : state.object_poses) {

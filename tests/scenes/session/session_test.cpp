@@ -3,6 +3,7 @@
 // session replayed to the bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -15,22 +16,18 @@
 #include "haptics/registry.hpp"
 #include "haptics/trajectory.hpp"
 #include "scenes/format/default_scene.hpp"
+#include "scenes/format/json_reader.hpp"
 #include "scenes/session/outputs.hpp"
 #include "scenes/format/quantities.hpp"
 #include "scenes/session/run.hpp"
 #include "scenes/format/scene_loader.hpp"
 #include "tests/support/alloc_counter.hpp"
+#include "tests/scenes/session/offline_run.hpp"
 
 namespace graspsim::scenes {
 namespace {
 
-RunOptions offline() {
-  static const haptics::Registry registry = haptics::default_registry();
-  RunOptions o;
-  o.compile.data_dir = GRASPSIM_DATA_DIR;
-  o.registry = &registry;
-  return o;
-}
+using test_support::offline;
 
 double column(const RunResult& r, std::size_t row, const std::string& name) {
   const int c = r.recording.column(name);
@@ -106,6 +103,34 @@ TEST(Session, ScheduledForcesMatchTheDiscreteAnswer) {
   // after the force ends the ball coasts at 100 * 2 * 1e-3 / 0.5 = 0.4 m/s
   const double x150 = column(r, 150, "ball.x_m"), x199 = column(r, 199, "ball.x_m");
   EXPECT_NEAR((x199 - x150) / 0.049, 0.4, 1e-12);
+}
+
+// A scheduled force whose magnitude ramps from 0 to 1 over its first 0.1 s (keyframes), then holds:
+// the same semi-implicit Euler sum with F_k = 2 min(10 t_k, 1) on tick k, t_k = k dt.
+TEST(Session, RampedForcesMatchTheDiscreteAnswer) {
+  const SceneDescription s = parse_scene(R"({
+    "duration_s": 0.2, "gravity_m_per_s2": [0, 0, 0],
+    "objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}, "mass_kg": 0.5, "pose": {"position_m": [0, 0, 1]}}],
+    "forces": [{"object": "ball", "start_s": 0.0, "end_s": 0.15, "force_n": [2, 0, 0],
+                "ramp": [{"t_s": 0, "scale": 0}, {"t_s": 0.1, "scale": 1}]}]})",
+                                         "ramp.json", "");
+  const RunResult r = run_scene(s, offline());
+  double v = 0.0, x = 0.0;
+  for (std::size_t k = 0; k < 199; ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    const double f = t < 0.15 ? 2.0 * std::min(10.0 * t, 1.0) : 0.0;
+    v += f * 1e-3 / 0.5;
+    x += v * 1e-3;
+    if (k % 25 == 24) {
+      EXPECT_NEAR(column(r, k + 1, "ball.x_m"), x, 1e-15) << k;
+    }
+  }
+  // the discrete impulse: 2 * 10 dt^2 (0 + 1 + ... + 99) on the ramp and 2 * 50 dt on the hold,
+  // 0.099 + 0.1 N s (the continuous ramp gives 0.1 + 0.1), so the ball leaves at 0.199 / 0.5 m/s
+  EXPECT_NEAR(v, 0.398, 1e-12);
+  EXPECT_THROW(parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+    "forces": [{"object": "ball", "start_s": 0, "end_s": 1, "force_n": [1, 0, 0],
+                "ramp": [{"t_s": 0.5, "scale": 0}, {"t_s": 0.5, "scale": 1}]}]})", "bad.json", ""), SceneError);
 }
 
 // A scene of objects alone runs too: a box dropped 5 cm comes to rest on the table at its half
