@@ -9,6 +9,7 @@ add_library(graspsim_session STATIC
   devices.cpp
   run.cpp
   check.cpp
+  check_penetration.cpp
   check_variants.cpp
   outputs.cpp)
 add_library(graspsim::session ALIAS graspsim_session)

@@ -8,49 +8,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "contact/proximity.hpp"
-#include "scenes/format/quantities.hpp"
-#include "sim/closest_points.hpp"
+#include "scenes/session/check_columns.hpp"
 
 namespace graspsim::scenes {
 namespace {
 
-constexpr std::size_t kFingerBlock = kFingerQuantities.size();
-constexpr std::size_t kObjectBlock = kObjectQuantities.size();
-
-std::string number(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.6g", v);
-  return text;
-}
-
-std::size_t finger_of(const SessionModel& model, std::string_view name) {
-  for (std::size_t i = 0; i < model.scene.fingers.size(); ++i) {
-    if (kFingerNames[static_cast<std::size_t>(model.scene.fingers[i].finger)] == name) return i;
-  }
-  return static_cast<std::size_t>(-1);
-}
-
-std::size_t object_of(const SessionModel& model, std::string_view name) {
-  for (std::size_t i = 0; i < model.scene.objects.size(); ++i) {
-    if (model.scene.objects[i].name == name) return i;
-  }
-  return static_cast<std::size_t>(-1);
-}
-
-std::size_t finger_column(std::size_t finger, std::size_t quantity) { return 1 + finger * kFingerBlock + quantity; }
-std::size_t object_column(const SessionModel& model, std::size_t object, std::size_t quantity) {
-  return model.object_columns + object * kObjectBlock + quantity;
-}
-
-glm::dvec3 vec_at(const Recording& rec, std::size_t row, std::size_t column) {
-  return {rec.at(row, column), rec.at(row, column + 1), rec.at(row, column + 2)};
-}
-
-glm::dquat quat_at(const Recording& rec, std::size_t row, std::size_t column) {
-  return {rec.at(row, column), rec.at(row, column + 1), rec.at(row, column + 2), rec.at(row, column + 3)};
-}
-
+using namespace check_detail;
 // The rows whose time lies in [from, to]. An instant is the nearest row, so that the scene's
 // end (duration_s) is its last row, a tick earlier (row k holds the start of tick k).
 std::pair<std::size_t, std::size_t> rows_between(const Recording& rec, double dt, double from, double to) {
@@ -243,39 +206,6 @@ std::string interval_text(const Expectation& e) {
   return e.from_s == e.to_s ? "at " + number(e.from_s) + " s" : "over " + number(e.from_s) + "-" + number(e.to_s) + " s";
 }
 
-// Signed distance from a point to the true surface of a shape, in the shape's frame.
-struct Clearance {
-  glm::dvec3 p;
-  double operator()(const SphereShape& s) const { return glm::length(p) - s.radius_m; }
-  double operator()(const BoxShape& s) const {
-    const glm::dvec3 q = glm::abs(p) - s.half_extents_m;
-    const glm::dvec3 outside = glm::max(q, glm::dvec3(0.0));
-    return glm::length(outside) + std::min(std::max({q.x, q.y, q.z}), 0.0);
-  }
-  double operator()(const CapsuleShape& s) const {
-    const double z = std::clamp(p.z, -s.half_height_m, s.half_height_m);
-    return glm::length(p - glm::dvec3(0.0, 0.0, z)) - s.radius_m;
-  }
-  double operator()(const PlaneShape&) const { return p.z; }
-  double operator()(const HullShape&) const { return 0.0; }  // measured on sim's polytope below
-  double operator()(const MeshShape&) const { return 0.0; }  // measured on the touched triangles
-};
-
-// Signed distance to a convex polytope (body frame): the nearest face polygon outside, the
-// shallowest plane inside.
-double polytope_clearance(const sim::ConvexPolytope& poly, const glm::dvec3& p) {
-  double inside = -std::numeric_limits<double>::infinity();
-  for (const auto& f : poly.faces) inside = std::max(inside, glm::dot(f.normal, p) - f.offset_m);
-  if (inside <= 0.0) return inside;
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& f : poly.faces) {
-    const glm::dvec3 c = sim::closest_on_polygon(p, f.normal, f.offset_m, f.count,
-                                                 [&](std::uint32_t k) { return poly.vertices_m[poly.face_vertices[f.first + k]]; });
-    best = std::min(best, glm::length(c - p));
-  }
-  return best;
-}
-
 // The largest angle the object turned from its orientation at row a, over rows [a, b): the angle
 // of q(r) q(a)^-1, 2 atan2(|v|, |w|), in [0, pi].
 double turned_rad(const Recording& rec, std::size_t qw_column, std::size_t a, std::size_t b) {
@@ -293,52 +223,6 @@ double turned_rad(const Recording& rec, std::size_t qw_column, std::size_t a, st
 double friction_ratio(double tangential_n, double limit_n, double tolerance_n) {
   if (!(tangential_n > tolerance_n)) return 0.0;
   return limit_n > 0.0 ? tangential_n / limit_n : std::numeric_limits<double>::infinity();
-}
-
-PenetrationProbe::PenetrationProbe(const SessionModel& model)
-    : model_(model), scene_(std::make_unique<contact::ProximityScene>(model.contact->proximity())),
-      poses_(model.scene.objects.size()) {}
-
-PenetrationProbe::~PenetrationProbe() = default;
-
-void PenetrationProbe::set_row(const Recording& rec, std::size_t row) {
-  row_ = row;
-  for (std::size_t o = 0; o < poses_.size(); ++o) {
-    const std::size_t pos = object_column(model_, o, 0);
-    const sim::Pose shape{vec_at(rec, row, pos), quat_at(rec, row, pos + object_q::qw)};
-    // sim's body frame is the principal frame: x_shape = inverse(shape_in_body) * x_body
-    const sim::Pose& in_body = model_.sim.body(static_cast<sim::BodyId>(o)).shape_in_body;
-    const glm::dquat q = shape.orientation * glm::conjugate(in_body.orientation);
-    poses_[o] = {shape.position_m - q * in_body.position_m, q};
-  }
-  scene_->set_poses(poses_);
-}
-
-double PenetrationProbe::deepest_m(const Recording& rec, std::size_t finger) {
-  const glm::dvec3 p = vec_at(rec, row_, finger_column(finger, finger_q::proxy_x));
-  const double r = model_.scene.fingers[finger].radius_m;
-  double deepest = -std::numeric_limits<double>::infinity();
-  for (std::size_t o = 0; o < model_.scene.objects.size(); ++o) {
-    const SceneObject& obj = model_.scene.objects[o];
-    const std::size_t pos = object_column(model_, o, 0);
-    const glm::dvec3 local = glm::conjugate(quat_at(rec, row_, pos + object_q::qw)) * (p - vec_at(rec, row_, pos));  // shape frame
-    const sim::Body& body = model_.sim.body(static_cast<sim::BodyId>(o));
-    const glm::dvec3 in_body = body.shape_in_body.position_m + body.shape_in_body.orientation * local;
-    double d = 0.0;
-    if (std::holds_alternative<HullShape>(obj.shape)) {
-      d = polytope_clearance(body.polytope, in_body);
-    } else if (std::holds_alternative<MeshShape>(obj.shape)) {
-      // the touched triangles themselves: the distance to the nearest, negative inside
-      const auto b = static_cast<std::uint32_t>(o);
-      const contact::CastHit near = scene_->closest_point(p, r + 1e-3, b);
-      d = near.hit() ? glm::length(near.point_m - p) : r + 1e-3;
-      if (scene_->inside_body(p) == b && near.hit() && d > 0.0) d = -d;
-    } else {
-      d = std::visit(Clearance{local}, obj.shape);
-    }
-    deepest = std::max(deepest, r - d);
-  }
-  return deepest;
 }
 
 std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, const Recording& rec) {

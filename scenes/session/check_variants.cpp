@@ -3,21 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "scenes/session/check_columns.hpp"
+
 namespace graspsim::scenes {
-namespace {
 
-std::string number(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.6g", v);
-  return text;
-}
-
-}  // namespace
+using check_detail::number;
 
 SceneDescription turned_about_gravity(const SceneDescription& scene, double angle_rad) {
   const double g = glm::length(scene.gravity_m_per_s2);
