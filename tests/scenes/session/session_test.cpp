@@ -172,9 +172,22 @@ TEST(Session, AClutchRecentresTheWorkspace) {
 SceneDescription paper_demo() { return parse_scene(default_scene_json(true), "<paper demo>", ""); }
 
 // The whole pinch, lift and hold of the default scene, through the haptic loop: after the first
-// ticks, nothing allocates (the loop, the devices, contact, the hand, sim, the recording).
+// ticks, nothing allocates (the loop, the devices, contact, the hand, sim, the recording, a
+// scheduled force with a ramp of keyframes).
 TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) {
-  std::unique_ptr<SessionModel> model = compile_session(paper_demo(), offline().compile);
+  SceneDescription demo = paper_demo();
+  for (std::uint32_t o = 0; o < demo.objects.size(); ++o) {
+    if (demo.objects[o].motion != Motion::dynamic) continue;
+    ScheduledWrench w;
+    w.object = o;
+    w.end_s = 4.0;
+    w.force_n = {0.0, 0.0, 1e-3};
+    w.ramp = {{0.5, 0.0}, {1.0, 1.0}, {2.0, 0.5}, {3.0, 0.0}};
+    demo.wrenches.push_back(w);
+    break;
+  }
+  ASSERT_EQ(demo.wrenches.size(), 1u);
+  std::unique_ptr<SessionModel> model = compile_session(demo, offline().compile);
   SessionState state(*model);
   Recording recording = make_recording(*model);
   SnapshotBuffer snapshots;
