@@ -24,6 +24,7 @@
 #include "scenes/program/cli.hpp"
 #include "scenes/format/default_scene.hpp"
 #include "scenes/format/json_reader.hpp"
+#include "scenes/session/check_variants.hpp"
 #include "scenes/session/outputs.hpp"
 #include "scenes/program/program_registry.hpp"
 #include "scenes/render/renderer.hpp"
@@ -194,8 +195,10 @@ void check_command(const RunArgs& a) {
     one.json = true;  // no progress bar per scene
     SceneDescription scene = load_scene(file);
     if (scene.expectations.empty()) throw CliError(file + ": /expect: the scene has no expectations to check");
+    const SceneDescription as_written = scene;  // the variants are turned from it
     const RunResult run = run_scene(std::move(scene), run_options(one, registry));
-    const std::vector<ExpectationResult> results = evaluate_expectations(*run.model, run.recording);
+    std::vector<ExpectationResult> results = evaluate_expectations(*run.model, run.recording);
+    check_variants(as_written, run_options(one, registry), results);
     if (a.check_out) {
       // two scenes of one file name (a/x.json, b/x.json) get x and x_2, not one folder written twice
       const std::string stem = std::filesystem::path(file).stem().string();
@@ -220,7 +223,7 @@ void check_command(const RunArgs& a) {
         std::printf("  %s %s: %.6g (%s; %s)\n", r.passed ? "pass" : "FAIL", printable(r.label).c_str(), r.measured,
                     printable(r.bound).c_str(), printable(r.detail).c_str());
       }
-      js["expectations"].push_back({{"label", r.label}, {"passed", r.passed}, {"measured", r.measured}, {"bound", r.bound}});
+      js["expectations"].push_back(expectation_json(r));
     }
     report.push_back(js);
   }

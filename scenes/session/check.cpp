@@ -8,49 +8,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "contact/proximity.hpp"
-#include "scenes/format/quantities.hpp"
-#include "sim/closest_points.hpp"
+#include "scenes/session/check_columns.hpp"
 
 namespace graspsim::scenes {
 namespace {
 
-constexpr std::size_t kFingerBlock = kFingerQuantities.size();
-constexpr std::size_t kObjectBlock = kObjectQuantities.size();
-
-std::string number(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.6g", v);
-  return text;
-}
-
-std::size_t finger_of(const SessionModel& model, std::string_view name) {
-  for (std::size_t i = 0; i < model.scene.fingers.size(); ++i) {
-    if (kFingerNames[static_cast<std::size_t>(model.scene.fingers[i].finger)] == name) return i;
-  }
-  return static_cast<std::size_t>(-1);
-}
-
-std::size_t object_of(const SessionModel& model, std::string_view name) {
-  for (std::size_t i = 0; i < model.scene.objects.size(); ++i) {
-    if (model.scene.objects[i].name == name) return i;
-  }
-  return static_cast<std::size_t>(-1);
-}
-
-std::size_t finger_column(std::size_t finger, std::size_t quantity) { return 1 + finger * kFingerBlock + quantity; }
-std::size_t object_column(const SessionModel& model, std::size_t object, std::size_t quantity) {
-  return model.object_columns + object * kObjectBlock + quantity;
-}
-
-glm::dvec3 vec_at(const Recording& rec, std::size_t row, std::size_t column) {
-  return {rec.at(row, column), rec.at(row, column + 1), rec.at(row, column + 2)};
-}
-
-glm::dquat quat_at(const Recording& rec, std::size_t row, std::size_t column) {
-  return {rec.at(row, column), rec.at(row, column + 1), rec.at(row, column + 2), rec.at(row, column + 3)};
-}
-
+using namespace check_detail;
 // The rows whose time lies in [from, to]. An instant is the nearest row, so that the scene's
 // end (duration_s) is its last row, a tick earlier (row k holds the start of tick k).
 std::pair<std::size_t, std::size_t> rows_between(const Recording& rec, double dt, double from, double to) {
@@ -73,13 +36,48 @@ std::pair<std::size_t, std::size_t> rows_between(const Recording& rec, double dt
 // fill all three components; scalars only x.
 struct Series {
   bool vector = false;
+  std::vector<double> t_s;  ///< the rows' times
   std::vector<glm::dvec3> values;
 };
+
+// Velocity of an object's position by the difference with the row before (zero at row 0).
+glm::dvec3 velocity_at(const Recording& rec, std::size_t pos, std::size_t r) {
+  const std::size_t p = r == 0 ? 0 : r - 1;
+  const double dt = rec.at(r, 0) - rec.at(p, 0);
+  return dt > 0.0 ? (vec_at(rec, r, pos) - vec_at(rec, p, pos)) / dt : glm::dvec3(0.0);
+}
+
+// The quantity's values as the expectation reads them: with their times, a vector projected on
+// the expectation's axis when it asks (a signed scalar).
+Series finish(Series s, const Recording& rec, const Expectation& e, std::size_t a, std::size_t b) {
+  for (std::size_t r = a; r < b; ++r) s.t_s.push_back(rec.at(r, 0));
+  if (s.vector && e.project) {
+    for (glm::dvec3& v : s.values) v = {glm::dot(v, e.axis), 0.0, 0.0};
+    s.vector = false;
+  }
+  return s;
+}
 
 // Twist of q about unit axis n, in (-pi, pi].
 double twist(glm::dquat q, const glm::dvec3& n) {
   if (q.w < 0.0) q = -q;
   return 2.0 * std::atan2(q.x * n.x + q.y * n.y + q.z * n.z, q.w);
+}
+
+Series series_of(const SessionModel& model, const Recording& rec, const Expectation& e, std::size_t a, std::size_t b);
+
+// A derived quantity of a haptic finger: a vector of three of its columns.
+bool finger_series(const SessionModel& model, const Recording& rec, const std::string& subject, const std::string& q,
+                   std::size_t a, std::size_t b, Series& s) {
+  const std::size_t f = finger_of(model, subject);
+  if (f >= model.scene.fingers.size()) return false;
+  for (const QuantityInfo& info : kDerivedFingerQuantities) {
+    if (info.name != q) continue;
+    s.vector = true;
+    for (std::size_t r = a; r < b; ++r) s.values.push_back(vec_at(rec, r, finger_column(f, info.first)));
+    return true;
+  }
+  return false;
 }
 
 Series series_of(const SessionModel& model, const Recording& rec, const Expectation& e, std::size_t a, std::size_t b) {
@@ -90,8 +88,9 @@ Series series_of(const SessionModel& model, const Recording& rec, const Expectat
   const int column = rec.column(e.quantity);
   if (column >= 0) {
     for (std::size_t r = a; r < b; ++r) s.values.emplace_back(rec.at(r, static_cast<std::size_t>(column)), 0.0, 0.0);
-    return s;
+    return finish(std::move(s), rec, e, a, b);
   }
+  if (finger_series(model, rec, subject, q, a, b, s)) return finish(std::move(s), rec, e, a, b);
   const std::size_t o = object_of(model, subject);
   const std::size_t pos = object_column(model, o, 0);
   if (q == "lift_m") {
@@ -111,14 +110,47 @@ Series series_of(const SessionModel& model, const Recording& rec, const Expectat
       if (r > a) angle += twist(quat_at(rec, r, pos + object_q::qw) * glm::conjugate(quat_at(rec, r - 1, pos + object_q::qw)), e.axis);
       s.values.emplace_back(angle, 0.0, 0.0);
     }
+  } else if (q == "position_m") {
+    s.vector = true;
+    for (std::size_t r = a; r < b; ++r) s.values.push_back(vec_at(rec, r, pos));
+  } else if (q == "velocity_m_per_s") {
+    s.vector = true;
+    for (std::size_t r = a; r < b; ++r) s.values.push_back(velocity_at(rec, pos, r));
   } else {  // speed_m_per_s
-    for (std::size_t r = a; r < b; ++r) {
-      const std::size_t p = r == 0 ? 0 : r - 1;
-      const double dt = rec.at(r, 0) - rec.at(p, 0);
-      s.values.emplace_back(dt > 0.0 ? glm::length(vec_at(rec, r, pos) - vec_at(rec, p, pos)) / dt : 0.0, 0.0, 0.0);
+    for (std::size_t r = a; r < b; ++r) s.values.emplace_back(glm::length(velocity_at(rec, pos, r)), 0.0, 0.0);
+  }
+  return finish(std::move(s), rec, e, a, b);
+}
+
+// The derivative of a least-squares polynomial (degree 1: the slope; 2: the second derivative,
+// 2 c2) through the series, each component alone. Times are centred on their mean so that the
+// normal equations stay well conditioned; NaN with fewer rows than coefficients.
+glm::dvec3 fitted_derivative(const Series& s, int degree) {
+  const std::size_t n = s.values.size();
+  if (n < static_cast<std::size_t>(degree) + 1) return glm::dvec3(std::numeric_limits<double>::quiet_NaN());
+  double mean_t = 0.0;
+  for (const double t : s.t_s) mean_t += t;
+  mean_t /= static_cast<double>(n);
+  double m[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // sums of tau^k
+  glm::dvec3 y[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};  // sums of tau^k v
+  for (std::size_t i = 0; i < n; ++i) {
+    const double tau = s.t_s[i] - mean_t;
+    double p = 1.0;
+    for (int k = 0; k < 5; ++k) {
+      if (k < 3) y[k] += p * s.values[i];
+      m[k] += p;
+      p *= tau;
     }
   }
-  return s;
+  if (degree == 1) return (y[1] - m[1] / m[0] * y[0]) / (m[2] - m[1] * m[1] / m[0]);
+  // [m0 m1 m2; m1 m2 m3; m2 m3 m4] c = y, solved for c2 by Cramer's rule
+  const auto det3 = [](double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+  };
+  const double det = det3(m[0], m[1], m[2], m[1], m[2], m[3], m[2], m[3], m[4]);
+  glm::dvec3 c2;
+  for (int k = 0; k < 3; ++k) c2[k] = det3(m[0], m[1], y[0][k], m[1], m[2], y[1][k], m[2], m[3], y[2][k]) / det;
+  return 2.0 * c2;
 }
 
 double statistic(const Series& s, Expectation::Statistic st) {
@@ -147,6 +179,9 @@ double statistic(const Series& s, Expectation::Statistic st) {
       for (const auto& v : s.values) m = std::max(m, glm::length(v - s.values.front()));
       return m;
     }
+    case Expectation::Statistic::slope: return value(fitted_derivative(s, 1));
+    case Expectation::Statistic::acceleration: return value(fitted_derivative(s, 2));
+    case Expectation::Statistic::difference: return value(s.values.back() - s.values.front());
   }
   return 0.0;
 }
@@ -159,93 +194,35 @@ const char* statistic_name(Expectation::Statistic st) {
     case Expectation::Statistic::mean: return "mean";
     case Expectation::Statistic::final: return "final";
     case Expectation::Statistic::drift: return "drift";
+    case Expectation::Statistic::slope: return "slope";
+    case Expectation::Statistic::acceleration: return "acceleration";
+    case Expectation::Statistic::difference: return "difference";
   }
   return "";
 }
 
 std::string interval_text(const Expectation& e) {
+  if (e.statistic == Expectation::Statistic::difference) return "between " + number(e.from_s) + " and " + number(e.to_s) + " s";
   return e.from_s == e.to_s ? "at " + number(e.from_s) + " s" : "over " + number(e.from_s) + "-" + number(e.to_s) + " s";
 }
 
-// Signed distance from a point to the true surface of a shape, in the shape's frame.
-struct Clearance {
-  glm::dvec3 p;
-  double operator()(const SphereShape& s) const { return glm::length(p) - s.radius_m; }
-  double operator()(const BoxShape& s) const {
-    const glm::dvec3 q = glm::abs(p) - s.half_extents_m;
-    const glm::dvec3 outside = glm::max(q, glm::dvec3(0.0));
-    return glm::length(outside) + std::min(std::max({q.x, q.y, q.z}), 0.0);
+// The largest angle the object turned from its orientation at row a, over rows [a, b): the angle
+// of q(r) q(a)^-1, 2 atan2(|v|, |w|), in [0, pi].
+double turned_rad(const Recording& rec, std::size_t qw_column, std::size_t a, std::size_t b) {
+  const glm::dquat q0 = glm::conjugate(quat_at(rec, a, qw_column));
+  double worst = 0.0;
+  for (std::size_t r = a; r < b; ++r) {
+    const glm::dquat d = quat_at(rec, r, qw_column) * q0;
+    worst = std::max(worst, 2.0 * std::atan2(glm::length(glm::dvec3(d.x, d.y, d.z)), std::abs(d.w)));
   }
-  double operator()(const CapsuleShape& s) const {
-    const double z = std::clamp(p.z, -s.half_height_m, s.half_height_m);
-    return glm::length(p - glm::dvec3(0.0, 0.0, z)) - s.radius_m;
-  }
-  double operator()(const PlaneShape&) const { return p.z; }
-  double operator()(const HullShape&) const { return 0.0; }  // measured on sim's polytope below
-  double operator()(const MeshShape&) const { return 0.0; }  // measured on the touched triangles
-};
-
-// Signed distance to a convex polytope (body frame): the nearest face polygon outside, the
-// shallowest plane inside.
-double polytope_clearance(const sim::ConvexPolytope& poly, const glm::dvec3& p) {
-  double inside = -std::numeric_limits<double>::infinity();
-  for (const auto& f : poly.faces) inside = std::max(inside, glm::dot(f.normal, p) - f.offset_m);
-  if (inside <= 0.0) return inside;
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& f : poly.faces) {
-    const glm::dvec3 c = sim::closest_on_polygon(p, f.normal, f.offset_m, f.count,
-                                                 [&](std::uint32_t k) { return poly.vertices_m[poly.face_vertices[f.first + k]]; });
-    best = std::min(best, glm::length(c - p));
-  }
-  return best;
+  return worst;
 }
 
 }  // namespace
 
-PenetrationProbe::PenetrationProbe(const SessionModel& model)
-    : model_(model), scene_(std::make_unique<contact::ProximityScene>(model.contact->proximity())),
-      poses_(model.scene.objects.size()) {}
-
-PenetrationProbe::~PenetrationProbe() = default;
-
-void PenetrationProbe::set_row(const Recording& rec, std::size_t row) {
-  row_ = row;
-  for (std::size_t o = 0; o < poses_.size(); ++o) {
-    const std::size_t pos = object_column(model_, o, 0);
-    const sim::Pose shape{vec_at(rec, row, pos), quat_at(rec, row, pos + object_q::qw)};
-    // sim's body frame is the principal frame: x_shape = inverse(shape_in_body) * x_body
-    const sim::Pose& in_body = model_.sim.body(static_cast<sim::BodyId>(o)).shape_in_body;
-    const glm::dquat q = shape.orientation * glm::conjugate(in_body.orientation);
-    poses_[o] = {shape.position_m - q * in_body.position_m, q};
-  }
-  scene_->set_poses(poses_);
-}
-
-double PenetrationProbe::deepest_m(const Recording& rec, std::size_t finger) {
-  const glm::dvec3 p = vec_at(rec, row_, finger_column(finger, finger_q::proxy_x));
-  const double r = model_.scene.fingers[finger].radius_m;
-  double deepest = -std::numeric_limits<double>::infinity();
-  for (std::size_t o = 0; o < model_.scene.objects.size(); ++o) {
-    const SceneObject& obj = model_.scene.objects[o];
-    const std::size_t pos = object_column(model_, o, 0);
-    const glm::dvec3 local = glm::conjugate(quat_at(rec, row_, pos + object_q::qw)) * (p - vec_at(rec, row_, pos));  // shape frame
-    const sim::Body& body = model_.sim.body(static_cast<sim::BodyId>(o));
-    const glm::dvec3 in_body = body.shape_in_body.position_m + body.shape_in_body.orientation * local;
-    double d = 0.0;
-    if (std::holds_alternative<HullShape>(obj.shape)) {
-      d = polytope_clearance(body.polytope, in_body);
-    } else if (std::holds_alternative<MeshShape>(obj.shape)) {
-      // the touched triangles themselves: the distance to the nearest, negative inside
-      const auto b = static_cast<std::uint32_t>(o);
-      const contact::CastHit near = scene_->closest_point(p, r + 1e-3, b);
-      d = near.hit() ? glm::length(near.point_m - p) : r + 1e-3;
-      if (scene_->inside_body(p) == b && near.hit() && d > 0.0) d = -d;
-    } else {
-      d = std::visit(Clearance{local}, obj.shape);
-    }
-    deepest = std::max(deepest, r - d);
-  }
-  return deepest;
+double friction_ratio(double tangential_n, double limit_n, double tolerance_n) {
+  if (!(tangential_n > tolerance_n)) return 0.0;
+  return limit_n > 0.0 ? tangential_n / limit_n : std::numeric_limits<double>::infinity();
 }
 
 std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, const Recording& rec) {
@@ -267,7 +244,8 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         if (e.at_least) res.bound = ">= " + number(*e.at_least);
         if (e.at_most) res.bound += std::string(res.bound.empty() ? "" : ", ") + "<= " + number(*e.at_most);
         // "ball.z_m at 5 s", "ball.lift_m min over 3.5-5.5 s"
-        res.detail = e.quantity + (e.statistic == Expectation::Statistic::at ? "" : std::string(" ") + statistic_name(e.statistic)) +
+        const std::string along = e.project ? " along (" + number(e.axis.x) + ", " + number(e.axis.y) + ", " + number(e.axis.z) + ")" : "";
+        res.detail = e.quantity + along + (e.statistic == Expectation::Statistic::at ? "" : std::string(" ") + statistic_name(e.statistic)) +
                      " " + interval_text(e);
         res.label = e.label.empty() ? res.detail : e.label;
         break;
@@ -282,7 +260,7 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
             if (rec.at(r, finger_column(f, finger_q::in_contact)) == 0.0) continue;
             const double limit = rec.at(r, finger_column(f, finger_q::friction_limit));
             const double ft = rec.at(r, finger_column(f, finger_q::tangential_force));
-            const double ratio = limit > 0.0 ? ft / limit : (ft > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+            const double ratio = friction_ratio(ft, limit, e.tolerance_n);
             if (ratio > worst) worst = ratio, worst_t = rec.at(r, 0);
           }
         }
@@ -290,7 +268,7 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         res.passed = worst <= 1.0 + e.tolerance;
         res.bound = "<= " + number(1.0 + e.tolerance);
         res.label = e.label.empty() ? "|F_t| <= mu_s F_n, " + (e.subject.empty() ? std::string("every finger") : e.subject) : e.label;
-        res.detail = "largest |F_t| / (mu_s F_n), at " + number(worst_t) + " s";
+        res.detail = "largest |F_t| / (mu_s F_n) of |F_t| > " + number(e.tolerance_n) + " N, at " + number(worst_t) + " s";
         break;
       }
       case Expectation::Kind::held:
@@ -298,11 +276,15 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         Expectation rel = e;
         rel.quantity = e.subject + ".relative_to_fingers_m";
         res.measured = statistic(series_of(model, rec, rel, a, b), Expectation::Statistic::drift);
+        // the fingers' points carry no orientation: the turn is the object's own, in the world
+        const double turned = turned_rad(rec, object_column(model, object_of(model, e.subject), object_q::qw), a, b);
+        res.measured_rad = turned;
         const bool held = e.kind == Expectation::Kind::held;
-        res.passed = held ? res.measured <= e.tolerance : res.measured > e.tolerance;
-        res.bound = (held ? "<= " : "> ") + number(e.tolerance);
+        res.passed = held ? res.measured <= e.tolerance && turned <= e.tolerance_rad
+                          : res.measured > e.tolerance || turned > e.tolerance_rad;
+        res.bound = (held ? "<= " : "> ") + number(e.tolerance) + " m" + (held ? " and <= " : " or > ") + number(e.tolerance_rad) + " rad";
         res.label = e.label.empty() ? e.subject + (held ? " held " : " slipped ") + interval_text(e) : e.label;
-        res.detail = "motion relative to the fingers' device points (m) " + interval_text(e);
+        res.detail = "motion relative to the fingers' device points (m), turned " + number(turned) + " rad, " + interval_text(e);
         break;
       }
       case Expectation::Kind::no_penetration: {

@@ -3,6 +3,7 @@
 // session replayed to the bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -15,6 +16,7 @@
 #include "haptics/registry.hpp"
 #include "haptics/trajectory.hpp"
 #include "scenes/format/default_scene.hpp"
+#include "scenes/format/json_reader.hpp"
 #include "scenes/session/outputs.hpp"
 #include "scenes/format/quantities.hpp"
 #include "scenes/session/run.hpp"
@@ -103,6 +105,34 @@ TEST(Session, ScheduledForcesMatchTheDiscreteAnswer) {
   EXPECT_NEAR((x199 - x150) / 0.049, 0.4, 1e-12);
 }
 
+// A scheduled force whose magnitude ramps from 0 to 1 over its first 0.1 s (keyframes), then holds:
+// the same semi-implicit Euler sum with F_k = 2 min(10 t_k, 1) on tick k, t_k = k dt.
+TEST(Session, RampedForcesMatchTheDiscreteAnswer) {
+  const SceneDescription s = parse_scene(R"({
+    "duration_s": 0.2, "gravity_m_per_s2": [0, 0, 0],
+    "objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}, "mass_kg": 0.5, "pose": {"position_m": [0, 0, 1]}}],
+    "forces": [{"object": "ball", "start_s": 0.0, "end_s": 0.15, "force_n": [2, 0, 0],
+                "ramp": [{"t_s": 0, "scale": 0}, {"t_s": 0.1, "scale": 1}]}]})",
+                                         "ramp.json", "");
+  const RunResult r = run_scene(s, offline());
+  double v = 0.0, x = 0.0;
+  for (std::size_t k = 0; k < 199; ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    const double f = t < 0.15 ? 2.0 * std::min(10.0 * t, 1.0) : 0.0;
+    v += f * 1e-3 / 0.5;
+    x += v * 1e-3;
+    if (k % 25 == 24) {
+      EXPECT_NEAR(column(r, k + 1, "ball.x_m"), x, 1e-15) << k;
+    }
+  }
+  // the discrete impulse: 2 * 10 dt^2 (0 + 1 + ... + 99) on the ramp and 2 * 50 dt on the hold,
+  // 0.099 + 0.1 N s (the continuous ramp gives 0.1 + 0.1), so the ball leaves at 0.199 / 0.5 m/s
+  EXPECT_NEAR(v, 0.398, 1e-12);
+  EXPECT_THROW(parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+    "forces": [{"object": "ball", "start_s": 0, "end_s": 1, "force_n": [1, 0, 0],
+                "ramp": [{"t_s": 0.5, "scale": 0}, {"t_s": 0.5, "scale": 1}]}]})", "bad.json", ""), SceneError);
+}
+
 // A scene of objects alone runs too: a box dropped 5 cm comes to rest on the table at its half
 // height, within sim's penetration slop (2e-4 m).
 TEST(Session, ObjectsRunAloneWithoutFingers) {
@@ -142,9 +172,22 @@ TEST(Session, AClutchRecentresTheWorkspace) {
 SceneDescription paper_demo() { return parse_scene(default_scene_json(true), "<paper demo>", ""); }
 
 // The whole pinch, lift and hold of the default scene, through the haptic loop: after the first
-// ticks, nothing allocates (the loop, the devices, contact, the hand, sim, the recording).
+// ticks, nothing allocates (the loop, the devices, contact, the hand, sim, the recording, a
+// scheduled force with a ramp of keyframes).
 TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) {
-  std::unique_ptr<SessionModel> model = compile_session(paper_demo(), offline().compile);
+  SceneDescription demo = paper_demo();
+  for (std::uint32_t o = 0; o < demo.objects.size(); ++o) {
+    if (demo.objects[o].motion != Motion::dynamic) continue;
+    ScheduledWrench w;
+    w.object = o;
+    w.end_s = 4.0;
+    w.force_n = {0.0, 0.0, 1e-3};
+    w.ramp = {{0.5, 0.0}, {1.0, 1.0}, {2.0, 0.5}, {3.0, 0.0}};
+    demo.wrenches.push_back(w);
+    break;
+  }
+  ASSERT_EQ(demo.wrenches.size(), 1u);
+  std::unique_ptr<SessionModel> model = compile_session(demo, offline().compile);
   SessionState state(*model);
   Recording recording = make_recording(*model);
   SnapshotBuffer snapshots;
