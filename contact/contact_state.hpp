@@ -91,7 +91,7 @@ class ContactState {
   /// During an update, the poses of the update before (scratch, sized once).
   std::vector<BodyPose> last_poses;
   bool have_last_poses = false;  ///< false before the first update and after forget_motion()
-  /// During an update, the reactions' splits and the coupling solve's system (scratch).
+  /// During an update, the reactions' splits and the coupling solve's linear equations (scratch).
   CouplingScratch coupling;
   /// Per body, what the last update's coupling solve predicted (hashed: the next solve reads it).
   std::vector<BodyPrediction> predictions;
