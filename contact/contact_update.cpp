@@ -118,8 +118,11 @@ void soft_finger(const ContactModel& model, std::size_t finger, const ProxyOutco
                                            .slipping = ps.slipping,
                                            .cone_offset_m = glm::length(o.position - o.goal),
                                            .depth_m = o.depth_m});
-  const TorsionTorque t =
-      torsion_torque(fs.soft, ps.torsion_proxy_rad, ps.torsion_relative_rad, twist_rate, ps.torsion_rate_rad_per_s, tau_max);
+  const TorsionTorque t = torsion_torque(fs.soft, {.proxy_angle_rad = ps.torsion_proxy_rad,
+                                                   .relative_angle_rad = ps.torsion_relative_rad,
+                                                   .twist_rate_rad_per_s = twist_rate,
+                                                   .last_twist_rate_rad_per_s = ps.torsion_rate_rad_per_s,
+                                                   .max_torque_n_m = tau_max});
   ps.torsion_rate_rad_per_s = twist_rate;
   ps.torsion_proxy_rad = t.proxy_angle_rad;
   ps.torsion_slipping = t.slipping;

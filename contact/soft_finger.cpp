@@ -42,10 +42,11 @@ double torsion_limit_n_m(const SoftFingerSettings& settings, const FrictionPair&
   return tau_max;
 }
 
-TorsionTorque torsion_torque(const SoftFingerSettings& settings, double proxy_angle_rad, double relative_angle_rad,
-                             double twist_rate_rad_per_s, double last_twist_rate_rad_per_s, double max_torque_n_m) {
+TorsionTorque torsion_torque(const SoftFingerSettings& settings, const TorsionTwist& twist) {
+  const double max_torque_n_m = twist.max_torque_n_m, twist_rate_rad_per_s = twist.twist_rate_rad_per_s;
+  const double last_twist_rate_rad_per_s = twist.last_twist_rate_rad_per_s;
   const TorsionStep ts =
-      torsion_step(proxy_angle_rad, relative_angle_rad, max_torque_n_m, settings.torsional_stiffness_n_m_per_rad);
+      torsion_step(twist.proxy_angle_rad, twist.relative_angle_rad, max_torque_n_m, settings.torsional_stiffness_n_m_per_rad);
   if (ts.slipping) return {ts.proxy_angle_rad, ts.torque_n_m, true};
   // damping while stuck, and the whole never beyond tau_max. Where the limit cuts the damper's
   // share, the proxy angle gives way by that much, so that the spring never stores what friction

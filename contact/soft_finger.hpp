@@ -71,12 +71,20 @@ struct TorsionTorque {
   bool slipping;           ///< the torsional proxy slides
 };
 
+/// What one tick of the torsional proxy starts from, named (five numbers of one kind).
+struct TorsionTwist {
+  double proxy_angle_rad = 0.0;            ///< theta_p before the tick
+  double relative_angle_rad = 0.0;         ///< theta_rel, the object's turn about the normal relative to the finger
+  double twist_rate_rad_per_s = 0.0;       ///< d theta_rel / dt this tick
+  double last_twist_rate_rad_per_s = 0.0;  ///< the same, the last tick
+  double max_torque_n_m = 0.0;             ///< tau_max (torsion_limit_n_m)
+};
+
 /// torsion_step, plus the damping on the object's twist rate relative to the finger while it
 /// sticks; friction bounds the whole torque by tau_max. Where that bound cuts the damping, the
 /// proxy angle gives way by the torque cut, so that the damping stays passive through the clamp;
 /// it counts as slipping only if the twist rate has not dropped in magnitude since the last tick
 /// (last_twist_rate): a twist that the static limit is stopping stays stuck.
-TorsionTorque torsion_torque(const SoftFingerSettings& settings, double proxy_angle_rad, double relative_angle_rad,
-                             double twist_rate_rad_per_s, double last_twist_rate_rad_per_s, double max_torque_n_m);
+TorsionTorque torsion_torque(const SoftFingerSettings& settings, const TorsionTwist& twist);
 
 }  // namespace graspsim::contact

@@ -100,16 +100,24 @@ TEST(TorsionStep, WhereTheLimitCutsTheDampingTheProxyGivesWayByTheCut) {
   SoftFingerSettings s;
   s.torsional_stiffness_n_m_per_rad = 0.1;
   s.torsional_damping_n_m_s_per_rad = 0.01;
+  // the proxy at 0, the object turned by `relative`, against a limit of 0.002
+  const auto twist = [](double relative, double rate, double last_rate) {
+    return TorsionTwist{.proxy_angle_rad = 0.0,
+                        .relative_angle_rad = relative,
+                        .twist_rate_rad_per_s = rate,
+                        .last_twist_rate_rad_per_s = last_rate,
+                        .max_torque_n_m = 0.002};
+  };
   // spring k_r (0 - 0.015) = -0.0015, damping -0.01 * 0.1 = -0.001: -0.0025 against a limit of 0.002
-  const TorsionTorque stopping = torsion_torque(s, 0.0, 0.015, 0.1, 0.2, 0.002);
+  const TorsionTorque stopping = torsion_torque(s, twist(0.015, 0.1, 0.2));
   EXPECT_DOUBLE_EQ(stopping.torque_n_m, -0.002);
   EXPECT_NEAR(stopping.proxy_angle_rad, 0.005, 1e-15);
   EXPECT_NEAR(0.1 * (stopping.proxy_angle_rad - 0.015) - 0.001, -0.002, 1e-15);
   EXPECT_FALSE(stopping.slipping);
-  EXPECT_TRUE(torsion_torque(s, 0.0, 0.015, 0.1, 0.05, 0.002).slipping);
-  EXPECT_TRUE(torsion_torque(s, 0.0, 0.015, 0.1, 0.1, 0.002).slipping);
+  EXPECT_TRUE(torsion_torque(s, twist(0.015, 0.1, 0.05)).slipping);
+  EXPECT_TRUE(torsion_torque(s, twist(0.015, 0.1, 0.1)).slipping);
   // within the limit nothing gives way
-  const TorsionTorque held = torsion_torque(s, 0.0, 0.005, 0.1, 0.05, 0.002);
+  const TorsionTorque held = torsion_torque(s, twist(0.005, 0.1, 0.05));
   EXPECT_NEAR(held.torque_n_m, -0.0005 - 0.001, 1e-18);
   EXPECT_EQ(held.proxy_angle_rad, 0.0);
   EXPECT_FALSE(held.slipping);
