@@ -32,16 +32,20 @@ HandState mean_state(const HandModel& model, const glm::dvec3& wrist_m) {
   HandState s;
   s.z = SynergyVector::Zero(model.synergy_count);
   s.q = model.mean_rad;
-  s.wrist_m = wrist_m;
+  s.wrist_m = glm::conjugate(model.palm_orientation) * wrist_m;
   return s;
 }
 
+Pose wrist_pose(const HandModel& model, const HandState& state) {
+  return {model.palm_orientation * state.wrist_m, model.palm_orientation};
+}
+
 glm::dvec3 world_fingertip(const HandModel& model, const HandState& state, Finger f) {
-  return state.wrist_m + fingertip(model, f, state.q);
+  return model.palm_orientation * (state.wrist_m + fingertip(model, f, state.q));
 }
 
 glm::dvec3 world_tracked_point(const HandModel& model, const HandState& state, Finger f) {
-  return state.wrist_m + tracked_point(model, f, state.q);
+  return model.palm_orientation * (state.wrist_m + tracked_point(model, f, state.q));
 }
 
 std::string_view to_string(UpdateStatus status) {
@@ -68,7 +72,9 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
   }
   if (active == 0) return {UpdateStatus::no_active_finger, 0};
 
-  // springs and sigma = S_bar^T J^T F, G = S_bar^T J^T J S_bar (per finger blocks of eq. 4)
+  // springs and sigma = S_bar^T J^T F, G = S_bar^T J^T J S_bar (per finger blocks of eq. 4), on
+  // the palm's axes: the targets are turned there once
+  const glm::dquat to_palm = glm::conjugate(model.palm_orientation);
   const Vec3 wrist = to_eigen(state.wrist_m);
   SynergyVector sigma = SynergyVector::Zero(n);
   SynergySquare gram = SynergySquare::Zero(n, n);
@@ -79,7 +85,7 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
     glm::dvec3 tip;
     const FingerJacobian j = distal_point_jacobian(model.skeleton, f, finger_joints(state.q, f),
                                                    model.tracked_point_m[static_cast<std::size_t>(i)], &tip);
-    Vec3 stretch = to_eigen(targets.position_m[static_cast<std::size_t>(i)]) - (wrist + to_eigen(tip));
+    Vec3 stretch = to_eigen(to_palm * targets.position_m[static_cast<std::size_t>(i)]) - (wrist + to_eigen(tip));
     const double len = stretch.norm();
     if (len > g.max_stretch_m) stretch *= g.max_stretch_m / len;
     const Vec3 force = g.spring_n_per_m * stretch;

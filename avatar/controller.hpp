@@ -38,19 +38,23 @@ struct FingerTargets {
 };
 
 /// The mutable state the tick updates in place. The palm frame is the wrist frame: world =
-/// wrist_m + palm (the paper neglects wrist rotation). Copying it is a save (no allocation: z is
-/// stored inline); save_state / restore_state give the same as bytes.
+/// R (wrist_m + x_palm), R = HandModel::palm_orientation, fixed (the paper neglects wrist
+/// rotation). Copying it is a save (no allocation: z is stored inline); save_state /
+/// restore_state give the same as bytes.
 struct HandState {
   SynergyVector z;                         ///< synergy coordinates (n_z)
   JointVector q = JointVector::Zero();     ///< shown posture q_m + S z (rad)
-  glm::dvec3 wrist_m{0.0};                 ///< P_w, palm origin in the world (m)
+  glm::dvec3 wrist_m{0.0};                 ///< P_w, the palm origin on the palm's axes (m): wrist_pose() gives it in the world
   /// Joint range bounds holding the last step (bit 2 j: joint j's lower bound, 2 j + 1: its
   /// upper), the warm start of the next tick's active-set solve; 0 at the mean posture.
   std::uint64_t active_ranges = 0;
 };
 
-/// The mean posture (z = 0) with the palm at `wrist_m`.
+/// The mean posture (z = 0) with the palm's origin at `wrist_m` in the world.
 HandState mean_state(const HandModel& model, const glm::dvec3& wrist_m = glm::dvec3(0.0));
+
+/// The palm frame in the world: its origin R wrist_m and orientation R.
+Pose wrist_pose(const HandModel& model, const HandState& state);
 
 /// What a tick did. Anything but ok left the state as it was.
 enum class UpdateStatus {
@@ -78,10 +82,11 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
 std::string explain(UpdateStatus status, const HandModel& model, const FingerTargets& targets,
                     const HandState& state);
 
-/// World position of a fingertip, the end of the chain (m).
+/// World position of a fingertip, the end of the chain (m), palm orientation included.
 glm::dvec3 world_fingertip(const HandModel& model, const HandState& state, Finger f);
 
-/// World position of a finger's tracked point, the one update() drives to its target (m).
+/// World position of a finger's tracked point, the one update() drives to its target (m), palm
+/// orientation included.
 glm::dvec3 world_tracked_point(const HandModel& model, const HandState& state, Finger f);
 
 /// Writes every field of the state as bytes (clearing them first), for the session to hash and

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <glm/gtc/quaternion.hpp>
+
 #include "avatar/kinematics.hpp"
 
 namespace graspsim::avatar {
@@ -40,10 +42,12 @@ struct SlotMatrix {
 
 }  // namespace
 
-void skin_hand(const HandMesh& mesh, const JointVector& q, const glm::dvec3& wrist_m, SkinnedHand& out) {
+void skin_hand(const HandMesh& mesh, const JointVector& q, const Pose& wrist, SkinnedHand& out) {
   BoneTransforms h;
   bone_transforms(mesh.skeleton, q, h);
-  // K_b = T(wrist) H_b(q) H_b(rest)^-1
+  // K_b = T(wrist) R(wrist) H_b(q) H_b(rest)^-1
+  const glm::dmat4 palm = glm::mat4_cast(wrist.orientation);
+  const glm::dvec3& wrist_m = wrist.position_m;
   std::array<SlotMatrix, kSkinSlots> k;
   for (int b = 0; b < kSkinSlots; ++b) {
     glm::dmat4 m = mesh.rest_inverse[static_cast<std::size_t>(b)];
@@ -54,6 +58,7 @@ void skin_hand(const HandMesh& mesh, const JointVector& q, const glm::dvec3& wri
         for (int r = 0; r < 3; ++r) hb[c][r] = t.matrix()(r, c);
       m = hb * m;
     }
+    m = palm * m;
     m[3][0] += wrist_m.x;
     m[3][1] += wrist_m.y;
     m[3][2] += wrist_m.z;

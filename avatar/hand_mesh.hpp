@@ -81,7 +81,7 @@ HandMesh load_hand_mesh(std::string_view glb_bytes, const std::string& where, co
 
 /// The skinned hand of one posture: outputs sized once by make_skinned_hand.
 struct SkinnedHand {
-  std::vector<glm::dvec3> positions_m;  ///< per vertex, world (palm frame + wrist_m)
+  std::vector<glm::dvec3> positions_m;  ///< per vertex, world
   std::vector<glm::dvec3> normals;      ///< per vertex, unit
   /// K_b(q) per slot (world), for a renderer that skins on the GPU: v = sum_k w_k K_k v_rest.
   std::array<glm::dmat4, kSkinSlots> slot_matrices{};
@@ -90,9 +90,9 @@ struct SkinnedHand {
 /// Outputs sized for `mesh`.
 SkinnedHand make_skinned_hand(const HandMesh& mesh);
 
-/// Skins the mesh at posture q with the palm at wrist_m (paper eq. 2); normals by the cofactor
-/// of each vertex's blended matrix. Allocates nothing.
-void skin_hand(const HandMesh& mesh, const JointVector& q, const glm::dvec3& wrist_m, SkinnedHand& out);
+/// Skins the mesh at posture q with the palm frame at `wrist` in the world (paper eq. 2; see
+/// wrist_pose()); normals by the cofactor of each vertex's blended matrix. Allocates nothing.
+void skin_hand(const HandMesh& mesh, const JointVector& q, const Pose& wrist, SkinnedHand& out);
 
 /// Distance along the unit direction `dir` from `origin` to the nearest triangle it crosses
 /// (t > 1e-9 m), or nullopt (Moller and Trumbore 1997).

@@ -47,6 +47,11 @@ struct HandModel {
   /// phalanx, in its distal bone frame (m; see bone_poses()). build_hand_model sets the chain's
   /// tip (tip_in_distal_frame()); the session may set e.g. the finger pad less the proxy radius.
   std::array<glm::dvec3, kFingerCount> tracked_point_m{};
+  /// The palm frame's orientation in the world. The wrist translates (eq. 5) but does not turn
+  /// (the paper leaves wrist rotation for later), so it is constant; HandState::wrist_m is on
+  /// these axes. Every world point and target of the avatar goes through it here, not at the
+  /// caller: world = palm_orientation * (wrist_m + x_palm).
+  glm::dquat palm_orientation{1.0, 0.0, 0.0, 0.0};
 };
 
 /// Builds the model of one side and size with n_z synergies from parsed data. Throws

@@ -116,13 +116,22 @@ SimContact::SimContact(const ContactModel& model)
 
 ContactStatus SimContact::update(const sim::Model& sim_model, const sim::State& sim_state,
                                  std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state) {
-  for (BodyWrench& w : wrenches_) w = BodyWrench{};
-  if (sim_state.position_m.size() != poses_.size() || sim_model.body_count() != poses_.size()) {
+  if (sim_state.position_m.size() != poses_.size()) {
+    for (BodyWrench& w : wrenches_) w = BodyWrench{};
     return ContactStatus::bad_input;
   }
   read_poses(sim_state, poses_);
+  return update(sim_model, sim_state, poses_, device_points_in, dt_s, state);
+}
+
+ContactStatus SimContact::update(const sim::Model& sim_model, const sim::State& sim_state, std::span<const BodyPose> poses,
+                                 std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state) {
+  for (BodyWrench& w : wrenches_) w = BodyWrench{};
+  if (sim_state.position_m.size() != poses_.size() || sim_model.body_count() != poses_.size() || poses.size() != poses_.size()) {
+    return ContactStatus::bad_input;
+  }
   read_responses(sim_model, sim_state, responses_);
-  return contact::update(model_, poses_, responses_, device_points_in, dt_s, state, wrenches_);
+  return contact::update(model_, poses, responses_, device_points_in, dt_s, state, wrenches_);
 }
 
 std::string SimContact::explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,

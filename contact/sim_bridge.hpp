@@ -45,6 +45,10 @@ class SimContact {
   /// bad_input, as contact::update, or if the sim model or state has another number of bodies.
   ContactStatus update(const sim::Model& sim_model, const sim::State& sim_state,
                        std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state);
+  /// The same with the body poses the caller already read from `sim_state` (one per body, in
+  /// body order), so that a tick reads them once.
+  ContactStatus update(const sim::Model& sim_model, const sim::State& sim_state, std::span<const BodyPose> poses,
+                       std::span<const glm::dvec3> device_points_in, double dt_s, ContactState& state);
   /// Why update() would refuse these inputs, in words (see contact::explain_bad_input); empty if
   /// it would take them. Allocates: call it after a refusal, outside the tick.
   std::string explain_bad_input(const sim::State& sim_state, std::span<const glm::dvec3> device_points_in,

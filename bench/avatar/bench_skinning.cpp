@@ -53,7 +53,7 @@ void BM_SkinHand(benchmark::State& bench) {
   SkinnedHand out = make_skinned_hand(m);
   long call = 0;
   for (auto _ : bench) {
-    skin_hand(m, posture(call++), glm::dvec3(0.0, 0.0, 0.1), out);
+    skin_hand(m, posture(call++), Pose{glm::dvec3(0.0, 0.0, 0.1)}, out);
     benchmark::DoNotOptimize(out.positions_m.data());
     benchmark::ClobberMemory();
   }
@@ -70,7 +70,7 @@ void BM_SkinHandTail(benchmark::State& bench) {
     for (std::size_t k = 0; k < ns.size(); ++k) {
       const JointVector q = posture(static_cast<long>(k));
       const auto t0 = std::chrono::steady_clock::now();
-      skin_hand(m, q, glm::dvec3(0.0), out);
+      skin_hand(m, q, Pose{}, out);
       benchmark::DoNotOptimize(out.positions_m.data());
       ns[k] = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     }

@@ -187,7 +187,7 @@ void run_track(const TrackOptions& o) {
                       {"max_limit_violation_rad", run.max_limit_violation_rad},
                       {"z", synergy_vector(s.z)},
                       {"q_rad", joint_vector(s.q)},
-                      {"wrist_m", vec(s.wrist_m)},
+                      {"wrist_m", vec(avatar::wrist_pose(m, s).position_m)},
                       {"fingertips_m", {{"thumb", vec(avatar::world_fingertip(m, s, Finger::thumb))},
                                         {"index", vec(avatar::world_fingertip(m, s, Finger::index))}}}};
     std::printf("%s\n", out.dump(2).c_str());

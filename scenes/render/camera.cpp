@@ -41,17 +41,10 @@ Bounds interest_bounds(const scenes::SessionModel& model) {
     }
   }
   if (model.hand && model.hand_mesh) {
-    const scenes::HandDescription& h = *model.scene.hand;
-    const glm::dvec3 wrist = glm::conjugate(model.palm_orientation) * h.wrist.position_m;
-    avatar::JointVector q = model.hand->mean_rad;
-    if (!h.start_z.empty()) {
-      avatar::SynergyVector z(model.hand->synergy_count);
-      for (int k = 0; k < model.hand->synergy_count; ++k) z[k] = h.start_z[static_cast<std::size_t>(k)];
-      q = avatar::synergy_posture(*model.hand, z);
-    }
+    // the hand where the run starts it
     avatar::SkinnedHand skinned = avatar::make_skinned_hand(*model.hand_mesh);
-    avatar::skin_hand(*model.hand_mesh, q, wrist, skinned);
-    for (const glm::dvec3& p : skinned.positions_m) grow(b, empty, model.palm_orientation * p);
+    avatar::skin_hand(*model.hand_mesh, model.hand_start.q, avatar::wrist_pose(*model.hand, model.hand_start), skinned);
+    for (const glm::dvec3& p : skinned.positions_m) grow(b, empty, p);
   }
   for (const scenes::FingerDescription& f : model.scene.fingers) {
     if (f.device.trajectory.keyframes.empty()) continue;

@@ -170,7 +170,7 @@ std::string gltf_document(const scenes::SessionModel& model, const std::vector<s
       avatar::bone_poses(h.skeleton, q, poses[k]);
     }
     const auto local = [&](std::size_t k, int slot) -> avatar::Pose {
-      if (slot == avatar::kPalmSlot) return {samples[k]->wrist_m, samples[k]->palm_orientation};
+      if (slot == avatar::kPalmSlot) return samples[k]->wrist;
       const avatar::Pose& own = poses[k][static_cast<std::size_t>(slot)];
       const int parent = parent_slot(slot);
       return parent == avatar::kPalmSlot ? own : relative(poses[k][static_cast<std::size_t>(parent)], own);

@@ -104,7 +104,7 @@ glm::vec4 Renderer::Impl::caster_box(const scenes::Snapshot& s, bool with_hand) 
   for (std::size_t i = 0; i < objects.size(); ++i)
     if (!objects[i].plane) add(s.object_position_m[i], objects[i].radius_m);
   if (with_hand)
-    for (const glm::dvec3& p : skinned.positions_m) add(s.palm_orientation * p, 0.0);
+    for (const glm::dvec3& p : skinned.positions_m) add(p, 0.0);
   const double reach = 3.0 / kShadowMapSize;
   return {static_cast<float>(lo.x - reach), static_cast<float>(lo.y - reach), static_cast<float>(hi.x + reach),
           static_cast<float>(hi.y + reach)};
@@ -288,13 +288,12 @@ const Image& Renderer::draw(const scenes::Snapshot& s) {
   Impl& r = *impl_;
   const bool hand = r.model.hand_mesh.has_value() && s.has_hand;
   if (hand) {
-    // K_b(q) from the avatar, turned from the palm frame into the world
+    // K_b(q) in the world from the avatar
     avatar::JointVector q;
     for (int j = 0; j < avatar::kJointCount; ++j) q[j] = s.joint_angles_rad[static_cast<std::size_t>(j)];
-    avatar::skin_hand(*r.model.hand_mesh, q, glm::conjugate(s.palm_orientation) * s.wrist_m, r.skinned);
-    const glm::dmat4 palm = glm::mat4_cast(s.palm_orientation);
+    avatar::skin_hand(*r.model.hand_mesh, q, s.wrist, r.skinned);
     for (int b = 0; b < avatar::kSkinSlots; ++b) {
-      const glm::mat4 world(palm * r.skinned.slot_matrices[static_cast<std::size_t>(b)]);
+      const glm::mat4 world(r.skinned.slot_matrices[static_cast<std::size_t>(b)]);
       std::copy_n(glm::value_ptr(world), 16, r.slots.data() + 16 * b);
     }
   }

@@ -14,6 +14,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "avatar/hand_types.hpp"
+
 namespace graspsim::scenes {
 
 class Recording {
@@ -70,8 +72,7 @@ struct Snapshot {
   std::vector<glm::dquat> object_orientation;
   bool has_hand = false;
   std::array<double, 20> joint_angles_rad{};  ///< the hand's q (avatar order)
-  glm::dvec3 wrist_m{0.0};                    ///< palm origin, world
-  glm::dquat palm_orientation{1.0, 0.0, 0.0, 0.0};
+  avatar::Pose wrist;                         ///< the palm frame in the world (avatar::wrist_pose)
   std::vector<FingerSnapshot> fingers;
 };
 

@@ -73,7 +73,6 @@ struct SessionModel {
   std::unique_ptr<contact::ContactModel> contact;
   std::optional<avatar::HandModel> hand;
   std::optional<avatar::HandMesh> hand_mesh;       ///< the skinned hand fitted to `hand` (drawn)
-  glm::dquat palm_orientation{1.0, 0.0, 0.0, 0.0};  ///< the hand's palm frame in the world
   avatar::HandState hand_start;                      ///< the posture and wrist the run starts from
   double dt_s = 1e-3;
   std::uint64_t ticks = 0;                 ///< the run's length: duration / dt
@@ -126,7 +125,9 @@ struct SessionState {
   contact::SimContact bridge;
   avatar::HandState hand;
   std::vector<glm::dvec3> device_points_m;  ///< this tick's, world, one per haptic finger
-  std::vector<ScenePose> object_poses;      ///< each object's frame at the tick's start
+  /// Each object's body pose (centre of mass frame) at the tick's start, read from sim once a
+  /// tick: contact touches these, and the recording's object block is their shape frames.
+  std::vector<sim::Pose> body_poses;
   std::vector<Clutch> clutches;
   sim::StepReport last_step;  ///< what sim's last step said
   SessionStatus status = SessionStatus::ok;

@@ -141,6 +141,7 @@ avatar::HandModel build_hand(const HandDescription& h, const CompileOptions& opt
   if (h.posture_stiffness_n_m_per_rad) g.posture_stiffness_n_m_per_rad = *h.posture_stiffness_n_m_per_rad;
   if (h.wrist_gain_m_per_n) g.wrist_gain_m_per_n = *h.wrist_gain_m_per_n;
   if (h.max_stretch_m) g.max_stretch_m = *h.max_stretch_m;
+  m.palm_orientation = h.wrist.orientation;
   return m;
 }
 
@@ -162,8 +163,8 @@ avatar::HandMesh build_hand_mesh(const SceneDescription& scene, avatar::HandMode
 }
 
 // the wrist in the palm frame and the synergy coordinates the scene starts from
-avatar::HandState start_posture(const HandDescription& h, const avatar::HandModel& hand, const glm::dquat& palm) {
-  avatar::HandState state = avatar::mean_state(hand, glm::conjugate(palm) * h.wrist.position_m);
+avatar::HandState start_posture(const HandDescription& h, const avatar::HandModel& hand) {
+  avatar::HandState state = avatar::mean_state(hand, h.wrist.position_m);
   if (!h.start_z.empty()) {
     for (int k = 0; k < hand.synergy_count; ++k) state.z[k] = h.start_z[static_cast<std::size_t>(k)];
     state.q = avatar::synergy_posture(hand, state.z);
@@ -222,8 +223,7 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
   if (scene.hand) {
     m->hand = build_hand(*scene.hand, options, scene.file);
     m->hand_mesh = build_hand_mesh(scene, *m->hand, options);
-    m->palm_orientation = scene.hand->wrist.orientation;
-    m->hand_start = start_posture(*scene.hand, *m->hand, m->palm_orientation);
+    m->hand_start = start_posture(*scene.hand, *m->hand);
   }
   for (const FingerDescription& f : scene.fingers) m->fingers.push_back({static_cast<avatar::Finger>(f.finger), f.device.map});
   for (std::size_t b = 0; b < scene.objects.size(); ++b) {
@@ -255,7 +255,6 @@ void size_snapshots(const SessionModel& model, SnapshotBuffer& snapshots) {
   shape.object_orientation.resize(model.object_count);
   shape.fingers.resize(model.fingers.size());
   shape.has_hand = model.hand.has_value();
-  shape.palm_orientation = model.palm_orientation;
   snapshots.resize_like(shape);
 }
 

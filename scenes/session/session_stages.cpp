@@ -17,7 +17,7 @@ double friction_limit_n(const SessionModel& model, std::size_t finger, const con
 // how far the avatar's fingertip is from the proxy it follows (world)
 double hand_error_m(const SessionModel& model, const SessionState& state, std::size_t finger) {
   if (!model.hand) return 0.0;
-  const glm::dvec3 world = model.palm_orientation * avatar::world_tracked_point(*model.hand, state.hand, model.fingers[finger].finger);
+  const glm::dvec3 world = avatar::world_tracked_point(*model.hand, state.hand, model.fingers[finger].finger);
   return glm::length(world - state.contact.proxies[finger].record.proxy_point_m);
 }
 
@@ -39,9 +39,7 @@ void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSampl
     c.held = held;
     state.device_points_m[i] = mapped + c.offset_m;
   }
-  for (std::size_t b = 0; b < state.object_poses.size(); ++b) {
-    state.object_poses[b] = sim::shape_pose(model.sim.body(static_cast<sim::BodyId>(b)), state.sim.pose(static_cast<sim::BodyId>(b)));
-  }
+  for (std::size_t b = 0; b < state.body_poses.size(); ++b) state.body_poses[b] = state.sim.pose(static_cast<sim::BodyId>(b));
 }
 
 bool drive_objects(const SessionModel& model, SessionState& state) {
@@ -60,7 +58,7 @@ bool drive_objects(const SessionModel& model, SessionState& state) {
     const auto body = static_cast<sim::BodyId>(w.object);
     const double scale = d.scale_at(t);
     if (w.point_m) {
-      const ScenePose& p = state.object_poses[w.object];
+      const ScenePose p = sim::shape_pose(model.sim.body(body), state.body_poses[w.object]);
       sim::apply_force_at_point(model.sim, state.sim, body, scale * w.force_n, p.position_m + p.orientation * *w.point_m);
     } else {
       sim::apply_force(model.sim, state.sim, body, scale * w.force_n);
@@ -71,17 +69,18 @@ bool drive_objects(const SessionModel& model, SessionState& state) {
 }
 
 bool touch_objects(const SessionModel& model, SessionState& state) {
-  if (state.bridge.update(model.sim, state.sim, state.device_points_m, model.dt_s, state.contact) != contact::ContactStatus::ok) return false;
+  if (state.bridge.update(model.sim, state.sim, state.body_poses, state.device_points_m, model.dt_s, state.contact) !=
+      contact::ContactStatus::ok)
+    return false;
   return state.bridge.apply(model.sim, state.sim) == contact::ContactStatus::ok;
 }
 
 avatar::FingerTargets hand_targets(const SessionModel& model, const SessionState& state) {
   avatar::FingerTargets targets;
-  const glm::dquat to_palm = glm::conjugate(model.palm_orientation);
   for (std::size_t i = 0; i < model.fingers.size(); ++i) {
     const auto f = static_cast<std::size_t>(model.fingers[i].finger);
     targets.active[f] = true;
-    targets.position_m[f] = to_palm * state.contact.proxies[i].record.proxy_point_m;
+    targets.position_m[f] = state.contact.proxies[i].record.proxy_point_m;
   }
   return targets;
 }
@@ -125,8 +124,11 @@ static_assert(kFingerQuantities.size() == 23, "publish() writes the finger block
 void publish(const SessionModel& model, const SessionState& state, Recording& recording, SnapshotBuffer& snapshots) {
   const double t = static_cast<double>(state.tick) * model.dt_s;
   const std::span<double> row = recording.next_row();
+  Snapshot& s = snapshots.back();
+  s.tick = state.tick;
+  s.time_s = t;
+  std::size_t c = 0;
   if (!row.empty()) {
-    std::size_t c = 0;
     row[c++] = t;
     for (std::size_t i = 0; i < model.fingers.size(); ++i) {
       const contact::ProxyRecord& r = state.contact.proxies[i].record;
@@ -148,22 +150,21 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
       for (const double x : {n.x, n.y, n.z, p.x, p.y, p.z}) row[c++] = x;
       row[c++] = r.in_contact ? static_cast<double>(r.body) : -1.0;
     }
-    for (const ScenePose& p : state.object_poses) {
+  }
+  // each object's shape frame, once, into the row's object block and the snapshot
+  for (std::size_t b = 0; b < state.body_poses.size(); ++b) {
+    const ScenePose p = sim::shape_pose(model.sim.body(static_cast<sim::BodyId>(b)), state.body_poses[b]);
+    if (!row.empty()) {
       const double v[7] = {p.position_m.x, p.position_m.y, p.position_m.z, p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z};
       for (const double x : v) row[c++] = x;
     }
-    recording.commit_row();
+    s.object_position_m[b] = p.position_m;
+    s.object_orientation[b] = p.orientation;
   }
-  Snapshot& s = snapshots.back();
-  s.tick = state.tick;
-  s.time_s = t;
-  for (std::size_t b = 0; b < state.object_poses.size(); ++b) {
-    s.object_position_m[b] = state.object_poses[b].position_m;
-    s.object_orientation[b] = state.object_poses[b].orientation;
-  }
+  if (!row.empty()) recording.commit_row();
   if (model.hand) {
     for (int j = 0; j < 20; ++j) s.joint_angles_rad[static_cast<std::size_t>(j)] = state.hand.q[j];
-    s.wrist_m = model.palm_orientation * state.hand.wrist_m;
+    s.wrist = avatar::wrist_pose(*model.hand, state.hand);
   }
   for (std::size_t i = 0; i < s.fingers.size(); ++i) {
     const contact::ProxyRecord& r = state.contact.proxies[i].record;

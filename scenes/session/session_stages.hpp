@@ -15,15 +15,17 @@ namespace graspsim::scenes::stages {
 double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm::dvec3& w);
 
 /// Reads the device samples, the device maps and sim's poses; writes the world device points,
-/// the clutches, and the poses as this tick sees them (the recording's object block).
+/// the clutches, and the body poses as this tick sees them (read once: contact touches them,
+/// publish records their shape frames).
 void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state);
 /// Reads the kinematic paths and the force schedule at this tick's time; writes sim's kinematic
 /// targets and external wrenches. False if sim refused a kinematic pose.
 bool drive_objects(const SessionModel& model, SessionState& state);
-/// Reads sim's poses and the device points; writes the proxies and their records, and adds
+/// Reads the tick's body poses and the device points; writes the proxies and their records, and adds
 /// their reactions to sim's external wrenches. False if contact refused the inputs.
 bool touch_objects(const SessionModel& model, SessionState& state);
-/// The avatar's targets: each haptic finger's proxy, in the palm frame.
+/// The avatar's targets: each haptic finger's proxy, in the world (the avatar turns them onto
+/// its palm's axes).
 avatar::FingerTargets hand_targets(const SessionModel& model, const SessionState& state);
 /// Reads the proxies; writes the hand (synergies, joint angles, wrist). False if the controller
 /// refused its targets.

@@ -15,7 +15,7 @@ SessionState::SessionState(const SessionModel& model)
       bridge(*model.contact),
       hand(model.hand_start),
       device_points_m(model.fingers.size(), glm::dvec3(0.0)),
-      object_poses(model.object_count),
+      body_poses(model.object_count),
       clutches(model.fingers.size()) {}
 
 SessionState::SessionState(const SessionState& other) : contact(other.contact), bridge(*other.contact.model) { *this = other; }
@@ -27,7 +27,7 @@ SessionState& SessionState::operator=(const SessionState& other) {
   contact = other.contact;
   hand = other.hand;
   device_points_m = other.device_points_m;
-  object_poses = other.object_poses;
+  body_poses = other.body_poses;
   clutches = other.clutches;
   last_step = other.last_step;
   status = other.status;

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "tests/avatar/test_support.hpp"
 #include "tests/support/alloc_counter.hpp"
@@ -220,6 +221,38 @@ TEST(AvatarController, WristFollowsTheMeanSpringForce) {
   const Track r = track(m, t, s, 1000);
   EXPECT_GT(r.converged_tick, 0) << max_error(m, s, t);
   EXPECT_LE(r.overshoot_m, kTolM);
+}
+
+// The avatar owns its palm's orientation: a hand turned by R, given the targets and the start
+// turned by R, tracks exactly the turned copy of the unturned hand's motion (its world points and
+// wrist are R times the unturned ones, to rounding). Before, the caller turned the targets onto
+// the palm's axes, and a turned model given world targets tracked them 6.3 cm off.
+TEST(AvatarController, ATurnedPalmTracksTheTurnedTargets) {
+  HandModel plain = test::model(Side::left, 3);
+  plain.gains.wrist_gain_m_per_n = 2e-4;  // the wrist moves too, along R times its plain motion
+  HandModel turned = plain;
+  const glm::dquat r = glm::angleAxis(1.1, glm::normalize(glm::dvec3(0.3, -0.5, 0.8)));
+  turned.palm_orientation = r;
+  const glm::dvec3 wrist(0.02, -0.1, 0.15);
+  HandState a = mean_state(plain, wrist), b = mean_state(turned, r * wrist);
+  const glm::dvec3 pull(0.006, -0.004, 0.01);
+  const FingerTargets ta = FingerTargets::pinch(world_fingertip(plain, a, Finger::thumb) + pull,
+                                                world_fingertip(plain, a, Finger::index) - pull);
+  FingerTargets tb = ta;
+  for (glm::dvec3& p : tb.position_m) p = r * p;
+  double worst_m = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(update(plain, ta, a).status, UpdateStatus::ok);
+    ASSERT_EQ(update(turned, tb, b).status, UpdateStatus::ok);
+    for (Finger f : kAllFingers)
+      worst_m = std::max(worst_m, glm::length(world_tracked_point(turned, b, f) - r * world_tracked_point(plain, a, f)));
+    worst_m = std::max(worst_m, glm::length(wrist_pose(turned, b).position_m - r * wrist_pose(plain, a).position_m));
+  }
+  EXPECT_LT(worst_m, 1e-14);
+  EXPECT_NEAR(max_error(turned, b, tb), max_error(plain, a, ta), 1e-14);
+  EXPECT_EQ(wrist_pose(turned, b).orientation, r);
+  // the wrist moved: the comparison covers eq. 5 as well
+  EXPECT_GT(glm::length(wrist_pose(plain, a).position_m - wrist), 1e-4);
 }
 
 TEST(AvatarController, BadTargetsLeaveTheStateUntouched) {

@@ -10,6 +10,8 @@
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_access.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "avatar/gltf_skin.hpp"
 #include "avatar/hand_mesh.hpp"
@@ -71,7 +73,7 @@ struct FitError {
 // Measured on the skinned mesh: its joints through their slot matrices, and its fingertips as
 // where a ray from the model's distal joint along the distal bone leaves the skinned surface.
 FitError fit_error(const HandMesh& mesh, const JointVector& q, const glm::dvec3& wrist, SkinnedHand& skinned) {
-  skin_hand(mesh, q, wrist, skinned);
+  skin_hand(mesh, q, Pose{wrist}, skinned);
   FitError e;
   for (std::size_t j = 0; j < mesh.joint_names.size(); ++j) {
     const auto x = model_joint(mesh.skeleton, q, mesh.joint_names[j]);
@@ -110,7 +112,7 @@ TEST(AvatarHandMesh, TheRestPostureReproducesTheFittedMesh) {
   for (Side side : {Side::right, Side::left}) {
     const HandMesh m = load(side, test::model(side, 2));
     SkinnedHand s = make_skinned_hand(m);
-    skin_hand(m, m.rest_rad, glm::dvec3(0.0), s);
+    skin_hand(m, m.rest_rad, Pose{}, s);
     double worst = 0.0, worst_normal = 0.0;
     for (std::size_t i = 0; i < s.positions_m.size(); ++i) {
       worst = std::max(worst, glm::length(s.positions_m[i] - m.rest_positions_m[i]));
@@ -188,7 +190,7 @@ TEST(AvatarHandMesh, TheFingertipRegionFollowsTheDistalBone) {
     int region = 0;
     for (int trial = 0; trial < 5; ++trial) {
       const JointVector q = test::random_posture(model, rng);
-      skin_hand(mesh, q, glm::dvec3(0.0), skinned);
+      skin_hand(mesh, q, Pose{}, skinned);
       BonePoses now, rest;
       bone_poses(mesh.skeleton, q, now);
       bone_poses(mesh.skeleton, mesh.rest_rad, rest);
@@ -219,7 +221,7 @@ TEST(AvatarHandMesh, NormalsAreUnitAndAgreeWithTheSkinnedTriangles) {
     const HandMesh mesh = load(side, model);
     SkinnedHand skinned = make_skinned_hand(mesh);
     auto stats = [&](const JointVector& q, bool skin_normals) {
-      skin_hand(mesh, q, glm::dvec3(0.0), skinned);
+      skin_hand(mesh, q, Pose{}, skinned);
       std::vector<glm::dvec3> face(skinned.positions_m.size(), glm::dvec3(0.0));
       for (std::size_t t = 0; t < mesh.triangles.size(); t += 3) {
         const auto& p = skinned.positions_m;
@@ -267,7 +269,7 @@ TEST(AvatarHandMesh, PadsLieOnTheSkinFaceThePalmAndTouchFirst) {
     SkinnedHand skinned = make_skinned_hand(mesh);
     std::mt19937_64 rng(12);
     const JointVector q = test::random_posture(model, rng);
-    skin_hand(mesh, q, glm::dvec3(0.0), skinned);
+    skin_hand(mesh, q, Pose{}, skinned);
     BonePoses bones;
     bone_poses(mesh.skeleton, q, bones);
     for (Finger f : kAllFingers) {
@@ -295,13 +297,38 @@ TEST(AvatarHandMesh, PadsLieOnTheSkinFaceThePalmAndTouchFirst) {
   }
 }
 
+// The palm frame's pose turns and moves the skin as a whole: every vertex at p + R x, every
+// normal R n, x and n skinned with the palm at the origin; the slot matrices likewise.
+TEST(AvatarHandMesh, SkinningAtATurnedWristTurnsTheWholeSkin) {
+  const HandModel model = test::model(Side::right, 2);
+  const HandMesh mesh = load(Side::right, model);
+  SkinnedHand plain = make_skinned_hand(mesh), turned = make_skinned_hand(mesh);
+  JointVector q = model.mean_rad;
+  q[5] += 0.3;  // index flexed a little off the mean
+  const Pose wrist{glm::dvec3(0.1, -0.02, 0.3), glm::angleAxis(-2.0, glm::normalize(glm::dvec3(1.0, 2.0, -0.5)))};
+  skin_hand(mesh, q, Pose{}, plain);
+  skin_hand(mesh, q, wrist, turned);
+  double worst_m = 0.0, worst_normal = 0.0;
+  for (std::size_t v = 0; v < plain.positions_m.size(); ++v) {
+    worst_m = std::max(worst_m, glm::length(turned.positions_m[v] - (wrist.position_m + wrist.orientation * plain.positions_m[v])));
+    worst_normal = std::max(worst_normal, glm::length(turned.normals[v] - wrist.orientation * plain.normals[v]));
+  }
+  EXPECT_LT(worst_m, 1e-15);
+  EXPECT_LT(worst_normal, 1e-14);
+  const glm::dmat4 palm = glm::translate(glm::dmat4(1.0), wrist.position_m) * glm::mat4_cast(wrist.orientation);
+  for (int b = 0; b < kSkinSlots; ++b) {
+    const glm::dmat4 d = turned.slot_matrices[static_cast<std::size_t>(b)] - palm * plain.slot_matrices[static_cast<std::size_t>(b)];
+    for (int c = 0; c < 4; ++c) EXPECT_LT(glm::length(d[c]), 1e-15) << "slot " << b;
+  }
+}
+
 TEST(AvatarHandMesh, SkinningAllocatesNothing) {
   const HandModel model = test::model(Side::left, 2);
   const HandMesh mesh = load(Side::left, model);
   SkinnedHand skinned = make_skinned_hand(mesh);
-  skin_hand(mesh, model.mean_rad, glm::dvec3(0.0), skinned);
+  skin_hand(mesh, model.mean_rad, Pose{}, skinned);
   const graspsim::test::AllocationScope scope;
-  for (int k = 0; k < 20; ++k) skin_hand(mesh, model.mean_rad, glm::dvec3(0.01 * k, 0.0, 0.0), skinned);
+  for (int k = 0; k < 20; ++k) skin_hand(mesh, model.mean_rad, Pose{glm::dvec3(0.01 * k, 0.0, 0.0)}, skinned);
   EXPECT_EQ(scope.count(), 0u);
 }
 

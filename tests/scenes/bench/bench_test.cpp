@@ -129,7 +129,7 @@ TEST(Bench, BenchSceneCountsNoAllocationInThePinch) {
 double ball_z(const SessionModel& model, BenchSession& s) {
   std::size_t b = 0;
   while (model.scene.objects[b].name != "ball") ++b;
-  return s.state().object_poses[b].position_m.z;
+  return sim::shape_pose(model.sim.body(static_cast<sim::BodyId>(b)), s.state().body_poses[b]).position_m.z;
 }
 
 // Run to 3.6 s: the ball, 2 cm up at the start, is 10 cm higher once lifted.

@@ -55,7 +55,7 @@ Extremes measure(bool left) {
   for (const scenes::Snapshot& s : watcher.snapshots()) {
     avatar::JointVector q;
     for (int j = 0; j < avatar::kJointCount; ++j) q[j] = s.joint_angles_rad[static_cast<std::size_t>(j)];
-    avatar::skin_hand(mesh, q, glm::conjugate(s.palm_orientation) * s.wrist_m, skinned);
+    avatar::skin_hand(mesh, q, s.wrist, skinned);
     for (std::size_t i = 0; i < s.fingers.size(); ++i) {
       if (!s.fingers[i].in_contact) continue;
       const int finger = m.scene.fingers[i].finger;
@@ -72,7 +72,7 @@ Extremes measure(bool left) {
           // a vertex of the distal phalanx: its heaviest influence is that bone
           const auto& w = mesh.vertex_weights[v];
           distal = distal && mesh.vertex_slots[v][static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin())] == dp;
-          corner[static_cast<std::size_t>(k)] = s.palm_orientation * skinned.positions_m[v];
+          corner[static_cast<std::size_t>(k)] = skinned.positions_m[v];
         }
         if (!distal) continue;
         const glm::dvec3 points[7] = {corner[0], corner[1], corner[2], 0.5 * (corner[0] + corner[1]), 0.5 * (corner[1] + corner[2]),

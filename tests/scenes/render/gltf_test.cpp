@@ -132,7 +132,7 @@ void expect_poses_round_trip(bool left) {
     const std::vector<std::uint8_t> j = values<std::uint8_t>(m, hand.attributes.at("JOINTS_0"));
     avatar::JointVector q;
     for (int i = 0; i < avatar::kJointCount; ++i) q[i] = s.joint_angles_rad[static_cast<std::size_t>(i)];
-    avatar::skin_hand(mesh, q, glm::conjugate(s.palm_orientation) * s.wrist_m, skinned);
+    avatar::skin_hand(mesh, q, s.wrist, skinned);
     for (std::size_t v = 0; v < p.size() / 3; ++v) {
       glm::dvec3 x(0.0);
       for (std::size_t c = 0; c < 4; ++c) {
@@ -141,7 +141,7 @@ void expect_poses_round_trip(bool left) {
         x += static_cast<double>(w[4 * v + c]) *
              glm::dvec3(world[static_cast<std::size_t>(skin.joints[joint])] * inverse_bind * glm::dvec4(p[3 * v], p[3 * v + 1], p[3 * v + 2], 1.0));
       }
-      worst_hand_m = std::max(worst_hand_m, glm::length(x - s.palm_orientation * skinned.positions_m[v]));
+      worst_hand_m = std::max(worst_hand_m, glm::length(x - skinned.positions_m[v]));
     }
   }
   std::printf("%s hand: glTF poses within %.3g m (objects) and %.3g m (skinned hand) of the run's\n", left ? "left" : "right",
