@@ -223,15 +223,15 @@ def mug():
     # convex parts, not its hull (on the hull it would rest on top, at 10 cm)
     marble = {"name": "marble", "shape": {"type": "sphere", "radius_m": 0.01}, "mass_kg": 0.01,
               "pose": {"position_m": [0.02, 0.0, 0.12]}, "material": "plastic", "colour": "#4a4a9a"}
-    mug_obj = {"name": "mug", "shape": {"type": "mesh", "file": "../examples/meshes/mug.glb",
-                                        "convex_parts": "../examples/meshes/mug_parts.json"},
+    mug_obj = {"name": "mug", "shape": {"type": "mesh", "file": "meshes/mug.glb",
+                                        "convex_parts": "meshes/mug_parts.json"},
                "mass_kg": 0.2, "material": "plastic", "colour": "#d9d4c7"}
     # about critical torsional damping for the mug swinging about the grasp axis (I ~ 3e-4 kg m^2,
     # k_r of both fingers and its pendulum stiffness m g d ~ 0.12 N m/rad)
     fingers = [finger("thumb", keyframes(thumb, -1), torsion_damping=0.006), finger("index", keyframes(index, 1), torsion_damping=0.006)]
     end = pinch[-1][0]
     return scene("a concave mesh: a mug", "A marble is dropped into a mug (a concave glTF mesh made by "
-                 "examples/meshes/make_mug.py, its dynamics by its convex parts); the index presses the inside bottom, "
+                 "meshes/make_mug.py, its dynamics by its convex parts); the index presses the inside bottom, "
                  "then thumb and index pinch the mug and lift it 5 cm.", end, [TABLE, mug_obj, marble], fingers,
                  [{"label": "the marble rests on the inside bottom (its centre 6 mm + its radius up)", "quantity": "marble.z_m",
                    "at_s": 1.5, "at_least": 0.0155, "at_most": 0.0165},
@@ -310,7 +310,7 @@ def realtime_two_falcons():
     def falcon(index, y_side):
         centre = [0.0, y_side * 0.03, 0.05]
         offset = [centre[0], centre[1] + scale * 0.135, centre[2]]
-        return {"backend": "falcon", "index": index, "options": {"firmware": "/path/to/novint/falcon_firmware.bin"},
+        return {"backend": "falcon", "index": index, "options": {"firmware": "falcon_firmware.bin"},
                 "map": {"scale": scale, "orientation": {"axis": [1, 0, 0], "angle_deg": 90}, "offset_m": offset}}
     fingers = []
     for name, index, side in (("thumb", 0, -1), ("index", 1, 1)):
@@ -320,8 +320,9 @@ def realtime_two_falcons():
         f["device"] = falcon(index, side)
         fingers.append(f)
     s = scene("real time: two Novint Falcons pinch a ball",
-              "A template for graspsim run --realtime with two Falcons (falcon:0 the thumb, falcon:1 the index): set "
-              "options.firmware to Novint's firmware file, or drop it when the firmware is loaded. No expectations: "
+              "A template for graspsim run --realtime with two Falcons (falcon:0 the thumb, falcon:1 the index): copy "
+              "Novint's firmware file beside this scene as falcon_firmware.bin (a file elsewhere needs "
+              "--allow-outside-paths), or drop options.firmware when the firmware is loaded. No expectations: "
               "this scene is driven by a person.", 60.0, [TABLE, ball(0.0)], fingers, [], hand("right", (0.0, 0.05)))
     s["expect"] = []
     return s

@@ -15,6 +15,7 @@ add_library(graspsim_scene_format STATIC
   gltf_mesh.cpp
   gltf_json.cpp
   gltf_files.cpp
+  folder_paths.cpp
   gltf_nodes.cpp
   scene_loader.cpp
   scene_loader_objects.cpp

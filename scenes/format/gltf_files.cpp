@@ -2,11 +2,10 @@
 // RFC 3986 relative references (glTF 2.0 section 3.3.4); base64 is RFC 4648 section 4.
 #include "scenes/format/gltf_files.hpp"
 
-#include <algorithm>
 #include <stdexcept>
-#include <system_error>
 
 #include "haptics/file_io.hpp"
+#include "scenes/format/folder_paths.hpp"
 #include "scenes/format/json_reader.hpp"
 
 namespace graspsim::scenes::gltf {
@@ -34,21 +33,9 @@ int base64_digit(char c) {
   return -1;
 }
 
-// True if every component of `base` begins `p` (a prefix by path components, not characters:
-// /data/mesh is not inside /data/me).
-bool inside(const fs::path& p, const fs::path& base) {
-  auto b = base.begin(), q = p.begin();
-  for (; b != base.end(); ++b, ++q) {
-    if (b->empty()) continue;  // the trailing "" of "/data/mesh/"
-    if (q == p.end() || *q != *b) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 fs::path resolve_in_folder(const fs::path& folder, std::string_view uri, const std::string& file, const std::string& pointer) {
-  if (uri.empty()) refuse(file, pointer, uri, "is empty: name a file beside the mesh");
   const std::size_t colon = uri.find(':'), slash = uri.find('/');
   if (colon != std::string_view::npos && (slash == std::string_view::npos || colon < slash)) {
     refuse(file, pointer, uri, "has a scheme (http:, file:, ...): only files beside the mesh and base64 data URIs are read");
@@ -64,24 +51,11 @@ fs::path resolve_in_folder(const fs::path& folder, std::string_view uri, const s
     decoded += static_cast<char>(hi * 16 + lo);
     i += 2;
   }
-  if (decoded.find('\0') != std::string::npos) refuse(file, pointer, uri, "holds a NUL byte");
   if (decoded.find('\\') != std::string::npos) refuse(file, pointer, uri, "holds a backslash: separate folders with '/'");
-  if (decoded.front() == '/') refuse(file, pointer, uri, "is an absolute path: name the file relative to the mesh's folder");
-  if (folder.empty()) refuse(file, pointer, uri, "names a file, and this mesh has no folder to read files from");
-  const fs::path relative = fs::path(decoded).lexically_normal();
-  if (!relative.empty() && *relative.begin() == "..") {
-    refuse(file, pointer, uri, "leaves the mesh's folder: files a mesh names must be in its folder or below it");
-  }
-  std::error_code ec;
-  const fs::path base = fs::weakly_canonical(fs::absolute(folder), ec);
-  if (ec) refuse(file, pointer, uri, "cannot be resolved: the mesh's folder cannot be read (" + ec.message() + ")");
-  // symlinks followed: a link inside the folder to a file outside it is refused as well
-  const fs::path target = fs::weakly_canonical(base / relative, ec).lexically_normal();
-  if (ec) refuse(file, pointer, uri, "cannot be resolved (" + ec.message() + ")");
-  if (!inside(target, base)) {
-    refuse(file, pointer, uri, "leaves the mesh's folder (through a symbolic link): files a mesh names must be in its folder or below it");
-  }
-  return target;
+  // the rest is the rule of every file a scene or mesh names (folder_paths.hpp)
+  const FolderPath p = confine_to_folder(folder, decoded, {"mesh", false, {}});
+  if (!p.refusal.empty()) refuse(file, pointer, uri, p.refusal);
+  return p.canonical;
 }
 
 std::vector<unsigned char> decode_data_uri(std::string_view uri, std::uint64_t max_bytes, const std::string& file,

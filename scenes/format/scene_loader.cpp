@@ -8,6 +8,8 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "haptics/file_io.hpp"
+#include "scenes/format/folder_paths.hpp"
+#include "scenes/format/gltf_json.hpp"
 #include "scenes/format/scene_loader_parts.hpp"
 
 namespace graspsim::scenes {
@@ -29,9 +31,13 @@ std::string did_you_mean(const std::string& name, const std::vector<std::string_
 
 }  // namespace
 
-std::string Context::resolve(const std::string& relative) const {
-  const std::filesystem::path p(relative);
-  return p.is_absolute() || base_dir.empty() ? relative : (std::filesystem::path(base_dir) / p).string();
+std::string Context::resolve(const JsonValue& v, const std::string& name) const {
+  // a scene's name is a plain path, not a URI: "%2e%2e" is a file of that name in the folder
+  const FolderPath p = confine_to_folder(base_dir.empty() ? "." : base_dir, name,
+                                         {"scene", options.allow_outside_paths, "--allow-outside-paths"});
+  // the path as written, cut and with control characters masked; nothing of the file it names
+  if (!p.refusal.empty()) v.fail_with("the path \"" + gltf::excerpt(name, 80) + "\" " + p.refusal);
+  return p.path.string();
 }
 
 glm::dquat read_orientation(const JsonValue& v) {
@@ -165,11 +171,11 @@ void read_materials(Context& c, const JsonValue& v) {
 
 }  // namespace loader
 
-SceneDescription parse_scene(std::string_view text, const std::string& file, const std::string& base_dir) {
+SceneDescription parse_scene(std::string_view text, const std::string& file, const std::string& base_dir, const LoadOptions& options) {
   const nlohmann::json doc = parse_json(text, file);
   SceneDescription scene;
   scene.file = file;
-  loader::Context c{scene, base_dir, {}, 0};
+  loader::Context c{scene, base_dir, options, {}, 0};
   const JsonValue top(doc, "", scene.file);
   top.expect_keys({"graspsim_scene", "name", "description", "gravity_m_per_s2", "time_step_s", "duration_s",
                    "materials", "objects", "hand", "fingers", "forces", "camera", "outputs", "expect"});
@@ -200,10 +206,10 @@ SceneDescription parse_scene(std::string_view text, const std::string& file, con
   return scene;
 }
 
-SceneDescription load_scene(const std::string& path) {
+SceneDescription load_scene(const std::string& path, const LoadOptions& options) {
   const std::string text = loader::read_named_file(path, kMaxSceneFileBytes, "scene file");
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  return parse_scene(text, path, dir.string());
+  return parse_scene(text, path, dir.string(), options);
 }
 
 }  // namespace graspsim::scenes

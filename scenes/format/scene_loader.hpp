@@ -17,11 +17,24 @@ inline constexpr std::size_t kMaxMeshFileBytes = std::size_t{256} << 20;
 /// Longest simulated run a scene may ask for (s): the whole run is recorded in memory.
 inline constexpr double kMaxDurationS = 600.0;
 
-/// Reads and validates the scene file at `path`; files it names (meshes, trajectories) are
-/// found relative to its folder.
-SceneDescription load_scene(const std::string& path);
+/// What the user allows a scene beyond the rule.
+struct LoadOptions {
+  /// Files the scene names may be absolute or outside its folder (graspsim's
+  /// --allow-outside-paths); an empty name or one holding a NUL byte is still refused, and a
+  /// mesh's own buffers stay in the mesh's folder.
+  bool allow_outside_paths = false;
+};
 
-/// The same from text: `file` names it in messages, `base_dir` resolves the files it names.
-SceneDescription parse_scene(std::string_view text, const std::string& file, const std::string& base_dir);
+/// Reads and validates the scene file at `path`. Every file it names (meshes, convex parts,
+/// trajectories, a replayed log, the Falcon's firmware) is found in its folder and must stay
+/// there: an absolute name, one that leaves the folder once normalised or once its symbolic
+/// links are followed, an empty one or one holding a NUL byte is a SceneError naming the key
+/// (folder_paths.hpp), unless `options` allows outside paths.
+SceneDescription load_scene(const std::string& path, const LoadOptions& options = {});
+
+/// The same from text: `file` names it in messages, `base_dir` is its folder (empty: the
+/// current folder).
+SceneDescription parse_scene(std::string_view text, const std::string& file, const std::string& base_dir,
+                             const LoadOptions& options = {});
 
 }  // namespace graspsim::scenes

@@ -40,7 +40,7 @@ TrajectoryDescription read_trajectory(const Context& c, const JsonValue& v) {
     } else if (ends_with(s, ".json") || ends_with(s, ".csv")) {
       // read here, with the scene: a missing or malformed file is the scene's error, before the
       // compile and long before the devices are made
-      t.file = c.resolve(s);
+      t.file = c.resolve(v, s);
       try {
         const haptics::Trajectory file = haptics::Trajectory::from_file(t.file);
         for (const haptics::Keyframe& k : file.keyframes()) t.keyframes.push_back({k.time_s, k.position_m, k.buttons});
@@ -87,10 +87,11 @@ DeviceDescription read_device(const Context& c, const JsonValue& v) {
   if (const auto o = v.find("options")) {
     if (!o->is_object()) o->fail("an object of backend options, e.g. {\"firmware\": \"falcon.bin\"}");
     for (const auto& item : o->raw().items()) {
-      std::string value = option_text(o->at(item.key(), ""));
+      const JsonValue option = o->at(item.key(), "");
+      std::string value = option_text(option);
       // the options that name a file (a replayed log, the Falcon's firmware) are found beside
       // the scene, as every file a scene names is, not in whatever folder the program runs in
-      if (item.key() == "file" || item.key() == "firmware") value = c.resolve(value);
+      if (item.key() == "file" || item.key() == "firmware") value = c.resolve(option, value);
       d.options.emplace_back(item.key(), std::move(value));
     }
   }

@@ -32,7 +32,7 @@ std::vector<glm::dvec3> read_points(const JsonValue& v, double scale) {
 MeshShape read_mesh(const Context& c, const JsonValue& v) {
   MeshShape m;
   const JsonValue file = v.at("file", "the path of a glTF 2.0 file (.glb or .gltf), relative to the scene");
-  m.file = c.resolve(file.string("a file path"));
+  m.file = c.resolve(file, file.string("a file path"));
   if (const auto s = v.find("scale")) m.scale = s->number_in(1e-4, 1e4, "a scale factor from 1e-4 to 1e4");
   auto cached = c.meshes.find(m.file);
   if (cached == c.meshes.end()) {
@@ -50,7 +50,7 @@ MeshShape read_mesh(const Context& c, const JsonValue& v) {
     std::string file_name;
     std::optional<JsonValue> list = parts;
     if (parts->is_string()) {
-      file_name = c.resolve(parts->string("a .json file of convex parts"));
+      file_name = c.resolve(*parts, parts->string("a .json file of convex parts"));
       const std::string text = read_named_file(file_name, kMaxSceneFileBytes, "convex parts file");
       from_file = parse_json(text, file_name);
       list.emplace(from_file, "", file_name);

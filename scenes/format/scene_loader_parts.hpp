@@ -11,6 +11,7 @@
 #include "scenes/format/gltf_mesh.hpp"
 #include "scenes/format/json_reader.hpp"
 #include "scenes/format/scene.hpp"
+#include "scenes/format/scene_loader.hpp"
 
 namespace graspsim::scenes::loader {
 
@@ -18,11 +19,14 @@ namespace graspsim::scenes::loader {
 struct Context {
   SceneDescription& scene;
   std::string base_dir;
+  LoadOptions options;
   /// Each mesh file read once, by its resolved path: objects sharing a mesh share the read
   /// (a scene of many copies of one mesh read it per object).
   mutable std::map<std::string, LoadedMesh> meshes;
   mutable std::size_t mesh_reads = 0;  ///< files read into `meshes` (what the tests count)
-  std::string resolve(const std::string& relative) const;
+  /// The file `v` names (its string `name`), in the scene's folder (folder_paths.hpp); a
+  /// SceneError at `v` naming the path and the fix when the rule refuses it.
+  std::string resolve(const JsonValue& v, const std::string& name) const;
 };
 
 // common pieces (scene_loader.cpp)

@@ -24,6 +24,12 @@ CLI::Validator non_empty() {
   return CLI::Validator(check, "", "NONEMPTY");
 }
 
+void add_allow_outside_paths(CLI::App& command, bool& allow) {
+  command.add_flag("--allow-outside-paths", allow,
+                   "let the scene name files by absolute paths or outside its folder (default: refused, as a "
+                   "downloaded scene must not read other files; a NUL byte in a name is always refused)");
+}
+
 void refuse_outputs_onto_inputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
   for (const NamedPath& out : outputs) {
     for (const NamedPath& in : inputs) {

@@ -37,6 +37,10 @@ std::string printable(std::string_view text, std::size_t max_bytes = 4096);
 /// "not given", and must not quietly mean the default.
 CLI::Validator non_empty();
 
+/// --allow-outside-paths on `command` (run, check, bench): the files a scene names may be
+/// absolute or outside its folder (scenes/README.md, "Files a scene names").
+void add_allow_outside_paths(CLI::App& command, bool& allow);
+
 /// A file the command line names, by the option that names it ("--record", "the scene").
 struct NamedPath {
   std::string option;

@@ -1,5 +1,5 @@
 // graspsim bench: the combined tick timed offline, and how it grows with the scene.
-//   graspsim bench [SCENE] [--ticks N] [--warmup N] [--json]
+//   graspsim bench [SCENE] [--ticks N] [--warmup N] [--json] [--allow-outside-paths]
 //   graspsim bench --sweep [--only NAME,...] [--ticks N] [--out DIR] [--json]
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -45,6 +45,7 @@ struct BenchArgs {
   std::vector<std::string> only;
   std::string out = "out/bench";
   bool realtime_priority = false;
+  LoadOptions load;  // --allow-outside-paths
 };
 
 // SCHED_FIFO 80 for the measuring thread, as the real-time haptic loop runs its tick: the
@@ -123,7 +124,7 @@ void print_result(const BenchResult& r, const std::string& scheduling) {
 
 SceneDescription scene_of(const BenchArgs& a) {
   if (a.scene.empty()) return pinch_scene();
-  return load_scene(a.scene);
+  return load_scene(a.scene, a.load);
 }
 
 void bench_command(const BenchArgs& a) {
@@ -228,6 +229,7 @@ void add_bench_commands(CLI::App& app) {
       ->check(non_empty())
       ->check(CLI::Range(std::uint64_t{0}, kMaxTicks));
   bench->add_flag("--json", args->json, "print the results as JSON");
+  add_allow_outside_paths(*bench, args->load.allow_outside_paths);
   bench->add_flag("--realtime-priority", args->realtime_priority,
                   "measure at SCHED_FIFO 80, as the real-time loop runs the tick (if the system permits)");
   bench->add_flag("--sweep", args->sweep, "sweep mesh size, objects, fingers and synergies; a table and a plot each");

@@ -1,8 +1,8 @@
 // graspsim run and graspsim check: the session's command line.
 //   graspsim run [SCENE] [--out DIR] [--duration S] [--realtime] [--record FILE] [--replay FILE]
-//                [--log-every N] [--side left|right] [--json]
+//                [--log-every N] [--side left|right] [--json] [--allow-outside-paths]
 //                [--no-frames] [--no-plots] [--size WxH] [--markers] [--gltf FILE] [--view [PORT]]
-//   graspsim check SCENE...|DIR [--out DIR] [--json]
+//   graspsim check SCENE...|DIR [--out DIR] [--json] [--allow-outside-paths]
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -46,6 +46,7 @@ struct RunArgs {
   std::optional<int> log_every;
   std::string side;
   bool json = false;
+  LoadOptions load;                 // --allow-outside-paths
   std::vector<std::string> scenes;  // check
   bool check_out = false;
   render::PictureOptions pictures;   // run
@@ -70,7 +71,7 @@ SceneDescription scene_of(const RunArgs& a) {
     return parse_scene(default_scene_json(left), left ? "<built-in paper demo, left hand>" : "<built-in paper demo, right hand>", "");
   }
   if (!a.side.empty()) throw CliError("--side picks the hand of the built-in demo; a scene file names its own (\"hand\": {\"side\"})");
-  return load_scene(a.scene);
+  return load_scene(a.scene, a.load);
 }
 
 RunOptions run_options(const RunArgs& a, const haptics::Registry& registry) {
@@ -149,7 +150,7 @@ void run_command(const RunArgs& a) {
 
 // The scenes to check: files as named, and the .json files of each folder in name order (a folder's
 // scenes without expectations, such as real-time templates, are left out).
-std::vector<std::string> scene_files(const std::vector<std::string>& args) {
+std::vector<std::string> scene_files(const std::vector<std::string>& args, const LoadOptions& load) {
   std::vector<std::string> out;
   for (const std::string& a : args) {
     if (std::filesystem::is_directory(a)) {
@@ -158,7 +159,7 @@ std::vector<std::string> scene_files(const std::vector<std::string>& args) {
         if (e.path().extension() != ".json" || !e.is_regular_file()) continue;
         // a folder may hold other JSON (convex parts, trajectories): skipped and named, not fatal
         try {
-          if (load_scene(e.path().string()).expectations.empty()) continue;
+          if (load_scene(e.path().string(), load).expectations.empty()) continue;
         } catch (const SceneError& err) {
           std::fprintf(stderr, "graspsim: check: skipped %s: not a scene (%s)\n", printable(e.path().string()).c_str(),
                        printable(err.what(), 300).c_str());
@@ -189,11 +190,11 @@ void check_command(const RunArgs& a) {
     }
   }
   std::set<std::string> out_dirs;
-  for (const std::string& file : scene_files(a.scenes)) {
+  for (const std::string& file : scene_files(a.scenes, a.load)) {
     RunArgs one = a;
     one.scene = file;
     one.json = true;  // no progress bar per scene
-    SceneDescription scene = load_scene(file);
+    SceneDescription scene = load_scene(file, a.load);
     if (scene.expectations.empty()) throw CliError(file + ": /expect: the scene has no expectations to check");
     const SceneDescription as_written = scene;  // the variants are turned from it
     const RunResult run = run_scene(std::move(scene), run_options(one, registry));
@@ -252,6 +253,7 @@ void add_run_commands(CLI::App& app) {
   run->add_option("--side", args->side, "the built-in demo's hand (default left, as the paper's operator)")
       ->check(CLI::IsMember({"left", "right"}));
   run->add_flag("--json", args->json, "print the summary as JSON");
+  add_allow_outside_paths(*run, args->load.allow_outside_paths);
   run->add_flag("--frames,!--no-frames", args->pictures.frames,
                 "PNG frames at the scene's frame rate in DIR/frames/, DIR/video.mp4 (with ffmpeg) and DIR/contact_sheet.png "
                 "(default on; --no-frames for none)");
@@ -274,6 +276,7 @@ void add_run_commands(CLI::App& app) {
       ->check(non_empty())
       ->each([cargs](const std::string&) { cargs->check_out = true; });
   check->add_flag("--json", cargs->json, "print the results as JSON");
+  add_allow_outside_paths(*check, cargs->load.allow_outside_paths);
   check->callback([cargs] { check_command(*cargs); });
 }
 

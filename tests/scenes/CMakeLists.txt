@@ -2,7 +2,7 @@
 # combined tick (run and check among it), the benchmark library; render/ and hw/ below.
 if(TARGET graspsim)
   graspsim_add_test(NAME scene_format_tests LABEL scenes
-    SOURCES format/scene_errors_test.cpp format/loader_test.cpp
+    SOURCES format/scene_errors_test.cpp format/loader_test.cpp format/scene_paths_test.cpp
     LIBS graspsim::scene_format)
   graspsim_add_test(NAME session_tests LABEL scenes
     SOURCES session/session_test.cpp session/realtime_test.cpp session/divergence_test.cpp
@@ -53,13 +53,14 @@ if(GRASPSIM_MUJOCO_FOUND AND TARGET graspsim)
 endif()
 
 # The hostile glTF corpus (gltf_hostile/, make_hostile_gltf.py writes it): each mesh refused in one
-# line, no file opened outside its folder; the second test watches the opens with strace.
+# line, no file opened outside its folder; the second test watches the opens with strace, of the
+# meshes and of the bad-scene corpus's scenes (which name files outside their folder).
 graspsim_add_test(NAME gltf_tests LABEL scenes SOURCES format/gltf_hostile_test.cpp LIBS graspsim::scene_format)
 add_executable(gltf_load_meshes format/gltf_load_meshes.cpp)
 target_link_libraries(gltf_load_meshes PRIVATE graspsim::scene_format)
 find_program(STRACE strace)
 if(STRACE)
   add_test(NAME scenes.gltf_opens_traced COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/gltf_trace_opens.sh
-    $<TARGET_FILE:gltf_load_meshes> ${STRACE} ${CMAKE_CURRENT_SOURCE_DIR}/gltf_hostile)
+    $<TARGET_FILE:gltf_load_meshes> ${STRACE} ${CMAKE_CURRENT_SOURCE_DIR}/gltf_hostile ${CMAKE_CURRENT_SOURCE_DIR}/bad)
   set_tests_properties(scenes.gltf_opens_traced PROPERTIES LABELS "scenes;fuzz")
 endif()

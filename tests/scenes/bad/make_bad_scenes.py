@@ -103,10 +103,25 @@ CASES = [
      "/graspsim_scene: expected the scene format version, 1, found 2"),
     ("mesh_missing.json", mesh("no_such_mesh.glb"), "no_such_mesh.glb': cannot open: No such file or directory"),
     ("mesh_is_a_directory.json", mesh("."), "is a directory, not a file"),
-    ("mesh_is_dev_zero.json", mesh("/dev/zero"), "mesh file '/dev/zero': is not a regular file"),
+    # files a scene names stay in its folder (an absolute /dev/zero is refused before it is opened)
+    ("mesh_is_dev_zero.json", mesh("/dev/zero"),
+     "/objects/1/shape/file: the path \"/dev/zero\" is an absolute path: name the file relative to the scene's folder"),
+    ("mesh_outside.json", mesh("../gltf_hostile/mesh/box_ok.glb"),
+     "the path \"../gltf_hostile/mesh/box_ok.glb\" leaves the scene's folder"),
+    ("mesh_symlink_outside.json", mesh("link_outside.glb"),
+     "the path \"link_outside.glb\" leaves the scene's folder (through a symbolic link)"),
+    ("parts_outside.json", change(lambda s: s["objects"].__setitem__(1, {"name": "thing", "mass_kg": 0.1, "shape": {
+        "type": "mesh", "file": "good_box.glb", "convex_parts": "./../parts.json"}})),
+     "/objects/1/shape/convex_parts: the path \"./../parts.json\" leaves the scene's folder"),
+    ("trajectory_nul.json", change(lambda s: s["fingers"][0]["device"].__setitem__("trajectory", "tap\u0000.csv")),
+     "/fingers/0/device/trajectory: the path \"tap?.csv\" holds a NUL byte"),
+    ("replay_absolute.json", change(lambda s: s["fingers"][0].__setitem__("device", {"backend": "replay", "options": {"file": "/etc/passwd"}})),
+     "/fingers/0/device/options/file: the path \"/etc/passwd\" is an absolute path"),
     ("mesh_empty.json", mesh("empty.glb"), "the mesh file is empty"),
-    ("mesh_truncated.json", mesh("truncated.glb"), "truncated.glb: not a readable glTF 2.0 file"),
-    ("mesh_corrupt.json", mesh("corrupt.glb"), "corrupt.glb: not a readable glTF 2.0 file"),
+    ("mesh_truncated.json", mesh("truncated.glb"),
+     "truncated.glb: the .glb header gives a length of 848 bytes, the file has 748 (a truncated or padded file?)"),
+    ("mesh_corrupt.json", mesh("corrupt.glb"),
+     "corrupt.glb: a .glb of version 2052403211: only glTF 2.0 (.glb version 2) is read"),
     ("mesh_open.json", mesh("open_box.glb"), "open_box.glb: the mesh is not a closed surface"),
     ("mesh_flat.json", mesh("flat.glb"), "flat.glb: the mesh encloses no volume"),
     ("mesh_inside_out.json", mesh("inside_out.glb"), "inside_out.glb: the mesh is wound inside out"),
@@ -114,6 +129,11 @@ CASES = [
 
 
 def main():
+    # a link inside the corpus to a mesh outside it: the scene naming it must not open it
+    link = os.path.join(here, "link_outside.glb")
+    if os.path.lexists(link):
+        os.remove(link)
+    os.symlink("../gltf_hostile/mesh/box_ok.glb", link)
     lines = ["# The scene-error corpus (make_bad_scenes.py writes it): each argument given to",
              "# `graspsim run` must fail with exit status 2 and one line of error containing the text.",
              "# argument<TAB>expected text"]

@@ -160,7 +160,7 @@ namespace {
 // 100 copies of a 250 MiB mesh read 25 GB); a second file is a second read; each object keeps
 // its own scale.
 TEST(SceneLoader, AMeshSharedByObjectsIsReadOnce) {
-  const std::string mug = std::string(GRASPSIM_SOURCE_DIR) + "/scenes/examples/meshes/mug.glb";
+  const std::string mug = "meshes/mug.glb";
   const std::string objects = R"({"objects": [
     {"name": "a", "shape": {"type": "mesh", "file": ")" + mug + R"("}},
     {"name": "b", "shape": {"type": "mesh", "file": ")" + mug + R"(", "scale": 2}},
@@ -168,7 +168,7 @@ TEST(SceneLoader, AMeshSharedByObjectsIsReadOnce) {
   const nlohmann::json doc = nlohmann::json::parse(objects);
   SceneDescription scene;
   scene.materials.emplace_back();
-  loader::Context c{scene, "", {}, 0};
+  loader::Context c{scene, std::string(GRASPSIM_SOURCE_DIR) + "/scenes/regression", {}, {}, 0};
   loader::read_objects(c, JsonValue(doc, "", "shared.json").at("objects", ""));
   ASSERT_EQ(scene.objects.size(), 3u);
   EXPECT_EQ(c.mesh_reads, 1u);

@@ -67,7 +67,7 @@ TEST(CliInputs, AnEmptyValueIsAnErrorNotTheDefault) {
 TEST(CliInputs, AnOutputThatNamesAnInputIsRefusedBeforeAnythingIsWritten) {
   const std::string dir = scratch("onto_input");
   const std::string scene = dir + "/scene.json", mug = dir + "/mug.glb";
-  fs::copy_file(std::string(GRASPSIM_SOURCE_DIR) + "/scenes/examples/meshes/mug.glb", mug);
+  fs::copy_file(std::string(GRASPSIM_SOURCE_DIR) + "/scenes/regression/meshes/mug.glb", mug);
   const std::string text = R"({"duration_s": 0.01, "objects": [{"name": "cup", "shape": {"type": "mesh", "file": "mug.glb"}}]})";
   write(scene, text);
   const auto size_of_mug = fs::file_size(mug);
