@@ -2,6 +2,7 @@
 // response per watcher.
 #include "scenes/render/live_view.hpp"
 
+#include <fcntl.h>
 #include <sys/socket.h>
 
 #include <atomic>
@@ -75,7 +76,10 @@ LiveView::LiveView(int port) : impl_(std::make_unique<Impl>()) {
   v.routes();
   // httplib's default adds SO_REUSEPORT, with which a second server binds a port already
   // listened on and the kernel splits the connections between the two: address reuse only
+  // close-on-exec as well, first thing after socket(): the listening socket must not stay open
+  // in the programs a run starts (ffmpeg, gnuplot), where it would keep the port taken
   v.server.set_socket_options([](socket_t sock) {
+    ::fcntl(sock, F_SETFD, ::fcntl(sock, F_GETFD) | FD_CLOEXEC);
     const int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });

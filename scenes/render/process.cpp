@@ -82,6 +82,10 @@ void run_program(const std::vector<std::string>& argv, std::string_view stdin_by
   FileActions fa;
   if (stdin_bytes.empty()) posix_spawn_file_actions_addopen(&fa.actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   else posix_spawn_file_actions_adddup2(&fa.actions, read_end.fd, STDIN_FILENO);
+  // the child gets its standard input, output and error and nothing else: a descriptor opened
+  // without close-on-exec anywhere in the process (the live view's accepted sockets: the
+  // library's accept() sets no flag) would otherwise stay open in gnuplot or ffmpeg
+  posix_spawn_file_actions_addclosefrom_np(&fa.actions, STDERR_FILENO + 1);
 
   pid_t pid = -1;
   const int rc = name.find('/') == std::string::npos

@@ -4,7 +4,10 @@
 // change and the forces of both fingers. Skipped when chromium is not installed.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -12,6 +15,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -81,6 +85,48 @@ TEST(LiveView, APortInUseIsAClearErrorBeforeTheRun) {
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(out + "/forces.csv"));
   std::filesystem::remove_all(out);
+}
+
+// The sockets open in this process, as /proc/self/fd shows them ("socket:[inode]").
+std::vector<std::string> open_sockets() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code ec;
+    const std::string target = std::filesystem::read_symlink(e.path(), ec).string();
+    if (!ec && target.rfind("socket:", 0) == 0) out.push_back(target);
+  }
+  return out;
+}
+
+// gnuplot and ffmpeg used to inherit the live view's sockets (listening and accepted) and any
+// other descriptor without close-on-exec: a child of run_program now holds none of them.
+TEST(LiveView, AProgramStartedDuringTheViewInheritsNoSocket) {
+  const std::vector<std::string> before = open_sockets();
+  LiveView view(0);
+  // a watcher connected and accepted: its socket, made here without close-on-exec, and the
+  // server's end of it, which the library's accept() gives no flag either
+  const int client = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(client, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(view.port()));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(client, reinterpret_cast<const sockaddr*>(&to), sizeof to), 0);
+  // the listening socket, ours and the accepted one: wait (bounded) for the server to accept
+  std::vector<std::string> ours;
+  for (int i = 0; i < 5000 && ours.size() < before.size() + 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ours = open_sockets();
+  }
+  ASSERT_GE(ours.size(), before.size() + 3) << "the server did not accept the connection";
+  const std::string listing = testing::TempDir() + "/graspsim_child_fds_" + std::to_string(::getpid());
+  cli::run_program({"/bin/sh", "-c", "for f in /proc/$$/fd/*; do readlink \"$f\" || true; done > \"$0\"", listing});
+  std::ifstream in(listing);
+  const std::string child((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove(listing);
+  ::close(client);
+  EXPECT_NE(child.find("graspsim_child_fds_"), std::string::npos) << "the child did not list its own output: " << child;
+  for (const std::string& s : ours) EXPECT_EQ(child.find(s), std::string::npos) << "the child holds " << s << ":\n" << child;
 }
 
 // A child process with some of its descriptors piped to us.
