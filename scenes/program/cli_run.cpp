@@ -65,6 +65,22 @@ void parse_size(const std::string& text, render::PictureOptions& out) {
   out.height = h;
 }
 
+// --view takes the word after it when there is one, so `run --view scene.json` read the scene as
+// the port: a value that is not a number is refused, naming what it looks like and the fix
+CLI::Validator port_number() {
+  const auto check = [](std::string& value) -> std::string {
+    if (!value.empty() && value.size() <= 5 && value.find_first_not_of("0123456789") == std::string::npos) return "";
+    if (!value.empty() && value.find_first_not_of("0123456789") == std::string::npos) return "a port is 0 (any free one) to 65535";
+    const std::string shown = "\"" + printable(value, 80) + "\" is not a port";
+    if (value.find_first_of("./") != std::string::npos) {
+      return shown + " but looks like a file: give the scene before --view (graspsim run SCENE --view [PORT]) or the port "
+                     "after it (--view 8080 SCENE)";
+    }
+    return shown + ": give a number from 0 (any free port) to 65535, or --view alone for 8080";
+  };
+  return CLI::Validator(check, "PORT", "PORT");
+}
+
 SceneDescription scene_of(const RunArgs& a) {
   if (a.scene.empty()) {
     const bool left = a.side != "right";
@@ -265,6 +281,7 @@ void add_run_commands(CLI::App& app) {
                   "serve the live view on http://127.0.0.1:PORT/ (default 8080; 0: any free port); offline runs then go at "
                   "real-time pace")
       ->check(non_empty())
+      ->check(port_number())
       ->expected(0, 1)
       ->default_str("8080");
   run->callback([args] { run_command(*args); });

@@ -138,6 +138,10 @@ TEST(Frames, APictureOptionGivenWrongIsRefusedByName) {
       {{"--size", "640"}, "--size 640: give WIDTHxHEIGHT"},
       {{"--gltf", "run.obj"}, "--gltf run.obj: name the file .glb (binary) or .gltf (JSON with the data inside)"},
       {{"--view", "70000"}, "--view 70000: a port is 0 (any free one) to 65535"},
+      {{"--view", "123456789012"}, "--view: a port is 0 (any free one) to 65535"},
+      // the word after --view is its value: a scene there was read as the port ("Could not convert")
+      {{"--view", "scene.json"}, "--view: \"scene.json\" is not a port but looks like a file: give the scene before --view"},
+      {{"--view", "80a"}, "--view: \"80a\" is not a port: give a number from 0 (any free port) to 65535"},
       {{"--gltf", "/nonexistent-graspsim/run.glb"}, "--gltf '/nonexistent-graspsim/run.glb': cannot create: No such file or directory"},
   };
   for (const auto& [options, message] : cases) {
