@@ -231,6 +231,8 @@ void probe_device(const DevicesArgs& args) {
 }
 
 void export_csv(const DevicesArgs& args) {
+  // `--out` onto the log itself (by any spelling or hard link) replaced the log with its CSV
+  refuse_outputs_onto_inputs({{"--out", args.out}}, {{"the session log", args.log}});
   haptics::SessionLog log;
   try {
     log = haptics::read_session_log(args.log);

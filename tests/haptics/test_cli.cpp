@@ -196,6 +196,32 @@ TEST(DevicesCli, NothingHangsOnAnEndlessFileOrATooShortRun) {
                     "no built-in trajectory 'zigzag'; built in: still, press, square");
 }
 
+// `devices csv LOG --out LOG` replaced the log with its own CSV (exit 0); by another spelling or
+// a hard link too. Each is refused before anything is written: the log keeps every byte.
+TEST(DevicesCli, CsvOntoItsOwnLogIsRefusedBeforeAnythingIsWritten) {
+  const std::string dir = ::testing::TempDir() + "cli_csv_onto_log_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/sub");
+  const std::string log = dir + "/run.gslog";
+  ASSERT_EQ(run_graspsim("devices probe scripted:0 --seconds 0.01 --record " + log).exit_code, 0);
+  const auto bytes = [](const std::string& path) {
+    std::string text;
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+      for (int c; (c = std::fgetc(f)) != EOF;) text.push_back(static_cast<char>(c));
+      std::fclose(f);
+    }
+    return text;
+  };
+  const std::string before = bytes(log);
+  ASSERT_GT(before.size(), 16u);
+  std::filesystem::create_hard_link(log, dir + "/hard.gslog");
+  for (const std::string& out : {log, dir + "/./sub/../run.gslog", dir + "/hard.gslog"}) {
+    expect_user_error("devices csv " + log + " --out " + out, "--out " + out + " is the session log (" + log + ")");
+    EXPECT_EQ(bytes(log), before) << out;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DevicesCli, AFullDiskIsAnErrorNamingTheFile) {
   const std::string log = ::testing::TempDir() + "cli_full.gslog";
   const CliRun r = run_graspsim("devices probe scripted:0 --seconds 0.01 --record " + log);
