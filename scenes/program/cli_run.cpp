@@ -25,6 +25,7 @@
 #include "scenes/format/default_scene.hpp"
 #include "scenes/format/json_reader.hpp"
 #include "scenes/session/check_variants.hpp"
+#include "scenes/session/json_names.hpp"
 #include "scenes/session/outputs.hpp"
 #include "scenes/program/program_registry.hpp"
 #include "scenes/render/renderer.hpp"
@@ -245,7 +246,7 @@ void check_command(const RunArgs& a) {
     report.push_back(js);
   }
   if (a.json) {
-    std::fputs((report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n").c_str(), stdout);
+    std::fputs(dump_with_names_escaped(report).c_str(), stdout);
   } else {
     std::printf("%zu of %zu checks passed\n", total - failed, total);
   }

@@ -7,6 +7,7 @@ add_library(graspsim_session STATIC
   session_stages.cpp
   session_tick.cpp
   kinematic_path.cpp
+  json_names.cpp
   devices.cpp
   run.cpp
   check.cpp

@@ -10,6 +10,7 @@
 
 #include "haptics/file_io.hpp"
 #include "scenes/format/quantities.hpp"
+#include "scenes/session/json_names.hpp"
 
 namespace graspsim::scenes {
 namespace {
@@ -158,8 +159,8 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
   j["timing"] = {{"tick_us", {{"median", run.times.median_us}, {"p99", run.times.p99_us}, {"p999", run.times.p999_us}, {"max", run.times.max_us}}},
                  {"wall_s", run.wall_s},
                  {"simulated_s_per_wall_s", run.wall_s > 0.0 ? static_cast<double>(rec.rows()) * model.dt_s / run.wall_s : 0.0}};
-  // a file or device name that is not UTF-8 is written with U+FFFD in its place, not thrown on
-  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  // a file or device name that is not UTF-8 is written escaped (json_names.hpp), not thrown on
+  return dump_with_names_escaped(j);
 }
 
 std::string summary_text(const RunResult& run, const std::vector<ExpectationResult>& expectations) {

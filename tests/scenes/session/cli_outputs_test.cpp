@@ -9,8 +9,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include <unistd.h>
 
+#include "scenes/session/json_names.hpp"
 #include "tests/support/run_graspsim.hpp"
 
 namespace {
@@ -88,16 +91,61 @@ TEST(CliInputs, AnOutputThatNamesAnInputIsRefusedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir + "/out/forces.csv"));
 }
 
-// A scene file named with a byte that is not UTF-8 used to end the run with nlohmann's type
-// error 316 and no summary.json; the name is written with U+FFFD in place of the byte.
-TEST(CliOutputs, ANonUtf8FileNameIsWrittenReplacedInSummaryJson) {
+// The name a summary.json escape gives back: "\\" a backslash, "\xHH" that byte (the rule of
+// scenes/README.md), read here independently of the writer.
+std::string unescape_name(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '\\' && i + 1 < s.size() && s[i + 1] == '\\') {
+      out += '\\';
+      ++i;
+    } else if (s[i] == '\\' && i + 3 < s.size() && s[i + 1] == 'x') {
+      out += static_cast<char>(std::stoi(s.substr(i + 2, 2), nullptr, 16));
+      i += 3;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+// A scene file named with a byte that is not UTF-8 ended the run with nlohmann's type error 316
+// and no summary.json, then was written with U+FFFD in place of the byte, which loses the name.
+// It is written escaped, the byte as the text \xFF, a valid multibyte character as it is, a
+// backslash doubled: the name read back is the file's name.
+TEST(CliOutputs, ANonUtf8FileNameIsWrittenEscapedInSummaryJson) {
   const std::string dir = scratch("non_utf8");
-  write(dir + "/\xff.json", tiny_scene("ok"));
-  const auto r = graspsim_run({"run", dir + "/\xff.json", "--no-frames", "--no-plots", "--out", dir + "/out"});
+  const std::string scene = dir + "/b\xff\xc3\xa9\\x.json";  // b, the byte 0xFF, e-acute, a backslash, x
+  write(scene, tiny_scene("ok"));
+  const auto r = graspsim_run({"run", scene, "--no-frames", "--no-plots", "--out", dir + "/out"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(dir + "/out/summary.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("/\xef\xbf\xbd.json\""), std::string::npos) << text;
+  // in the JSON text each backslash of the escaped name is itself escaped: \xFF reads \\xFF
+  EXPECT_NE(text.find("/b\\\\xFF\xc3\xa9\\\\\\\\x.json\""), std::string::npos) << text;
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["file"].get<std::string>(), dir + "/b\\xFF\xc3\xa9\\\\x.json");
+  EXPECT_EQ(unescape_name(j["file"].get<std::string>()), scene);
+  // check --json writes the scene's name by the same rule
+  const auto c = graspsim_run({"check", scene, "--json"});
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_EQ(unescape_name(nlohmann::json::parse(c.out)[0]["scene"].get<std::string>()), scene) << c.out;
+}
+
+// The rule byte by byte (RFC 3629's well-formed sequences): what is not UTF-8 is escaped, an
+// overlong form, a surrogate, a code point past U+10FFFF or a cut sequence included; what is,
+// up to four bytes long, is kept.
+TEST(CliOutputs, TheNameEscapeKeepsUtf8AndEscapesEveryOtherByte) {
+  using graspsim::scenes::escape_name;
+  EXPECT_EQ(escape_name("plain name.json"), "plain name.json");
+  EXPECT_EQ(escape_name("\xe2\x82\xac \xf0\x9d\x84\x9e"), "\xe2\x82\xac \xf0\x9d\x84\x9e");  // the euro sign, a G clef
+  EXPECT_EQ(escape_name("a\\b"), "a\\\\b");
+  EXPECT_EQ(escape_name("\xff"), "\\xFF");
+  EXPECT_EQ(escape_name("\xc0\xaf"), "\\xC0\\xAF");                  // '/' written overlong
+  EXPECT_EQ(escape_name("\xed\xa0\x80"), "\\xED\\xA0\\x80");          // a surrogate, U+D800
+  EXPECT_EQ(escape_name("\xf4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");  // U+110000
+  EXPECT_EQ(escape_name("\xe2\x82"), "\\xE2\\x82");                  // cut short
+  EXPECT_EQ(escape_name("\xe2\x82x"), "\\xE2\\x82x");
 }
 
 // An error quoting a huge value is cut, saying how much was left out: one readable line.
