@@ -27,6 +27,10 @@ struct ProxyRecord {
   glm::dvec3 force_n{0.0};
   double normal_force_n = 0.0;         ///< force . normal
   glm::dvec3 tangential_force_n{0.0};  ///< force - normal part
+  /// How far the coupling force was outside the friction cone before the cone's clamp (N):
+  /// max(0, |F_t| - mu max(F_n, 0)) of the unclamped force, mu the clamp's (mu_d while sliding).
+  /// The force above is the clamped one; this says what the clamp took off (a check's measure).
+  double cone_excess_n = 0.0;
   std::uint32_t body = kNoBody;        ///< the touched body (the one the proxy rides on)
   bool in_contact = false;             ///< the proxy touches a surface the device pushes into
   bool slipping = false;               ///< the friction cone slides (Harwin & Melder)

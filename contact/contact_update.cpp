@@ -68,7 +68,7 @@ void set_record_force(const glm::dvec3& force, ProxyRecord& rec) {
 }
 
 bool record_contact(const ProxyOutcome& o, const glm::dvec3& xd,
-                    const glm::dvec3& force, ProxyState& ps) {
+                    const glm::dvec3& force, double cone_excess_n, ProxyState& ps) {
   ProxyRecord& rec = ps.record;
   const bool was_on = rec.in_contact && ps.anchor_body == o.body;
   // every field, in place: a fresh record would clear the whole path first
@@ -80,6 +80,7 @@ bool record_contact(const ProxyOutcome& o, const glm::dvec3& xd,
   rec.force_n = force;
   rec.normal_force_n = normal_force;
   rec.tangential_force_n = o.in_contact ? force - o.normal * normal_force : glm::dvec3(0.0);
+  rec.cone_excess_n = cone_excess_n;
   rec.body = o.in_contact ? o.body : kNoBody;
   rec.in_contact = o.in_contact;
   rec.slipping = o.in_contact && ps.slipping;
@@ -214,12 +215,15 @@ ContactStatus update(const ContactModel& model, std::span<const BodyPose> poses_
     // 5. the visco-elastic coupling: the force to the device, as much of it as the contact passes
     const glm::dvec3 coupled = couple(finger, o.position, xd, dt_s, ps, split);
     glm::dvec3 force = coupled;
+    double excess = 0.0;
     if (o.in_contact) {
       const FrictionPair mu = model.friction(i, o.body);
-      force = limit_to_cone(coupled, o.normal, ps.slipping ? mu.dynamic_friction : mu.static_friction);
+      const double mu_now = ps.slipping ? mu.dynamic_friction : mu.static_friction;
+      force = limit_to_cone(coupled, o.normal, mu_now);
+      excess = cone_excess(coupled, o.normal, mu_now);
     }
-    // 6. what was felt: the force's normal and friction parts, stick or slip
-    const bool was_on = record_contact(o, xd, force, ps);
+    // 6. what was felt: the force's normal and friction parts, what the cone took off, stick or slip
+    const bool was_on = record_contact(o, xd, force, excess, ps);
     // 7. the soft finger: torsional friction about the normal
     soft_finger(model, i, o, was_on, dt_s, state.scene, ps);
     // 8. the reactions on the touched bodies; on a body that answers, after its fingers' solve

@@ -210,9 +210,12 @@ void solve_body(const ContactModel& model, const BodyResponse& response, std::ui
     ProxyState& ps = state.proxies[m.finger];
     ProxyRecord& rec = ps.record;
     if (solved && sim::is_finite(forces[k])) {
-      // the cone once more, for rounding: a stuck force on its rim may lie an ulp outside
+      // the cone once more, for rounding: a stuck force on its rim may lie an ulp outside (and
+      // what it took off is recorded: more than rounding would be the solve's fault)
       const FrictionPair mu = model.friction(m.finger, body);
-      set_record_force(limit_to_cone(forces[k], rec.normal, ps.slipping ? mu.dynamic_friction : mu.static_friction), rec);
+      const double mu_now = ps.slipping ? mu.dynamic_friction : mu.static_friction;
+      set_record_force(limit_to_cone(forces[k], rec.normal, mu_now), rec);
+      rec.cone_excess_n = cone_excess(forces[k], rec.normal, mu_now);
     }
     add_reaction_forces(state.coupling.splits[m.finger], state.scene, rec, wrenches_out);
   }

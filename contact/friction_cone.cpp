@@ -1,5 +1,6 @@
 #include "contact/friction_cone.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -37,6 +38,12 @@ glm::dvec3 limit_to_cone(const glm::dvec3& force, const glm::dvec3& normal, doub
   const double t = glm::length(f_t);
   const double limit = mu * f_n;
   return t <= limit ? force : normal * f_n + f_t * (limit / t);
+}
+
+double cone_excess(const glm::dvec3& force, const glm::dvec3& normal, double mu) {
+  const double f_n = glm::dot(force, normal);
+  const double t = glm::length(force - normal * f_n);
+  return std::max(0.0, t - mu * std::max(f_n, 0.0));
 }
 
 }  // namespace graspsim::contact

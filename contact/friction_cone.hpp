@@ -30,4 +30,8 @@ FrictionConeStep friction_cone_step(const glm::dvec3& proxy, const glm::dvec3& g
 /// sticks to a finger that leaves nor holds beyond its friction.
 glm::dvec3 limit_to_cone(const glm::dvec3& force, const glm::dvec3& normal, double mu);
 
+/// What limit_to_cone takes off the tangential part of `force`: max(0, |F_t| - mu max(F_n, 0))
+/// (N). Zero for a force inside the cone; the whole |F_t| for one that pulls.
+double cone_excess(const glm::dvec3& force, const glm::dvec3& normal, double mu);
+
 }  // namespace graspsim::contact

@@ -99,9 +99,10 @@ glm::dvec3 couple(const FingerSettings& finger, const glm::dvec3& proxy, const g
                   ProxyState& ps, ReactionSplit& split);
 
 /// Reads ps's last record and anchor; writes ps.record (points, force and its normal and
-/// tangential parts, stick or slip). Returns whether the proxy touched the same body last tick.
+/// tangential parts, what the cone's clamp took off it, stick or slip). Returns whether the proxy
+/// touched the same body last tick.
 bool record_contact(const ProxyOutcome& o, const glm::dvec3& xd,
-                    const glm::dvec3& force, ProxyState& ps);
+                    const glm::dvec3& force, double cone_excess_n, ProxyState& ps);
 
 /// Reads the touched body's orientation; writes the proxy's torsion state and the record's
 /// torsion fields. Zero torque and a fresh torsional proxy out of contact or on a new body.

@@ -14,7 +14,7 @@ struct QuantityInfo {
 };
 
 /// Per haptic finger, in column order (world frame).
-inline constexpr std::array<QuantityInfo, 23> kFingerQuantities = {{
+inline constexpr std::array<QuantityInfo, 24> kFingerQuantities = {{
     {"device_x_m", "device point mapped to the world, x (m)"},
     {"device_y_m", "device point, y (m)"},
     {"device_z_m", "device point, z (m)"},
@@ -27,6 +27,9 @@ inline constexpr std::array<QuantityInfo, 23> kFingerQuantities = {{
     {"normal_force_n", "F_n, the force along the contact normal (N)"},
     {"tangential_force_n", "|F_t|, the force across the normal (N)"},
     {"friction_limit_n", "mu_s F_n of the touched pair (N): |F_t| never exceeds it"},
+    {"cone_excess_n", "how far the coupling force lay outside the friction cone before contact clamped it to the cone: "
+                      "max(0, |F_t| - mu F_n) of the unclamped force, mu = mu_d while sliding (N; rounding only, when the "
+                      "proxy solver is right)"},
     {"slipping", "1 while the contact slides, 0 while it sticks or is free"},
     {"torsion_torque_n_m", "soft-finger torque about the normal on the touched object (N m)"},
     {"in_contact", "1 while the proxy touches an object"},
@@ -44,7 +47,7 @@ inline constexpr std::array<QuantityInfo, 23> kFingerQuantities = {{
 namespace finger_q {
 enum : std::size_t {
   device_x, device_y, device_z, proxy_x, proxy_y, proxy_z, force_x, force_y, force_z, normal_force, tangential_force,
-  friction_limit, slipping, torsion_torque, in_contact, hand_error, normal_x, normal_y, normal_z, contact_x, contact_y,
+  friction_limit, cone_excess, slipping, torsion_torque, in_contact, hand_error, normal_x, normal_y, normal_z, contact_x, contact_y,
   contact_z, touching, count
 };
 }
@@ -75,6 +78,21 @@ namespace object_q {
 enum : std::size_t { x, y, z, qw, qx, qy, qz, count };
 }
 static_assert(object_q::count == kObjectQuantities.size() && kObjectQuantities[object_q::qz].name == "qz");
+
+/// Per recorded pair of objects ("outputs": {"contacts": [["a", "b"], ...]}), columns
+/// "<a>/<b>.<name>" after the objects': what sim's contacts between the two did over the tick,
+/// their impulses divided by the time step.
+inline constexpr std::array<QuantityInfo, 3> kContactQuantities = {{
+    {"normal_force_n", "the normal force between the two objects, summed over their contact points (N)"},
+    {"tangential_force_n", "the friction force between them, the length of the sum of the points' friction forces (N)"},
+    {"slipping", "1 while a touching point slides faster than the static-friction speed, 0 while they stick or are apart"},
+}};
+
+/// Where each contact quantity sits in its pair's block of columns.
+namespace contact_q {
+enum : std::size_t { normal_force, tangential_force, slipping, count };
+}
+static_assert(contact_q::count == kContactQuantities.size() && kContactQuantities[contact_q::slipping].name == "slipping");
 
 /// Per object, computed from the columns by `graspsim check` (not written to forces.csv).
 inline constexpr std::array<QuantityInfo, 6> kDerivedObjectQuantities = {{

@@ -14,6 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include "haptics/interpolation.hpp"
+#include "sim/model.hpp"
 #include "sim/shape.hpp"
 #include "sim/types.hpp"
 
@@ -188,9 +189,31 @@ struct Camera {
   double field_of_view_deg = 40.0;
 };
 
+/// A pair of objects whose contact is recorded (forces.csv's "<a>/<b>.<quantity>" columns),
+/// by object index, in the order the scene names them.
+struct RecordedContact {
+  std::uint32_t a = 0, b = 0;
+};
+
 struct Outputs {
   int log_every = 1;          ///< forces.csv gets one row every this many ticks
   double frame_rate_hz = 30;  ///< rendered frames per simulated second
+  std::vector<RecordedContact> contacts;  ///< object pairs whose contact forces are recorded
+};
+
+/// How the objects are simulated and felt ("simulation"; scenes/README.md): sim's solver and
+/// its iterations, the speed below which friction is static, and how closely contact's
+/// tessellation of a sphere or capsule follows its surface. Defaults: sim::WorldSettings' and
+/// contact_settings_from_sim's.
+struct SimulationSettings {
+  sim::ContactSolver contact_solver = sim::WorldSettings{}.contact_solver;
+  int velocity_iterations = sim::WorldSettings{}.velocity_iterations;  ///< rigid
+  int position_iterations = sim::WorldSettings{}.position_iterations;  ///< rigid
+  int substeps = sim::WorldSettings{}.substeps;                        ///< soft_step
+  int soft_iterations = sim::WorldSettings{}.soft_iterations;          ///< soft_step, per sub-step
+  int relax_iterations = sim::WorldSettings{}.relax_iterations;        ///< soft_step, per sub-step
+  double static_friction_speed_m_per_s = sim::WorldSettings{}.static_friction_speed_m_per_s;
+  double tessellation_error_m = 1e-5;  ///< contact_settings_from_sim's max_radial_error_m
 };
 
 /// One line of `graspsim check`: a quantity against a bound.
@@ -209,6 +232,8 @@ struct Expectation {
   double tolerance = 0.0;      ///< the cone's relative tolerance, or held/slipped/no_penetration's distance (m)
   double tolerance_rad = 0.0;  ///< held / slipped: the rotation bound (rad)
   double tolerance_n = 0.0;    ///< friction_cone: tangential forces up to this count as none (N)
+  /// friction_cone: also the coupling force before contact clamped it to the cone (cone_excess_n)
+  bool before_clamp = true;
   /// quantity: the scene turned about gravity by each of these angles gives the same measure,
   /// within `within` (empty: the scene as written only)
   std::vector<double> turned_about_gravity_rad;
@@ -229,6 +254,7 @@ struct SceneDescription {
   std::vector<ScheduledWrench> wrenches;
   Camera camera;
   Outputs outputs;
+  SimulationSettings simulation;
   std::vector<Expectation> expectations;
 };
 

@@ -36,6 +36,19 @@ bool check_quantity(const Context& c, const JsonValue& v, const std::string& q) 
       }
     }
   }
+  std::vector<std::string> pairs;  // "a/b" of the recorded contacts
+  for (const RecordedContact& p : c.scene.outputs.contacts) pairs.push_back(c.scene.objects[p.a].name + "/" + c.scene.objects[p.b].name);
+  for (const std::string& p : pairs) {
+    subjects.push_back(p);
+    if (subject == p) {
+      found = true;
+      for (const QuantityInfo& info : kContactQuantities) known.push_back(info.name);
+    }
+  }
+  if (!found && subject.find('/') != std::string::npos) {
+    v.fail_with("\"" + subject + "\" is no recorded contact: add [\"" + subject.substr(0, subject.find('/')) + "\", \"" +
+                subject.substr(subject.find('/') + 1) + "\"] to \"outputs\": {\"contacts\": [...]}");
+  }
   if (!found) {
     const std::string near = nearest_word(subject, subjects);
     v.fail_with("\"" + q + "\" names no haptic finger or object of this scene" +
@@ -84,7 +97,7 @@ std::string read_subject(const Context& c, const JsonValue& v, bool fingers) {
 Expectation read_expectation(const Context& c, const JsonValue& v) {
   v.expect_keys({"label", "quantity", "axis", "at_s", "over_s", "statistic", "at_least", "at_most", "friction_cone",
                  "between_s", "held", "slipped", "no_penetration", "tolerance", "tolerance_m", "tolerance_n", "tolerance_rad",
-                 "turned_about_gravity_deg", "within"});
+                 "before_clamp", "turned_about_gravity_deg", "within"});
   Expectation e;
   const int kinds = int(v.has("quantity")) + int(v.has("friction_cone")) + int(v.has("held")) + int(v.has("slipped")) +
                     int(v.has("no_penetration"));
@@ -148,6 +161,7 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
       if (!v.has("turned_about_gravity_deg")) w->fail_with("\"within\" is the spread over \"turned_about_gravity_deg\": add the angles");
     }
     if (v.has("tolerance") || v.has("tolerance_m") || v.has("tolerance_n") || v.has("tolerance_rad")) v.fail_with("a quantity's bounds are \"at_least\" and \"at_most\"; remove the tolerance");
+    if (v.has("before_clamp")) v.at("before_clamp", "").fail_with("\"before_clamp\" is for friction_cone");
     return e;
   }
   for (const char* key : {"axis", "statistic", "at_least", "at_most", "between_s", "turned_about_gravity_deg", "within"}) {
@@ -160,6 +174,7 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
     e.tolerance_n = 1e-9;
     if (const auto t = v.find("tolerance")) e.tolerance = t->number_in(0.0, 1.0, "a relative tolerance from 0 to 1");
     if (const auto t = v.find("tolerance_n")) e.tolerance_n = t->number_in(0.0, 1.0, "a force from 0 to 1 N");
+    if (const auto b = v.find("before_clamp")) e.before_clamp = b->boolean();
     if (v.has("tolerance_m")) v.at("tolerance_m", "").fail_with("the cone's tolerance is relative: use \"tolerance\"");
     if (v.has("tolerance_rad")) v.at("tolerance_rad", "").fail_with("\"tolerance_rad\" is for held and slipped");
     return e;
@@ -179,6 +194,7 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
     if (const auto t = v.find("tolerance_rad")) e.tolerance_rad = t->number_in(0.0, 3.14159, "an angle from 0 to pi rad");
   }
   if (v.has("tolerance_n")) v.at("tolerance_n", "").fail_with("\"tolerance_n\" is for friction_cone");
+  if (v.has("before_clamp")) v.at("before_clamp", "").fail_with("\"before_clamp\" is for friction_cone");
   if (const auto t = v.find("tolerance_m")) e.tolerance = t->number_in(0.0, 1.0, "a distance from 0 to 1 m");
   if (v.has("tolerance")) v.at("tolerance", "").fail_with("this tolerance is a distance: use \"tolerance_m\"");
   return e;
@@ -225,9 +241,10 @@ void read_camera(Context& c, const JsonValue& v) {
 }
 
 void read_outputs(Context& c, const JsonValue& v) {
-  v.expect_keys({"log_every", "frame_rate_hz"});
+  v.expect_keys({"log_every", "frame_rate_hz", "contacts"});
   if (const auto x = v.find("log_every")) c.scene.outputs.log_every = x->integer_in(1, 1000000, "a row every 1 or more ticks");
   if (const auto x = v.find("frame_rate_hz")) c.scene.outputs.frame_rate_hz = x->number_in(1.0, 1000.0, "a frame rate from 1 to 1000 Hz");
+  if (const auto x = v.find("contacts")) read_recorded_contacts(c, *x);
 }
 
 void read_expectations(Context& c, const JsonValue& v) {

@@ -53,5 +53,7 @@ void read_wrenches(Context& c, const JsonValue& v);               // scene_loade
 void read_camera(Context& c, const JsonValue& v);                 // scene_loader_check.cpp
 void read_outputs(Context& c, const JsonValue& v);                // scene_loader_check.cpp
 void read_expectations(Context& c, const JsonValue& v);           // scene_loader_check.cpp
+void read_simulation(Context& c, const JsonValue& v);             // scene_loader_simulation.cpp
+void read_recorded_contacts(Context& c, const JsonValue& v);      // scene_loader_simulation.cpp
 
 }  // namespace graspsim::scenes::loader

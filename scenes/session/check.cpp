@@ -225,6 +225,12 @@ double friction_ratio(double tangential_n, double limit_n, double tolerance_n) {
   return limit_n > 0.0 ? tangential_n / limit_n : std::numeric_limits<double>::infinity();
 }
 
+double unclamped_ratio(double tangential_n, double excess_n, double tolerance_n) {
+  // clamped, the force lies on the rim: |F_t| = mu F_n, and before the clamp it was |F_t| + excess
+  if (!(excess_n > tolerance_n)) return 0.0;
+  return tangential_n > 0.0 ? 1.0 + excess_n / tangential_n : std::numeric_limits<double>::infinity();
+}
+
 std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, const Recording& rec) {
   std::vector<ExpectationResult> out;
   for (const Expectation& e : model.scene.expectations) {
@@ -260,7 +266,8 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
             if (rec.at(r, finger_column(f, finger_q::in_contact)) == 0.0) continue;
             const double limit = rec.at(r, finger_column(f, finger_q::friction_limit));
             const double ft = rec.at(r, finger_column(f, finger_q::tangential_force));
-            const double ratio = friction_ratio(ft, limit, e.tolerance_n);
+            const double excess = e.before_clamp ? rec.at(r, finger_column(f, finger_q::cone_excess)) : 0.0;
+            const double ratio = std::max(friction_ratio(ft, limit, e.tolerance_n), unclamped_ratio(ft, excess, e.tolerance_n));
             if (ratio > worst) worst = ratio, worst_t = rec.at(r, 0);
           }
         }
@@ -268,7 +275,8 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         res.passed = worst <= 1.0 + e.tolerance;
         res.bound = "<= " + number(1.0 + e.tolerance);
         res.label = e.label.empty() ? "|F_t| <= mu_s F_n, " + (e.subject.empty() ? std::string("every finger") : e.subject) : e.label;
-        res.detail = "largest |F_t| / (mu_s F_n) of |F_t| > " + number(e.tolerance_n) + " N, at " + number(worst_t) + " s";
+        res.detail = "largest |F_t| / (mu_s F_n) of |F_t| > " + number(e.tolerance_n) +
+                     " N" + (e.before_clamp ? ", and of the coupling force before the cone's clamp (cone_excess_n)" : "") + ", at " + number(worst_t) + " s";
         break;
       }
       case Expectation::Kind::held:

@@ -30,6 +30,12 @@ struct ExpectationResult {
 /// (mu_s = 0 or F_n = 0) gives infinity.
 double friction_ratio(double tangential_n, double limit_n, double tolerance_n);
 
+/// The coupling force before contact clamped it to the cone, against the cone the clamp used:
+/// 1 + excess / abs(F_t) (the clamped force lies on the rim, abs(F_t) = mu F_n), from the recorded
+/// abs(F_t) and cone_excess_n. An excess up to `tolerance_n` counts as none (0); one beyond it on
+/// a rim of zero (mu = 0, or a force that pulled) gives infinity.
+double unclamped_ratio(double tangential_n, double excess_n, double tolerance_n);
+
 /// The default absolute tolerance of `friction_cone` and of summary.json's max_friction_ratio (N).
 inline constexpr double kConeToleranceN = 1e-9;
 

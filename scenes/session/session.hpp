@@ -79,6 +79,10 @@ struct SessionModel {
   std::uint64_t ticks = 0;                 ///< the run's length: duration / dt
   std::vector<std::string> column_names;   ///< of the recording (quantities.hpp)
   std::size_t object_columns = 0;          ///< first column of the objects' block
+  std::size_t contact_columns = 0;         ///< first column of the recorded contacts' block
+  /// the recorded contacts' sim body pairs, the lower id first (sim's manifold order), in the
+  /// scene's order: kContactQuantities columns each
+  std::vector<RecordedContact> recorded_contacts;
   /// kDivergedSpeed plus twice the fastest start speed of a dynamic object (a fault beyond it)
   double diverged_speed_m_per_s = kDivergedSpeed;
 };
@@ -151,7 +155,7 @@ inline constexpr std::size_t kMaxRecordingBytes = std::size_t{2} << 30;
 /// The most triangles contact may touch, summed over the objects (about 120 bytes each in the
 /// meshes and BVHs: some 1 GB); compile_session refuses a scene past it.
 inline constexpr std::size_t kMaxContactTriangles = 8'000'000;
-/// Columns of the recording: t_s, 17 per haptic finger, 7 per object.
+/// Columns of the recording: t_s, 24 per haptic finger, 7 per object, 3 per recorded contact.
 std::size_t recording_columns(const SceneDescription& scene);
 /// The bytes the recording of the whole run takes.
 double recording_bytes(const SceneDescription& scene);

@@ -21,21 +21,22 @@ namespace {
 std::string mib(double bytes) { return haptics::format_number(std::round(bytes / (1 << 20))) + " MiB"; }
 
 // The triangles contact tessellates a round body with: the rule of contact_settings_from_sim
-// (its default error, or kMaxRelativeRadialError of the radius), one tessellation per distinct
+// (the scene's tessellation error, or kMaxRelativeRadialError of the radius), one tessellation per distinct
 // size, kept only as its count.
 class RoundTriangles {
  public:
+  explicit RoundTriangles(double radial_error_m) : radial_error_m_(radial_error_m) {}
   double of(double radius_m, double half_height_m) {
     const auto key = std::make_pair(radius_m, half_height_m);
     if (const auto it = counts_.find(key); it != counts_.end()) return it->second;
-    const double error_m = std::max(kDefaultRadialErrorM, contact::kMaxRelativeRadialError * radius_m);
+    const double error_m = std::max(radial_error_m_, contact::kMaxRelativeRadialError * radius_m);
     const contact::TriangleMesh mesh = half_height_m > 0.0 ? contact::capsule_surface_mesh(radius_m, half_height_m, error_m)
                                                            : contact::sphere_surface_mesh(radius_m, error_m);
     return counts_[key] = static_cast<double>(mesh.triangles.size());
   }
 
  private:
-  static constexpr double kDefaultRadialErrorM = 1e-5;  // contact_settings_from_sim's default
+  double radial_error_m_;  // the scene's tessellation_error_m
   std::map<std::pair<double, double>, double> counts_;
 };
 
@@ -58,7 +59,8 @@ double recording_bytes(const SceneDescription& scene) {
 }
 
 std::size_t recording_columns(const SceneDescription& scene) {
-  return 1 + scene.fingers.size() * kFingerQuantities.size() + scene.objects.size() * kObjectQuantities.size();
+  return 1 + scene.fingers.size() * kFingerQuantities.size() + scene.objects.size() * kObjectQuantities.size() +
+         scene.outputs.contacts.size() * kContactQuantities.size();
 }
 
 void check_scene_cost(const SceneDescription& scene) {
@@ -69,14 +71,14 @@ void check_scene_cost(const SceneDescription& scene) {
                      " ticks x " + std::to_string(recording_columns(scene)) + " columns of 8 bytes), more than the limit of " +
                      mib(static_cast<double>(kMaxRecordingBytes)) + ": shorten duration_s, lengthen time_step_s or use fewer objects");
   }
-  RoundTriangles round;
+  RoundTriangles round(scene.simulation.tessellation_error_m);
   double triangles = 0.0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     triangles += shape_triangles(scene.objects[i].shape, round);
     if (triangles > static_cast<double>(kMaxContactTriangles)) {
       throw SceneError(scene.file + ": contact would touch more than " + std::to_string(kMaxContactTriangles) +
                        " triangles (the limit) by /objects/" + std::to_string(i) + " of " + std::to_string(scene.objects.size()) +
-                       " (" + haptics::format_number(triangles) + " so far; a sphere or capsule is tessellated to 0.01 mm): " +
+                       " (" + haptics::format_number(triangles) + " so far; a sphere or capsule is tessellated to the scene's tessellation_error_m, default 0.01 mm): " +
                        "use fewer round objects or meshes of fewer triangles");
     }
   }

@@ -53,6 +53,14 @@ sim::Model build_bodies(const SceneDescription& scene) {
   sim::WorldSettings world;
   world.gravity_m_per_s2 = scene.gravity_m_per_s2;
   world.dt_s = scene.time_step_s;
+  const SimulationSettings& settings = scene.simulation;
+  world.contact_solver = settings.contact_solver;
+  world.velocity_iterations = settings.velocity_iterations;
+  world.position_iterations = settings.position_iterations;
+  world.substeps = settings.substeps;
+  world.soft_iterations = settings.soft_iterations;
+  world.relax_iterations = settings.relax_iterations;
+  world.static_friction_speed_m_per_s = settings.static_friction_speed_m_per_s;
   sim::ModelBuilder builder(world);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& o = scene.objects[i];
@@ -103,7 +111,7 @@ std::unique_ptr<contact::ContactModel> build_contact(const SceneDescription& sce
     const SceneMaterial& m = scene.materials[f.material];
     finger_materials.push_back({m.static_friction, m.dynamic_friction});
   }
-  contact::ContactModelSettings settings = contact::contact_settings_from_sim(sim, fingers, finger_materials);
+  contact::ContactModelSettings settings = contact::contact_settings_from_sim(sim, fingers, finger_materials, scene.simulation.tessellation_error_m);
   // a glTF object is touched on its own triangles, concave or not, carried into sim's body frame
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const auto* mesh = std::get_if<MeshShape>(&scene.objects[i].shape);
@@ -171,7 +179,7 @@ avatar::HandState start_posture(const HandDescription& h, const avatar::HandMode
   return state;
 }
 
-std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& object_columns) {
+std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& object_columns, std::size_t& contact_columns) {
   std::vector<std::string> out{"t_s"};
   for (const FingerDescription& f : scene.fingers) {
     for (const QuantityInfo& q : kFingerQuantities) out.push_back(std::string(kFingerNames[static_cast<std::size_t>(f.finger)]) + "." + std::string(q.name));
@@ -179,6 +187,11 @@ std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& 
   object_columns = out.size();
   for (const SceneObject& o : scene.objects) {
     for (const QuantityInfo& q : kObjectQuantities) out.push_back(o.name + "." + std::string(q.name));
+  }
+  contact_columns = out.size();
+  for (const RecordedContact& p : scene.outputs.contacts) {
+    const std::string pair = scene.objects[p.a].name + "/" + scene.objects[p.b].name;
+    for (const QuantityInfo& q : kContactQuantities) out.push_back(pair + "." + std::string(q.name));
   }
   return out;
 }
@@ -233,7 +246,11 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
   m->object_count = scene.objects.size();
   m->dt_s = scene.time_step_s;
   m->ticks = static_cast<std::uint64_t>(std::llround(scene.duration_s / scene.time_step_s));
-  m->column_names = columns_of(scene, m->object_columns);
+  m->column_names = columns_of(scene, m->object_columns, m->contact_columns);
+  // sim keeps a pair's manifolds under (lower id, higher id): the tick looks them up by that key
+  for (const RecordedContact& p : scene.outputs.contacts) {
+    m->recorded_contacts.push_back({std::min(p.a, p.b), std::max(p.a, p.b)});
+  }
   // a scene may start an object fast (a throw): only what it reaches beyond twice that diverges
   for (sim::BodyId b = 0; b < m->sim.body_count(); ++b) {
     const sim::Body& body = m->sim.body(b);

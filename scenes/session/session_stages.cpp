@@ -1,6 +1,8 @@
 // The stages of the combined tick (session_stages.hpp says what each reads and writes).
 #include "scenes/session/session_stages.hpp"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 
 #include "scenes/format/quantities.hpp"
@@ -19,6 +21,35 @@ double hand_error_m(const SessionModel& model, const SessionState& state, std::s
   if (!model.hand) return 0.0;
   const glm::dvec3 world = model.palm_orientation * avatar::world_tracked_point(*model.hand, state.hand, model.fingers[finger].finger);
   return glm::length(world - state.contact.proxies[finger].record.proxy_point_m);
+}
+
+// What sim's contacts between a recorded pair did over the last step: their normal and friction
+// impulses summed over the pair's manifolds (a compound has one per touching part) divided by dt,
+// and whether a point that pushed slides faster than the static-friction speed (sim's own test
+// for mu_d, on the velocities the step ended with). The manifolds are sorted by pair: a binary
+// search, no allocation.
+void contact_between(const SessionModel& model, const SessionState& state, const RecordedContact& pair, double* out) {
+  const std::span<const sim::ContactManifold> all = state.sim.contacts();
+  const std::uint64_t key = (std::uint64_t{pair.a} << 32) | pair.b;
+  auto it = std::lower_bound(all.begin(), all.end(), key, [](const sim::ContactManifold& m, std::uint64_t k) { return m.key() < k; });
+  double normal_impulse = 0.0;
+  glm::dvec3 friction_impulse(0.0);
+  bool slipping = false;
+  const double slow = model.sim.settings.static_friction_speed_m_per_s;
+  for (; it != all.end() && it->key() == key; ++it) {
+    for (std::uint32_t k = 0; k < it->point_count; ++k) {
+      const sim::ContactPoint& p = it->points[k];
+      normal_impulse += p.normal_impulse_n_s;
+      friction_impulse += p.tangent_impulse_n_s;
+      if (!(p.normal_impulse_n_s > 0.0)) continue;
+      const glm::dvec3 v = state.sim.point_velocity(pair.b, p.position_m) - state.sim.point_velocity(pair.a, p.position_m);
+      const glm::dvec3 across = v - it->normal * glm::dot(v, it->normal);
+      slipping = slipping || glm::length(across) > slow;
+    }
+  }
+  out[contact_q::normal_force] = normal_impulse / model.dt_s;
+  out[contact_q::tangential_force] = glm::length(friction_impulse) / model.dt_s;
+  out[contact_q::slipping] = slipping ? 1.0 : 0.0;
 }
 
 }  // namespace
@@ -120,7 +151,7 @@ void write_outputs(const SessionModel& model, const SessionState& state, std::sp
   }
 }
 
-static_assert(kFingerQuantities.size() == 23, "publish() writes the finger block in kFingerQuantities' order");
+static_assert(kFingerQuantities.size() == 24, "publish() writes the finger block in kFingerQuantities' order");
 
 void publish(const SessionModel& model, const SessionState& state, Recording& recording, SnapshotBuffer& snapshots) {
   const double t = static_cast<double>(state.tick) * model.dt_s;
@@ -139,6 +170,7 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
       row[c++] = r.normal_force_n;
       row[c++] = glm::length(r.tangential_force_n);
       row[c++] = friction_limit_n(model, i, r);
+      row[c++] = r.in_contact ? r.cone_excess_n : 0.0;
       row[c++] = r.slipping ? 1.0 : 0.0;
       row[c++] = r.torsion_torque_n_m;
       row[c++] = r.in_contact ? 1.0 : 0.0;
@@ -151,6 +183,10 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
     for (const ScenePose& p : state.object_poses) {
       const double v[7] = {p.position_m.x, p.position_m.y, p.position_m.z, p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z};
       for (const double x : v) row[c++] = x;
+    }
+    for (const RecordedContact& pair : model.recorded_contacts) {
+      contact_between(model, state, pair, &row[c]);
+      c += contact_q::count;
     }
     recording.commit_row();
   }

@@ -36,7 +36,8 @@ bool step_objects(const SessionModel& model, SessionState& state);
 bool check_objects(const SessionModel& model, SessionState& state);
 /// Reads the proxies' forces; writes one command per finger's device, in the device's frame.
 void write_outputs(const SessionModel& model, const SessionState& state, std::span<haptics::DeviceCommand> commands);
-/// Reads the whole state; writes the tick's row of the recording and the newest snapshot.
+/// Reads the whole state (the proxies' records, the poses, sim's contacts of the recorded pairs);
+/// writes the tick's row of the recording and the newest snapshot.
 void publish(const SessionModel& model, const SessionState& state, Recording& recording, SnapshotBuffer& snapshots);
 
 /// The one sequence of the tick's stages, for tick() and for graspsim bench's timed tick:

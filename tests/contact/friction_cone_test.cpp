@@ -176,5 +176,16 @@ TEST(LimitToCone, PushesOnlyAndRubsAtMostMuTimesTheNormalForce) {
   EXPECT_EQ(limit_to_cone({0.5, 0.5, 1.0}, n, 0.0), glm::dvec3(0.0, 0.0, 1.0));
 }
 
+TEST(ConeExcess, WhatTheClampTakesOffTheTangentialPart) {
+  const glm::dvec3 n(0.0, 0.0, 1.0);
+  EXPECT_EQ(cone_excess({0.3, -0.4, 1.0}, n, 0.8), 0.0);             // inside: nothing
+  EXPECT_NEAR(cone_excess({3.0, 4.0, 2.0}, n, 0.8), 5.0 - 1.6, 1e-15);  // |F_t| 5 on a rim of 1.6
+  EXPECT_NEAR(cone_excess({0.1, 0.0, -0.2}, n, 0.8), 0.1, 1e-15);     // a pull: all of |F_t|
+  EXPECT_NEAR(cone_excess({0.5, 0.5, 1.0}, n, 0.0), std::sqrt(0.5), 1e-15);  // frictionless
+  // the clamped force plus the excess along its tangential direction is the force's |F_t|
+  const glm::dvec3 f(3.0, 4.0, 2.0), rim = limit_to_cone(f, n, 0.8);
+  EXPECT_NEAR(std::hypot(rim.x, rim.y) + cone_excess(f, n, 0.8), 5.0, 1e-15);
+}
+
 }  // namespace
 }  // namespace graspsim::contact

@@ -6,7 +6,8 @@ if(TARGET graspsim)
     LIBS graspsim::scene_format)
   graspsim_add_test(NAME session_tests LABEL scenes
     SOURCES session/session_test.cpp session/realtime_test.cpp session/divergence_test.cpp
-      session/limits_test.cpp session/cli_outputs_test.cpp session/check_test.cpp
+      session/limits_test.cpp session/cli_outputs_test.cpp session/check_test.cpp session/contact_columns_test.cpp
+      session/simulation_settings_test.cpp
     LIBS graspsim::session)
   graspsim_add_test(NAME scene_bench_tests LABEL scenes
     SOURCES bench/bench_test.cpp

@@ -71,6 +71,46 @@ TEST(SceneLoader, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(m.objects[0].motion, Motion::static_body);  // a plane is static without saying so
 }
 
+// "simulation": sim's defaults when absent, each key read into its field; "outputs.contacts" the
+// pairs in the order written.
+TEST(SceneLoader, SimulationSettingsAndRecordedContacts) {
+  const SceneDescription d = parse_scene(kMinimal, "s.json", "");
+  const sim::WorldSettings world;
+  EXPECT_EQ(d.simulation.contact_solver, sim::ContactSolver::rigid);
+  EXPECT_EQ(d.simulation.velocity_iterations, world.velocity_iterations);
+  EXPECT_EQ(d.simulation.position_iterations, world.position_iterations);
+  EXPECT_EQ(d.simulation.substeps, world.substeps);
+  EXPECT_EQ(d.simulation.static_friction_speed_m_per_s, 1e-3);
+  EXPECT_EQ(d.simulation.tessellation_error_m, 1e-5);
+  EXPECT_TRUE(d.outputs.contacts.empty());
+  const SceneDescription s = parse_scene(
+      R"({"objects": [{"name": "table", "shape": {"type": "plane"}}, {"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+          "outputs": {"contacts": [["ball", "table"]]},
+          "simulation": {"contact_solver": "soft_step", "substeps": 8, "soft_iterations": 3, "relax_iterations": 0,
+                         "static_friction_speed_m_per_s": 0.01, "tessellation_error_m": 2e-5},
+          "expect": [{"quantity": "ball/table.slipping", "at_s": 1, "at_most": 0}]})",
+      "s.json", "");
+  EXPECT_EQ(s.simulation.contact_solver, sim::ContactSolver::soft_step);
+  EXPECT_EQ(s.simulation.substeps, 8);
+  EXPECT_EQ(s.simulation.soft_iterations, 3);
+  EXPECT_EQ(s.simulation.relax_iterations, 0);
+  EXPECT_EQ(s.simulation.static_friction_speed_m_per_s, 0.01);
+  EXPECT_EQ(s.simulation.tessellation_error_m, 2e-5);
+  ASSERT_EQ(s.outputs.contacts.size(), 1u);
+  EXPECT_EQ(s.outputs.contacts[0].a, 1u);
+  EXPECT_EQ(s.outputs.contacts[0].b, 0u);
+  // the columns are named in the order written: table/ball is not recorded
+  EXPECT_NE(error_of(R"({"objects": [{"name": "table", "shape": {"type": "plane"}}, {"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+          "outputs": {"contacts": [["ball", "table"]]}, "expect": [{"quantity": "table/ball.slipping", "at_s": 1, "at_most": 0}]})")
+                .find("\"table/ball\" is no recorded contact"),
+            std::string::npos);
+  // two static objects never touch
+  EXPECT_NE(error_of(R"({"objects": [{"name": "a", "shape": {"type": "plane"}}, {"name": "b", "shape": {"type": "plane"}}],
+          "outputs": {"contacts": [["a", "b"]]}})")
+                .find("/outputs/contacts/0: neither object is dynamic"),
+            std::string::npos);
+}
+
 TEST(SceneLoader, BoxSizesAndHalfExtentsAgree) {
   const auto box = [](const std::string& shape) {
     return std::get<BoxShape>(parse_scene(R"({"objects": [{"name": "b", "shape": )" + shape + "}]}", "s.json", "").objects[0].shape);
@@ -125,7 +165,7 @@ TEST(SceneLoader, ErrorsNameTheFileThePointerTheExpectedAndTheFound) {
   EXPECT_EQ(error_of(R"({"objects": [], "gravity": [0, 0, -9.81]})"),
             "s.json: /gravity: unknown key \"gravity\" (did you mean \"gravity_m_per_s2\"?); known keys here: graspsim_scene, "
             "name, description, gravity_m_per_s2, time_step_s, duration_s, materials, objects, hand, fingers, forces, camera, "
-            "outputs, expect");
+            "outputs, simulation, expect");
   // a key with '/' or '~' in it is escaped in the pointer (RFC 6901)
   EXPECT_NE(error_of(R"({"materials": {"a/b~c": {"static_friction": "high"}}, "objects": []})").find("/materials/a~1b~0c/static_friction"),
             std::string::npos);

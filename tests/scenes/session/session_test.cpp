@@ -172,8 +172,8 @@ TEST(Session, AClutchRecentresTheWorkspace) {
 SceneDescription paper_demo() { return parse_scene(default_scene_json(true), "<paper demo>", ""); }
 
 // The whole pinch, lift and hold of the default scene, through the haptic loop: after the first
-// ticks, nothing allocates (the loop, the devices, contact, the hand, sim, the recording, a
-// scheduled force with a ramp of keyframes).
+// ticks, nothing allocates (the loop, the devices, contact, the hand, sim, the recording with
+// recorded object contacts, a scheduled force with a ramp of keyframes).
 TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) {
   SceneDescription demo = paper_demo();
   for (std::uint32_t o = 0; o < demo.objects.size(); ++o) {
@@ -187,6 +187,9 @@ TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) {
     break;
   }
   ASSERT_EQ(demo.wrenches.size(), 1u);
+  // and the contacts of every object with the first (the table) recorded
+  for (std::uint32_t o = 1; o < demo.objects.size(); ++o) demo.outputs.contacts.push_back({o, 0});
+  ASSERT_GE(demo.outputs.contacts.size(), 1u);
   std::unique_ptr<SessionModel> model = compile_session(demo, offline().compile);
   SessionState state(*model);
   Recording recording = make_recording(*model);
