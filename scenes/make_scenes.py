@@ -385,6 +385,25 @@ def tripod():
                       times[-1][0], [TABLE, obj], fingers, expect)
 
 
+def tower(n, masses, name, description):
+    # boxes of 4 cm resting face on face on the table, on the soft step (sim/README.md): each
+    # must stay within 1 mm of where it was placed for 10 s (the rigid solver drops both towers)
+    material = {"box": {"static_friction": 0.6, "dynamic_friction": 0.6}}
+    table = {"name": "table", "shape": {"type": "plane", "half_size_m": 1.0}, "material": "box", "colour": "#8a6f4e"}
+    colours = ["#3a7bd5", "#e8702a", "#7fb069"]
+    boxes = [{"name": f"box{i}", "shape": {"type": "box", "size_m": [0.04, 0.04, 0.04]}, "mass_kg": masses(i),
+              "pose": {"position_m": [0, 0, round(0.02 + 0.04 * i, 4)]}, "material": "box", "colour": colours[i % 3]}
+             for i in range(n)]
+    expect = [{"label": f"box{i} stays within 1 mm for 10 s", "quantity": f"box{i}.position_m", "over_s": [0, 10],
+               "statistic": "drift", "at_most": 0.001} for i in range(n)]
+    top = 0.04 * n
+    return {"graspsim_scene": 1, "name": name, "description": description,
+            "gravity_m_per_s2": [0, 0, -G], "time_step_s": 0.001, "duration_s": 10,
+            "materials": material, "objects": [table] + boxes, "fingers": [],
+            "camera": {"position_m": [0.5 * top + 0.2, -0.6 * top - 0.3, 0.6 * top], "target_m": [0, 0, 0.5 * top]},
+            "simulation": {"contact_solver": "soft_step"}, "expect": expect}
+
+
 def write(path, s):
     with open(path, "w") as f:
         json.dump(s, f, indent=1)
@@ -413,6 +432,11 @@ def main():
     write(os.path.join(reg, "rolling_ball.json"), rolling_ball())
     write(os.path.join(reg, "ping_pong_pinch_left.json"), ping_pong("left"))
     write(os.path.join(reg, "light_sphere_three_fingers.json"), tripod())
+    write(os.path.join(reg, "tower_of_twenty.json"),
+          tower(20, lambda i: 0.1, "a tower of 20 boxes", "Twenty 4 cm boxes of 100 g (mu 0.6) stacked on the table, on the soft step: they stand."))
+    write(os.path.join(reg, "tower_of_mass_ratios.json"),
+          tower(6, lambda i: 0.01 if i % 2 == 0 else 1.0, "a tower of 10 g and 1 kg boxes",
+                "Six 4 cm boxes alternating 10 g and 1 kg (mu 0.6) stacked on the table, on the soft step: they stand."))
 
 
 main()
