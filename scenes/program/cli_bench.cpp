@@ -83,10 +83,11 @@ BenchOptions options_of(const BenchArgs& a, const haptics::Registry& registry, s
 json stats_json(const TimeStats& s) { return {{"median", s.median}, {"p99", s.p99}, {"p999", s.p999}, {"max", s.max}}; }
 
 json result_json(const BenchResult& r, const std::string& scheduling) {
-  json stages = json::object(), means = json::object();
+  json stages = json::object(), means = json::object(), p99s = json::object();
   for (std::size_t i = 0; i < kStageCount; ++i) {
     stages[std::string(kStageNames[i])] = r.stage_us[i].median;
     means[std::string(kStageNames[i])] = r.stage_us[i].mean;
+    p99s[std::string(kStageNames[i])] = r.stage_us[i].p99;
   }
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
@@ -99,6 +100,7 @@ json result_json(const BenchResult& r, const std::string& scheduling) {
           {"tick_mean_us", r.tick_us.mean},
           {"stages_us", stages},
           {"stages_mean_us", means},
+          {"stages_p99_us", p99s},
           {"allocations_per_tick", r.allocations_per_tick},
           {"allocations", r.allocations},
           {"ticks_per_second", r.ticks_per_second},
