@@ -4,10 +4,12 @@ find_package(embree 3 REQUIRED)
 add_library(graspsim_contact STATIC
   mesh.cpp
   triangle_queries.cpp
+  round_surface.cpp
   proximity_model.cpp
   proximity_cache.cpp
   proximity_scene.cpp
   proximity_queries.cpp
+  proximity_point_queries.cpp
   surface_bvh.cpp
   material.cpp
   friction_cone.cpp

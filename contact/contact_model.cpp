@@ -70,7 +70,7 @@ ContactModelSettings ContactModel::validated(ContactModelSettings s) {
 }
 
 ContactModel::ContactModel(ContactModelSettings settings)
-    : settings_(validated(std::move(settings))), proximity_(std::move(settings_.meshes), settings_.body_mesh) {
+    : settings_(validated(std::move(settings))), proximity_(std::move(settings_.meshes), settings_.body_mesh, settings_.round_surfaces) {
   settings_.meshes.clear();  // they live in proximity() now: one copy of a large mesh, not two
   pair_friction_.resize(finger_count() * body_count());
   for (std::size_t f = 0; f < finger_count(); ++f) {

@@ -34,6 +34,10 @@ struct FingerSettings {
 /// sim's model, in body id order (kNoMesh: the body cannot be touched).
 struct ContactModelSettings {
   std::vector<TriangleMesh> meshes;                  ///< the distinct meshes, each in its body's frame
+  /// Per mesh (the list may be shorter): the exact sphere or capsule that mesh tessellates, felt
+  /// instead of its triangles (contact_settings_from_sim gives sim's round bodies theirs; radius 0:
+  /// the triangles are the surface). Clear an entry when replacing its mesh with another shape.
+  std::vector<RoundSurface> round_surfaces;
   std::vector<std::uint32_t> body_mesh;              ///< per body: index into meshes, or kNoMesh
   std::vector<std::uint32_t> body_material;          ///< per body: index into materials
   std::vector<Material> materials{Material{}};       ///< bodies' and fingers' materials

@@ -1,8 +1,8 @@
 #pragma once
 // Closed triangle meshes of simple shapes, outward-facing, in their own centred frame: for
 // tests, benchmarks and scenes that need a surface of a given size and triangle count, and the
-// round primitives' surfaces tessellated for a stated radial error (what contact feels of sim's
-// spheres and capsules).
+// round primitives' surfaces tessellated for a stated radial error (the meshes contact keeps for
+// sim's spheres and capsules, which it feels on their exact surfaces, round_surface.hpp).
 #include <glm/vec3.hpp>
 
 #include "contact/mesh.hpp"

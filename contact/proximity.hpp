@@ -25,6 +25,7 @@
 
 #include "contact/mesh.hpp"
 #include "contact/pose.hpp"
+#include "contact/round_surface.hpp"
 
 namespace graspsim::contact {
 
@@ -35,7 +36,9 @@ inline constexpr std::uint32_t kNoMesh = 0xffffffffu;
 /// Query without a frontier cache (see ProximityScene).
 inline constexpr std::size_t kNoCache = static_cast<std::size_t>(-1);
 
-/// A triangle of a body, with a distance that depends on the query.
+/// A triangle of a body, with a distance that depends on the query. A body felt on its round
+/// surface (ProximityModel::round_surface) has one element, triangle 0: the surface itself, its
+/// distance signed (negative inside the solid).
 struct Candidate {
   std::uint32_t body = kNoBody;  ///< the body
   std::uint32_t triangle = 0;    ///< index into its mesh's triangles
@@ -82,8 +85,12 @@ class SurfaceBvh;  // surface_bvh.hpp
 class ProximityModel {
  public:
   /// meshes: the distinct meshes; body_mesh[b]: index into meshes of body b's mesh, or kNoMesh
-  /// for a body that cannot be touched. Throws std::invalid_argument on a bad mesh or index.
-  ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std::uint32_t> body_mesh);
+  /// for a body that cannot be touched. round_surfaces[m], where it exists (radius > 0; the list
+  /// may be shorter than meshes): the exact sphere or capsule mesh m tessellates, which every
+  /// query then answers from instead of the triangles. Throws std::invalid_argument on a bad mesh,
+  /// index or round surface (one that mesh m does not tessellate within a quarter of its radius).
+  ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std::uint32_t> body_mesh,
+                 std::vector<RoundSurface> round_surfaces = {});
   ~ProximityModel();
   ProximityModel(const ProximityModel&) = delete;
   ProximityModel& operator=(const ProximityModel&) = delete;
@@ -92,6 +99,11 @@ class ProximityModel {
   std::size_t body_count() const { return body_mesh_.size(); }
   /// The mesh of a body (body frame), or nullptr if it has none or the id is out of range.
   const TriangleMesh* body_mesh(std::uint32_t body) const;
+  /// The exact round surface a body is felt on, or nullptr where its triangles are the surface.
+  const RoundSurface* round_surface(std::uint32_t body) const {
+    const std::uint32_t m = body_mesh_[body];
+    return m != kNoMesh && round_[m].exists() ? &round_[m] : nullptr;
+  }
   /// Index of a body's mesh, or kNoMesh.
   std::uint32_t mesh_index_of(std::uint32_t body) const { return body_mesh_[body]; }
   /// The corners of a triangle of body's mesh, in the body frame.
@@ -118,6 +130,7 @@ class ProximityModel {
   const MeshBvhs& bvhs() const { return *bvhs_; }
   std::vector<TriangleMesh> meshes_;
   std::vector<std::uint32_t> body_mesh_;
+  std::vector<RoundSurface> round_;  // per mesh; radius 0 where the triangles are the surface
   std::unique_ptr<MeshBvhs> bvhs_;
 };
 

@@ -101,6 +101,18 @@ inline double point_segment_distance(const glm::dvec3& p, const glm::dvec3& a, c
   return glm::length(p - (a + (b - a) * sim::closest_on_segment(p, a, b)));
 }
 
+// The bodies a query walks: all of them, or only_body alone (none if there is no such body).
+// Skipping the others one by one would make carry_proxy's cast per moved body quadratic in the
+// bodies.
+struct BodyRange {
+  std::uint32_t first, end;
+};
+inline BodyRange bodies_to_walk(std::uint32_t only_body, std::size_t count) {
+  const auto n = static_cast<std::uint32_t>(count);
+  if (only_body == kNoBody) return {0, n};
+  return only_body < n ? BodyRange{only_body, only_body + 1} : BodyRange{0, 0};
+}
+
 // Top level: whether a body's bounding sphere (its mesh's, in the body frame) is surely beyond
 // reach of the segment [a, b] in that frame.
 inline bool beyond_body(const MeshBvhs& mi, std::uint32_t mesh, const glm::dvec3& a, const glm::dvec3& b,

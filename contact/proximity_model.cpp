@@ -1,11 +1,13 @@
 // Building the proximity model: per mesh an Embree BVH, a gather hierarchy, a bounding sphere
 // and whether it is closed (proximity.hpp).
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "contact/proximity_detail.hpp"
+#include "sim/finite.hpp"
 
 namespace graspsim::contact {
 namespace {
@@ -18,11 +20,37 @@ void check_device(RTCDevice device, const char* what) {
   }
 }
 
+// A round surface must be the one its mesh tessellates: a mesh put in place of a sphere's
+// (settings.meshes[m] replaced, its round surface left) would otherwise be felt as the sphere.
+void check_round(const RoundSurface& s, const TriangleMesh& mesh, std::size_t m) {
+  if (s.radius_m == 0.0) return;
+  const std::string where = "contact: round surface " + std::to_string(m);
+  if (!(s.radius_m > 0.0) || !std::isfinite(s.radius_m) || !sim::is_finite(s.a_m) || !sim::is_finite(s.b_m)) {
+    throw std::invalid_argument(where + " needs a positive, finite radius and finite ends");
+  }
+  for (const glm::dvec3& v : mesh.vertices_m) {
+    if (std::abs(round_distance(s, v)) > 0.25 * s.radius_m) {
+      throw std::invalid_argument(where + " is not the surface contact mesh " + std::to_string(m) +
+                                  " tessellates (a vertex lies " + std::to_string(round_distance(s, v)) +
+                                  " m off it): clear round_surfaces[" + std::to_string(m) +
+                                  "] when replacing a sphere's or capsule's mesh");
+    }
+  }
+}
+
 }  // namespace
 
-ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std::uint32_t> body_mesh)
-    : meshes_(std::move(meshes)), body_mesh_(std::move(body_mesh)), bvhs_(std::make_unique<MeshBvhs>()) {
+ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std::uint32_t> body_mesh,
+                               std::vector<RoundSurface> round_surfaces)
+    : meshes_(std::move(meshes)), body_mesh_(std::move(body_mesh)), round_(std::move(round_surfaces)),
+      bvhs_(std::make_unique<MeshBvhs>()) {
   for (std::size_t m = 0; m < meshes_.size(); ++m) validate_mesh(meshes_[m], "contact mesh " + std::to_string(m));
+  if (round_.size() > meshes_.size()) {
+    throw std::invalid_argument("contact: " + std::to_string(round_.size()) + " round surfaces for " +
+                                std::to_string(meshes_.size()) + " meshes; give at most one per mesh");
+  }
+  round_.resize(meshes_.size());
+  for (std::size_t m = 0; m < meshes_.size(); ++m) check_round(round_[m], meshes_[m], m);
   for (std::size_t b = 0; b < body_mesh_.size(); ++b) {
     if (body_mesh_[b] != kNoMesh && body_mesh_[b] >= meshes_.size()) {
       throw std::invalid_argument("contact: body " + std::to_string(b) + " names mesh " +
@@ -62,10 +90,16 @@ ProximityModel::ProximityModel(std::vector<TriangleMesh> meshes, std::vector<std
     const glm::dvec3 centre = (lo + hi) * 0.5;
     double radius = 0.0;
     for (const glm::dvec3& p : mesh.vertices_m) radius = std::max(radius, glm::length(p - centre));
-    bvhs_->bound_centre.push_back(centre);
-    bvhs_->bound_radius_m.push_back(radius);
-    bvhs_->closed.push_back(closed_surface(mesh) ? 1 : 0);  // mesh.cpp
-    bvhs_->convex.push_back(convex_surface(mesh) ? 1 : 0);
+    const RoundSurface& round = round_[bvhs_->bound_centre.size()];
+    if (round.exists()) {  // the queries see the round surface alone: bound it, closed and convex
+      bvhs_->bound_centre.push_back((round.a_m + round.b_m) * 0.5);
+      bvhs_->bound_radius_m.push_back(0.5 * glm::length(round.b_m - round.a_m) + round.radius_m);
+    } else {
+      bvhs_->bound_centre.push_back(centre);
+      bvhs_->bound_radius_m.push_back(radius);
+    }
+    bvhs_->closed.push_back(round.exists() || closed_surface(mesh) ? 1 : 0);  // mesh.cpp
+    bvhs_->convex.push_back(round.exists() || convex_surface(mesh) ? 1 : 0);
     bvhs_->gather_bvh.emplace_back(bvhs_->device, mesh);
   }
 }

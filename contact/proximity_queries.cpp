@@ -1,5 +1,6 @@
-// The proximity queries: gathers, segment and sphere casts, closest points and the inside test,
-// each decided in double from the mesh and ordered by (body, triangle) (proximity.hpp).
+// The proximity queries that follow a segment: gathers, segment and sphere casts, each decided in
+// double from the mesh (or a body's round surface) and ordered by (body, triangle)
+// (proximity.hpp); the point queries are in proximity_point_queries.cpp.
 #include <algorithm>
 #include <cmath>
 
@@ -8,18 +9,6 @@
 
 namespace graspsim::contact {
 namespace {
-
-// The bodies a query walks: all of them, or only_body alone (none if there is no such body).
-// Skipping the others one by one would make carry_proxy's cast per moved body quadratic in the
-// bodies.
-struct BodyRange {
-  std::uint32_t first, end;
-};
-BodyRange bodies_to_walk(std::uint32_t only_body, std::size_t count) {
-  const auto n = static_cast<std::uint32_t>(count);
-  if (only_body == kNoBody) return {0, n};
-  return only_body < n ? BodyRange{only_body, only_body + 1} : BodyRange{0, 0};
-}
 
 struct GatherContext {
   const ProximityModel* model;
@@ -56,41 +45,21 @@ void gather_slot(GatherContext& ctx, std::uint32_t slot) {
   ctx.out[ctx.count++] = Candidate{ctx.body, t, d};
 }
 
+// A round body's one element, its exact surface (triangle 0), within reach of the segment or not.
+void gather_round(GatherContext& ctx, const RoundSurface& round) {
+  const double d = segment_round_distance(ctx.a_body, ctx.b_body, round);
+  if (d > ctx.radius_m) return;
+  if (ctx.count == ctx.capacity) {
+    ctx.overflow = true;
+    return;
+  }
+  ctx.out[ctx.count++] = Candidate{ctx.body, 0, d};
+}
+
 void gather_body(GatherContext& ctx, double slack, BodyCache* c, double bound_radius_m) {
   ctx.reach = make_segment_reach(ctx.a_body, ctx.b_body, ctx.radius_m, slack);
   find_slots<false>(*ctx.bvh, c, ctx.reach, ctx.a_body, ctx.b_body, slack, bound_radius_m,
                     [&ctx](std::uint32_t slot) { gather_slot(ctx, slot); });
-}
-
-struct ClosestContext {
-  const ProximityModel* model;
-  std::uint32_t body;
-  glm::dvec3 p_body;
-  double margin_m;
-  Candidate best;
-  glm::dvec3 best_point_body;
-  bool found;
-};
-
-bool closest_callback(RTCPointQueryFunctionArguments* args) {
-  auto& ctx = *static_cast<ClosestContext*>(args->userPtr);
-  glm::dvec3 a, b, c;
-  ctx.model->triangle_in_body(ctx.body, args->primID, a, b, c);
-  const glm::dvec3 q = closest_point_on_triangle(ctx.p_body, a, b, c).point;
-  const double d = glm::length(ctx.p_body - q);
-  const Candidate cand{ctx.body, args->primID, d};
-  // lexicographic (distance, body, triangle): independent of the traversal order
-  if (d > ctx.best.distance_m) return false;
-  if (ctx.found && d == ctx.best.distance_m && !candidate_less(cand, ctx.best)) return false;
-  ctx.found = true;
-  ctx.best = cand;
-  ctx.best_point_body = q;
-  const float shrunk = static_cast<float>(d + ctx.margin_m);
-  if (shrunk < args->query->radius) {
-    args->query->radius = shrunk;
-    return true;
-  }
-  return false;
 }
 
 }  // namespace
@@ -107,9 +76,10 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     for (std::size_t i = 0; i < kept.count; ++i) {
       const Candidate c = candidates_[i];
       const glm::dvec3 p = impl_->world_to_body[c.body] * (a - poses_[c.body].position_m);
+      const RoundSurface* round = model_->round_surface(c.body);
       glm::dvec3 ta, tb, tc;
-      model_->triangle_in_body(c.body, c.triangle, ta, tb, tc);
-      const double d = point_triangle_distance(p, ta, tb, tc);
+      if (round == nullptr) model_->triangle_in_body(c.body, c.triangle, ta, tb, tc);
+      const double d = round != nullptr ? segment_round_distance(p, p, *round) : point_triangle_distance(p, ta, tb, tc);
       if (d <= radius_m) candidates_[out++] = Candidate{c.body, c.triangle, d};
     }
     std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(out), candidate_less);
@@ -126,11 +96,15 @@ bool ProximityScene::gather(const glm::dvec3& a, const glm::dvec3& b, double rad
     const glm::dvec3 b_body = impl_->world_to_body[body] * (b - poses_[body].position_m);
     const double slack = prefilter_tolerance_m(a_body, b_body, radius_m, mi.bound_radius_m[mesh]);
     if (beyond_body(mi, mesh, a_body, b_body, radius_m, slack)) continue;
-    // bottom level: the mesh's gather hierarchy, in the body frame
+    // bottom level: the mesh's gather hierarchy, in the body frame, or its round surface
     ctx.body = body;
     ctx.bvh = &mi.gather_bvh[mesh];
     ctx.a_body = a_body;
     ctx.b_body = b_body;
+    if (const RoundSurface* round = model_->round_surface(body)) {
+      gather_round(ctx, *round);
+      continue;
+    }
     gather_body(ctx, slack, cache_of(cache, body), mi.bound_radius_m[mesh]);
   }
   std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(ctx.count), candidate_less);
@@ -155,6 +129,18 @@ CastHit ProximityScene::segment_cast(const glm::dvec3& start, const glm::dvec3& 
     const glm::dvec3 o = w2b * (start - poses_[body].position_m);
     const glm::dvec3 dir = w2b * d;
     if (point_segment_distance(mi.bound_centre[mesh], o, o + dir) > mi.bound_radius_m[mesh]) continue;
+    if (const RoundSurface* round = model_->round_surface(body)) {
+      const double t = segment_round_intersection(o, dir, *round);
+      glm::dvec3 point, n;
+      if (t >= 0.0 && (!result.hit() || t < result.fraction) && closest_on_round(*round, o + dir * t, point, n)) {
+        result.fraction = t;
+        result.body = body;
+        result.triangle = 0;
+        n = poses_[body].orientation * n;
+        result.normal = glm::dot(n, d) > 0.0 ? -n : n;
+      }
+      continue;
+    }
     const double len = glm::length(dir);
     // Embree proposes the first float hit; it may be a false positive near an edge, so refine
     // in double among the triangles around it and continue past it if none is really hit
@@ -234,6 +220,21 @@ CastHit ProximityScene::sphere_cast(const SphereCast& query) {
       const double limit = hit.hit() ? hit.fraction : window_end;
       const double slack = prefilter_tolerance_m(s, s + m, reach, mi.bound_radius_m[mesh]);
       if (beyond_body(mi, mesh, s, s + m * limit, reach, slack)) continue;
+      if (const RoundSurface* round = model_->round_surface(body)) {
+        // one element, the exact surface: kept whenever the body is within reach
+        if (kept_fits && kept < candidates_.size()) {
+          candidates_[kept++] = Candidate{body, 0, 0.0};
+        } else {
+          kept_fits = false;
+        }
+        const double t = sweep_sphere_round(s, m, radius_m, *round, limit);
+        if (t >= 0.0 && !(hit.hit() && t == hit.fraction && !candidate_less({body, 0, 0.0}, {hit.body, hit.triangle, 0.0}))) {
+          hit.fraction = t;
+          hit.body = body;
+          hit.triangle = 0;
+        }
+        continue;
+      }
       const SurfaceBvh& bvh = mi.gather_bvh[mesh];
       SegmentReach q = make_segment_reach(s, s + m * limit, reach, slack);
       const auto on_slot = [&](std::uint32_t slot) {
@@ -270,95 +271,22 @@ CastHit ProximityScene::sphere_cast(const SphereCast& query) {
   if (!hit.hit()) return hit;
   // the touching point and normal, exactly, from the hit triangle
   const glm::dvec3 centre = start + motion * hit.fraction;
-  glm::dvec3 a, b, c;
-  model_->triangle_in_body(hit.body, hit.triangle, a, b, c);
   const BodyPose& pose = poses_[hit.body];
   const glm::dvec3 p = impl_->world_to_body[hit.body] * (centre - pose.position_m);
+  if (const RoundSurface* round = model_->round_surface(hit.body)) {
+    glm::dvec3 point = p, n = -impl_->world_to_body[hit.body] * motion;
+    closest_on_round(*round, p, point, n);  // on the core (never for a proxy) the motion's way
+    hit.point_m = to_world(pose, point);
+    hit.normal = glm::normalize(pose.orientation * n);
+    return hit;
+  }
+  glm::dvec3 a, b, c;
+  model_->triangle_in_body(hit.body, hit.triangle, a, b, c);
   const ClosestOnTriangle closest = closest_point_on_triangle(p, a, b, c);
   glm::dvec3 n(0.0);
   if (!contact_normal(p, closest, a, b, c, n)) n = -impl_->world_to_body[hit.body] * motion;
   hit.point_m = to_world(pose, closest.point);
   hit.normal = glm::normalize(pose.orientation * n);
-  return hit;
-}
-
-std::uint32_t ProximityScene::inside_body(const glm::dvec3& p, double clearance_m) {
-  const auto& mi = model_->bvhs();
-  // near a surface the float rays cannot tell the sides apart: a point that near is not clear
-  // (each body by its own float margin, which grows with its size)
-  std::uint32_t nearest = kNoBody;
-  double nearest_m = 0.0;
-  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
-    const std::uint32_t mesh = model_->mesh_index_of(body);
-    if (mesh == kNoMesh) continue;
-    const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
-    const CastHit hit = closest_point(p, std::max(clearance_m, float_margin_m(p_body, mi.bound_radius_m[mesh])), body);
-    if (!hit.hit()) continue;
-    const double d = glm::length(hit.point_m - p);
-    if (nearest == kNoBody || d < nearest_m) {
-      nearest = body;
-      nearest_m = d;
-    }
-  }
-  if (nearest != kNoBody) return nearest;
-  // three rays in directions no mesh is likely to line up with; a majority of odd crossing
-  // counts is inside (one ray through an edge that Embree's float test leaks cannot decide it)
-  static constexpr glm::dvec3 kDirections[3] = {
-      {0.5773, 0.5774, 0.5776}, {-0.8017, 0.2672, 0.5345}, {0.1826, -0.9129, 0.3651}};
-  for (std::uint32_t body = 0; body < poses_.size(); ++body) {
-    const std::uint32_t mesh = model_->mesh_index_of(body);
-    if (mesh == kNoMesh || !mi.closed[mesh]) continue;
-    const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
-    if (glm::length(p_body - mi.bound_centre[mesh]) > mi.bound_radius_m[mesh]) continue;
-    const float reach = static_cast<float>(glm::length(p_body - mi.bound_centre[mesh]) + 2.0 * mi.bound_radius_m[mesh]);
-    // past each hit by more than its float rounding, so the next call finds the next crossing
-    const float step = static_cast<float>(1e-7 + 1e-6 * mi.bound_radius_m[mesh]);
-    int odd = 0;
-    for (const auto& dir : kDirections) {
-      int crossings = 0;
-      float from = 0.0f;
-      for (int k = 0; k < 1024; ++k) {  // a bound on the loop; no body here folds that often
-        RTCRayHit rh = embree_ray(p_body, dir, from, reach);
-        if (!embree_hit(mi.mesh_scenes[mesh], rh)) break;
-        ++crossings;
-        from = rh.ray.tfar + step;
-      }
-      odd += crossings % 2;
-    }
-    if (odd >= 2) return body;
-  }
-  return kNoBody;
-}
-
-CastHit ProximityScene::closest_point(const glm::dvec3& p, double max_distance_m, std::uint32_t only_body) {
-  const auto& mi = model_->bvhs();
-  ClosestContext ctx{model_, kNoBody, {}, 0.0, {}, {}, false};
-  ctx.best.distance_m = max_distance_m;
-  const BodyRange walk = bodies_to_walk(only_body, poses_.size());
-  for (std::uint32_t body = walk.first; body < walk.end; ++body) {
-    const std::uint32_t mesh = model_->mesh_index_of(body);
-    if (mesh == kNoMesh) continue;
-    const glm::dvec3 p_body = impl_->world_to_body[body] * (p - poses_[body].position_m);
-    if (glm::length(p_body - mi.bound_centre[mesh]) - mi.bound_radius_m[mesh] > ctx.best.distance_m) continue;
-    ctx.body = body;
-    ctx.p_body = p_body;
-    ctx.margin_m = float_margin_m(p_body, mi.bound_radius_m[mesh]);
-    RTCPointQuery query{static_cast<float>(p_body.x), static_cast<float>(p_body.y), static_cast<float>(p_body.z),
-                        0.0f, static_cast<float>(ctx.best.distance_m + ctx.margin_m)};
-    RTCPointQueryContext qctx;
-    rtcInitPointQueryContext(&qctx);
-    rtcPointQuery(mi.mesh_scenes[mesh], &query, &qctx, closest_callback, &ctx);
-  }
-  CastHit hit;
-  if (!ctx.found) return hit;
-  hit.fraction = 0.0;
-  hit.body = ctx.best.body;
-  hit.triangle = ctx.best.triangle;
-  const BodyPose& pose = poses_[hit.body];
-  hit.point_m = to_world(pose, ctx.best_point_body);
-  const glm::dvec3 away = p - hit.point_m;
-  const double len = glm::length(away);
-  hit.normal = len > 0.0 ? away / len : glm::dvec3(0.0);
   return hit;
 }
 

@@ -8,6 +8,7 @@
 
 #include "contact/cone_projection.hpp"
 #include "contact/friction_cone.hpp"
+#include "contact/round_surface.hpp"
 #include "contact/triangle_queries.hpp"
 #include "contact/update_stages.hpp"
 
@@ -63,8 +64,10 @@ void add_plane(const Constraint& item, ConstraintSet& out) {
   if (item.distance_m < out.items[far].distance_m) out.items[far] = item;
 }
 
-// The planes a sphere at x touches: every triangle within reach_m, as unit normals (add_plane).
-// The gather reaches kRestBand further, and what it finds there inside a face goes to near.
+// The planes a sphere at x touches: every triangle within reach_m, as unit normals (add_plane),
+// and a round body's exact surface, its outward normal. The gather reaches kRestBand further,
+// and what it finds there inside a face goes to near (a round surface is smooth and convex: no
+// crease to rest in).
 void collect_constraints(ProximityScene& scene, std::size_t finger, const glm::dvec3& x, double reach_m,
                          ConstraintSet& out, NearFaces& near) {
   out.count = 0;
@@ -73,28 +76,38 @@ void collect_constraints(ProximityScene& scene, std::size_t finger, const glm::d
   near.valid = scene.gather(x, x, reach_m + kRestBand, finger);  // on overflow the gathered ones are still the right kind
   const ProximityModel& model = scene.model();
   for (const Candidate& c : scene.gathered()) {
-    glm::dvec3 a, b, cc;
-    model.triangle_in_body(c.body, c.triangle, a, b, cc);
     const BodyPose& pose = scene.pose(c.body);
     const glm::dvec3 p = to_body(pose, x);
-    const ClosestOnTriangle closest = closest_point_on_triangle(p, a, b, cc);
-    if (c.distance_m > reach_m) {
-      if (closest.on_face_interior && near.count < near.items.size()) near.items[near.count++] = c;
-      continue;
-    }
     glm::dvec3 n(0.0);
-    if (!contact_normal(p, closest, a, b, cc, n)) continue;
+    if (const RoundSurface* round = model.round_surface(c.body)) {
+      glm::dvec3 on_surface;
+      if (c.distance_m > reach_m || !closest_on_round(*round, p, on_surface, n)) continue;
+    } else {
+      glm::dvec3 a, b, cc;
+      model.triangle_in_body(c.body, c.triangle, a, b, cc);
+      const ClosestOnTriangle closest = closest_point_on_triangle(p, a, b, cc);
+      if (c.distance_m > reach_m) {
+        if (closest.on_face_interior && near.count < near.items.size()) near.items[near.count++] = c;
+        continue;
+      }
+      if (!contact_normal(p, closest, a, b, cc, n)) continue;
+    }
     add_plane(Constraint{glm::normalize(pose.orientation * n), c.body, c.triangle, c.distance_m}, out);
   }
   for (std::size_t k = 0; k < out.count; ++k) out.normals[k] = out.items[k].normal;
 }
 
-// Whether any of the constraints' triangles is still within reach of a sphere at x.
+// Whether any of the constraints' triangles (or round surfaces) is still within reach of a
+// sphere at x.
 bool still_touching(const ProximityScene& scene, const ConstraintSet& cs, const glm::dvec3& x, double reach_m) {
   for (std::size_t k = 0; k < cs.count; ++k) {
+    const glm::dvec3 p = to_body(scene.pose(cs.items[k].body), x);
+    if (const RoundSurface* round = scene.model().round_surface(cs.items[k].body)) {
+      if (round_distance(*round, p) <= reach_m) return true;
+      continue;
+    }
     glm::dvec3 a, b, c;
     scene.model().triangle_in_body(cs.items[k].body, cs.items[k].triangle, a, b, c);
-    const glm::dvec3 p = to_body(scene.pose(cs.items[k].body), x);
     if (point_triangle_distance(p, a, b, c) <= reach_m) return true;
   }
   return false;
@@ -209,7 +222,8 @@ void rest_on_faces(ProximityScene& scene, std::size_t finger, double r, double r
     for (const Candidate& c : scene.gathered()) {
       bool known = false;
       for (std::size_t k = 0; k < cs.count && !known; ++k) known = cs.items[k].body == c.body && cs.items[k].triangle == c.triangle;
-      if (!known && near.count < near.items.size()) near.items[near.count++] = c;
+      const bool face = model.round_surface(c.body) == nullptr;  // a round surface has no crease
+      if (!known && face && near.count < near.items.size()) near.items[near.count++] = c;
     }
   }
   const std::size_t touched = cs.count;

@@ -47,6 +47,14 @@ TriangleMesh round_surface(const sim::Body& body, double max_radial_error_m) {
   return mesh;
 }
 
+// The exact surface of a round body (body frame), or none: the segment sim sweeps by its radius.
+RoundSurface exact_round(const sim::Body& body) {
+  if (body.kind != sim::ShapeKind::sphere && body.kind != sim::ShapeKind::capsule) return {};
+  const double h = body.kind == sim::ShapeKind::capsule ? body.half_height_m : 0.0;
+  return RoundSurface{to_world(body.shape_in_body, glm::dvec3(0.0, 0.0, -h)),
+                      to_world(body.shape_in_body, glm::dvec3(0.0, 0.0, h)), body.radius_m};
+}
+
 // What contact touches of a body: its true surface (see contact_settings_from_sim).
 TriangleMesh felt_surface(const sim::Body& body, double max_radial_error_m) {
   switch (body.kind) {
@@ -81,6 +89,7 @@ ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vec
     } else {
       s.body_mesh.push_back(static_cast<std::uint32_t>(s.meshes.size()));
       s.meshes.push_back(felt_surface(body, max_radial_error_m));
+      s.round_surfaces.push_back(exact_round(body));
     }
     s.body_material.push_back(b);
     s.materials.push_back(Material{body.material.static_friction, body.material.dynamic_friction});

@@ -12,22 +12,21 @@
 
 namespace graspsim::contact {
 
-/// The largest radial error of a round body's felt mesh as a share of its radius (see below).
+/// The largest radial error of a round body's mesh as a share of its radius (see below).
 inline constexpr double kMaxRelativeRadialError = 5e-4;
 
 /// One contact body per sim body (same ids), with its mu_s / mu_d as its material and the surface
-/// sim simulates: a sphere or a capsule tessellated so that no point of the mesh is farther than
-/// max_radial_error_m from the true surface (sphere_surface_mesh, capsule_surface_mesh: a 2 cm
-/// sphere is felt at 2 cm within 0.01 mm by default, where sim's drawing mesh lies up to
-/// 0.36 mm inside), a box or hull its exact faces, a half-space a closed slab under its square so
-/// that it has an inside. finger_materials are appended after the bodies' materials and each
-/// finger's `material` indexes finger_materials. Another mesh may replace
-/// settings.meshes[settings.body_mesh[b]]: it must be in sim's body frame (the centre-of-mass
-/// principal frame), i.e. a shape-frame mesh moved by the whole body.shape_in_body pose.
-/// A round body whose radius times kMaxRelativeRadialError exceeds that (past 2 cm by default) is
-/// felt within that share of its radius instead (0.5 mm for a 1 m ball), so that its mesh has
-/// as many triangles as a 2 cm sphere's: a fixed 0.01 mm gave an 8 m ball four million
-/// triangles and half a minute of compiling.
+/// sim simulates: a sphere or a capsule its exact round surface (settings.round_surfaces), a box
+/// or hull its exact faces, a half-space a closed slab under its square so that it has an inside.
+/// A sphere's or capsule's mesh is a tessellation within max_radial_error_m of the true surface
+/// (sphere_surface_mesh, capsule_surface_mesh), for bounds and body_mesh(); no query reads its
+/// triangles. A round body whose radius times kMaxRelativeRadialError exceeds that (past 2 cm by
+/// default) is tessellated within that share of its radius instead, so that its mesh has as many
+/// triangles as a 2 cm sphere's (a fixed 0.01 mm gave an 8 m ball four million).
+/// finger_materials are appended after the bodies' materials and each finger's `material`
+/// indexes finger_materials. Another mesh may replace settings.meshes[settings.body_mesh[b]]: it
+/// must be in sim's body frame (the centre-of-mass principal frame), i.e. a shape-frame mesh
+/// moved by the whole body.shape_in_body pose; clear settings.round_surfaces[that index] too.
 /// Throws std::invalid_argument for a bad finger material or a max_radial_error_m that is not
 /// positive or that would need millions of triangles.
 ContactModelSettings contact_settings_from_sim(const sim::Model& model, std::vector<FingerSettings> fingers,

@@ -385,6 +385,25 @@ def tripod():
                       times[-1][0], [TABLE, obj], fingers, expect)
 
 
+def squeeze_3cm():
+    """Thumb and index squeeze a 3 cm sphere resting on the table for 1 N each: felt on its exact surface, F_n = k d."""
+    r, force = 0.03, 1.0
+    path = pinch_path(0.0, 0.0, r, force / K, 0.0, 2.0, release=False)
+    fingers = [finger("thumb", keyframes(path, -1)), finger("index", keyframes(path, 1))]
+    expect = []
+    for name in ("thumb", "index"):
+        q = f"{name}.normal_force_n"
+        expect += [{"label": f"{name} F_n at least 0.999 N while squeezed for 1 N", "quantity": q, "over_s": [2.5, 5.5],
+                    "statistic": "min", "at_least": force * (1 - 1e-3)},
+                   {"label": f"{name} F_n at most 1.001 N while squeezed for 1 N", "quantity": q, "over_s": [2.5, 5.5],
+                    "statistic": "max", "at_most": force * (1 + 1e-3)}]
+    return scene("a 3 cm sphere squeezed for 1 N",
+                 "Thumb and index squeeze a sphere of radius 3 cm resting on the table, each device 1 mm inside its "
+                 "surface (k = 1000 N/m): the sphere is felt on its exact surface, so F_n is 1 N within 0.1 % (a "
+                 "tessellation 15 um outside it gave 1.2 % more).", path[-1][0], [TABLE, ball(r=r, colour="#5aa9e6")],
+                 fingers, expect)
+
+
 def write(path, s):
     with open(path, "w") as f:
         json.dump(s, f, indent=1)
@@ -413,6 +432,7 @@ def main():
     write(os.path.join(reg, "rolling_ball.json"), rolling_ball())
     write(os.path.join(reg, "ping_pong_pinch_left.json"), ping_pong("left"))
     write(os.path.join(reg, "light_sphere_three_fingers.json"), tripod())
+    write(os.path.join(reg, "sphere_squeezed_for_one_newton.json"), squeeze_3cm())
 
 
 main()

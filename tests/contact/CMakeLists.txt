@@ -11,6 +11,7 @@ graspsim_add_test(NAME contact_tests LABEL contact
     allocation_test.cpp
     state_copy_test.cpp
     felt_shape_test.cpp
+    exact_primitive_test.cpp
     grasp_test.cpp
     torsion_step_test.cpp
     crease_test.cpp

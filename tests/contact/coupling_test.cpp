@@ -62,6 +62,7 @@ struct RingGrasp {
     TriangleMesh fine = sphere_mesh(s.radius_m, 32, 60);
     for (glm::dvec3& v : fine.vertices_m) v = sim_model.body(0).shape_in_body.orientation * v;
     settings.meshes[0] = fine;
+    settings.round_surfaces.clear();  // that mesh, not the exact sphere
     model = std::make_unique<ContactModel>(settings);
     state = std::make_unique<ContactState>(*model);
     bridge = std::make_unique<SimContact>(*model);

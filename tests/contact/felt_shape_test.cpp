@@ -1,8 +1,9 @@
 // The felt shape is the simulated shape: contact_settings_from_sim gives sim's spheres and
-// capsules a surface within 0.01 mm of the true one, so a device pressed a depth d below the true
-// surface feels k d within k * 0.05 mm, at the poles, the equator and between the vertices. sim's
-// own drawing mesh (a 320-triangle icosphere for a sphere) lies far inside: the test tells them
-// apart.
+// capsules their exact round surfaces, so a device pressed a depth d below the true surface feels
+// k d within k * 1 nm (the skin is 0.1 nm), at the poles, the equator, and where the tessellation
+// it also builds (within 0.01 mm, for bounds and drawing) strays most either way: its outermost
+// vertex and its innermost facet point, where it was felt 10 um off. sim's own drawing mesh (a
+// 320-triangle icosphere for a sphere) lies far inside: the test tells them apart.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +22,7 @@
 namespace graspsim::contact {
 namespace {
 
-constexpr double kStiffness = 1000.0, kDepth = 1e-3, kTolerance = 5e-5;
+constexpr double kStiffness = 1000.0, kDepth = 1e-3, kTolerance = 1e-9;
 
 // One sim body at the origin (its shape frame is the world's), felt by a point proxy and a 4 mm
 // finger, frictionless: a proxy settles where the felt surface is nearest to its device point.
@@ -108,7 +109,7 @@ void expect_felt_at(const Felt& felt, const std::string& where, const glm::dvec3
   for (std::size_t f = 0; f < 2; ++f) {
     const double force = felt.force_at(f, core + n * radius, n);
     EXPECT_NEAR(force, kStiffness * kDepth, kStiffness * kTolerance) << where << ", finger " << f;
-    std::printf("%s, %s: %.6f N for k d = %.6f N\n", where.c_str(), f == 0 ? "point" : "4 mm finger", force,
+    std::printf("%s, %s: %.9f N for k d = %.9f N\n", where.c_str(), f == 0 ? "point" : "4 mm finger", force,
                 kStiffness * kDepth);
   }
 }
@@ -123,7 +124,7 @@ TEST(FeltShape, ASphereOfTwoCentimetresIsFeltAtTwoCentimetres) {
   EXPECT_LE(radial_error_m(mesh, R, 0.0), 1e-5 * (1 + 1e-9));
   EXPECT_TRUE(felt.model->proximity().closed(0));
   // sim's drawing mesh strays by far more than the test allows (and than k d itself at 1 mm)
-  EXPECT_GT(radial_error_m(felt.sim_model.body(0).mesh, R, 0.0), 4 * kTolerance);
+  EXPECT_GT(radial_error_m(felt.sim_model.body(0).mesh, R, 0.0), 2e-4);
   const Extremes e = extremes(felt, 0.0);
   const glm::dvec3 c(0.0);
   expect_felt_at(felt, "north pole", c, {0, 0, 1}, R);
@@ -142,7 +143,7 @@ TEST(FeltShape, ACapsuleIsFeltAtItsRadius) {
   std::printf("capsule r 1.5 cm, half height 3 cm: %zu triangles, radial error %.3e m (sim's own: %.3e m)\n",
               mesh.triangles.size(), radial_error_m(mesh, R, h), radial_error_m(felt.sim_model.body(0).mesh, R, h));
   EXPECT_LE(radial_error_m(mesh, R, h), 1e-5 * (1 + 1e-9));
-  EXPECT_GT(radial_error_m(felt.sim_model.body(0).mesh, R, h), 4 * kTolerance);
+  EXPECT_GT(radial_error_m(felt.sim_model.body(0).mesh, R, h), 2e-4);
   EXPECT_TRUE(felt.model->proximity().closed(0));
   const Extremes e = extremes(felt, h);
   const auto core_of = [h](const glm::dvec3& p) { return glm::dvec3(0.0, 0.0, std::clamp(p.z, -h, h)); };

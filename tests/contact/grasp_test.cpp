@@ -37,7 +37,7 @@ struct Pinch {
   double applied_torque_n_m = 0.0;
 
   // squeeze_n: each finger's normal force k * depth; patch_m: soft-finger patch radius a;
-  // simulated_surface: touch the surface contact_settings_from_sim gives the ball, not a finer one;
+  // simulated_surface: touch the surface contact_settings_from_sim gives the ball (its exact sphere), not a mesh;
   // axis_world: the grasp axis (horizontal; zero: the shape's x axis)
   Pinch(double squeeze_n, double patch_m, bool simulated_surface = false, glm::dvec3 axis_world = glm::dvec3(0.0)) {
     sim_model = test::ball_model(kRadius, kMass, kMu);
@@ -59,6 +59,7 @@ struct Pinch {
       TriangleMesh fine = sphere_mesh(kRadius, 32, 64);
       for (glm::dvec3& v : fine.vertices_m) v = sim_model.body(0).shape_in_body.orientation * v;
       settings.meshes[0] = fine;
+      settings.round_surfaces.clear();  // that mesh, not the exact sphere
     }
     model = std::make_unique<ContactModel>(settings);
     state = std::make_unique<ContactState>(*model);
@@ -301,8 +302,9 @@ TEST(Pinch, OnTheSimulatedSurfaceOneAndAHalfTimesTheSlipForceHolds) {
     // the squeeze as set, within k * 0.05 mm (the ball has sagged m g / 2k and turned a little)
     EXPECT_NEAR(std::abs(glm::dot(rec.force_n, glm::normalize(p.devices[f]))), 1.5 * pinch_threshold_n(), kStiffness * 5e-5);
   }
-  std::printf("pinch 1.50 on the simulated surface (%zu triangles): ball %.4f mm below the devices after 1.5 s\n",
-              p.model->proximity().body_mesh(0)->triangles.size(), -p.ball_relative_to_devices().z * 1e3);
+  std::printf("pinch 1.50 on the simulated surface (%s): ball %.4f mm below the devices after 1.5 s\n",
+              p.model->proximity().round_surface(0) != nullptr ? "the exact sphere" : "a mesh",
+              -p.ball_relative_to_devices().z * 1e3);
   EXPECT_GT(p.ball_relative_to_devices().z, -0.005);
 }
 

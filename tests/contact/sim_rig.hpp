@@ -33,6 +33,7 @@ struct SimRig {
       const sim::Pose& shape = sim_model.body(0).shape_in_body;
       for (glm::dvec3& p : in_body.vertices_m) p = shape.orientation * p + shape.position_m;
       settings.meshes[settings.body_mesh[0]] = std::move(in_body);
+      settings.round_surfaces.clear();  // felt on that mesh, not on the shape's exact surface
     }
     model = std::make_unique<ContactModel>(settings);
     state = std::make_unique<ContactState>(*model);
