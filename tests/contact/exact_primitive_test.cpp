@@ -3,8 +3,9 @@
 // device 1 mm inside the surface feel F_n = k d = 1 N within 0.1 % wherever they press, as do
 // fingers on a capsule's side and caps. Through the tessellation contact_settings_from_sim also
 // builds (vertices up to 15 um outside a 3 cm sphere, facets as far inside) the same squeeze read
-// 1.5 % high at a vertex and low in a facet. The queries against the round surface are checked
-// against closed forms and a sampled sweep, and a fast approach does not tunnel.
+// 1.35 % high at its outermost vertex, and 0.5 % and 1.5 % on the capsule. A fast approach does
+// not tunnel, a proxy sliding over the sphere stays on it, and the queries against the round
+// surface are checked against closed forms and a sampled sweep.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -143,6 +144,67 @@ TEST(ExactPrimitives, AFastApproachDoesNotTunnel) {
   ASSERT_TRUE(rec.in_contact);
   EXPECT_GT(glm::dot(rec.proxy_point_m - centre, x), 0.0);  // still on the near side
   EXPECT_NEAR(glm::length(rec.proxy_point_m - centre), 0.03 + kFingerRadius, 1e-9);
+}
+
+// Sliding over the exact sphere (frictionless, a static body): a device 1 mm inside a 3 cm sphere
+// circling at 0.1 m/s drags the proxy along the surface. Each slide runs along the tangent plane
+// and lifts off by s^2 / 2 (R + r) (0.13 um for the 0.1 mm a tick here), under the 1 um the move
+// leaves for the next tick to drop back: the proxy never floats more than that, and |F| stays k d
+// within k times that. The contact normal is the plane's it slid on, at the slide's start: in
+// motion it lags the radial direction at the proxy by the slide's angle, the device's turn in a
+// tick (2.7e-3 rad here; on the tessellation it was a facet's, up to its angular size, 1.6e-2 rad), at rest not at
+// all.
+TEST(ExactPrimitives, AProxySlidingOverTheSphereStaysOnItsSurface) {
+  const double R = 0.03;
+  sim::ModelBuilder builder;
+  sim::BodySettings body;
+  body.shape = sim::SphereSettings{R};
+  body.motion = sim::MotionType::static_body;
+  builder.add_body(body);
+  const sim::Model sim_model = builder.build();
+  FingerSettings f;
+  f.radius_m = kFingerRadius;
+  f.stiffness_n_per_m = kStiffness;
+  f.soft.torsional_stiffness_n_m_per_rad = 0.0;
+  const ContactModel model(contact_settings_from_sim(sim_model, {f}, {Material{0.0, 0.0}}));
+  ContactState state(model);
+  const BodyPose pose = sim::make_state(sim_model).pose(0);
+  std::vector<BodyWrench> wrenches(1);
+  const double depth = kSqueeze / kStiffness, omega = 0.1 / (R + kFingerRadius - depth);
+  const auto device = [&](double t) {
+    const glm::dvec3 d(std::cos(omega * t), std::sin(omega * t) * 0.8, std::sin(omega * t) * 0.6);
+    return pose.position_m + d * (R + kFingerRadius - depth);
+  };
+  state.place_proxy(0, pose.position_m + glm::dvec3(1.0, 0.0, 0.0) * (R + kFingerRadius + 1e-3));
+  double worst_gap = 0.0, worst_force = 0.0;
+  for (int tick = 0; tick < 1000; ++tick) {
+    const glm::dvec3 xd = device(tick * 1e-3);
+    ASSERT_EQ(update(model, std::span(&pose, 1), std::span(&xd, 1), 1e-3, state, wrenches), ContactStatus::ok);
+    if (tick < 20) continue;  // pressed in over the first ticks
+    const ProxyRecord& rec = state.proxies[0].record;
+    ASSERT_TRUE(rec.in_contact) << "tick " << tick;
+    const double gap = glm::length(rec.proxy_point_m - pose.position_m) - (R + kFingerRadius);
+    EXPECT_GE(gap, 0.0) << "tick " << tick;
+    worst_gap = std::max(worst_gap, gap);
+    worst_force = std::max(worst_force, std::abs(glm::length(rec.force_n) - kSqueeze));
+    const double lag = std::asin(glm::length(glm::cross(rec.normal, glm::normalize(rec.proxy_point_m - pose.position_m))));
+    EXPECT_LE(lag, 1.01 * omega * 1e-3) << "tick " << tick;  // the device's turn in a tick
+  }
+  std::printf("sliding at 0.1 m/s over a 3 cm sphere: the proxy floats at most %.3g m, |F| within %.3g N of k d\n",
+              worst_gap, worst_force);
+  EXPECT_LE(worst_gap, 1e-6);
+  EXPECT_LE(worst_force, kStiffness * 1e-6);
+  // held still, the proxy settles under the device (the lag shrinks by d / (R + r) a tick) until
+  // it is within about 1e-4 d of it sideways, where the frictionless goal's projection falls to
+  // the cone's apex (its feasibility test is relative to the sideways step) and it stays: the
+  // normal is then x_p - x_d's direction, off the radial by at most that share
+  const glm::dvec3 xd = device(0.999);
+  for (int tick = 0; tick < 10; ++tick) {
+    ASSERT_EQ(update(model, std::span(&pose, 1), std::span(&xd, 1), 1e-3, state, wrenches), ContactStatus::ok);
+  }
+  const ProxyRecord& rec = state.proxies[0].record;
+  EXPECT_LE(glm::length(glm::cross(rec.normal, glm::normalize(rec.proxy_point_m - pose.position_m))), 1e-5);
+  EXPECT_NEAR(glm::length(rec.force_n), kSqueeze, 1e-6);
 }
 
 // The queries against a capsule (core from a to b, radius R), against closed forms.
