@@ -405,6 +405,25 @@ def tower(n, masses, name, description):
             "simulation": {"contact_solver": "soft_step"}, "expect": expect}
 
 
+def squeeze_3cm():
+    """Thumb and index squeeze a 3 cm sphere resting on the table for 1 N each: felt on its exact surface, F_n = k d."""
+    r, force = 0.03, 1.0
+    path = pinch_path(0.0, 0.0, r, force / K, 0.0, 2.0, release=False)
+    fingers = [finger("thumb", keyframes(path, -1)), finger("index", keyframes(path, 1))]
+    expect = []
+    for name in ("thumb", "index"):
+        q = f"{name}.normal_force_n"
+        expect += [{"label": f"{name} F_n at least 0.999 N while squeezed for 1 N", "quantity": q, "over_s": [2.5, 5.5],
+                    "statistic": "min", "at_least": force * (1 - 1e-3)},
+                   {"label": f"{name} F_n at most 1.001 N while squeezed for 1 N", "quantity": q, "over_s": [2.5, 5.5],
+                    "statistic": "max", "at_most": force * (1 + 1e-3)}]
+    return scene("a 3 cm sphere squeezed for 1 N",
+                 "Thumb and index squeeze a sphere of radius 3 cm resting on the table, each device 1 mm inside its "
+                 "surface (k = 1000 N/m): the sphere is felt on its exact surface, so F_n is 1 N within 0.1 % (a "
+                 "tessellation 15 um outside it gave 1.2 % more).", path[-1][0], [TABLE, ball(r=r, colour="#5aa9e6")],
+                 fingers, expect)
+
+
 def write(path, s):
     with open(path, "w") as f:
         json.dump(s, f, indent=1)
@@ -438,6 +457,7 @@ def main():
     write(os.path.join(reg, "tower_of_mass_ratios.json"),
           tower(6, lambda i: 0.01 if i % 2 == 0 else 1.0, "a tower of 10 g and 1 kg boxes",
                 "Six 4 cm boxes alternating 10 g and 1 kg (mu 0.6) stacked on the table, on the soft step: they stand."))
+    write(os.path.join(reg, "sphere_squeezed_for_one_newton.json"), squeeze_3cm())
 
 
 main()
