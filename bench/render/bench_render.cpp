@@ -89,7 +89,8 @@ void BM_TickTail(benchmark::State& bench) {
   const double seconds = static_cast<double>(bench.range(0));
   const bool realtime = bench.range(1) != 0;
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("graspsim_bench_tick_tail_" + std::to_string(::getpid()));
-  std::vector<double> tick[2], wake_p999[2];
+  scenes::TickTimeHistogram tick[2];  // each run's tick costs, pooled by kind
+  std::vector<double> wake_p999[2];
   std::uint64_t missed[2] = {0, 0}, frames = 0, skipped = 0, stopped_early = 0;
   bool fifo = false;
   for (auto _ : bench) {
@@ -112,7 +113,7 @@ void BM_TickTail(benchmark::State& bench) {
         frames += watcher.frames();
         skipped += watcher.skipped();
       }
-      for (const float us : run.tick_us) tick[rendering].push_back(us);
+      tick[rendering].merge(run.tick_histogram);
       wake_p999[rendering].push_back(run.loop.stats.latency_quantile_s(0.999) * 1e6);
       missed[rendering] += run.loop.stats.missed_deadlines;
       if (run.loop.reason != haptics::StopReason::requested) ++stopped_early;
@@ -122,10 +123,11 @@ void BM_TickTail(benchmark::State& bench) {
   std::filesystem::remove_all(dir);
   for (int r = 0; r < 2; ++r) {
     const std::string k = r ? "on_" : "off_";
-    bench.counters[k + "tick_p50_us"] = quantile(tick[r], 0.5);
-    bench.counters[k + "tick_p99_us"] = quantile(tick[r], 0.99);
-    bench.counters[k + "tick_p999_us"] = quantile(tick[r], 0.999);
-    bench.counters[k + "tick_max_us"] = tick[r].empty() ? 0.0 : tick[r].back();
+    const scenes::TickTimes t = tick[r].summary();
+    bench.counters[k + "tick_p50_us"] = t.median_us;
+    bench.counters[k + "tick_p99_us"] = t.p99_us;
+    bench.counters[k + "tick_p999_us"] = t.p999_us;
+    bench.counters[k + "tick_max_us"] = t.max_us;
     bench.counters[k + "wake_p999_us"] = *std::max_element(wake_p999[r].begin(), wake_p999[r].end());
     bench.counters[k + "missed"] = static_cast<double>(missed[r]);
   }

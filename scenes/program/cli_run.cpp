@@ -89,9 +89,9 @@ void run_command(const RunArgs& a) {
   SceneDescription scene = scene_of(a);
   if (a.duration_s) {
     // CLI11's range lets NaN through (every comparison with it is false)
-    if (!std::isfinite(*a.duration_s)) {
-      throw CliError("--duration: a number of seconds from 0 to " + haptics::format_number(kMaxDurationS) + ", found " +
-                     haptics::format_number(*a.duration_s));
+    // no cap: the recording streams to disk, and run_scene checks the disk it will take
+    if (!std::isfinite(*a.duration_s) || *a.duration_s < 0.0) {
+      throw CliError("--duration: a number of seconds, 0 or more, found " + haptics::format_number(*a.duration_s));
     }
     scene.duration_s = *a.duration_s;
   }
@@ -126,15 +126,18 @@ void run_command(const RunArgs& a) {
   RunOptions options = run_options(a, registry);
   options.watcher = shown->watcher();
   options.paced = shown->paced() && !a.realtime;
+  // the recording streams into --out as the run goes: forces.csv, and the row file it is read
+  // back from (unlinked: it never stays); Ctrl-C keeps every row recorded before it
+  options.forces_csv_path = (out_dir / "forces.csv").string();
+  options.log_every = every;
+  options.recording_dir = a.out;
+  options.stop_on_signal = true;
   const RunResult run = run_scene(std::move(scene), options);
   const std::vector<ExpectationResult> expectations = evaluate_expectations(*run.model, run.recording);
   write_outputs(a.out, run, expectations, every);
   const render::Shown shown_files = shown->finish(run);
   for (const std::string& w : shown_files.warnings) std::fprintf(stderr, "graspsim: warning: %s\n", w.c_str());
-  if (run.recording.dropped_rows() > 0) {
-    std::fprintf(stderr, "graspsim: warning: the recording was full: %llu ticks are missing from forces.csv\n",
-                 static_cast<unsigned long long>(run.recording.dropped_rows()));
-  }
+  if (run.recording.dropped_rows() > 0) std::fprintf(stderr, "graspsim: warning: %s\n", dropped_rows_text(run.recording).c_str());
   if (a.json) {
     std::fputs(summary_json(run, expectations).c_str(), stdout);
   } else {
@@ -142,6 +145,7 @@ void run_command(const RunArgs& a) {
     std::printf("  wrote %s/forces.csv and %s/summary.json\n", a.out.c_str(), a.out.c_str());
     for (const std::string& line : shown_files.wrote) std::printf("  wrote %s\n", line.c_str());
   }
+  if (!run.recording_error.empty()) throw CommandFailed("the recording could not be written: " + run.recording_error);
   if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
     throw CommandFailed("the run stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error));
   }
@@ -242,8 +246,9 @@ void add_run_commands(CLI::App& app) {
   CLI::App* run = app.add_subcommand("run", "run a scene (default: the paper's demo) and write forces.csv and summary.json");
   run->add_option("scene", args->scene, "a scene file (.json); none: the built-in paper demo")->check(non_empty());
   run->add_option("--out", args->out, "the folder to write forces.csv and summary.json into (default out)")->check(non_empty());
-  run->add_option("--duration", args->duration_s, "simulated seconds (default: the scene's duration_s)")
-      ->check(CLI::Range(0.0, kMaxDurationS));
+  run->add_option("--duration", args->duration_s,
+                  "simulated seconds (default: the scene's duration_s); no cap: the run is refused only when its recording "
+                  "would not fit in the free space of --out");
   run->add_flag("--realtime", args->realtime, "real devices on the 1 kHz clock with the watchdog (default: offline)");
   run->add_option("--record", args->record, "record the devices' samples and commands to a session log")->check(non_empty());
   run->add_option("--replay", args->replay, "feed the fingers from a recorded session log instead of their devices")

@@ -2,6 +2,9 @@
 # stages, the recording, the devices of a run, run and check, and their output files (README.md).
 add_library(graspsim_session STATIC
   recording.cpp
+  recording_stream.cpp
+  row_file.cpp
+  forces_csv.cpp
   session_compile.cpp
   session_budget.cpp
   session_stages.cpp

@@ -309,6 +309,16 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
     }
     out.push_back(res);
   }
+  // the measures above read a recording with holes (a real-time writer that fell behind): say so
+  if (rec.dropped_rows() > 0 && !out.empty()) {
+    ExpectationResult res;
+    res.label = "every tick recorded";
+    res.measured = static_cast<double>(rec.dropped_rows());
+    res.bound = "<= 0 ticks dropped";
+    res.detail = std::to_string(rec.dropped_rows()) + " ticks were not recorded (the disk did not keep up): the expectations above "
+                 "measured the " + std::to_string(rec.rows()) + " that were";
+    out.push_back(res);
+  }
   return out;
 }
 

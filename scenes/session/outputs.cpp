@@ -2,7 +2,6 @@
 #include "scenes/session/outputs.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,24 +9,12 @@
 
 #include "haptics/file_io.hpp"
 #include "scenes/format/quantities.hpp"
+#include "scenes/session/forces_csv.hpp"
 
 namespace graspsim::scenes {
 namespace {
 
 constexpr std::size_t kFingerBlock = kFingerQuantities.size();
-
-void append_number(std::string& out, double v) {
-  char text[32];
-  // shortest form that reads back to the same double: the CSV is exact and the same every run
-  const auto [end, ec] = std::to_chars(text, text + sizeof text, v);
-  out.append(text, ec == std::errc() ? end : text);
-}
-
-std::string object_name(const SessionModel& model, double index) {
-  if (index < 0.0) return "";
-  const auto i = static_cast<std::size_t>(index);
-  return i < model.scene.objects.size() ? model.scene.objects[i].name : "";
-}
 
 struct FingerStats {
   std::size_t contact_ticks = 0;
@@ -67,6 +54,11 @@ double max_lift_m(const SessionModel& model, const Recording& rec, std::size_t o
 
 }  // namespace
 
+std::string dropped_rows_text(const Recording& rec) {
+  return "recording: " + std::to_string(rec.dropped_rows()) + " ticks were not recorded (" + std::to_string(rec.rows()) +
+         " were): they are missing from forces.csv and from what the expectations measured";
+}
+
 nlohmann::ordered_json json_number(double v) {
   // JSON has no infinity or NaN (nlohmann would write null): say them as strings
   if (std::isnan(v)) return "nan";
@@ -92,26 +84,6 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
-std::string forces_csv(const SessionModel& model, const Recording& rec, int every) {
-  std::string out;
-  for (std::size_t c = 0; c < rec.columns(); ++c) out += (c ? "," : "") + rec.column_names()[c];
-  out += '\n';
-  const std::size_t fingers = model.scene.fingers.size();
-  for (std::size_t r = 0; r < rec.rows(); r += static_cast<std::size_t>(every)) {
-    for (std::size_t c = 0; c < rec.columns(); ++c) {
-      if (c > 0) out += ',';
-      const bool touching = c >= 1 && c < 1 + fingers * kFingerBlock && (c - 1) % kFingerBlock == finger_q::touching;
-      if (touching) {
-        out += object_name(model, rec.at(r, c));
-      } else {
-        append_number(out, rec.at(r, c));
-      }
-    }
-    out += '\n';
-  }
-  return out;
-}
-
 std::string summary_json(const RunResult& run, const std::vector<ExpectationResult>& expectations) {
   const SessionModel& model = *run.model;
   const Recording& rec = run.recording;
@@ -121,7 +93,8 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
   j["time_step_s"] = model.dt_s;
   j["duration_s"] = static_cast<double>(model.ticks) * model.dt_s;
   j["ticks"] = rec.rows();
-  j["dropped_rows"] = rec.dropped_rows();  // ticks the full recording could not hold: not in forces.csv
+  j["dropped_rows"] = rec.dropped_rows();  // ticks not recorded (the writer fell behind in real time): not in forces.csv
+  if (!run.recording_error.empty()) j["recording_error"] = run.recording_error;
   j["stopped"] = {{"reason", std::string(haptics::to_string(run.loop.reason))}, {"message", run.loop.message}};
   if (!run.session_error.empty()) j["stopped"]["session"] = run.session_error;
   char hash[20];
@@ -190,10 +163,8 @@ std::string summary_text(const RunResult& run, const std::vector<ExpectationResu
     const auto passed = std::count_if(expectations.begin(), expectations.end(), [](const ExpectationResult& e) { return e.passed; });
     out += "  expectations: " + std::to_string(passed) + " of " + std::to_string(expectations.size()) + " passed\n";
   }
-  if (rec.dropped_rows() > 0) {
-    out += "  recording full: " + std::to_string(rec.dropped_rows()) + " ticks after the first " + std::to_string(rec.rows()) +
-           " are missing from forces.csv\n";
-  }
+  if (rec.dropped_rows() > 0) out += "  " + dropped_rows_text(rec) + "\n";
+  if (!run.recording_error.empty()) out += "  recording: " + run.recording_error + "\n";
   if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
     out += "  stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error) + "\n";
   }
@@ -204,7 +175,10 @@ void write_outputs(const std::string& dir, const RunResult& run, const std::vect
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("output folder '" + dir + "': cannot create it: " + ec.message());
-  haptics::write_whole_file((std::filesystem::path(dir) / "forces.csv").string(), forces_csv(*run.model, run.recording, every), "forces.csv");
+  const std::filesystem::path csv = std::filesystem::path(dir) / "forces.csv";
+  // a run that streamed forces.csv here wrote it already, row by row
+  if (run.forces_csv_path.empty() || std::filesystem::path(run.forces_csv_path).lexically_normal() != csv.lexically_normal())
+    write_forces_csv(csv.string(), *run.model, run.recording, every);
   haptics::write_whole_file((std::filesystem::path(dir) / "summary.json").string(), summary_json(run, expectations), "summary.json");
 }
 

@@ -9,12 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "scenes/session/check.hpp"
+#include "scenes/session/forces_csv.hpp"
 #include "scenes/session/run.hpp"
 
 namespace graspsim::scenes {
-
-/// The CSV text of the recording, one row every `every` ticks.
-std::string forces_csv(const SessionModel& model, const Recording& recording, int every);
 
 /// The summary document (JSON text). Everything in it but its "timing" block is the same on
 /// every run of the same scene and inputs.
@@ -26,10 +24,14 @@ nlohmann::ordered_json json_number(double v);
 /// One expectation's result as summary.json and `graspsim check --json` write it.
 nlohmann::ordered_json expectation_json(const ExpectationResult& e);
 
+/// The warning for a recording that lost ticks: how many, how many it holds, what misses them.
+std::string dropped_rows_text(const Recording& recording);
+
 /// The summary's few lines for a terminal.
 std::string summary_text(const RunResult& run, const std::vector<ExpectationResult>& expectations);
 
-/// Writes forces.csv and summary.json into `dir` (created if missing); throws naming the file.
+/// Writes forces.csv (unless the run streamed it there) and summary.json into `dir` (created if
+/// missing); throws naming the file.
 void write_outputs(const std::string& dir, const RunResult& run, const std::vector<ExpectationResult>& expectations, int every);
 
 }  // namespace graspsim::scenes

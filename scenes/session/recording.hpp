@@ -1,12 +1,15 @@
 #pragma once
 // What a run leaves behind, filled by the tick without allocating:
-// - Recording: one row of the quantities table (quantities.hpp) per tick, preallocated for the
-//   whole run; one writer (the tick), any number of readers of the rows already published.
+// - Recording: one row of the quantities table (quantities.hpp) per tick. Held in memory
+//   (preallocated, for short runs and tests), or streamed: the tick's rows go through a bounded
+//   ring (row_ring.hpp) to a writer thread that appends them to disk (recording_stream.hpp), and
+//   after the run they are read back from that file (row_file.hpp) through the same row()/at().
 // - SnapshotBuffer: the newest state for whoever watches (the renderer), a triple buffer.
 #include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -14,31 +17,53 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "scenes/session/row_file.hpp"
+#include "scenes/session/row_ring.hpp"
+
 namespace graspsim::scenes {
 
 class Recording {
  public:
   Recording() = default;
-  /// Room for `capacity` rows of `column_names.size()` values.
+  /// In memory: room for `capacity` rows of `column_names.size()` values.
   Recording(std::vector<std::string> column_names, std::size_t capacity);
-  /// Moves are for setting up, before a tick writes into it.
+  /// Streamed: the tick's rows go into `ring` (its writer drains it). A full ring drops the row
+  /// (counted in dropped_rows) unless `wait_when_full` (offline: the tick waits for room, no row
+  /// is lost). The rows are read once the stream has ended, from read_back's file.
+  Recording(std::vector<std::string> column_names, RowRing& ring, bool wait_when_full);
+  /// Moves are for setting up, before a tick writes into it, or after the run.
   Recording(Recording&& other) noexcept;
   Recording& operator=(Recording&& other) noexcept;
+  ~Recording();
+
+  /// After a stream ended: the rows are those of `file` (the ring is no longer used).
+  void read_back(std::unique_ptr<RowFile> file);
+  /// Counts rows the stream lost (ticks the ring had no room for are counted by next_row).
+  void add_dropped(std::uint64_t n) { dropped_ += n; }
 
   const std::vector<std::string>& column_names() const { return names_; }
   std::size_t columns() const { return names_.size(); }
+  /// Rows it holds in memory (a streamed recording: the ring's).
   std::size_t capacity() const { return capacity_; }
   /// Index of a column by name, or -1.
   int column(std::string_view name) const;
 
-  /// The tick's row to fill, or an empty span when the recording is full (then counted).
+  /// The tick's row to fill, or an empty span when the recording (or the ring) is full (then
+  /// counted). No allocation, lock or file; offline streamed, it may wait for the writer.
   std::span<double> next_row();
   /// Publishes the row next_row() gave.
   void commit_row();
   /// Rows published so far (safe to read from another thread).
   std::size_t rows() const { return rows_.load(std::memory_order_acquire); }
-  std::span<const double> row(std::size_t i) const { return {values_.data() + i * names_.size(), names_.size()}; }
-  double at(std::size_t row, std::size_t column) const { return values_[row * names_.size() + column]; }
+  /// In memory: any row published. Read back from a file: valid until rows of RowFile::kWindows
+  /// other windows are read, and for one thread at a time.
+  std::span<const double> row(std::size_t i) const {
+    return {file_ ? file_->row(i) : values_.data() + i * names_.size(), names_.size()};
+  }
+  double at(std::size_t row, std::size_t column) const {
+    return file_ ? file_->row(row)[column] : values_[row * names_.size() + column];
+  }
+  /// Ticks that were not recorded: a full recording, a full ring (real time), a failed write.
   std::uint64_t dropped_rows() const { return dropped_; }
   /// Forgets every row (a reset).
   void clear() { rows_.store(0, std::memory_order_release); }
@@ -49,6 +74,9 @@ class Recording {
   std::vector<double> values_;
   std::atomic<std::size_t> rows_{0};
   std::uint64_t dropped_ = 0;
+  RowRing* ring_ = nullptr;  ///< streamed: where the rows go
+  bool wait_when_full_ = false;
+  std::unique_ptr<RowFile> file_;  ///< read back: where the rows are
 };
 
 /// One haptic finger as the renderer draws it (world frame).

@@ -1,6 +1,7 @@
 // Running a compiled session through the haptic loop, offline or in real time.
 #include "scenes/session/run.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,21 +18,39 @@
 #include "haptics/trajectory.hpp"
 #include "haptics/session_log.hpp"
 #include "scenes/format/json_reader.hpp"
+#include "scenes/session/recording_stream.hpp"
 
 namespace graspsim::scenes {
 namespace {
 
-TickTimes summarise(std::vector<float> us) {  // a copy: sorted here
-  TickTimes t;
-  if (us.empty()) return t;
-  std::sort(us.begin(), us.end());
-  const auto at = [&](double q) { return static_cast<double>(us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]); };
-  t.median_us = at(0.5);
-  t.p99_us = at(0.99);
-  t.p999_us = at(0.999);
-  t.max_us = static_cast<double>(us.back());
-  return t;
-}
+// Set by the offline run's SIGINT/SIGTERM handler (async-signal-safe: a lock-free store only).
+std::atomic<int> g_offline_signal{0};
+void on_offline_signal(int signo) { g_offline_signal.store(signo, std::memory_order_relaxed); }
+
+// SIGINT and SIGTERM caught for the length of an offline run that asked for it, the old handlers
+// restored on every way out.
+class OfflineSignals {
+ public:
+  explicit OfflineSignals(bool on) : on_(on) {
+    if (!on_) return;
+    g_offline_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_offline_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~OfflineSignals() {
+    if (!on_) return;
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  int caught() const { return on_ ? g_offline_signal.load(std::memory_order_relaxed) : 0; }
+
+ private:
+  bool on_;
+  struct sigaction old_int_ {}, old_term_ {};
+};
 
 // "[#########...........]  45%  4.50 / 10.00 s" on stderr, rewritten in place.
 void draw_progress(std::uint64_t done, std::uint64_t total, double dt_s) {
@@ -128,10 +147,18 @@ haptics::LoopConfig loop_config(const SessionModel& model, const RunOptions& opt
 
 RunResult run_scene(SceneDescription scene, const RunOptions& options) {
   RunResult r;
+  const StreamFiles files{options.forces_csv_path, options.log_every, options.recording_dir};
+  check_recording_space(scene, files);
   r.model = compile_session(std::move(scene), options.compile);
   const SessionModel& model = *r.model;
   r.state = std::make_unique<SessionState>(model);
-  r.recording = make_recording(model);
+  std::unique_ptr<RecordingStream> stream;
+  try {
+    stream = std::make_unique<RecordingStream>(model, files, options.realtime);
+  } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());
+  }
+  Recording& recording = stream->recording();
   SnapshotBuffer snapshots;
   size_snapshots(model, snapshots);
 
@@ -151,18 +178,19 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
     loop.set_recorder(recorder.get());
   }
 
-  std::vector<float> tick_us(static_cast<std::size_t>(model.ticks) + 1, 0.0f);
+  TickTimeHistogram tick_us;
   SessionState& state = *r.state;
   bool stop_asked = false;
   RunWatcher* watcher = options.watcher;
+  const OfflineSignals signals(options.stop_on_signal && !clocked);
   if (watcher != nullptr) watcher->begin(model, clocked);
   Snapshot seen = snapshots.back();  // offline: the watcher's copy, sized once (taking it allocates nothing)
   auto fn = [&](const haptics::TickInput& in, std::span<haptics::DeviceCommand> commands) {
     const std::int64_t t0 = haptics::monotonic_ns();
-    const SessionStatus s = tick(model, state, in.samples, commands, r.recording, snapshots);
+    const SessionStatus s = tick(model, state, in.samples, commands, recording, snapshots);
     const std::int64_t t1 = haptics::monotonic_ns();
-    if (in.tick < tick_us.size()) tick_us[in.tick] = static_cast<float>(static_cast<double>(t1 - t0) * 1e-3);
-    if (s != SessionStatus::ok && !stop_asked) {
+    tick_us.add(static_cast<double>(t1 - t0) * 1e-3);
+    if ((s != SessionStatus::ok || signals.caught() != 0) && !stop_asked) {
       stop_asked = true;
       loop.request_stop();  // an atomic store: the loop stops before the next tick, zero force first
     }
@@ -200,9 +228,22 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
       // closing sends zero force first; a vanished device has nothing left to close
     }
   }
-  tick_us.resize(std::min<std::size_t>(tick_us.size(), static_cast<std::size_t>(r.loop.ticks)));
-  r.times = summarise(tick_us);
-  r.tick_us = std::move(tick_us);
+  // a signal after the last tick interrupted nothing
+  if (const int sig = signals.caught(); sig != 0 && r.loop.reason == haptics::StopReason::requested && r.loop.ticks < model.ticks) {
+    r.loop.reason = sig == SIGINT ? haptics::StopReason::sigint : haptics::StopReason::sigterm;
+    r.loop.message = std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + " after " + std::to_string(r.loop.ticks) +
+                     " ticks; every tick before it is recorded";
+  }
+  // the writer drains the ring; the recording is read back from its file
+  try {
+    r.recording = stream->finish();
+  } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());
+  }
+  r.recording_error = stream->error();
+  r.forces_csv_path = options.forces_csv_path;
+  r.times = tick_us.summary();
+  r.tick_histogram = tick_us;
   r.session_error = explain_status(model, state);
   r.final_hash = hash_session(state);
   return r;

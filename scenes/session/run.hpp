@@ -14,6 +14,7 @@
 #include "haptics/registry.hpp"
 #include "scenes/session/recording.hpp"
 #include "scenes/session/session.hpp"
+#include "scenes/session/tick_times.hpp"
 
 namespace graspsim::scenes {
 
@@ -49,12 +50,17 @@ struct RunOptions {
   std::string replay_path;  ///< feed the devices from this session log instead (empty: none)
   bool progress = false;    ///< a progress bar on stderr
   haptics::SafetyConfig safety;  ///< force clamp, rate limit, ramp-in and watchdog of every device
+  /// The recording streams to disk as the run goes (recording_stream.hpp): forces.csv here,
+  /// every `log_every`th row (empty: the run writes none; write_outputs writes it after), and
+  /// the row file the recording is read back from in `recording_dir` (empty: $TMPDIR or /tmp).
+  std::string forces_csv_path;
+  int log_every = 1;
+  std::string recording_dir;
+  /// An offline run that is not paced: SIGINT or SIGTERM stop it after the tick under way, as
+  /// they stop a real-time run, so that every row recorded before it is written (graspsim run).
+  bool stop_on_signal = false;
 };
 
-/// Wall-clock cost of the session's tick (input to publish), microseconds.
-struct TickTimes {
-  double median_us = 0.0, p99_us = 0.0, p999_us = 0.0, max_us = 0.0;
-};
 
 struct RunResult {
   std::unique_ptr<SessionModel> model;
@@ -63,11 +69,15 @@ struct RunResult {
   haptics::LoopReport loop;
   std::string session_error;  ///< why the session stopped feeling, if it did
   TickTimes times;
-  std::vector<float> tick_us;  ///< each tick's cost, input to publish (microseconds)
+  TickTimeHistogram tick_histogram;  ///< each tick's cost, input to publish (times is its summary)
   double wall_s = 0.0;
   std::uint64_t final_hash = 0;
   /// replay only: commands compared with the log's and how many differed (bit for bit)
   std::uint64_t replay_compared = 0, replay_mismatched = 0;
+  /// forces.csv as the run wrote it (RunOptions::forces_csv_path; empty: not written)
+  std::string forces_csv_path;
+  /// A write of the recording that failed (a full disk), naming the file: "" when none.
+  std::string recording_error;
 };
 
 /// The haptic devices of a session, one per haptic finger in finger order, made (closed) from
@@ -84,7 +94,8 @@ std::vector<std::unique_ptr<haptics::Device>> open_devices(const SessionModel& m
 /// that a busy machine does not trip).
 haptics::LoopConfig loop_config(const SessionModel& model, const RunOptions& options);
 
-/// Compiles and runs the scene for its duration. Throws SceneError for a scene that cannot be
+/// Compiles and runs the scene for its duration, the recording streamed to disk (bounded memory
+/// for a run of any length; the disk it takes is checked first, check_recording_space). Throws SceneError for a scene that cannot be
 /// built or devices that cannot be made or opened; what happened during the run is in the result.
 RunResult run_scene(SceneDescription scene, const RunOptions& options);
 

@@ -145,18 +145,20 @@ struct SessionState {
 /// the last, or around again when it loops).
 ScenePose pose_on_path(const KinematicPath& path, double t_s);
 
-/// The most memory a run's recording may take (bytes): every tick of the run is held in memory
-/// (ticks x recording_columns doubles); compile_session refuses a scene past it.
-inline constexpr std::size_t kMaxRecordingBytes = std::size_t{2} << 30;
 /// The most triangles contact may touch, summed over the objects (about 120 bytes each in the
 /// meshes and BVHs: some 1 GB); compile_session refuses a scene past it.
 inline constexpr std::size_t kMaxContactTriangles = 8'000'000;
 /// Columns of the recording: t_s, 17 per haptic finger, 7 per object.
 std::size_t recording_columns(const SceneDescription& scene);
-/// The bytes the recording of the whole run takes.
+/// The bytes the recording of the whole run takes (its row file: ticks x columns doubles).
 double recording_bytes(const SceneDescription& scene);
-/// Refuses (SceneError naming the limit and the estimate) a scene whose recording or contact
-/// triangles would pass kMaxRecordingBytes or kMaxContactTriangles; session_budget.cpp.
+/// The most bytes forces.csv takes for a number: the longest shortest-exact double
+/// ("-2.2250738585072014e-308") and its comma.
+inline constexpr std::size_t kCsvNumberBytes = 25;
+/// The most bytes forces.csv of the whole run takes, writing every `every`th row.
+double forces_csv_bytes(const SceneDescription& scene, int every);
+/// Refuses (SceneError naming the limit and the estimate) a scene whose contact triangles would
+/// pass kMaxContactTriangles; session_budget.cpp.
 void check_scene_cost(const SceneDescription& scene);
 
 /// Compiles a scene: sim bodies (CGAL hulls), contact meshes and BVHs, the hand. Throws
@@ -181,7 +183,8 @@ void reset_session(const SessionModel& model, SessionState& state);
 /// FNV-1a over the whole state: sim's, contact's, the hand's and the session's own.
 std::uint64_t hash_session(const SessionState& state);
 
-/// An empty recording with the model's columns and room for the whole run.
+/// An empty recording in memory with the model's columns and room for the whole run (tests and
+/// tools driving tick() themselves; run_scene streams its recording to disk instead).
 Recording make_recording(const SessionModel& model);
 /// A snapshot buffer sized for the model.
 void size_snapshots(const SessionModel& model, SnapshotBuffer& snapshots);

@@ -7,6 +7,7 @@ if(TARGET graspsim)
   graspsim_add_test(NAME session_tests LABEL scenes
     SOURCES session/session_test.cpp session/realtime_test.cpp session/divergence_test.cpp
       session/limits_test.cpp session/cli_outputs_test.cpp session/check_test.cpp
+      session/recording_stream_test.cpp session/tick_times_test.cpp
     LIBS graspsim::session)
   graspsim_add_test(NAME scene_bench_tests LABEL scenes
     SOURCES bench/bench_test.cpp

@@ -110,7 +110,23 @@ TEST(CliInputs, AnErrorQuotingAHugeValueIsCut) {
 
 TEST(CliInputs, ADurationOfNanIsNamedAsSuch) {
   expect_one_line_error(graspsim_run({"run", "--duration", "nan", "--no-frames", "--no-plots", "--out", scratch("nan")}),
-                        "--duration: a number of seconds from 0 to 600, found nan", "--duration nan");
+                        "--duration: a number of seconds, 0 or more, found nan", "--duration nan");
+  expect_one_line_error(graspsim_run({"run", "--duration", "-1", "--no-frames", "--no-plots", "--out", scratch("nan")}),
+                        "--duration: a number of seconds, 0 or more, found -1", "--duration -1");
+}
+
+// The 600 s cap is gone (the recording streams to disk): 700 s of a ball at rest run, every tick
+// in forces.csv.
+TEST(CliInputs, ADurationPastTheOldCapRuns) {
+  const std::string dir = scratch("long");
+  write(dir + "/ball.json", tiny_scene("at rest"));
+  const auto r = graspsim_run({"run", dir + "/ball.json", "--duration", "700", "--log-every", "1000", "--no-frames", "--no-plots",
+                               "--out", dir + "/out"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream csv(dir + "/out/forces.csv");
+  std::size_t lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 1u + 700u);  // the header, then ticks 0, 1000, ..., 699000
 }
 
 // A command name with an escape character is printed escaped, not sent to the terminal raw.

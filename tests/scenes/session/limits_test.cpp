@@ -1,8 +1,9 @@
 // The limits a scene can reach, each refused before anything is built and named with the
-// estimate that passed it: the recording's memory (every tick is held) and the triangles contact
+// estimate that passed it: the disk the streamed recording takes and the triangles contact
 // touches. Each test reaches its limit in bounded time and memory: the refusal comes first.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "haptics/registry.hpp"
@@ -11,6 +12,7 @@
 #include "scenes/session/outputs.hpp"
 #include "scenes/session/run.hpp"
 #include "scenes/session/session.hpp"
+#include "tests/scenes/session/offline_options.hpp"
 
 namespace graspsim::scenes {
 namespace {
@@ -31,17 +33,35 @@ SceneDescription one_sphere(double dt_s, double duration_s) {
 }
 
 // 1e-5 s for 600 s: 60,000,001 ticks x 8 columns (t_s, 7 for the ball) x 8 bytes = 3662 MiB,
-// which compile_session used to accept and make_recording to die of (bad_alloc, or 15.8 GB).
-TEST(Limits, ARecordingPastItsLimitIsRefusedWithTheEstimate) {
-  const std::string m = refusal(one_sphere(1e-5, 600.0));
-  EXPECT_NE(m.find("long.json: the run's recording would take 3662 MiB (60000001 ticks x 8 columns of 8 bytes), "
-                   "more than the limit of 2048 MiB"),
-            std::string::npos)
-      << m;
-  // the estimate is the recording's real size, and a run under the limit compiles
-  const SceneDescription under = one_sphere(1e-5, 300.0);  // 30,000,001 x 8 x 8 = 1831 MiB
-  EXPECT_EQ(recording_bytes(under), 30'000'001.0 * 8 * 8);
-  EXPECT_EQ(refusal(under), "compiled");
+// which compile_session refused when every tick was held in memory (past 2 GiB). The recording
+// streams to disk now: it compiles, and its estimate is the row file's real size.
+TEST(Limits, ALongRecordingCompilesItsEstimateIsItsSize) {
+  EXPECT_EQ(refusal(one_sphere(1e-5, 600.0)), "compiled");
+  EXPECT_EQ(recording_bytes(one_sphere(1e-5, 300.0)), 30'000'001.0 * 8 * 8);
+  // forces.csv: at most 25 bytes a number (the longest shortest-exact double and its comma)
+  EXPECT_EQ(forces_csv_bytes(one_sphere(1e-3, 1.0), 2), 64.0 * 8 + 501.0 * 8 * 25);
+}
+
+// The disk is the recording's limit: a run whose row file and forces.csv would not fit in the
+// free space of their folder is refused before anything is built, naming the estimate and the
+// free space (1e9 s: far past any disk).
+TEST(Limits, ARecordingPastTheFreeDiskIsRefusedWithTheEstimate) {
+  SceneDescription s = one_sphere(1e-3, 1.0);
+  s.duration_s = 1e9;  // past the scene file's own cap: a description built in code
+  RunOptions o = test::offline();
+  o.recording_dir = ::testing::TempDir();
+  o.forces_csv_path = ::testing::TempDir() + "/limits_forces.csv";
+  std::string m;
+  try {
+    run_scene(s, o);
+  } catch (const SceneError& e) {
+    m = e.what();
+  }
+  EXPECT_NE(m.find("long.json: the run's recording would take "), std::string::npos) << m;
+  EXPECT_NE(m.find(" on disk (1000000000001 ticks x 8 columns: 61035156 MiB of 8-byte rows and up to "), std::string::npos) << m;
+  EXPECT_NE(m.find(" of forces.csv, every 1 tick(s)), more than the "), std::string::npos) << m;
+  EXPECT_NE(m.find(" free in '" + ::testing::TempDir()), std::string::npos) << m;
+  EXPECT_FALSE(std::filesystem::exists(o.forces_csv_path));  // refused before anything was written
 }
 
 // 10,000 spheres (the object limit) asked 5.7 GB of contact meshes and BVHs; the sum of their
@@ -75,23 +95,29 @@ TEST(Limits, TenThousandBoxesCompile) {
   EXPECT_EQ(refusal(s), "compiled");
 }
 
-// A full recording counts the ticks it could not hold; summary.json and the text say so.
+// Ticks that were not recorded (a real-time writer that fell behind: row_ring_test shows the
+// count) are reported in summary.json and the text, and fail the expectations' extra check.
 TEST(Limits, DroppedRowsAreReported) {
-  static const haptics::Registry registry = haptics::default_registry();
-  RunOptions o;
-  o.compile.data_dir = GRASPSIM_DATA_DIR;
-  o.registry = &registry;
-  RunResult r = run_scene(one_sphere(0.001, 0.003), o);
+  RunResult r = run_scene(one_sphere(0.001, 0.003), test::offline());
   ASSERT_EQ(r.recording.rows(), 3u);
-  ASSERT_EQ(r.recording.capacity(), 4u);
-  ASSERT_FALSE(r.recording.next_row().empty());  // the last row there is room for
-  r.recording.commit_row();
-  EXPECT_TRUE(r.recording.next_row().empty());  // full: counted
-  EXPECT_TRUE(r.recording.next_row().empty());
+  EXPECT_EQ(r.recording.dropped_rows(), 0u);
+  EXPECT_TRUE(r.recording.next_row().empty());  // read back: full, a row written now is counted
+  EXPECT_EQ(r.recording.dropped_rows(), 1u);
+  r.recording.add_dropped(1);
   const std::string json = summary_json(r, {});
   EXPECT_NE(json.find("\"dropped_rows\": 2"), std::string::npos) << json;
   const std::string text = summary_text(r, {});
-  EXPECT_NE(text.find("recording full: 2 ticks after the first 4 are missing from forces.csv"), std::string::npos) << text;
+  EXPECT_NE(text.find("recording: 2 ticks were not recorded (3 were): they are missing from forces.csv"), std::string::npos) << text;
+  // no expectation: nothing to fail; one: the extra check fails and says why
+  EXPECT_TRUE(evaluate_expectations(*r.model, r.recording).empty());
+  r.model->scene.expectations.push_back({});
+  r.model->scene.expectations.back().quantity = "ball.z_m";
+  const std::vector<ExpectationResult> e = evaluate_expectations(*r.model, r.recording);
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[1].label, "every tick recorded");
+  EXPECT_FALSE(e[1].passed);
+  EXPECT_EQ(e[1].measured, 2.0);
+  EXPECT_NE(e[1].detail.find("2 ticks were not recorded"), std::string::npos) << e[1].detail;
 }
 
 }  // namespace

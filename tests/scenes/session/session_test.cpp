@@ -192,21 +192,11 @@ TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) {
   Recording recording = make_recording(*model);
   SnapshotBuffer snapshots;
   size_snapshots(*model, snapshots);
-  auto devices = make_devices(*model, offline());
-  std::vector<haptics::Device*> raw;
-  for (auto& d : devices) {
-    d->open();
-    raw.push_back(d.get());
-  }
-  haptics::LoopConfig config;
-  config.realtime_priority = config.lock_memory = config.handle_signals = false;
-  haptics::HapticLoop loop(raw, config);
   std::size_t at_warm = 0, at_end = 0;
   const std::uint64_t warm = 20, ticks = model->ticks;
-  loop.run_offline(ticks, [&](const haptics::TickInput& in, std::span<haptics::DeviceCommand> out) {
-    if (in.tick == warm) at_warm = graspsim::test::allocation_count();
-    ASSERT_EQ(tick(*model, state, in.samples, out, recording, snapshots), SessionStatus::ok);
-    if (in.tick == ticks - 1) at_end = graspsim::test::allocation_count();
+  test::drive_offline(*model, state, recording, snapshots, [&](std::uint64_t t, bool before) {
+    if (before && t == warm) at_warm = graspsim::test::allocation_count();
+    if (!before && t == ticks - 1) at_end = graspsim::test::allocation_count();
   });
   EXPECT_EQ(recording.rows(), ticks);
   EXPECT_EQ(at_end - at_warm, 0u) << "allocations during " << ticks - warm << " ticks of the grasp";
