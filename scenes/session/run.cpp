@@ -100,18 +100,24 @@ struct WatchThread {
   }
 };
 
+// Closes every device on a way out with an error of its own: a device that cannot close has
+// nothing left to close.
+void close_quietly(std::vector<std::unique_ptr<haptics::Device>>& devices) {
+  for (auto& o : devices) {
+    try {
+      o->close();
+    } catch (const std::exception&) {
+    }
+  }
+}
+
 void open_all(std::vector<std::unique_ptr<haptics::Device>>& devices, bool realtime) {
   for (auto& d : devices) {
     try {
       d->open();
       if (realtime) d->home();
     } catch (const std::exception& e) {
-      for (auto& o : devices) {
-        try {
-          o->close();
-        } catch (const std::exception&) {
-        }
-      }
+      close_quietly(devices);
       throw SceneError(e.what());  // a device error names the device and the fix
     }
   }
@@ -152,17 +158,19 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
   r.model = compile_session(std::move(scene), options.compile);
   const SessionModel& model = *r.model;
   r.state = std::make_unique<SessionState>(model);
-  std::unique_ptr<RecordingStream> stream;
-  try {
-    stream = std::make_unique<RecordingStream>(model, files, options.realtime);
-  } catch (const std::runtime_error& e) {
-    throw SceneError(e.what());
-  }
-  Recording& recording = stream->recording();
   SnapshotBuffer snapshots;
   size_snapshots(model, snapshots);
 
   std::vector<std::unique_ptr<haptics::Device>> devices = open_devices(model, options);
+  // after the devices: a scene refused for one of them writes no forces.csv
+  std::unique_ptr<RecordingStream> stream;
+  try {
+    stream = std::make_unique<RecordingStream>(model, files, options.realtime);
+  } catch (const std::runtime_error& e) {
+    close_quietly(devices);
+    throw SceneError(e.what());
+  }
+  Recording& recording = stream->recording();
   std::vector<haptics::Device*> raw;
   for (auto& d : devices) raw.push_back(d.get());
   const haptics::LoopConfig config = loop_config(model, options);
