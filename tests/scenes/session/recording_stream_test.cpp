@@ -237,6 +237,32 @@ TEST(RecordingStream, TheTickAllocatesNothingWhileStreaming) {
   EXPECT_EQ(stream.error(), "");
 }
 
+// Real time through the writer: 20,000 rows pushed as fast as the loop goes into a ring of 2
+// (pausing every 1000), the tick never waiting. However many the writer missed, the rows read back and the rows dropped
+// add up to the rows pushed, and those read back are the ones pushed, in order.
+TEST(RecordingStream, RealTimeRowsKeptAndDroppedAddUp) {
+  const SceneDescription s = parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}]})", "rt.json", "");
+  const std::unique_ptr<SessionModel> model = compile_session(s, offline().compile);
+  RecordingStream stream(*model, {"", 1, testing::TempDir()}, true, 2);
+  for (int r = 0; r < 20000; ++r) {
+    if (r % 1000 == 999) std::this_thread::sleep_for(std::chrono::milliseconds(3));  // the writer catches up now and then
+    const std::span<double> row = stream.recording().next_row();
+    if (row.empty()) continue;
+    fill(row, r);
+    stream.recording().commit_row();
+  }
+  const Recording rec = stream.finish();
+  EXPECT_EQ(rec.rows() + rec.dropped_rows(), 20000u);
+  std::printf("[ measured ] real time into a ring of 2: %zu rows kept, %llu dropped\n", rec.rows(),
+              static_cast<unsigned long long>(rec.dropped_rows()));
+  double last = -1.0;
+  for (std::size_t i = 0; i < rec.rows(); ++i) {
+    ASSERT_GT(rec.at(i, 0), last);
+    ASSERT_EQ(rec.at(i, 7), rec.at(i, 0) + 1.75);
+    last = rec.at(i, 0);
+  }
+}
+
 // A full disk while streaming: the run goes on, and its result names the file and why.
 TEST(RecordingStream, AWriteErrorNamesTheFile) {
   SceneDescription s = parse_scene(R"({"duration_s": 0.05, "objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}]})",
