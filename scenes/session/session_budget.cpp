@@ -118,7 +118,7 @@ void check_recording_space(const SceneDescription& scene, const StreamFiles& fil
     m += ": the run's recording would take " + mib(bytes);
     m += " on disk " + estimate;
     m += ", more than the " + mib(free);
-    m += " free in '" + dir + "': free space there, shorten duration_s";
+    m += " free in '" + dir + "': free space there, shorten the run (duration_s, --duration)";
     if (!files.csv_path.empty()) m += " or write fewer rows to forces.csv (--log-every)";
     throw SceneError(m);
   };

@@ -59,6 +59,12 @@ TEST(RealtimeRun, CtrlCStopsWithZeroForceAndKeepsWhatWasRecorded) {
   ASSERT_EQ(sigaction(SIGINT, &mine, &old), 0);
   FirstTicks first_ticks;
   o.watcher = &first_ticks;
+  // forces.csv streamed into the folder as the run goes, as `graspsim run --realtime` does
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "realtime_ctrl_c";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  o.forces_csv_path = (dir / "forces.csv").string();
+  o.recording_dir = dir.string();
   std::atomic<bool> done{false};
   std::thread sender([&] {
     while (!first_ticks.ticking.load() && !done.load()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -80,9 +86,9 @@ TEST(RealtimeRun, CtrlCStopsWithZeroForceAndKeepsWhatWasRecorded) {
   EXPECT_LT(r.loop.ticks, scheduled / 2);  // 17.5 s scheduled; stopped within seconds
   ASSERT_GT(r.recording.rows(), 0u);
 
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "realtime_ctrl_c";
-  std::filesystem::remove_all(dir);
-  write_outputs(dir.string(), r, {}, 1);
+  EXPECT_EQ(r.recording.dropped_rows(), 0u);
+  EXPECT_EQ(r.recording_error, "");
+  write_outputs(dir.string(), r, {}, 1);  // summary.json; forces.csv is the streamed one
   const std::string csv = haptics::read_regular_file((dir / "forces.csv").string(), 1u << 28, "forces.csv");
   std::size_t lines = 0;
   for (char c : csv) lines += c == '\n' ? 1 : 0;
