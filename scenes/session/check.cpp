@@ -315,8 +315,9 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
     res.label = "every tick recorded";
     res.measured = static_cast<double>(rec.dropped_rows());
     res.bound = "<= 0 ticks dropped";
-    res.detail = std::to_string(rec.dropped_rows()) + " ticks were not recorded (the disk did not keep up): the expectations above "
-                 "measured the " + std::to_string(rec.rows()) + " that were";
+    res.detail = std::to_string(rec.dropped_rows()) +
+                 " ticks were not recorded (the writer fell behind, or a write failed): the expectations above measured the " +
+                 std::to_string(rec.rows()) + " that were";
     out.push_back(res);
   }
   return out;

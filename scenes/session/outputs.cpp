@@ -56,7 +56,7 @@ double max_lift_m(const SessionModel& model, const Recording& rec, std::size_t o
 
 std::string dropped_rows_text(const Recording& rec) {
   return "recording: " + std::to_string(rec.dropped_rows()) + " ticks were not recorded (" + std::to_string(rec.rows()) +
-         " were): they are missing from forces.csv and from what the expectations measured";
+         " were): the summary and the expectations measured only those";
 }
 
 nlohmann::ordered_json json_number(double v) {
@@ -93,7 +93,7 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
   j["time_step_s"] = model.dt_s;
   j["duration_s"] = static_cast<double>(model.ticks) * model.dt_s;
   j["ticks"] = rec.rows();
-  j["dropped_rows"] = rec.dropped_rows();  // ticks not recorded (the writer fell behind in real time): not in forces.csv
+  j["dropped_rows"] = rec.dropped_rows();  // ticks not recorded (a real-time writer behind, a failed write)
   if (!run.recording_error.empty()) j["recording_error"] = run.recording_error;
   j["stopped"] = {{"reason", std::string(haptics::to_string(run.loop.reason))}, {"message", run.loop.message}};
   if (!run.session_error.empty()) j["stopped"]["session"] = run.session_error;
@@ -138,7 +138,7 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
 std::string summary_text(const RunResult& run, const std::vector<ExpectationResult>& expectations) {
   const SessionModel& model = *run.model;
   const Recording& rec = run.recording;
-  const double simulated = static_cast<double>(rec.rows()) * model.dt_s;
+  const double simulated = static_cast<double>(run.loop.ticks) * model.dt_s;  // recorded or not
   std::string out = "graspsim: " + (model.scene.name.empty() ? model.scene.file : model.scene.name) + ": " + fixed(simulated, 2) +
                     " s simulated in " + fixed(run.wall_s, 2) + " s";
   if (run.wall_s > 0.0) out += " (" + fixed(simulated / run.wall_s, 1) + "x real time)";

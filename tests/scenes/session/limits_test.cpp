@@ -107,7 +107,9 @@ TEST(Limits, DroppedRowsAreReported) {
   const std::string json = summary_json(r, {});
   EXPECT_NE(json.find("\"dropped_rows\": 2"), std::string::npos) << json;
   const std::string text = summary_text(r, {});
-  EXPECT_NE(text.find("recording: 2 ticks were not recorded (3 were): they are missing from forces.csv"), std::string::npos) << text;
+  EXPECT_NE(text.find("recording: 2 ticks were not recorded (3 were): the summary and the expectations measured only those"),
+            std::string::npos)
+      << text;
   // no expectation: nothing to fail; one: the extra check fails and says why
   EXPECT_TRUE(evaluate_expectations(*r.model, r.recording).empty());
   r.model->scene.expectations.push_back({});

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,13 +37,20 @@ using test::offline;
 // Runs a program and returns its peak resident memory (VmHWM, KiB) as /proc shows it while it
 // runs, read every 5 ms (the peak only grows; wait4's ru_maxrss would carry this test's own
 // peak over the fork), or -1 when it did not exit with 0.
-// Starts a program, its standard output and error to /dev/null; its pid.
-pid_t spawn_quiet(const std::vector<std::string>& args) {
+// Starts a program, its standard output to /dev/null and its error to `err` (or /dev/null), files
+// it writes limited to `file_bytes` (0: no limit; past it a write fails with EFBIG); its pid.
+pid_t spawn_quiet(const std::vector<std::string>& args, const std::string& err = "/dev/null", rlim_t file_bytes = 0) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int null = ::open("/dev/null", O_WRONLY);
+    const int to = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(null, 1);
-    ::dup2(null, 2);
+    ::dup2(to, 2);
+    if (file_bytes > 0) {
+      const struct rlimit limit {file_bytes, file_bytes};
+      ::signal(SIGXFSZ, SIG_IGN);
+      ::setrlimit(RLIMIT_FSIZE, &limit);
+    }
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -207,7 +215,8 @@ TEST(RecordingStream, ForcesCsvAndExpectationsAreTheSameBitsAsFromMemory) {
     ASSERT_EQ(a.size(), b.size());
     ASSERT_EQ(a.size(), model->scene.expectations.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(std::memcmp(&a[i].measured, &b[i].measured, sizeof(double)), 0) << a[i].label << ": " << a[i].measured << " vs " << b[i].measured;
+      EXPECT_EQ(std::memcmp(&a[i].measured, &b[i].measured, sizeof(double)), 0)
+          << a[i].label << ": " << a[i].measured << " vs " << b[i].measured;
       EXPECT_EQ(a[i].passed, b[i].passed) << a[i].label;
       EXPECT_EQ(a[i].detail, b[i].detail) << a[i].label;
     }
@@ -241,7 +250,8 @@ TEST(RecordingStream, TheTickAllocatesNothingWhileStreaming) {
 // (pausing every 1000), the tick never waiting. However many the writer missed, the rows read back and the rows dropped
 // add up to the rows pushed, and those read back are the ones pushed, in order.
 TEST(RecordingStream, RealTimeRowsKeptAndDroppedAddUp) {
-  const SceneDescription s = parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}]})", "rt.json", "");
+  const SceneDescription s =
+      parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}]})", "rt.json", "");
   const std::unique_ptr<SessionModel> model = compile_session(s, offline().compile);
   RecordingStream stream(*model, {"", 1, testing::TempDir()}, true, 2);
   for (int r = 0; r < 20000; ++r) {
@@ -273,6 +283,34 @@ TEST(RecordingStream, AWriteErrorNamesTheFile) {
   EXPECT_EQ(r.recording.rows(), 50u);  // the row file is elsewhere: the recording is whole
   EXPECT_NE(r.recording_error.find("forces.csv '/dev/full': write failed: No space left on device"), std::string::npos)
       << r.recording_error;
+}
+
+// The row file past what the disk takes (files limited to 1 MiB; a ball for 10 s at 1e-4 s is
+// 6.1 MiB of rows): graspsim run ends with exit status 1 naming the row file and the rows it
+// holds, and summary.json says it too.
+TEST(RecordingStream, ARowFileWriteErrorIsReportedNamingIt) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / ("efbig_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scene = (dir / "rest.json").string(), out = (dir / "out").string(), err = (dir / "err.txt").string();
+  std::ofstream(scene) << R"({"time_step_s": 0.0001, "duration_s": 10, "gravity_m_per_s2": [0, 0, 0],
+    "objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}]})";
+  const pid_t pid =
+      spawn_quiet({GRASPSIM_EXE, "run", scene, "--log-every", "100000", "--no-frames", "--no-plots", "--out", out}, err, 1u << 20);
+  int wstatus = 0;
+  ASSERT_EQ(::waitpid(pid, &wstatus, 0), pid);
+  ASSERT_TRUE(WIFEXITED(wstatus));
+  EXPECT_EQ(WEXITSTATUS(wstatus), 1);
+  const std::string message = haptics::read_regular_file(err, 1u << 20, "stderr");
+  EXPECT_NE(message.find("the recording could not be written: the recording's row file in '" + out + "': write failed: File too large"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("the recording stops at "), std::string::npos) << message;
+  const auto summary = nlohmann::json::parse(haptics::read_regular_file(out + "/summary.json", 1u << 20, "summary.json"));
+  EXPECT_NE(summary["recording_error"].get<std::string>().find("File too large"), std::string::npos);
+  EXPECT_GT(summary["dropped_rows"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(summary["ticks"].get<std::uint64_t>() + summary["dropped_rows"].get<std::uint64_t>(), 100000u);
+  std::filesystem::remove_all(dir);
 }
 
 // Memory does not grow with the run: a ball at rest, 1e-4 s ticks, run for 20 s and for 200 s
