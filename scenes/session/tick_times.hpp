@@ -1,7 +1,8 @@
 #pragma once
 // The tick's wall-clock cost over a run of any length in fixed memory: a histogram of bins 1 %
-// wide (0.01 us to hours), so an hour's run keeps 19 KB, not 4 bytes a tick. The median and the
-// tail quantiles come back to within half a bin (0.5 %); the maximum is exact.
+// wide (0.01 us to 230 s, the last bin holding anything slower), so an hour's run keeps 19 KB,
+// not 4 bytes a tick. The median and the tail quantiles come back to within half a bin (0.5 %);
+// the maximum is exact.
 #include <algorithm>
 #include <array>
 #include <cmath>
