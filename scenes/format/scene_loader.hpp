@@ -14,8 +14,9 @@ namespace graspsim::scenes {
 inline constexpr std::size_t kMaxSceneFileBytes = std::size_t{16} << 20;
 /// glTF meshes (.glb, .gltf and their buffers) larger than this are refused before they are read.
 inline constexpr std::size_t kMaxMeshFileBytes = std::size_t{256} << 20;
-/// Longest simulated run a scene may ask for (s): the whole run is recorded in memory.
-inline constexpr double kMaxDurationS = 600.0;
+/// Longest simulated run a scene may ask for (s): a day. The recording streams to disk, so memory
+/// does not grow with it; the run is refused before it starts if the disk cannot hold it.
+inline constexpr double kMaxDurationS = 86400.0;
 
 /// What the user allows a scene beyond the rule.
 struct LoadOptions {

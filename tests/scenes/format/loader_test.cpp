@@ -174,8 +174,8 @@ TEST(SceneLoader, ErrorsNameTheFileThePointerTheExpectedAndTheFound) {
 // The messages of values just past a limit: the value that broke it, as given (not rounded to
 // the limit it broke), a count's limit, the line of a number too large for a double.
 TEST(SceneLoader, ErrorsSayTheValueAndTheLimitThatItBroke) {
-  EXPECT_EQ(error_of(R"({"objects": [], "duration_s": 600.0000001})"),
-            "s.json: /duration_s: expected a duration from 0 to 600 s, found 600.0000001");
+  EXPECT_EQ(error_of(R"({"objects": [], "duration_s": 86400.0000001})"),
+            "s.json: /duration_s: expected a duration from 0 to 86400 s, found 86400.0000001");
   std::string many = R"({"objects": [], "forces": [)";
   for (int i = 0; i <= 10000; ++i) many += std::string(i ? "," : "") + "{}";
   EXPECT_NE(error_of(many + "]}").find("(at most 10000), found an array of 10001 values"), std::string::npos) << error_of(many + "]}");
