@@ -5,6 +5,7 @@ add_library(graspsim_haptics STATIC
   builtin_backends.cpp
   clock.cpp
   device.cpp
+  atomic_file.cpp
   file_io.cpp
   gravity.cpp
   loop.cpp

@@ -386,6 +386,15 @@ def tripod():
 
 
 def write(path, s):
+    # a scene's golden state hash is the program's to write (graspsim check --update-hashes): kept
+    # from the file as it is, as its last key, where that command puts it
+    try:
+        with open(path) as f:
+            old = json.load(f).get("expect_hash")
+    except (OSError, ValueError):
+        old = None
+    if old is not None:
+        s["expect_hash"] = old
     with open(path, "w") as f:
         json.dump(s, f, indent=1)
         f.write("\n")

@@ -20,6 +20,7 @@ add_library(graspsim_scene_format STATIC
   scene_loader_objects.cpp
   scene_loader_fingers.cpp
   scene_loader_check.cpp
+  expect_hash.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 add_library(graspsim::scene_format ALIAS graspsim_scene_format)
 target_include_directories(graspsim_scene_format PUBLIC ${GRASPSIM_INCLUDE_ROOT})

@@ -230,6 +230,8 @@ struct SceneDescription {
   Camera camera;
   Outputs outputs;
   std::vector<Expectation> expectations;
+  /// The session's hash at the end of the run that `graspsim check` expects (expect_hash.hpp).
+  std::optional<std::uint64_t> expect_hash;
 };
 
 }  // namespace graspsim::scenes

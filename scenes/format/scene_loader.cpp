@@ -172,7 +172,7 @@ SceneDescription parse_scene(std::string_view text, const std::string& file, con
   loader::Context c{scene, base_dir, {}, 0};
   const JsonValue top(doc, "", scene.file);
   top.expect_keys({"graspsim_scene", "name", "description", "gravity_m_per_s2", "time_step_s", "duration_s",
-                   "materials", "objects", "hand", "fingers", "forces", "camera", "outputs", "expect"});
+                   "materials", "objects", "hand", "fingers", "forces", "camera", "outputs", "expect", "expect_hash"});
   if (const auto v = top.find("graspsim_scene")) v->integer_in(1, 1, "the scene format version, 1");
   if (const auto v = top.find("name")) scene.name = v->string("a name");
   if (const auto v = top.find("description")) scene.description = v->string("a description");
@@ -197,6 +197,7 @@ SceneDescription parse_scene(std::string_view text, const std::string& file, con
   if (const auto v = top.find("camera")) loader::read_camera(c, *v);
   if (const auto v = top.find("outputs")) loader::read_outputs(c, *v);
   if (const auto v = top.find("expect")) loader::read_expectations(c, *v);
+  if (const auto v = top.find("expect_hash")) scene.expect_hash = loader::read_expect_hash(*v);
   return scene;
 }
 

@@ -1,6 +1,7 @@
 // Scheduled forces on objects, the camera, the outputs and the expectations of `graspsim check`.
 #include <algorithm>
 
+#include "scenes/format/expect_hash.hpp"
 #include "scenes/format/quantities.hpp"
 #include "scenes/format/scene_loader_parts.hpp"
 
@@ -232,6 +233,14 @@ void read_outputs(Context& c, const JsonValue& v) {
 
 void read_expectations(Context& c, const JsonValue& v) {
   for (const JsonValue& e : v.elements("an array of expectations", 0, 10000)) c.scene.expectations.push_back(read_expectation(c, e));
+}
+
+std::uint64_t read_expect_hash(const JsonValue& v) {
+  const auto hash = v.is_string() ? parse_state_hash(v.raw().get<std::string>()) : std::nullopt;
+  if (!hash) {
+    v.fail("16 lower-case hex digits, the state_hash of summary.json (graspsim check --update-hashes writes it)");
+  }
+  return *hash;
 }
 
 }  // namespace graspsim::scenes::loader

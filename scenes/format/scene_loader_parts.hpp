@@ -53,5 +53,6 @@ void read_wrenches(Context& c, const JsonValue& v);               // scene_loade
 void read_camera(Context& c, const JsonValue& v);                 // scene_loader_check.cpp
 void read_outputs(Context& c, const JsonValue& v);                // scene_loader_check.cpp
 void read_expectations(Context& c, const JsonValue& v);           // scene_loader_check.cpp
+std::uint64_t read_expect_hash(const JsonValue& v);                // scene_loader_check.cpp
 
 }  // namespace graspsim::scenes::loader

@@ -48,6 +48,7 @@ void refuse_outputs_onto_inputs(const std::vector<NamedPath>& outputs, const std
 
 void add_hand_commands(CLI::App& app);     // cli_hand.cpp
 void add_devices_commands(CLI::App& app);  // cli_devices.cpp
-void add_run_commands(CLI::App& app);      // cli_run.cpp: run, check
+void add_run_commands(CLI::App& app);      // cli_run.cpp: run
+void add_check_command(CLI::App& app);     // cli_check.cpp: check
 
 }  // namespace graspsim::cli

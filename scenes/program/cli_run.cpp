@@ -1,8 +1,7 @@
-// graspsim run and graspsim check: the session's command line.
+// graspsim run: the session's command line (check is cli_check.cpp).
 //   graspsim run [SCENE] [--out DIR] [--duration S] [--realtime] [--record FILE] [--replay FILE]
 //                [--log-every N] [--side left|right] [--json]
 //                [--no-frames] [--no-plots] [--size WxH] [--markers] [--gltf FILE] [--view [PORT]]
-//   graspsim check SCENE...|DIR [--out DIR] [--json]
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -11,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -24,7 +22,6 @@
 #include "scenes/program/cli.hpp"
 #include "scenes/format/default_scene.hpp"
 #include "scenes/format/json_reader.hpp"
-#include "scenes/session/check_variants.hpp"
 #include "scenes/session/outputs.hpp"
 #include "scenes/program/program_registry.hpp"
 #include "scenes/render/renderer.hpp"
@@ -46,8 +43,6 @@ struct RunArgs {
   std::optional<int> log_every;
   std::string side;
   bool json = false;
-  std::vector<std::string> scenes;  // check
-  bool check_out = false;
   render::PictureOptions pictures;   // run
   std::string size = "640x480";
 };
@@ -147,94 +142,6 @@ void run_command(const RunArgs& a) {
   }
 }
 
-// The scenes to check: files as named, and the .json files of each folder in name order (a folder's
-// scenes without expectations, such as real-time templates, are left out).
-std::vector<std::string> scene_files(const std::vector<std::string>& args) {
-  std::vector<std::string> out;
-  for (const std::string& a : args) {
-    if (std::filesystem::is_directory(a)) {
-      std::vector<std::string> found;
-      for (const auto& e : std::filesystem::directory_iterator(a)) {
-        if (e.path().extension() != ".json" || !e.is_regular_file()) continue;
-        // a folder may hold other JSON (convex parts, trajectories): skipped and named, not fatal
-        try {
-          if (load_scene(e.path().string()).expectations.empty()) continue;
-        } catch (const SceneError& err) {
-          std::fprintf(stderr, "graspsim: check: skipped %s: not a scene (%s)\n", printable(e.path().string()).c_str(),
-                       printable(err.what(), 300).c_str());
-          continue;
-        }
-        found.push_back(e.path().string());
-      }
-      std::sort(found.begin(), found.end());
-      if (found.empty()) throw CliError("check: the folder " + a + " holds no .json scene with expectations");
-      out.insert(out.end(), found.begin(), found.end());
-    } else {
-      out.push_back(a);
-    }
-  }
-  return out;
-}
-
-void check_command(const RunArgs& a) {
-  const haptics::Registry registry = program_registry();
-  std::size_t failed = 0, total = 0;
-  nlohmann::ordered_json report = nlohmann::ordered_json::array();
-  // where the results go is checked before the runs, as run's --out is
-  if (a.check_out) {
-    try {
-      haptics::prepare_output_dir(a.out, "--out");
-    } catch (const std::runtime_error& e) {
-      throw CliError(e.what());
-    }
-  }
-  std::set<std::string> out_dirs;
-  for (const std::string& file : scene_files(a.scenes)) {
-    RunArgs one = a;
-    one.scene = file;
-    one.json = true;  // no progress bar per scene
-    SceneDescription scene = load_scene(file);
-    if (scene.expectations.empty()) throw CliError(file + ": /expect: the scene has no expectations to check");
-    const SceneDescription as_written = scene;  // the variants are turned from it
-    const RunResult run = run_scene(std::move(scene), run_options(one, registry));
-    std::vector<ExpectationResult> results = evaluate_expectations(*run.model, run.recording);
-    check_variants(as_written, run_options(one, registry), results);
-    if (a.check_out) {
-      // two scenes of one file name (a/x.json, b/x.json) get x and x_2, not one folder written twice
-      const std::string stem = std::filesystem::path(file).stem().string();
-      std::string name = stem;
-      for (int k = 2; !out_dirs.insert(name).second; ++k) name = stem + "_" + std::to_string(k);
-      write_outputs((std::filesystem::path(a.out) / name).string(), run, results, run.model->scene.outputs.log_every);
-    }
-    const bool stopped = run.loop.reason != haptics::StopReason::requested || !run.session_error.empty();
-    nlohmann::ordered_json js = {{"scene", file}, {"stopped_early", stopped}, {"expectations", nlohmann::ordered_json::array()}};
-    // every name and message escaped: a label with a newline must not print a line of its own
-    if (!a.json) std::printf("%s\n", printable(file).c_str());
-    if (stopped) {
-      ++failed;
-      ++total;
-      if (!a.json)
-        std::printf("  FAIL the run stopped early: %s %s\n", printable(run.loop.message).c_str(), printable(run.session_error).c_str());
-    }
-    for (const ExpectationResult& r : results) {
-      ++total;
-      if (!r.passed) ++failed;
-      if (!a.json) {
-        std::printf("  %s %s: %.6g (%s; %s)\n", r.passed ? "pass" : "FAIL", printable(r.label).c_str(), r.measured,
-                    printable(r.bound).c_str(), printable(r.detail).c_str());
-      }
-      js["expectations"].push_back(expectation_json(r));
-    }
-    report.push_back(js);
-  }
-  if (a.json) {
-    std::fputs((report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n").c_str(), stdout);
-  } else {
-    std::printf("%zu of %zu checks passed\n", total - failed, total);
-  }
-  if (failed > 0) throw CommandFailed(std::to_string(failed) + " of " + std::to_string(total) + " checks failed");
-}
-
 }  // namespace
 
 void add_run_commands(CLI::App& app) {
@@ -266,15 +173,6 @@ void add_run_commands(CLI::App& app) {
       ->expected(0, 1)
       ->default_str("8080");
   run->callback([args] { run_command(*args); });
-
-  auto cargs = std::make_shared<RunArgs>();
-  CLI::App* check = app.add_subcommand("check", "run scenes offline and check their expectations (exit 1 if any fails)");
-  check->add_option("scenes", cargs->scenes, "scene files, or folders of them")->required()->check(non_empty());
-  check->add_option("--out", cargs->out, "also write each scene's outputs into DIR/<scene>/")
-      ->check(non_empty())
-      ->each([cargs](const std::string&) { cargs->check_out = true; });
-  check->add_flag("--json", cargs->json, "print the results as JSON");
-  check->callback([cargs] { check_command(*cargs); });
 }
 
 }  // namespace graspsim::cli

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   graspsim::cli::add_hand_commands(app);
   graspsim::cli::add_devices_commands(app);
   graspsim::cli::add_run_commands(app);
+  graspsim::cli::add_check_command(app);
   graspsim::cli::add_bench_commands(app);
   // CLI11 takes `--view ""` for `--view` (its value is optional): an empty port is refused here
   for (int i = 1; i < argc; ++i) {

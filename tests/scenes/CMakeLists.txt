@@ -2,12 +2,16 @@
 # combined tick (run and check among it), the benchmark library; render/ and hw/ below.
 if(TARGET graspsim)
   graspsim_add_test(NAME scene_format_tests LABEL scenes
-    SOURCES format/scene_errors_test.cpp format/loader_test.cpp
+    SOURCES format/scene_errors_test.cpp format/loader_test.cpp format/expect_hash_test.cpp
     LIBS graspsim::scene_format)
   graspsim_add_test(NAME session_tests LABEL scenes
     SOURCES session/session_test.cpp session/realtime_test.cpp session/divergence_test.cpp
       session/limits_test.cpp session/cli_outputs_test.cpp session/check_test.cpp
+      session/check_jobs_test.cpp session/check_junit_test.cpp session/check_hash_test.cpp
     LIBS graspsim::session)
+  # check --junit's report is read back by Python's XML parser, where there is one
+  find_package(Python3 COMPONENTS Interpreter)
+  target_compile_definitions(session_tests PRIVATE GRASPSIM_PYTHON="$<$<BOOL:${Python3_Interpreter_FOUND}>:${Python3_EXECUTABLE}>")
   graspsim_add_test(NAME scene_bench_tests LABEL scenes
     SOURCES bench/bench_test.cpp
     LIBS graspsim::scene_bench)
