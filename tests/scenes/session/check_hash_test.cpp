@@ -13,31 +13,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/support/run_graspsim.hpp"
+#include "tests/scenes/session/check_cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using graspsim::test::ProgramRun;
-
-std::string scratch(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("graspsim_hash_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-ProgramRun graspsim(std::vector<std::string> args) {
-  args.insert(args.begin(), GRASPSIM_EXE);
-  return graspsim::test::run_program(args);
-}
+using namespace graspsim::test::check_cli;
 
 // A ball falling for 50 ms from `z`, written as make_scenes.py writes (indent 1), with `hash`
 // as its last key when given.
@@ -49,7 +31,7 @@ std::string ball(const std::string& z, const std::string& hash = "") {
 
 // the run's hash, whether the scene's expect_hash is it or not
 std::string state_hash_of(const std::string& scene) {
-  const ProgramRun r = graspsim({"check", scene, "--json"});
+  const ProgramRun r = graspsim_with({"check", scene, "--json"});
   EXPECT_NE(r.exit_code, 2) << r.err;
   return nlohmann::json::parse(r.out)[0]["state_hash"].get<std::string>();
 }
@@ -61,12 +43,12 @@ ino_t inode(const std::string& p) {
 }
 
 TEST(CheckHash, TheRightHashPassesAndAMovedOneFailsNamingBoth) {
-  const std::string dir = scratch("compare");
+  const std::string dir = scratch("hash_compare");
   write(dir + "/s.json", ball("0.5"));
   const std::string found = state_hash_of(dir + "/s.json");
   ASSERT_EQ(found.size(), 16u);
   write(dir + "/s.json", ball("0.5", found));
-  ProgramRun r = graspsim({"check", dir + "/s.json"});
+  ProgramRun r = graspsim_with({"check", dir + "/s.json"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("  pass state hash " + found + "\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("2 of 2 checks passed"), std::string::npos) << r.out;
@@ -74,7 +56,7 @@ TEST(CheckHash, TheRightHashPassesAndAMovedOneFailsNamingBoth) {
   write(dir + "/s.json", ball("0.500001", found));
   const std::string moved = state_hash_of(dir + "/s.json");
   EXPECT_NE(moved, found);
-  r = graspsim({"check", dir + "/s.json", "--junit", dir + "/r.xml"});
+  r = graspsim_with({"check", dir + "/s.json", "--junit", dir + "/r.xml"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.out.find(dir + "/s.json\n  pass ball.z_m at 0 s: 0.500001"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("  FAIL state hash: expected " + found + ", found " + moved + ": the run's bits changed"), std::string::npos)
@@ -86,18 +68,18 @@ TEST(CheckHash, TheRightHashPassesAndAMovedOneFailsNamingBoth) {
                      ", found " + moved),
             std::string::npos)
       << xml;
-  r = graspsim({"check", dir + "/s.json", "--json"});
+  r = graspsim_with({"check", dir + "/s.json", "--json"});
   const nlohmann::json j = nlohmann::json::parse(r.out)[0];
   EXPECT_EQ(j["state_hash"], moved);
   EXPECT_EQ(j["expect_hash"], (nlohmann::json{{"expected", found}, {"compared", true}, {"passed", false}}));
 }
 
 TEST(CheckHash, UpdateRewritesThatKeyAloneAndOnlyWhenItMoved) {
-  const std::string dir = scratch("update");
+  const std::string dir = scratch("hash_update");
   write(dir + "/a.json", ball("0.5", "0123456789abcdef"));
   write(dir + "/b.json", ball("0.25"));
   const std::string a_hash = state_hash_of(dir + "/a.json"), b_hash = state_hash_of(dir + "/b.json");
-  ProgramRun r = graspsim({"check", dir, "--update-hashes", "--jobs", "2"});
+  ProgramRun r = graspsim_with({"check", dir, "--update-hashes", "--jobs", "2"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find(dir + "/a.json\n  pass ball.z_m at 0 s: 0.5 (>= 0; ball.z_m at 0 s)\n  expect_hash written: " + a_hash +
                        " (was 0123456789abcdef)\n"),
@@ -108,15 +90,15 @@ TEST(CheckHash, UpdateRewritesThatKeyAloneAndOnlyWhenItMoved) {
   EXPECT_EQ(slurp(dir + "/b.json"), ball("0.25", b_hash));
   // nothing moved: nothing written
   const ino_t a_inode = inode(dir + "/a.json");
-  r = graspsim({"check", dir, "--update-hashes"});
+  r = graspsim_with({"check", dir, "--update-hashes"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("  expect_hash unchanged\n"), std::string::npos) << r.out;
   EXPECT_EQ(inode(dir + "/a.json"), a_inode);
   EXPECT_EQ(slurp(dir + "/a.json"), ball("0.5", a_hash));
-  r = graspsim({"check", dir});
+  r = graspsim_with({"check", dir});
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("4 of 4 checks passed"), std::string::npos) << r.out;
-  EXPECT_EQ(graspsim({"check", dir, "--update-hashes", "--out", dir + "/out"}).exit_code, 2);
+  EXPECT_EQ(graspsim_with({"check", dir, "--update-hashes", "--out", dir + "/out"}).exit_code, 2);
 }
 
 }  // namespace

@@ -15,29 +15,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/support/run_graspsim.hpp"
+#include "tests/scenes/session/check_cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using graspsim::test::ProgramRun;
-
-std::string scratch(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("graspsim_jobs_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-ProgramRun graspsim(std::vector<std::string> args) {
-  args.insert(args.begin(), GRASPSIM_EXE);
-  return graspsim::test::run_program(args);
-}
+using namespace graspsim::test::check_cli;
 
 // A regression scene cut to `duration_s`, its expectations replaced by ones within it, written
 // into `dir` with its meshes beside it: the hand, meshes, stacks and platforms of the library,
@@ -73,7 +57,7 @@ std::string summary_without_timing(const std::string& path) {
 }
 
 TEST(CheckJobs, TwoJobsGiveTheSerialBitsInTheSerialOrder) {
-  const std::string dir = scratch("bits");
+  const std::string dir = scratch("jobs_bits");
   // named so that the first is the longest: two jobs finish the others first
   const std::vector<std::pair<std::string, double>> scenes{
       {"sphere_pinch_left", 2.0}, {"mug_concave_mesh", 0.8}, {"stack_knocked_over", 0.8}, {"moving_platform", 0.5}, {"torsion_held", 0.5}};
@@ -87,7 +71,7 @@ TEST(CheckJobs, TwoJobsGiveTheSerialBitsInTheSerialOrder) {
     args.insert(args.end(), files.begin(), files.end());
     args.insert(args.end(), {"--jobs", jobs, "--out", out});
     if (json) args.push_back("--json");
-    return graspsim(args);
+    return graspsim_with(args);
   };
   const ProgramRun serial = run("1", dir + "/one", true), parallel = run("2", dir + "/two", true);
   ASSERT_EQ(serial.exit_code, 0) << serial.err << serial.out;
@@ -117,17 +101,17 @@ TEST(CheckJobs, TwoJobsGiveTheSerialBitsInTheSerialOrder) {
 }
 
 TEST(CheckJobs, TheNumberOfJobsIsValidatedInOneLine) {
-  const std::string dir = scratch("valid");
+  const std::string dir = scratch("jobs_valid");
   std::ofstream(dir + "/s.json") << R"({"duration_s": 0.01, "objects": [{"name": "b", "shape": {"type": "sphere", "radius_m": 0.01}}],
     "expect": [{"quantity": "b.z_m", "at_s": 0, "at_most": 1}]})";
   for (const std::string bad : {"-1", "257", "two", "1.5", ""}) {
-    const ProgramRun r = graspsim({"check", dir + "/s.json", "--jobs", bad});
+    const ProgramRun r = graspsim_with({"check", dir + "/s.json", "--jobs", bad});
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_NE(r.err.find("--jobs"), std::string::npos) << bad << ": " << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << bad << ": " << r.err;
   }
   for (const std::string good : {"0", "1", "256"}) {
-    const ProgramRun r = graspsim({"check", dir + "/s.json", "--jobs", good});
+    const ProgramRun r = graspsim_with({"check", dir + "/s.json", "--jobs", good});
     EXPECT_EQ(r.exit_code, 0) << good << ": " << r.err;
     EXPECT_NE(r.out.find("1 of 1 checks passed"), std::string::npos) << r.out;
   }
@@ -136,7 +120,7 @@ TEST(CheckJobs, TheNumberOfJobsIsValidatedInOneLine) {
 // Ctrl-C (SIGINT to the process, as a terminal sends it) while two jobs run: the process ends by
 // the signal, not after the scenes, and leaves neither the report nor a temporary file.
 TEST(CheckJobs, CtrlCStopsEveryJob) {
-  const std::string dir = scratch("interrupt");
+  const std::string dir = scratch("jobs_interrupt");
   std::ofstream(dir + "/a_quick.json") << R"({"duration_s": 0.01, "objects": [{"name": "b", "shape": {"type": "sphere", "radius_m": 0.01}}],
     "expect": [{"quantity": "b.z_m", "at_s": 0, "at_most": 1}]})";
   // minutes of simulated time each: far longer than the test waits

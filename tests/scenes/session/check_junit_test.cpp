@@ -17,31 +17,13 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/run_graspsim.hpp"
+#include "tests/scenes/session/check_cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using graspsim::test::ProgramRun;
-
-std::string scratch(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("graspsim_junit_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-ProgramRun graspsim(std::vector<std::string> args) {
-  args.insert(args.begin(), GRASPSIM_EXE);
-  return graspsim::test::run_program(args);
-}
+using namespace graspsim::test::check_cli;
 
 // A ball at rest for 10 ms, z = 0.02: `label` passes with at_most 1, fails with at_most 0.01.
 std::string ball_scene(const std::string& label, double at_most) {
@@ -68,12 +50,12 @@ std::string parsed_by_python(const std::string& xml_path) {
 
 TEST(CheckJunit, ASceneBuiltToFailReadsBackWithItsMeasureAndBound) {
   if (std::string(GRASPSIM_PYTHON).empty()) GTEST_SKIP() << "no python3 to read the XML back";
-  const std::string dir = scratch("fail");
+  const std::string dir = scratch("junit_fail");
   write(dir + "/a_pass.json", ball_scene("rests", 1));
   write(dir + "/b_fail.json", ball_scene("rests low", 0.01));
   write(dir + "/c_broken.json", R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": -1}}], "expect": []})");
   const std::string xml = dir + "/report.xml";
-  const ProgramRun r = graspsim({"check", dir + "/a_pass.json", dir + "/b_fail.json", dir + "/c_broken.json", "--junit", xml});
+  const ProgramRun r = graspsim_with({"check", dir + "/a_pass.json", dir + "/b_fail.json", dir + "/c_broken.json", "--junit", xml});
   EXPECT_EQ(r.exit_code, 2) << "a scene that cannot be checked is an error: " << r.err;
   EXPECT_NE(r.out.find("1 of 3 checks passed, 1 scenes could not be checked"), std::string::npos) << r.out;
   const std::string expected =
@@ -98,11 +80,11 @@ TEST(CheckJunit, ASceneBuiltToFailReadsBackWithItsMeasureAndBound) {
 // file names bytes that are not UTF-8. Each reads back as the console prints it.
 TEST(CheckJunit, AHostileLabelReadsBackAsTheConsolePrintsIt) {
   if (std::string(GRASPSIM_PYTHON).empty()) GTEST_SKIP() << "no python3 to read the XML back";
-  const std::string dir = scratch("hostile");
+  const std::string dir = scratch("junit_hostile");
   // JSON escapes for a NUL, an escape, a newline, a tab and U+FFFE (no XML character), and markup
   write(dir + "/\xff.json", ball_scene(R"(a\u0000b\u001b[2J\n\t]]></failure><x a=\"'&amp; \u00e9 \ufffe end)", 0.01));
   const std::string xml = dir + "/report.xml";
-  const ProgramRun r = graspsim({"check", dir + "/\xff.json", "--junit", xml});
+  const ProgramRun r = graspsim_with({"check", dir + "/\xff.json", "--junit", xml});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const std::string console = "a\\x00b\\x1b[2J\\n\\t]]></failure><x a=\"'&amp; \xc3\xa9 \xef\xbf\xbe end";
   EXPECT_NE(r.out.find("  FAIL " + console + ": "), std::string::npos) << r.out;
@@ -118,11 +100,11 @@ TEST(CheckJunit, AHostileLabelReadsBackAsTheConsolePrintsIt) {
 }
 
 TEST(CheckJunit, TheReportIsReplacedAtOnceAndNeverWrittenOntoAnInput) {
-  const std::string dir = scratch("replace");
+  const std::string dir = scratch("junit_replace");
   write(dir + "/s.json", ball_scene("rests", 1));
   const std::string scene = slurp(dir + "/s.json");
   for (const std::string& onto : {dir + "/s.json", dir + "/./s.json"}) {
-    const ProgramRun r = graspsim({"check", dir + "/s.json", "--junit", onto});
+    const ProgramRun r = graspsim_with({"check", dir + "/s.json", "--junit", onto});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("--junit " + onto + " is an input (" + dir + "/s.json): writing it would destroy it"), std::string::npos) << r.err;
     EXPECT_EQ(r.out, "") << "refused before the runs";
@@ -130,7 +112,7 @@ TEST(CheckJunit, TheReportIsReplacedAtOnceAndNeverWrittenOntoAnInput) {
   EXPECT_EQ(slurp(dir + "/s.json"), scene);
   fs::create_directories(dir + "/folder");
   for (const std::string& bad : std::vector<std::string>{dir + "/folder", "/dev/null", dir + "/no/such/folder/r.xml"}) {
-    const ProgramRun r = graspsim({"check", dir + "/s.json", "--junit", bad});
+    const ProgramRun r = graspsim_with({"check", dir + "/s.json", "--junit", bad});
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_EQ(r.err.rfind("graspsim: error: --junit '" + bad + "': ", 0), 0u) << r.err;
     EXPECT_EQ(r.out, "") << "refused before the runs";
@@ -144,7 +126,7 @@ TEST(CheckJunit, TheReportIsReplacedAtOnceAndNeverWrittenOntoAnInput) {
     return st.st_ino;
   };
   const auto before = inode(dir + "/r.xml");
-  EXPECT_EQ(graspsim({"check", dir + "/s.json", "--junit", dir + "/r.xml"}).exit_code, 0);
+  EXPECT_EQ(graspsim_with({"check", dir + "/s.json", "--junit", dir + "/r.xml"}).exit_code, 0);
   EXPECT_EQ(slurp(dir + "/r.xml").rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites", 0), 0u);
   EXPECT_NE(inode(dir + "/r.xml"), before);
   EXPECT_EQ(fs::status(dir + "/r.xml").permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
@@ -157,7 +139,7 @@ TEST(CheckJunit, TheReportIsReplacedAtOnceAndNeverWrittenOntoAnInput) {
 // A write that fails (here the file-size limit, as a full disk would) is an error naming the
 // report; the old report stays whole and no temporary file is left.
 TEST(CheckJunit, AFailedWriteIsAnErrorAndKeepsTheOldReport) {
-  const std::string dir = scratch("short");
+  const std::string dir = scratch("junit_short");
   write(dir + "/s.json", ball_scene(std::string(600, 'x'), 1));
   write(dir + "/r.xml", "old");
   char err_name[] = "/tmp/graspsim_junit_err_XXXXXX";
