@@ -20,8 +20,10 @@ if(TARGET graspsim)
     add_dependencies(${t} graspsim)
   endforeach()
 
-  # The scene library: every regression scene's expectations, and the paper's demo (the default).
-  add_test(NAME scenes.check.regression COMMAND graspsim check ${PROJECT_SOURCE_DIR}/scenes/regression)
+  # The scene library: every regression scene's expectations and golden state hash, and the
+  # paper's demo (the default); the regression's results also as JUnit XML for a CI system to show.
+  add_test(NAME scenes.check.regression COMMAND graspsim check ${PROJECT_SOURCE_DIR}/scenes/regression
+    --jobs 0 --junit ${CMAKE_BINARY_DIR}/Testing/regression_junit.xml)
   add_test(NAME scenes.check.paper_demo COMMAND graspsim check
     ${PROJECT_SOURCE_DIR}/scenes/examples/paper_demo_left.json ${PROJECT_SOURCE_DIR}/scenes/examples/paper_demo_right.json)
   set_tests_properties(scenes.check.regression scenes.check.paper_demo PROPERTIES LABELS scenes

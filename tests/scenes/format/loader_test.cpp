@@ -125,7 +125,7 @@ TEST(SceneLoader, ErrorsNameTheFileThePointerTheExpectedAndTheFound) {
   EXPECT_EQ(error_of(R"({"objects": [], "gravity": [0, 0, -9.81]})"),
             "s.json: /gravity: unknown key \"gravity\" (did you mean \"gravity_m_per_s2\"?); known keys here: graspsim_scene, "
             "name, description, gravity_m_per_s2, time_step_s, duration_s, materials, objects, hand, fingers, forces, camera, "
-            "outputs, expect");
+            "outputs, expect, expect_hash");
   // a key with '/' or '~' in it is escaped in the pointer (RFC 6901)
   EXPECT_NE(error_of(R"({"materials": {"a/b~c": {"static_friction": "high"}}, "objects": []})").find("/materials/a~1b~0c/static_friction"),
             std::string::npos);
