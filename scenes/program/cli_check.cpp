@@ -1,6 +1,6 @@
 // graspsim check: scenes run offline, in parallel with --jobs, their expectations and golden
 // state hashes checked, reported on the console (in the order named), as JSON or as JUnit XML.
-//   graspsim check SCENE...|DIR [--out DIR] [--json] [--jobs N] [--junit FILE] [--update-hashes]
+//   graspsim check SCENE...|DIR [--out DIR] [--json] [--jobs N] [--junit FILE] [--update-hashes | --ignore-hashes]
 #include <CLI/CLI.hpp>
 #include <pthread.h>
 #include <sched.h>
@@ -49,6 +49,7 @@ struct CheckArgs {
   int jobs = 1;
   std::string junit;
   bool update_hashes = false;
+  bool ignore_hashes = false;
 };
 
 // The scenes to check: files as named, and the .json files of each folder in name order (a folder's
@@ -233,6 +234,7 @@ void refuse_junit_onto(const CheckArgs& a, const std::vector<std::string>& input
 
 void check_command(const CheckArgs& a) {
   if (a.update_hashes && !a.out.empty()) throw CliError("--update-hashes rewrites the scenes; run it without --out");
+  if (a.update_hashes && a.ignore_hashes) throw CliError("--update-hashes and --ignore-hashes: give one");
   const haptics::Registry registry = program_registry();
   const std::vector<std::string> files = scene_files(a.scenes);
   const std::vector<std::string> dirs = out_dirs(files, a.out);
@@ -250,7 +252,8 @@ void check_command(const CheckArgs& a) {
   for_each_in_order(
       files.size(), jobs, [&](std::size_t i) { return check_scene(files[i], dirs[i], registry); },
       [&](SceneCheck& c) {
-        c.hash_compared = c.expected_hash.has_value() && !a.update_hashes;
+        c.hash_compared = c.expected_hash.has_value() && !a.update_hashes && !a.ignore_hashes;
+        if (c.expected_hash && a.ignore_hashes) c.notes.push_back("expect_hash not compared (--ignore-hashes)");
         if (a.update_hashes) {
           try {
             update_hash(c);
@@ -314,6 +317,8 @@ void add_check_command(CLI::App& app) {
   check->add_flag("--update-hashes", args->update_hashes,
                   "write each scene's final state hash into its expect_hash (the rest of the file unchanged) instead of "
                   "comparing them");
+  check->add_flag("--ignore-hashes", args->ignore_hashes,
+                  "check the expectations only, not expect_hash (a toolchain other than the one the hashes were written with)");
   check->callback([args] { check_command(*args); });
 }
 

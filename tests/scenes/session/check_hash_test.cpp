@@ -68,6 +68,10 @@ TEST(CheckHash, TheRightHashPassesAndAMovedOneFailsNamingBoth) {
                      ", found " + moved),
             std::string::npos)
       << xml;
+  // on a toolchain of other bits: the expectations alone, and a note
+  r = graspsim_with({"check", dir + "/s.json", "--ignore-hashes"});
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("  expect_hash not compared (--ignore-hashes)\n1 of 1 checks passed"), std::string::npos) << r.out;
   r = graspsim_with({"check", dir + "/s.json", "--json"});
   const nlohmann::json j = nlohmann::json::parse(r.out)[0];
   EXPECT_EQ(j["state_hash"], moved);
