@@ -138,6 +138,7 @@ nlohmann::ordered_json check_json(const SceneCheck& c) {
   if (c.expected_hash) {
     js["expect_hash"] = {{"expected", state_hash_text(*c.expected_hash)}, {"compared", c.hash_compared}, {"passed", c.hash_passed()}};
   }
+  if (!c.notes.empty()) js["notes"] = c.notes;  // a hash written, a hash not compared
   return js;
 }
 
