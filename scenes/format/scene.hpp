@@ -256,6 +256,8 @@ struct SceneDescription {
   Outputs outputs;
   SimulationSettings simulation;
   std::vector<Expectation> expectations;
+  /// The session's hash at the end of the run that `graspsim check` expects (expect_hash.hpp).
+  std::optional<std::uint64_t> expect_hash;
 };
 
 }  // namespace graspsim::scenes

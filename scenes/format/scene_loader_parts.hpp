@@ -59,5 +59,6 @@ void read_outputs(Context& c, const JsonValue& v);                // scene_loade
 void read_expectations(Context& c, const JsonValue& v);           // scene_loader_check.cpp
 void read_simulation(Context& c, const JsonValue& v);             // scene_loader_simulation.cpp
 void read_recorded_contacts(Context& c, const JsonValue& v);      // scene_loader_simulation.cpp
+std::uint64_t read_expect_hash(const JsonValue& v);                // scene_loader_check.cpp
 
 }  // namespace graspsim::scenes::loader

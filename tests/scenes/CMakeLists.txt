@@ -2,13 +2,17 @@
 # combined tick (run and check among it), the benchmark library; render/ and hw/ below.
 if(TARGET graspsim)
   graspsim_add_test(NAME scene_format_tests LABEL scenes
-    SOURCES format/scene_errors_test.cpp format/loader_test.cpp format/scene_paths_test.cpp
+    SOURCES format/scene_errors_test.cpp format/loader_test.cpp format/scene_paths_test.cpp format/expect_hash_test.cpp
     LIBS graspsim::scene_format)
   graspsim_add_test(NAME session_tests LABEL scenes
     SOURCES session/session_test.cpp session/realtime_test.cpp session/divergence_test.cpp
       session/limits_test.cpp session/cli_outputs_test.cpp session/check_test.cpp session/contact_columns_test.cpp
       session/simulation_settings_test.cpp session/recording_stream_test.cpp session/tick_times_test.cpp
+      session/check_jobs_test.cpp session/check_junit_test.cpp session/check_hash_test.cpp
     LIBS graspsim::session)
+  # check --junit's report is read back by Python's XML parser, where there is one
+  find_package(Python3 COMPONENTS Interpreter)
+  target_compile_definitions(session_tests PRIVATE GRASPSIM_PYTHON="$<$<BOOL:${Python3_Interpreter_FOUND}>:${Python3_EXECUTABLE}>")
   graspsim_add_test(NAME scene_bench_tests LABEL scenes
     SOURCES bench/bench_test.cpp
     LIBS graspsim::scene_bench)
@@ -17,8 +21,10 @@ if(TARGET graspsim)
     add_dependencies(${t} graspsim)
   endforeach()
 
-  # The scene library: every regression scene's expectations, and the paper's demo (the default).
-  add_test(NAME scenes.check.regression COMMAND graspsim check ${PROJECT_SOURCE_DIR}/scenes/regression)
+  # The scene library: every regression scene's expectations and golden state hash, and the
+  # paper's demo (the default); the regression's results also as JUnit XML for a CI system to show.
+  add_test(NAME scenes.check.regression COMMAND graspsim check ${PROJECT_SOURCE_DIR}/scenes/regression
+    --jobs 0 --junit ${CMAKE_BINARY_DIR}/Testing/regression_junit.xml)
   add_test(NAME scenes.check.paper_demo COMMAND graspsim check
     ${PROJECT_SOURCE_DIR}/scenes/examples/paper_demo_left.json ${PROJECT_SOURCE_DIR}/scenes/examples/paper_demo_right.json)
   set_tests_properties(scenes.check.regression scenes.check.paper_demo PROPERTIES LABELS scenes

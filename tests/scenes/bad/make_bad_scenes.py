@@ -126,6 +126,12 @@ CASES = [
      '"ball/table" is no recorded contact: add ["ball", "table"] to "outputs"'),
     ("friction_cone_before_clamp_not_bool.json", change(lambda s: s["expect"].__setitem__(0, {"friction_cone": "all", "before_clamp": 1})),
      "/expect/0/before_clamp: expected true or false"),
+    ("expect_hash_upper_case.json", change(lambda s: s.__setitem__("expect_hash", "0123456789ABCDEF")),
+     '/expect_hash: expected 16 lower-case hex digits, the state_hash of summary.json'),
+    ("expect_hash_too_short.json", change(lambda s: s.__setitem__("expect_hash", "123abc")),
+     '/expect_hash: expected 16 lower-case hex digits'),
+    ("expect_hash_a_number.json", change(lambda s: s.__setitem__("expect_hash", 1234567890123456)),
+     '/expect_hash: expected 16 lower-case hex digits'),
     ("mesh_missing.json", mesh("no_such_mesh.glb"), "no_such_mesh.glb': cannot open: No such file or directory"),
     ("mesh_is_a_directory.json", mesh("."), "is a directory, not a file"),
     # files a scene names stay in its folder (an absolute /dev/zero is refused before it is opened)
