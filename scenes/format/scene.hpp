@@ -60,6 +60,7 @@ struct MeshShape {
   std::vector<glm::dvec3> vertices_m;                ///< loaded, scaled, shape frame
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<std::vector<glm::dvec3>> convex_parts_m;  ///< empty: the hull of the vertices
+  std::string convex_parts_file;  ///< resolved path of the parts' .json file, or empty (inline, none)
 };
 using SceneShape = std::variant<SphereShape, BoxShape, CapsuleShape, HullShape, PlaneShape, MeshShape>;
 

@@ -208,6 +208,25 @@ SceneDescription parse_scene(std::string_view text, const std::string& file, con
   return scene;
 }
 
+std::vector<NamedFile> files_of(const SceneDescription& scene) {
+  std::vector<NamedFile> out;
+  if (!scene.file.empty()) out.push_back({"the scene", scene.file});
+  for (const SceneObject& o : scene.objects) {
+    const auto* m = std::get_if<MeshShape>(&o.shape);
+    if (m == nullptr) continue;
+    out.push_back({"the mesh of \"" + o.name + "\"", m->file});
+    if (!m->convex_parts_file.empty()) out.push_back({"the convex parts of \"" + o.name + "\"", m->convex_parts_file});
+  }
+  for (std::size_t i = 0; i < scene.fingers.size(); ++i) {
+    const DeviceDescription& d = scene.fingers[i].device;
+    const std::string finger = "finger " + std::to_string(i);
+    if (!d.trajectory.file.empty()) out.push_back({"the trajectory of " + finger, d.trajectory.file});
+    for (const auto& [key, value] : d.options)
+      if (key == "file" || key == "firmware") out.push_back({"the " + key + " of " + finger + "'s device", value});
+  }
+  return out;
+}
+
 SceneDescription load_scene(const std::string& path, const LoadOptions& options) {
   const std::string text = loader::read_named_file(path, kMaxSceneFileBytes, "scene file");
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();

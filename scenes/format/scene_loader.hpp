@@ -33,6 +33,16 @@ struct LoadOptions {
 /// (folder_paths.hpp), unless `options` allows outside paths.
 SceneDescription load_scene(const std::string& path, const LoadOptions& options = {});
 
+/// A file a loaded scene read or names, and what it is ("the mesh of \"mug\"", "the trajectory of
+/// finger 0", ...), for a caller that must not write onto any of them.
+struct NamedFile {
+  std::string what;
+  std::string path;
+};
+/// Every file `scene` was read from or names: the scene itself, meshes, convex parts files,
+/// trajectory files, and the device options that name a file (a replayed log, firmware).
+std::vector<NamedFile> files_of(const SceneDescription& scene);
+
 /// The same from text: `file` names it in messages, `base_dir` is its folder (empty: the
 /// current folder).
 SceneDescription parse_scene(std::string_view text, const std::string& file, const std::string& base_dir,

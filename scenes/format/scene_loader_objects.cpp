@@ -54,6 +54,7 @@ MeshShape read_mesh(const Context& c, const JsonValue& v) {
       const std::string text = read_named_file(file_name, kMaxSceneFileBytes, "convex parts file");
       from_file = parse_json(text, file_name);
       list.emplace(from_file, "", file_name);
+      m.convex_parts_file = file_name;
     }
     for (const JsonValue& part : list->elements("an array of convex parts, each an array of at least 4 points", 1, 256)) {
       m.convex_parts_m.push_back(read_points(part, m.scale));

@@ -110,9 +110,19 @@ SceneCheck check_scene(const std::string& file, const std::string& out_dir, cons
   const auto t0 = std::chrono::steady_clock::now();
   try {
     SceneDescription scene = load_scene(file, load);
-    for (const SceneObject& o : scene.objects)
-      if (const auto* m = std::get_if<MeshShape>(&o.shape)) c.inputs.push_back(m->file);
+    std::vector<NamedPath> inputs;
+    for (const NamedFile& f : files_of(scene)) {
+      if (f.path != file) c.inputs.push_back(f.path);
+      inputs.push_back({f.what, f.path});
+    }
     if (scene.expectations.empty()) throw CliError(file + ": /expect: the scene has no expectations to check");
+    // a scene's outputs never land on a file it reads (a scene kept in the --out folder, say)
+    if (!out_dir.empty()) {
+      const std::filesystem::path dir(out_dir);
+      refuse_outputs_onto_inputs({{"--out's forces.csv", (dir / "forces.csv").string()},
+                                  {"--out's summary.json", (dir / "summary.json").string()}},
+                                 inputs);
+    }
     c.expected_hash = scene.expect_hash;
     RunOptions options;
     options.compile.data_dir = data_dir();

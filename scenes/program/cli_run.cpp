@@ -112,8 +112,7 @@ void run_command(const RunArgs& a) {
   render::PictureOptions pictures = a.pictures;
   parse_size(a.size, pictures);
   std::vector<NamedPath> inputs{{"the scene", a.scene}, {"the --replay log", a.replay}};
-  for (const SceneObject& o : scene.objects)
-    if (const auto* m = std::get_if<MeshShape>(&o.shape)) inputs.push_back({"the mesh of \"" + o.name + "\"", m->file});
+  for (const NamedFile& f : files_of(scene)) inputs.push_back({f.what, f.path});
   const std::filesystem::path out_dir(a.out);
   refuse_outputs_onto_inputs({{"--record", a.record},
                               {"--gltf", pictures.gltf},

@@ -91,6 +91,33 @@ TEST(CliInputs, AnOutputThatNamesAnInputIsRefusedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir + "/out/forces.csv"));
 }
 
+// Every file a scene reads is an input, not only the scene and its meshes: a scripted finger's
+// trajectory kept as forces.csv in the folder the outputs go to was overwritten by run (and by
+// check --out), which streamed the recording over the file it was reading keyframes from.
+TEST(CliInputs, AnOutputOntoATrajectoryFileIsRefusedForRunAndCheck) {
+  const std::string dir = scratch("onto_trajectory");
+  const std::string trajectory = "t,x,y,z\n0,0,0,0.1\n0.01,0,0,0.1\n";
+  const std::string scene_text = R"({"duration_s": 0.01, "gravity_m_per_s2": [0, 0, 0],
+    "objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+    "fingers": [{"finger": "index", "device": {"backend": "scripted", "trajectory": "forces.csv"}}],
+    "expect": [{"label": "ok", "quantity": "ball.lift_m", "statistic": "max", "over_s": [0, 0.01], "at_most": 0.01}]})";
+  // run: the scene and its trajectory in the --out folder
+  write(dir + "/out/scene.json", scene_text);
+  write(dir + "/out/forces.csv", trajectory);
+  expect_one_line_error(graspsim_run({"run", dir + "/out/scene.json", "--out", dir + "/out", "--no-frames", "--no-plots"}),
+                        "--out's forces.csv " + dir + "/out/forces.csv is the trajectory of finger 0", "run --out onto the trajectory");
+  // check: the scene's own output folder is DIR/<scene name>/, where this scene keeps its trajectory
+  write(dir + "/checked/scene/scene.json", scene_text);
+  write(dir + "/checked/scene/forces.csv", trajectory);
+  const auto r = graspsim_run({"check", dir + "/checked/scene/scene.json", "--out", dir + "/checked"});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("is the trajectory of finger 0"), std::string::npos) << r.out << r.err;
+  for (const std::string& f : {dir + "/out/forces.csv", dir + "/checked/scene/forces.csv"}) {
+    std::ifstream back(f);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(back)), std::istreambuf_iterator<char>()), trajectory) << f;
+  }
+}
+
 // The name a summary.json escape gives back: "\\" a backslash, "\xHH" that byte (the rule of
 // scenes/README.md), read here independently of the writer.
 std::string unescape_name(const std::string& s) {
