@@ -7,6 +7,7 @@
 #include "haptics/numbers.hpp"
 #include "scenes/format/expect_hash.hpp"
 #include "scenes/program/cli.hpp"
+#include "scenes/session/json_names.hpp"
 #include "scenes/session/outputs.hpp"
 
 namespace graspsim::cli {
@@ -28,23 +29,12 @@ std::string expectation_message(const ExpectationResult& r) {
   return "measured " + measured + " (" + r.bound + "; " + r.detail + ")";
 }
 
-// The length of the well-formed UTF-8 sequence at text[i] that XML allows, or 0 (RFC 3629's
-// table: no overlong forms, no surrogates, nothing past U+10FFFF; XML 1.0 also excludes U+FFFE
-// and U+FFFF).
+// The length of the well-formed UTF-8 sequence at text[i] that XML allows, or 0: UTF-8 as
+// summary.json reads it (utf8_length), less U+FFFE and U+FFFF, which XML 1.0 excludes.
 std::size_t xml_utf8_length(std::string_view text, std::size_t i) {
   const auto at = [&](std::size_t k) { return i + k < text.size() ? static_cast<unsigned char>(text[i + k]) : 0u; };
-  const auto cont = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xbf) { return at(k) >= lo && at(k) <= hi; };
-  const unsigned c = at(0);
-  if (c < 0x80) return 1;
-  if (c >= 0xc2 && c <= 0xdf) return cont(1) ? 2 : 0;
-  if (c == 0xe0) return cont(1, 0xa0) && cont(2) ? 3 : 0;
-  if (c == 0xed) return cont(1, 0x80, 0x9f) && cont(2) ? 3 : 0;
-  if (c == 0xef && at(1) == 0xbf && (at(2) == 0xbe || at(2) == 0xbf)) return 0;  // U+FFFE, U+FFFF
-  if (c >= 0xe1 && c <= 0xef) return cont(1) && cont(2) ? 3 : 0;
-  if (c == 0xf0) return cont(1, 0x90) && cont(2) && cont(3) ? 4 : 0;
-  if (c >= 0xf1 && c <= 0xf3) return cont(1) && cont(2) && cont(3) ? 4 : 0;
-  if (c == 0xf4) return cont(1, 0x80, 0x8f) && cont(2) && cont(3) ? 4 : 0;
-  return 0;
+  if (at(0) == 0xef && at(1) == 0xbf && (at(2) == 0xbe || at(2) == 0xbf)) return 0;  // U+FFFE, U+FFFF
+  return scenes::utf8_length(text, i);
 }
 
 std::string attr(const char* name, const std::string& value) { return std::string(" ") + name + "=\"" + xml_text(value) + "\""; }

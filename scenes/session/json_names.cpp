@@ -4,10 +4,8 @@
 #include <cstdio>
 
 namespace graspsim::scenes {
-namespace {
 
-// The length of the well-formed UTF-8 sequence that starts text[i] (RFC 3629 section 4, the
-// table of well-formed byte sequences), or 0 if none does.
+// RFC 3629 section 4, the table of well-formed byte sequences
 std::size_t utf8_length(std::string_view text, std::size_t i) {
   const auto at = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
   const unsigned char b = at(i);
@@ -32,6 +30,8 @@ std::size_t utf8_length(std::string_view text, std::size_t i) {
     if (at(i + k) < 0x80 || at(i + k) > 0xBF) return 0;
   return n;
 }
+
+namespace {
 
 nlohmann::ordered_json escaped(const nlohmann::ordered_json& v) {
   if (v.is_string()) return escape_name(v.get_ref<const std::string&>());

@@ -13,6 +13,10 @@
 
 namespace graspsim::scenes {
 
+/// The length of the well-formed UTF-8 sequence starting at byte i of `text` (RFC 3629: no
+/// overlong forms, no surrogates, nothing past U+10FFFF), or 0 if none starts there.
+std::size_t utf8_length(std::string_view text, std::size_t i);
+
 /// `text` under the rule above.
 std::string escape_name(std::string_view text);
 
