@@ -360,6 +360,68 @@ def ping_pong(side):
                       "10 cm and hold it 2 s: the coupling is solved with the ball's response, so it neither buzzes nor is "
                       "squeezed out.", path[-1][0], [TABLE, obj], fingers, expect, hand(side, (0.0, 0.09)))
 
+TRIPOD = (("thumb", 270.0), ("index", 30.0), ("middle", 150.0))
+
+
+def ring_fingers(times):
+    """Thumb, index and middle at 120 degrees about the vertical through the origin; times: [(t, z, distance from it)]."""
+    fingers = []
+    for name, a_deg in TRIPOD:
+        a = math.radians(a_deg)
+        kf = [{"t_s": t, "position_m": [round(d * math.cos(a), 6), round(d * math.sin(a), 6), round(z, 6)]} for t, z, d in times]
+        fingers.append(finger(name, kf))
+    return fingers
+
+
+def tripod_threshold(factor):
+    """A tripod holds a ball in the air with a firm squeeze, then eases it to factor * m g / (3 mu)."""
+    r, mass = 0.03, 0.1
+    threshold = mass * G / (3 * MU)            # F_n* per finger: the three tangential forces carry m g
+    depth = threshold / K
+    open_r, lift = r + FINGER_R + 0.02, 0.05
+    firm, eased = r + FINGER_R - 3.0 * depth, r + FINGER_R - factor * depth
+    times = [(0.0, 2 * r + 0.03, open_r), (1.0, r, open_r), (1.8, r, firm), (2.3, r, firm), (3.5, r + lift, firm),
+             (4.0, r + lift, firm), (5.0, r + lift, eased), (6.5, r + lift, eased)]
+    end = times[-1][0]
+    expect = [held("ball", 5.2, end, 1e-4)] if factor > 1 else [
+        {"label": "ball slips out while the squeeze eases (more than 5 mm relative to the fingers)", "slipped": "ball",
+         "over_s": [4.0, end], "tolerance_m": 0.005}]
+    word = "holds" if factor > 1 else "slips"
+    return scene(f"tripod {word} at {factor:g} m g / (3 mu)",
+                 f"Thumb, index and middle at 120 degrees in the equatorial plane of a {mass * 1000:g} g sphere of radius "
+                 f"{r * 100:g} cm, no hand. Each contact normal is horizontal, so the weight m g is carried by the three "
+                 f"tangential forces alone, m g / 3 each by symmetry; a contact sticks while m g / 3 <= mu F_n, so the "
+                 f"squeeze per finger must be at least F_n* = m g / (3 mu) = {threshold:.5f} N (mu = {MU:g}), a device "
+                 f"depth d = F_n / k = {depth * 1000:.5f} mm (k = {K:g} N/m). Lifted {lift * 100:g} cm with 3 F_n*, the "
+                 f"squeeze is eased to {factor:g} F_n* over 1 s: it {word}.", end, [TABLE, ball(mass=mass, r=r, colour="#9fd356")],
+                 ring_fingers(times), expect)
+
+
+def five_fingers_box():
+    """Thumb on one face of a 10 cm box, the four fingers on the other, lift it 5 cm and hold it 2 s."""
+    mass, half, f = 0.1, 0.02, 0.5             # F_n of each finger; the thumb balances all four: 4 f
+    box = {"name": "box", "shape": {"type": "box", "size_m": [0.1, 2 * half, 2 * half]}, "mass_kg": mass,
+           "pose": {"position_m": [0, 0, half]}, "material": "plastic", "colour": "#3a7bd5"}
+    fingers = [finger("thumb", keyframes(pinch_path(0.0, 0.0, half, 4 * f / K, 0.05, 2.5, release=False), -1))]
+    for name, x in (("index", 0.03), ("middle", 0.01), ("ring", -0.01), ("pinky", -0.03)):
+        fingers.append(finger(name, keyframes(pinch_path(0.0, x, half, f / K, 0.05, 2.5, release=False), 1)))
+    end = fingers[0]["device"]["trajectory"]["keyframes"][-1]["t_s"]
+    expect = [lifted("box", 4.0, end, 0.045), held("box", 4.0, end, 1e-4)]
+    # torque about x (the long axis): the two faces carry m g / 2 each; the four fingers share theirs
+    for name, fn, ft in [("thumb", 4 * f, mass * G / 2)] + [(n, f, mass * G / 8) for n in ("index", "middle", "ring", "pinky")]:
+        expect += [{"label": f"{name} F_n {fn:g} N (within 1 %) while held", "quantity": f"{name}.normal_force_n",
+                    "over_s": [4.0, end], "statistic": st, "at_least" if st == "min" else "at_most": fn * b}
+                   for st, b in (("min", 0.99), ("max", 1.01))]
+        expect.append({"label": f"{name} |F_t| {ft:.5f} N on average (within 1 %) while held", "quantity": f"{name}.tangential_force_n",
+                       "over_s": [4.0, end], "statistic": "mean", "at_least": 0.99 * ft, "at_most": 1.01 * ft})
+    return scene("five fingers hold a box",
+                 f"Thumb on one face of a {mass * 1000:g} g box 10 cm long, index, middle, ring and pinky 2 cm apart on "
+                 f"the other, no hand; each finger squeezes {f:g} N, the thumb {4 * f:g} N (the box settles where they "
+                 "balance). Lifted 5 cm and held 2 s. The weight is shared by the tangential forces: the torque about the "
+                 "box's long axis gives each face m g / 2, the thumb alone and the four fingers m g / 8 each.",
+                 end, [TABLE, box], fingers, expect)
+
+
 def tripod():
     """Three fingers at 120 degrees in a horizontal ring squeeze a 30 g sphere of radius 3 cm, lift and hold it."""
     r, mass = 0.03, 0.03
@@ -368,12 +430,7 @@ def tripod():
     open_r = r + FINGER_R + 0.02
     times = [(0.0, 0.09, open_r), (1.0, r, open_r), (1.8, r, apart), (2.3, r, apart), (3.5, r + 0.1, apart), (5.5, r + 0.1, apart),
              (6.7, r, apart), (7.2, r, open_r), (8.0, 0.09, open_r)]
-    fingers = []
-    for name, a_deg in (("thumb", 270.0), ("index", 30.0), ("middle", 150.0)):
-        a = math.radians(a_deg)
-        kf = [{"t_s": t, "position_m": [round(d * math.cos(a), 6), round(d * math.sin(a), 6), round(z, 6)]} for t, z, d in times]
-        f = finger(name, kf)
-        fingers.append(f)
+    fingers = ring_fingers(times)
     obj = ball(mass=mass, r=r, colour="#9fd356")
     expect = [lifted("ball", 3.5, 5.5, 0.095), held("ball", 4.0, 5.5)]
     expect += [steady(f"{n}.force_z_n", 4.0, 5.5, 1e-6) for n in ("thumb", "index", "middle")]
@@ -461,6 +518,9 @@ def main():
     write(os.path.join(reg, "rolling_ball.json"), rolling_ball())
     write(os.path.join(reg, "ping_pong_pinch_left.json"), ping_pong("left"))
     write(os.path.join(reg, "light_sphere_three_fingers.json"), tripod())
+    write(os.path.join(reg, "tripod_holds_above_threshold.json"), tripod_threshold(1.05))
+    write(os.path.join(reg, "tripod_slips_below_threshold.json"), tripod_threshold(0.95))
+    write(os.path.join(reg, "five_fingers_hold_a_box.json"), five_fingers_box())
     write(os.path.join(reg, "tower_of_twenty.json"),
           tower(20, lambda i: 0.1, "a tower of 20 boxes", "Twenty 4 cm boxes of 100 g (mu 0.6) stacked on the table, on the soft step: they stand."))
     write(os.path.join(reg, "tower_of_mass_ratios.json"),
