@@ -373,8 +373,9 @@ def ring_fingers(times):
     return fingers
 
 
-def tripod_threshold(factor):
-    """A tripod holds a ball in the air with a firm squeeze, then eases it to factor * m g / (3 mu)."""
+def tripod_threshold(factor, side=None):
+    """A tripod holds a ball in the air with a firm squeeze, then eases it to factor * m g / (3 mu); with a hand
+    on `side`, its avatar follows the three proxies (it does not push back: the forces are those without it)."""
     r, mass = 0.03, 0.1
     threshold = mass * G / (3 * MU)            # F_n* per finger: the three tangential forces carry m g
     depth = threshold / K
@@ -387,14 +388,21 @@ def tripod_threshold(factor):
         {"label": "ball slips out while the squeeze eases (more than 5 mm relative to the fingers)", "slipped": "ball",
          "over_s": [4.0, end], "tolerance_m": 0.005}]
     word = "holds" if factor > 1 else "slips"
-    return scene(f"tripod {word} at {factor:g} m g / (3 mu)",
+    hand_desc, who = None, "no hand"
+    if side:
+        # 15 synergies: with 6 the least-squares fit of three tips leaves the middle 16 mm off its proxy
+        hand_desc, who = hand(side, (0.0, times[0][1])), f"the {side} hand's avatar following them (15 synergies)"
+        hand_desc["synergies"] = 15
+        expect += [{"label": f"the {n} fingertip within 1 mm of its proxy from 2.5 s on", "quantity": f"{n}.hand_error_m",
+                    "over_s": [2.5, end], "statistic": "max", "at_most": 0.001} for n, _ in TRIPOD]
+    return scene(f"tripod {word} at {factor:g} m g / (3 mu)" + (f", {side} hand" if side else ""),
                  f"Thumb, index and middle at 120 degrees in the equatorial plane of a {mass * 1000:g} g sphere of radius "
-                 f"{r * 100:g} cm, no hand. Each contact normal is horizontal, so the weight m g is carried by the three "
+                 f"{r * 100:g} cm, {who}. Each contact normal is horizontal, so the weight m g is carried by the three "
                  f"tangential forces alone, m g / 3 each by symmetry; a contact sticks while m g / 3 <= mu F_n, so the "
                  f"squeeze per finger must be at least F_n* = m g / (3 mu) = {threshold:.5f} N (mu = {MU:g}), a device "
                  f"depth d = F_n / k = {depth * 1000:.5f} mm (k = {K:g} N/m). Lifted {lift * 100:g} cm with 3 F_n*, the "
                  f"squeeze is eased to {factor:g} F_n* over 1 s: it {word}.", end, [TABLE, ball(mass=mass, r=r, colour="#9fd356")],
-                 ring_fingers(times), expect)
+                 ring_fingers(times), expect, hand_desc)
 
 
 def five_fingers_box():
@@ -520,6 +528,8 @@ def main():
     write(os.path.join(reg, "light_sphere_three_fingers.json"), tripod())
     write(os.path.join(reg, "tripod_holds_above_threshold.json"), tripod_threshold(1.05))
     write(os.path.join(reg, "tripod_slips_below_threshold.json"), tripod_threshold(0.95))
+    write(os.path.join(reg, "tripod_holds_above_threshold_left_hand.json"), tripod_threshold(1.05, "left"))
+    write(os.path.join(reg, "tripod_slips_below_threshold_left_hand.json"), tripod_threshold(0.95, "left"))
     write(os.path.join(reg, "five_fingers_hold_a_box.json"), five_fingers_box())
     write(os.path.join(reg, "tower_of_twenty.json"),
           tower(20, lambda i: 0.1, "a tower of 20 boxes", "Twenty 4 cm boxes of 100 g (mu 0.6) stacked on the table, on the soft step: they stand."))
