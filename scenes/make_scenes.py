@@ -363,12 +363,13 @@ def ping_pong(side):
 TRIPOD = (("thumb", 270.0), ("index", 30.0), ("middle", 150.0))
 
 
-def ring_fingers(times):
-    """Thumb, index and middle at 120 degrees about the vertical through the origin; times: [(t, z, distance from it)]."""
+def ring_fingers(times, digits=6):
+    """Thumb, index and middle at 120 degrees about the vertical through the origin; times: [(t, z, distance from it)].
+    digits: a device position rounded to 1 um is up to 0.12 % of a 0.4 mm squeeze depth; a threshold scene keeps 1 nm."""
     fingers = []
     for name, a_deg in TRIPOD:
         a = math.radians(a_deg)
-        kf = [{"t_s": t, "position_m": [round(d * math.cos(a), 6), round(d * math.sin(a), 6), round(z, 6)]} for t, z, d in times]
+        kf = [{"t_s": t, "position_m": [round(c, digits) for c in (d * math.cos(a), d * math.sin(a), z)]} for t, z, d in times]
         fingers.append(finger(name, kf))
     return fingers
 
@@ -402,7 +403,7 @@ def tripod_threshold(factor, side=None):
                  f"squeeze per finger must be at least F_n* = m g / (3 mu) = {threshold:.5f} N (mu = {MU:g}), a device "
                  f"depth d = F_n / k = {depth * 1000:.5f} mm (k = {K:g} N/m). Lifted {lift * 100:g} cm with 3 F_n*, the "
                  f"squeeze is eased to {factor:g} F_n* over 1 s: it {word}.", end, [TABLE, ball(mass=mass, r=r, colour="#9fd356")],
-                 ring_fingers(times), expect, hand_desc)
+                 ring_fingers(times, digits=9), expect, hand_desc)
 
 
 def five_fingers_box():
