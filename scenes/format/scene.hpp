@@ -214,7 +214,6 @@ struct SimulationSettings {
   int soft_iterations = sim::WorldSettings{}.soft_iterations;          ///< soft_step, per sub-step
   int relax_iterations = sim::WorldSettings{}.relax_iterations;        ///< soft_step, per sub-step
   double static_friction_speed_m_per_s = sim::WorldSettings{}.static_friction_speed_m_per_s;
-  double tessellation_error_m = 1e-5;  ///< contact_settings_from_sim's max_radial_error_m
 };
 
 /// One line of `graspsim check`: a quantity against a bound.

@@ -1,5 +1,5 @@
 // The scene's "simulation" settings (sim's solver and its iterations, the static-friction
-// speed, contact's tessellation error) and the object pairs whose contacts are recorded.
+// speed) and the object pairs whose contacts are recorded.
 #include <string>
 
 #include "scenes/format/scene_loader_parts.hpp"
@@ -29,8 +29,11 @@ void read_simulation(Context& c, const JsonValue& v) {
   if (const auto x = v.find("static_friction_speed_m_per_s")) {
     s.static_friction_speed_m_per_s = x->number_in(0.0, 1.0, "a sliding speed from 0 to 1 m/s (default 0.001)");
   }
-  if (const auto x = v.find("tessellation_error_m")) {
-    s.tessellation_error_m = x->number_in(1e-6, 1e-3, "a distance from 1e-6 to 1e-3 m (default 1e-5)");
+  // spheres and capsules are touched on their exact surfaces, by contact and sim alike: an error
+  // for their tessellation would change nothing, and a setting that does nothing is an error
+  if (v.has("tessellation_error_m")) {
+    v.at("tessellation_error_m", "").fail_with("spheres and capsules are felt on their exact surfaces, by contact and sim alike, "
+                                               "so no tessellation error applies: remove the key");
   }
 }
 

@@ -18,6 +18,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -127,6 +128,9 @@ SceneCheck check_scene(const std::string& file, const std::string& out_dir, cons
     RunOptions options;
     options.compile.data_dir = data_dir();
     options.registry = &registry;
+    // the row file goes beside the outputs when there are any (it is unlinked at once): $TMPDIR
+    // may be a tmpfs, where an hour's rows would sit in memory
+    if (!out_dir.empty()) options.recording_dir = std::filesystem::path(out_dir).parent_path().string();
     const SceneDescription as_written = scene;  // the variants are turned from it
     const RunResult run = run_scene(std::move(scene), options);
     c.results = evaluate_expectations(*run.model, run.recording);
@@ -180,16 +184,27 @@ void for_each_in_order(std::size_t n, int jobs, const std::function<SceneCheck(s
   for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stops, s);
   pthread_sigmask(SIG_BLOCK, &stops, &old);  // inherited by the jobs' threads
   for (int w = 0; w < std::min<int>(jobs, static_cast<int>(n)); ++w) {
-    workers.emplace_back([&] {
-      for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-        SceneCheck c = task(i);
-        const std::lock_guard lock(mutex);
-        finished[i] = std::move(c);
-        ready.notify_all();
-      }
-    });
+    try {
+      workers.emplace_back([&] {
+        for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+          SceneCheck c = task(i);
+          const std::lock_guard lock(mutex);
+          finished[i] = std::move(c);
+          ready.notify_all();
+        }
+      });
+    } catch (const std::system_error&) {
+      break;  // the system gives no more threads (a process limit): the jobs started take every scene
+    }
   }
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  if (workers.empty()) {  // not one: this thread checks them, as --jobs 1 does
+    for (std::size_t i = 0; i < n; ++i) {
+      SceneCheck c = task(i);
+      done(c);
+    }
+    return;
+  }
   const auto join = [&] {
     for (std::thread& t : workers) t.join();
   };

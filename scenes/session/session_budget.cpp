@@ -31,6 +31,10 @@ std::string mib(double bytes) { return haptics::format_number(std::round(bytes /
 // The triangles contact tessellates a round body with: the rule of contact_settings_from_sim
 // (the scene's tessellation error, or kMaxRelativeRadialError of the radius), one tessellation per distinct
 // size, kept only as its count.
+// contact_settings_from_sim's tessellation of a sphere or capsule (its default): contact and sim
+// touch the exact surface, but the mesh is still built, for the body's bounds
+constexpr double kRoundMeshErrorM = 1e-5;
+
 class RoundTriangles {
  public:
   explicit RoundTriangles(double radial_error_m) : radial_error_m_(radial_error_m) {}
@@ -44,7 +48,7 @@ class RoundTriangles {
   }
 
  private:
-  double radial_error_m_;  // the scene's tessellation_error_m
+  double radial_error_m_;
   std::map<std::pair<double, double>, double> counts_;
 };
 
@@ -133,14 +137,14 @@ void check_recording_space(const SceneDescription& scene, const StreamFiles& fil
 }
 
 void check_scene_cost(const SceneDescription& scene) {
-  RoundTriangles round(scene.simulation.tessellation_error_m);
+  RoundTriangles round(kRoundMeshErrorM);
   double triangles = 0.0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     triangles += shape_triangles(scene.objects[i].shape, round);
     if (triangles > static_cast<double>(kMaxContactTriangles)) {
       throw SceneError(scene.file + ": contact would touch more than " + std::to_string(kMaxContactTriangles) +
                        " triangles (the limit) by /objects/" + std::to_string(i) + " of " + std::to_string(scene.objects.size()) +
-                       " (" + haptics::format_number(triangles) + " so far; a sphere or capsule is tessellated to the scene's tessellation_error_m, default 0.01 mm): " +
+                       " (" + haptics::format_number(triangles) + " so far; a sphere or capsule is tessellated to 0.01 mm for its bounds): " +
                        "use fewer round objects or meshes of fewer triangles");
     }
   }

@@ -111,7 +111,7 @@ std::unique_ptr<contact::ContactModel> build_contact(const SceneDescription& sce
     const SceneMaterial& m = scene.materials[f.material];
     finger_materials.push_back({m.static_friction, m.dynamic_friction});
   }
-  contact::ContactModelSettings settings = contact::contact_settings_from_sim(sim, fingers, finger_materials, scene.simulation.tessellation_error_m);
+  contact::ContactModelSettings settings = contact::contact_settings_from_sim(sim, fingers, finger_materials);
   // a glTF object is touched on its own triangles, concave or not, carried into sim's body frame
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const auto* mesh = std::get_if<MeshShape>(&scene.objects[i].shape);

@@ -113,7 +113,7 @@ CASES = [
     ("simulation_negative_static_speed.json", change(lambda s: s.__setitem__("simulation", {"static_friction_speed_m_per_s": -1e-3})),
      "/simulation/static_friction_speed_m_per_s: expected a sliding speed from 0 to 1 m/s (default 0.001), found -0.001"),
     ("simulation_coarse_tessellation.json", change(lambda s: s.__setitem__("simulation", {"tessellation_error_m": 0.01})),
-     "/simulation/tessellation_error_m: expected a distance from 1e-6 to 1e-3 m (default 1e-5), found 0.01"),
+     "/simulation/tessellation_error_m: spheres and capsules are felt on their exact surfaces, by contact and sim alike, so no tessellation error applies: remove the key"),
     ("contacts_unknown_object.json", change(lambda s: s.__setitem__("outputs", {"contacts": [["ball", "tabel"]]})),
      '/outputs/contacts/0/1: no object named "tabel" (did you mean "table"?)'),
     ("contacts_not_a_pair.json", change(lambda s: s.__setitem__("outputs", {"contacts": [["ball"]]})),

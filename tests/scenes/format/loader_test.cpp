@@ -81,13 +81,12 @@ TEST(SceneLoader, SimulationSettingsAndRecordedContacts) {
   EXPECT_EQ(d.simulation.position_iterations, world.position_iterations);
   EXPECT_EQ(d.simulation.substeps, world.substeps);
   EXPECT_EQ(d.simulation.static_friction_speed_m_per_s, 1e-3);
-  EXPECT_EQ(d.simulation.tessellation_error_m, 1e-5);
   EXPECT_TRUE(d.outputs.contacts.empty());
   const SceneDescription s = parse_scene(
       R"({"objects": [{"name": "table", "shape": {"type": "plane"}}, {"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
           "outputs": {"contacts": [["ball", "table"]]},
           "simulation": {"contact_solver": "soft_step", "substeps": 8, "soft_iterations": 3, "relax_iterations": 0,
-                         "static_friction_speed_m_per_s": 0.01, "tessellation_error_m": 2e-5},
+                         "static_friction_speed_m_per_s": 0.01},
           "expect": [{"quantity": "ball/table.slipping", "at_s": 1, "at_most": 0}]})",
       "s.json", "");
   EXPECT_EQ(s.simulation.contact_solver, sim::ContactSolver::soft_step);
@@ -95,7 +94,6 @@ TEST(SceneLoader, SimulationSettingsAndRecordedContacts) {
   EXPECT_EQ(s.simulation.soft_iterations, 3);
   EXPECT_EQ(s.simulation.relax_iterations, 0);
   EXPECT_EQ(s.simulation.static_friction_speed_m_per_s, 0.01);
-  EXPECT_EQ(s.simulation.tessellation_error_m, 2e-5);
   ASSERT_EQ(s.outputs.contacts.size(), 1u);
   EXPECT_EQ(s.outputs.contacts[0].a, 1u);
   EXPECT_EQ(s.outputs.contacts[0].b, 0u);

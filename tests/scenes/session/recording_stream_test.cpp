@@ -254,22 +254,26 @@ TEST(RecordingStream, RealTimeRowsKeptAndDroppedAddUp) {
       parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}]})", "rt.json", "");
   const std::unique_ptr<SessionModel> model = compile_session(s, offline().compile);
   RecordingStream stream(*model, {"", 1, testing::TempDir()}, true, 2);
+  std::vector<int> committed;  // the rows the ring took, as the producer saw them
+  committed.reserve(20000);
   for (int r = 0; r < 20000; ++r) {
     if (r % 1000 == 999) std::this_thread::sleep_for(std::chrono::milliseconds(3));  // the writer catches up now and then
     const std::span<double> row = stream.recording().next_row();
     if (row.empty()) continue;
     fill(row, r);
     stream.recording().commit_row();
+    committed.push_back(r);
   }
   const Recording rec = stream.finish();
-  EXPECT_EQ(rec.rows() + rec.dropped_rows(), 20000u);
   std::printf("[ measured ] real time into a ring of 2: %zu rows kept, %llu dropped\n", rec.rows(),
               static_cast<unsigned long long>(rec.dropped_rows()));
-  double last = -1.0;
+  // exactly the committed rows, in order, none lost between the ring and the file, each whole;
+  // the drop count is every push the ring refused
+  ASSERT_EQ(rec.rows(), committed.size());
+  EXPECT_EQ(rec.dropped_rows(), 20000u - committed.size());
   for (std::size_t i = 0; i < rec.rows(); ++i) {
-    ASSERT_GT(rec.at(i, 0), last);
+    ASSERT_EQ(rec.at(i, 0), static_cast<double>(committed[i])) << "row " << i;
     ASSERT_EQ(rec.at(i, 7), rec.at(i, 0) + 1.75);
-    last = rec.at(i, 0);
   }
 }
 
