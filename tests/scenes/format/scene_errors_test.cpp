@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tests/support/run_graspsim.hpp"
+#include "tests/support/scratch_dir.hpp"
 #include "tests/scenes/format/corpus_list.hpp"
 
 namespace {
@@ -32,7 +33,8 @@ class SceneErrors : public testing::TestWithParam<BadInput> {};
 
 TEST_P(SceneErrors, OneLineNamingThePlaceAndExitTwo) {
   const BadInput& bad = GetParam();
-  const std::string out = testing::TempDir() + "/graspsim_bad_out_" + std::to_string(::getpid());
+  const graspsim::test::ScratchDir scratch("graspsim_bad_out");
+  const std::string out = scratch.sub("out");
   const auto r = graspsim::test::run_program({GRASPSIM_EXE, "run", bad.argument, "--out", out}, corpus_dir());
   EXPECT_EQ(r.exit_code, 2) << r.err;
   ASSERT_FALSE(r.err.empty());
@@ -54,15 +56,15 @@ TEST(SceneErrorsCorpus, HoldsAtLeast25Cases) { EXPECT_GE(corpus().size(), 25u); 
 
 // A scene file over the 16 MiB limit is refused before it is read.
 TEST(SceneErrorsCorpus, AnOversizedSceneIsRefusedUnread) {
-  const std::string big = testing::TempDir() + "/graspsim_big_scene_" + std::to_string(::getpid()) + ".json";
+  const graspsim::test::ScratchDir scratch("graspsim_big_scene");
+  const std::string big = scratch.sub("big.json");
   {
     std::ofstream f(big);
     f << "{\"objects\": [], \"description\": \"" << std::string((16u << 20) + 1, 'x') << "\"}";
   }
-  const auto r = graspsim::test::run_program({GRASPSIM_EXE, "run", big, "--out", testing::TempDir() + "/big_out"});
+  const auto r = graspsim::test::run_program({GRASPSIM_EXE, "run", big, "--out", scratch.sub("out")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("over the 16 MiB limit"), std::string::npos) << r.err;
-  std::filesystem::remove(big);
 }
 
 }  // namespace

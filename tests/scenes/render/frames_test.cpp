@@ -19,6 +19,7 @@
 #include "scenes/render/image.hpp"
 #include "scenes/render/renderer.hpp"
 #include "tests/support/run_graspsim.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace graspsim::render {
 namespace {
@@ -131,7 +132,8 @@ TEST(Frames, WithoutAWorkingFfmpegOrGnuplotTheRunWarnsAndKeepsItsFrames) {
 
 // Each picture option given wrong is a one-line error naming it and the fix, before the run.
 TEST(Frames, APictureOptionGivenWrongIsRefusedByName) {
-  const std::string out = testing::TempDir() + "/graspsim_bad_options_" + std::to_string(::getpid());
+  const test::ScratchDir scratch("graspsim_bad_options");
+  const std::string out = scratch.sub("out");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--size", "10x10"}, "--size 10x10: give WIDTHxHEIGHT in pixels, each 16 to 4096 (e.g. 640x480)"},
       {{"--size", "640x480x2"}, "--size 640x480x2: give WIDTHxHEIGHT"},

@@ -24,6 +24,7 @@
 
 #include "scenes/render/process.hpp"
 #include "tests/support/run_graspsim.hpp"
+#include "tests/support/scratch_dir.hpp"
 #include "scenes/render/image.hpp"
 #include "scenes/render/live_view.hpp"
 // last: it brings <resolv.h>, whose _res macro breaks Eigen's headers after it
@@ -77,14 +78,14 @@ TEST(LiveView, ServesTheNewestFrameItsStateAndAStreamOfJpegs) {
 TEST(LiveView, APortInUseIsAClearErrorBeforeTheRun) {
   LiveView taken(0);
   const std::string port = std::to_string(taken.port());
-  const std::string out = testing::TempDir() + "/graspsim_view_in_use_" + std::to_string(::getpid());
+  const test::ScratchDir scratch("graspsim_view_in_use");
+  const std::string out = scratch.sub("out");
   const test::ProgramRun r = test::run_program({GRASPSIM_EXE, "run", "--duration", "0.1", "--no-plots", "--view", port, "--out", out});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--view " + port + ": cannot listen on 127.0.0.1:" + port + " (in use? give another port, or 0 for any free one)"),
             std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(out + "/forces.csv"));
-  std::filesystem::remove_all(out);
 }
 
 // The sockets open in this process, as /proc/self/fd shows them ("socket:[inode]").
