@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace graspsim::avatar {
 namespace {
@@ -91,10 +92,15 @@ RangeStepResult range_constrained_step(const HandModel& model, const JointVector
   RangeStepResult result;
   if (metric_llt.info() != Eigen::Success) return {false, 0, 0};
 
+  // the joints the synergies move (a zero row of S: no z reaches the joint's bounds)
+  std::uint32_t moving = 0;
+  for (int j = 0; j < kJointCount; ++j)
+    if (s.row(j).squaredNorm() != 0.0) moving |= std::uint32_t{1} << j;
+
   // warm start: the previous working set, where its bounds are still met (dz = 0 lies on them)
   WorkingSet w(n);
   for (int k = 0; k < kBoundCount; ++k) {
-    if ((working & (RangeSet{1} << k)) == 0 || s.row(k / 2).squaredNorm() == 0.0) continue;
+    if ((working & (RangeSet{1} << k)) == 0 || ((moving >> (k / 2)) & 1u) == 0) continue;
     if (rhs_of(model, q, k) < -kTightRad) continue;
     w.add(k, sign_of(k) * s.row(k / 2).transpose());
   }
@@ -126,20 +132,32 @@ RangeStepResult range_constrained_step(const HandModel& model, const JointVector
     }
     if (!p.allFinite()) return {false, m, result.iterations};
 
-    // ratio test: the first bound outside W that the step p would cross
+    // ratio test: the first bound outside W that the step p would cross. A joint's two bounds
+    // share its row of S: its products with p and dz are taken once (the same dot products,
+    // so the same bits, as one per bound; half the work of the stage's hottest loop).
     double alpha = 1.0;
     int blocking = -1;
     const double p_norm = p.norm();
     if (p_norm > kStepEpsilon) {
-      for (int k = 0; k < kBoundCount; ++k) {
-        if (s.row(k / 2).squaredNorm() == 0.0 || w.contains(k)) continue;
-        const double rate = sign_of(k) * s.row(k / 2).dot(p);
-        if (rate >= -kRateRelEpsilon * p_norm) continue;
-        const double slack = std::max(sign_of(k) * s.row(k / 2).dot(dz) - rhs_of(model, q, k), 0.0);
-        const double t = slack / -rate;
-        if (t < alpha) {
-          alpha = t;
-          blocking = k;
+      for (int j = 0; j < kJointCount; ++j) {
+        if (((moving >> j) & 1u) == 0) continue;
+        const double row_p = s.row(j).dot(p);
+        double row_dz = 0.0;
+        bool row_dz_known = false;
+        for (int k = 2 * j; k <= 2 * j + 1; ++k) {
+          if (w.contains(k)) continue;
+          const double rate = sign_of(k) * row_p;
+          if (rate >= -kRateRelEpsilon * p_norm) continue;
+          if (!row_dz_known) {
+            row_dz = s.row(j).dot(dz);
+            row_dz_known = true;
+          }
+          const double slack = std::max(sign_of(k) * row_dz - rhs_of(model, q, k), 0.0);
+          const double t = slack / -rate;
+          if (t < alpha) {
+            alpha = t;
+            blocking = k;
+          }
         }
       }
       dz += alpha * p;
