@@ -112,7 +112,7 @@ std::string segment_name(int slot) {
   return std::string(finger_name(f)) + "." + kBone[slot % kBonesPerFinger];
 }
 
-HandCollision fit_hand_collision(const HandMesh& mesh) {
+std::array<std::vector<glm::dvec3>, kSkinSlots> segment_points(const HandMesh& mesh) {
   std::array<std::vector<glm::dvec3>, kSkinSlots> points;
   for (std::size_t i = 0; i < mesh.rest_positions_m.size(); ++i) {
     const auto& w = mesh.vertex_weights[i];
@@ -121,6 +121,11 @@ HandCollision fit_hand_collision(const HandMesh& mesh) {
     // into the segment's frame at rest: H_b(rest)^-1 v (the palm's frame is the palm frame)
     points[static_cast<std::size_t>(slot)].push_back(transform_point(mesh.rest_inverse[static_cast<std::size_t>(slot)], mesh.rest_positions_m[i]));
   }
+  return points;
+}
+
+HandCollision fit_hand_collision(const HandMesh& mesh) {
+  const auto points = segment_points(mesh);
   HandCollision out;
   for (int s = 0; s < kSkinSlots; ++s) out.segments[static_cast<std::size_t>(s)] = fit_capsule(points[static_cast<std::size_t>(s)]);
   return out;

@@ -11,6 +11,8 @@
 // (bone_poses(); the palm's is the palm frame), so the fitted capsule follows the bone rigidly.
 #include <array>
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -33,6 +35,10 @@ struct SegmentCapsule {
 struct HandCollision {
   std::array<SegmentCapsule, kSkinSlots> segments;
 };
+
+/// The vertices each segment carries (those whose heaviest weight is its slot), at rest, in the
+/// segment's frame; kSkinSlots lists (allocates).
+std::array<std::vector<glm::dvec3>, kSkinSlots> segment_points(const HandMesh& mesh);
 
 /// Fits every segment's capsule to `mesh` (once, at load; allocates).
 HandCollision fit_hand_collision(const HandMesh& mesh);
