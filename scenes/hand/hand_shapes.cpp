@@ -16,6 +16,8 @@
 namespace graspsim::scenes {
 namespace {
 
+constexpr double kHullTargetFraction = 0.8;
+
 // CGAL's hull of the points, through sim's model builder (a static body, so that no mass is
 // asked for), brought back from the body's frame into the segment's.
 sim::ConvexPolytope hull_of(const std::vector<glm::dvec3>& points, int slot) {
@@ -126,7 +128,8 @@ HandShapes fit_hand_shapes(const avatar::HandMesh& mesh, double tolerance_m) {
       continue;
     }
     try {
-      fit_parts(p, s, tolerance_m, kMaxHullParts, shape.hulls);
+      // hulls are split to 80 % of the tolerance, so that no segment sits on the bound by rounding
+      fit_parts(p, s, kHullTargetFraction * tolerance_m, kMaxHullParts, shape.hulls);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("hand segment " + avatar::segment_name(s) + ": no capsule within " +
                                   std::to_string(tolerance_m * 1e3) + " mm and no hull (" + e.what() + ")");

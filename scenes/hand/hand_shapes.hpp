@@ -5,7 +5,7 @@
 // is the cheapest shape to collide; else CGAL's convex hulls of the segment's vertices (through
 // sim's model builder, as every hull in graspsim): one hull, or where the skin is concave (the
 // webs between the fingers, the hollow of the palm) a union of hulls of parts of the vertices,
-// split in halves across their longest spread until each part is within the tolerance (at most
+// split in halves across the best axis until each part is within 80 % of the tolerance (at most
 // kMaxHullParts). A vertex's error is its depth below the surface of the deepest part holding
 // it (0 on a hull; the union's surface is at least that far out).
 #include <array>
