@@ -23,6 +23,7 @@ add_library(graspsim_sim STATIC
   shape_mesh.cpp
   solver.cpp
   solver_iterate.cpp
+  query.cpp
   state.cpp
   step.cpp
   step_report.cpp)

@@ -6,6 +6,7 @@ graspsim_add_test(NAME sim_tests LABEL sim
     compound_test.cpp
     determinism_test.cpp
     free_body_test.cpp
+    query_test.cpp
     kinematic_test.cpp
     friction_isotropy_test.cpp
     friction_test.cpp

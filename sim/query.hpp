@@ -1,0 +1,53 @@
+#pragma once
+// Contacts of a convex shape the world does not hold (a hand segment) with the world's bodies,
+// found by the step's own narrowphase, so that the shape touches spheres, capsules, boxes, hulls,
+// compounds (part by part) and the ground exactly as the bodies touch each other. The world is
+// not changed: the caller decides what the contacts do (scenes/hand: the soft-synergy hand).
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "sim/contact_manifold.hpp"
+#include "sim/model.hpp"
+#include "sim/state.hpp"
+
+namespace graspsim::sim {
+
+/// A convex shape outside the model, in its own frame: a sphere, a capsule along z
+/// (half_height_m either side of the origin) or a polytope (the caller keeps it alive).
+struct QueryShape {
+  ShapeKind kind = ShapeKind::capsule;
+  const ConvexPolytope* polytope = nullptr;  ///< convex_hull
+  double radius_m = 0.0;                     ///< sphere, capsule
+  double half_height_m = 0.0;                ///< capsule
+};
+
+/// One point where a query shape touches a body.
+struct QueryContact {
+  BodyId body = 0;
+  glm::dvec3 position_m{0.0};  ///< world, midway between the surfaces
+  glm::dvec3 normal{0.0, 0.0, 1.0};  ///< unit, from the body to the query shape
+  double separation_m = 0.0;   ///< signed gap along the normal (negative: penetration)
+};
+
+/// The narrowphase's working memory for queries of the given shapes on one model, sized once so
+/// that a query allocates nothing.
+class QueryScratch {
+ public:
+  QueryScratch(const Model& model, std::span<const ConvexPolytope* const> query_polytopes);
+
+ private:
+  friend std::size_t query_contacts(const Model&, const State&, const QueryShape&, const Pose&, double, QueryScratch&,
+                                    std::span<QueryContact>);
+  std::vector<glm::dvec3> vertices_, face_normals_, edge_arcs_, clip_in_, clip_out_;
+  std::vector<std::uint32_t> clip_in_ids_, clip_out_ids_;
+  std::vector<ContactPoint> candidates_;
+};
+
+/// The contacts (up to 4 per body or compound part) of `shape` at `pose` with every body whose
+/// box it reaches within margin_m, written into `out` in body order; returns how many were found
+/// (more than out.size() means some were left out). Allocates nothing.
+std::size_t query_contacts(const Model& model, const State& state, const QueryShape& shape, const Pose& pose,
+                           double margin_m, QueryScratch& scratch, std::span<QueryContact> out);
+
+}  // namespace graspsim::sim
