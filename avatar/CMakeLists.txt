@@ -13,7 +13,8 @@ add_library(graspsim_avatar STATIC
   gltf_skin.cpp
   hand_mesh_fit.cpp
   hand_mesh.cpp
-  hand_collision.cpp)
+  hand_collision.cpp
+  soft_hand.cpp)
 add_library(graspsim::avatar ALIAS graspsim_avatar)
 graspsim_module(graspsim_avatar avatar)
 find_package(TinyGLTF CONFIG REQUIRED)

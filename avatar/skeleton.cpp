@@ -171,6 +171,22 @@ FingerJacobian fingertip_jacobian(const Skeleton& skeleton, Finger finger, const
   return distal_point_jacobian(skeleton, finger, q, tip_in_distal_frame(skeleton, finger), tip_out);
 }
 
+FingerJacobian bone_point_jacobian(const Skeleton& skeleton, Finger finger, Bone bone, const FingerJoints& q,
+                                   const glm::dvec3& point_palm_m) {
+  // The joints a bone follows are those of the rows before its frame's (bone_transforms): the
+  // thumb's metacarpal turns with TM (joints 0, 1); a long finger's follows none.
+  const int b = static_cast<int>(bone);
+  const int follows = finger == Finger::thumb ? (bone == Bone::mc ? 2 : (bone == Bone::pp ? 3 : 4)) : (b == 0 ? 0 : b + 1);
+  const ChainFrames f = unmirrored_frames(skeleton.chains[finger_index(finger)], q);
+  // the left hand's frames are the right's mirrored: work on the mirrored point, then J = M J
+  Vec3 p = to_eigen(point_palm_m);
+  if (skeleton.side == Side::left) p.x() = -p.x();
+  FingerJacobian j = FingerJacobian::Zero();
+  for (int k = 0; k < follows; ++k) j.col(k) = f[k].linear().col(2).cross(p - f[k].translation());
+  if (skeleton.side == Side::left) j.row(0) *= -1.0;
+  return j;
+}
+
 std::array<glm::dvec3, 3> joint_positions(const Skeleton& skeleton, Finger finger, const FingerJoints& q) {
   const ChainFrames f = finger_transforms(skeleton, finger, q);
   // Frames 0 and 1 share the 2-DoF joint's centre (a = 0 in the first joint row).

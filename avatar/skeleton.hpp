@@ -83,6 +83,12 @@ glm::dvec3 distal_point(const Skeleton& skeleton, Finger finger, const FingerJoi
 FingerJacobian distal_point_jacobian(const Skeleton& skeleton, Finger finger, const FingerJoints& q,
                                      const glm::dvec3& point_in_distal_m, glm::dvec3* point_out = nullptr);
 
+/// Analytic Jacobian d x / d q_f (3 x 4, m/rad, palm frame) of a point fixed to one bone of the
+/// finger, given in the palm frame at posture q: column k is z_k x (x - o_k) for the joints the
+/// bone follows, zero for the others (a long finger's metacarpal follows none).
+FingerJacobian bone_point_jacobian(const Skeleton& skeleton, Finger finger, Bone bone, const FingerJoints& q,
+                                   const glm::dvec3& point_palm_m);
+
 /// Joint centres of one finger (m, palm frame): thumb TM, MCP, IP; long fingers MCP, PIP, DIP.
 std::array<glm::dvec3, 3> joint_positions(const Skeleton& skeleton, Finger finger, const FingerJoints& q);
 

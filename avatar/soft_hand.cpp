@@ -1,0 +1,75 @@
+// The soft-synergy hand's posture under contact (soft_hand.hpp).
+#include "avatar/soft_hand.hpp"
+
+#include <algorithm>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "avatar/linalg.hpp"
+
+namespace graspsim::avatar {
+
+void soft_posture(const HandModel& model, const Pose& wrist, const JointVector& q_reference, const JointVector& q_at_contacts,
+                  std::span<const SegmentContact> contacts, const SoftHandSettings& settings, SoftHandResult& out) {
+  const int n = static_cast<int>(std::min<std::size_t>(contacts.size(), kMaxSegmentContacts));
+  out.contacts = n;
+  out.force_n.fill(0.0);
+  const double compliance = 1.0 / settings.joint_stiffness_n_m_per_rad;  // K_q^-1, the same every joint
+  // A's rows, n_i^T J_i in the palm frame (J in the world is R J, and n^T R J = (R^T n)^T J);
+  // a contact acts only on its finger's four joints, so a row is four numbers and its finger
+  std::array<Eigen::Matrix<double, 1, kJointsPerFinger>, kMaxSegmentContacts> rows;
+  std::array<int, kMaxSegmentContacts> finger_of{};
+  const glm::dquat to_palm = glm::conjugate(wrist.orientation);
+  for (int i = 0; i < n; ++i) {
+    const SegmentContact& c = contacts[static_cast<std::size_t>(i)];
+    rows[static_cast<std::size_t>(i)].setZero();
+    finger_of[static_cast<std::size_t>(i)] = -1;
+    if (c.slot >= kFingerCount * kBonesPerFinger) continue;  // the palm follows no joint
+    const auto f = static_cast<Finger>(c.slot / kBonesPerFinger);
+    const auto bone = static_cast<Bone>(c.slot % kBonesPerFinger);
+    const glm::dvec3 x = to_palm * (c.point_m - wrist.position_m), normal = to_palm * c.normal;
+    const FingerJacobian j = bone_point_jacobian(model.skeleton, f, bone, finger_joints(q_at_contacts, f), x);
+    rows[static_cast<std::size_t>(i)] = to_eigen(normal).transpose() * j;
+    finger_of[static_cast<std::size_t>(i)] = finger_index(f);
+  }
+  // b = s + A (q_r - q_0); W = A K^-1 A^T (zero between contacts on different fingers)
+  std::array<double, kMaxSegmentContacts> b{};
+  for (int i = 0; i < n; ++i) {
+    const int f = finger_of[static_cast<std::size_t>(i)];
+    b[static_cast<std::size_t>(i)] = contacts[static_cast<std::size_t>(i)].separation_m;
+    if (f >= 0) {
+      const auto dq = (q_reference - q_at_contacts).segment<kJointsPerFinger>(f * kJointsPerFinger);
+      b[static_cast<std::size_t>(i)] += rows[static_cast<std::size_t>(i)].dot(dq);
+    }
+  }
+  // projected Gauss-Seidel on w = b + W f >= 0, 0 <= f <= max (a palm contact, W_ii = 0, cannot
+  // be relieved by the joints: the palm is held by the wrist, and its force is the bound's)
+  std::array<double, kMaxSegmentContacts>& f = out.force_n;
+  for (int sweep = 0; sweep < settings.sweeps; ++sweep) {
+    for (int i = 0; i < n; ++i) {
+      const int fi = finger_of[static_cast<std::size_t>(i)];
+      double w = b[static_cast<std::size_t>(i)];
+      double wii = 0.0;
+      for (int k = 0; k < n; ++k) {
+        if (fi < 0 || finger_of[static_cast<std::size_t>(k)] != fi) continue;
+        const double wik = compliance * rows[static_cast<std::size_t>(i)].dot(rows[static_cast<std::size_t>(k)]);
+        w += wik * f[static_cast<std::size_t>(k)];
+        if (k == i) wii = wik;
+      }
+      double& fi_n = f[static_cast<std::size_t>(i)];
+      if (wii > 0.0) fi_n = std::clamp(fi_n - w / wii, 0.0, settings.max_force_n);
+      else fi_n = w < 0.0 ? settings.max_force_n : 0.0;
+    }
+  }
+  // q = q_r + K^-1 A^T f, inside the ranges
+  out.q = q_reference;
+  for (int i = 0; i < n; ++i) {
+    const int fi = finger_of[static_cast<std::size_t>(i)];
+    if (fi < 0) continue;
+    out.q.segment<kJointsPerFinger>(fi * kJointsPerFinger) +=
+        compliance * f[static_cast<std::size_t>(i)] * rows[static_cast<std::size_t>(i)].transpose();
+  }
+  out.q = out.q.cwiseMax(model.limits.lower_rad).cwiseMin(model.limits.upper_rad);
+}
+
+}  // namespace graspsim::avatar
