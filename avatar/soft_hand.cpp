@@ -42,34 +42,43 @@ void soft_posture(const HandModel& model, const Pose& wrist, const JointVector& 
       b[static_cast<std::size_t>(i)] += rows[static_cast<std::size_t>(i)].dot(dq);
     }
   }
-  // projected Gauss-Seidel on w = b + W f >= 0, 0 <= f <= max (a palm contact, W_ii = 0, cannot
-  // be relieved by the joints: the palm is held by the wrist, and its force is the bound's)
+  // projected Gauss-Seidel on w = b + W f >= 0, 0 <= f <= max, through each finger's joint
+  // displacement u_f = K^-1 sum_k A_k^T f_k (W f's row i is A_i u_f), so a sweep costs four
+  // numbers a contact, not a row of W. A palm contact (W_ii = 0) cannot be relieved by the
+  // joints: the palm is held by the wrist, and its force is the bound's while it is in.
+  std::array<double, kMaxSegmentContacts> w_ii{};
+  for (int i = 0; i < n; ++i) w_ii[static_cast<std::size_t>(i)] = compliance * rows[static_cast<std::size_t>(i)].squaredNorm();
+  std::array<Eigen::Matrix<double, kJointsPerFinger, 1>, kFingerCount> u;
+  for (auto& v : u) v.setZero();
   std::array<double, kMaxSegmentContacts>& f = out.force_n;
   for (int sweep = 0; sweep < settings.sweeps; ++sweep) {
     for (int i = 0; i < n; ++i) {
       const int fi = finger_of[static_cast<std::size_t>(i)];
-      double w = b[static_cast<std::size_t>(i)];
-      double wii = 0.0;
-      for (int k = 0; k < n; ++k) {
-        if (fi < 0 || finger_of[static_cast<std::size_t>(k)] != fi) continue;
-        const double wik = compliance * rows[static_cast<std::size_t>(i)].dot(rows[static_cast<std::size_t>(k)]);
-        w += wik * f[static_cast<std::size_t>(k)];
-        if (k == i) wii = wik;
+      double& force = f[static_cast<std::size_t>(i)];
+      if (fi < 0) {
+        force = b[static_cast<std::size_t>(i)] < 0.0 ? settings.max_force_n : 0.0;
+        continue;
       }
-      double& fi_n = f[static_cast<std::size_t>(i)];
-      if (wii > 0.0) fi_n = std::clamp(fi_n - w / wii, 0.0, settings.max_force_n);
-      else fi_n = w < 0.0 ? settings.max_force_n : 0.0;
+      const auto& row = rows[static_cast<std::size_t>(i)];
+      const double w = b[static_cast<std::size_t>(i)] + row.dot(u[static_cast<std::size_t>(fi)]);
+      const double wii = w_ii[static_cast<std::size_t>(i)];
+      if (!(wii > 0.0)) continue;  // a contact the joints cannot move along: no force helps it
+      const double next = std::clamp(force - w / wii, 0.0, settings.max_force_n);
+      u[static_cast<std::size_t>(fi)] += (compliance * (next - force)) * row.transpose();
+      force = next;
     }
   }
   // q = q_r + K^-1 A^T f, inside the ranges
   out.q = q_reference;
+  for (int fi = 0; fi < kFingerCount; ++fi) out.q.segment<kJointsPerFinger>(fi * kJointsPerFinger) += u[static_cast<std::size_t>(fi)];
+  out.q = out.q.cwiseMax(model.limits.lower_rad).cwiseMin(model.limits.upper_rad);
+  // each gap at the posture shown, through the linearisation the forces were solved on
   for (int i = 0; i < n; ++i) {
     const int fi = finger_of[static_cast<std::size_t>(i)];
-    if (fi < 0) continue;
-    out.q.segment<kJointsPerFinger>(fi * kJointsPerFinger) +=
-        compliance * f[static_cast<std::size_t>(i)] * rows[static_cast<std::size_t>(i)].transpose();
+    double gap = contacts[static_cast<std::size_t>(i)].separation_m;
+    if (fi >= 0) gap += rows[static_cast<std::size_t>(i)].dot((out.q - q_at_contacts).segment<kJointsPerFinger>(fi * kJointsPerFinger));
+    out.gap_m[static_cast<std::size_t>(i)] = gap;
   }
-  out.q = out.q.cwiseMax(model.limits.lower_rad).cwiseMin(model.limits.upper_rad);
 }
 
 }  // namespace graspsim::avatar

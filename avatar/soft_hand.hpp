@@ -39,6 +39,7 @@ struct SoftHandSettings {
 struct SoftHandResult {
   JointVector q = JointVector::Zero();      ///< the compliant posture
   std::array<double, kMaxSegmentContacts> force_n{};  ///< per contact, along its normal on the hand
+  std::array<double, kMaxSegmentContacts> gap_m{};    ///< per contact, its linearised gap at q (m; negative: still in)
   int contacts = 0;
 };
 

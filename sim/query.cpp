@@ -35,6 +35,23 @@ bool ball_reaches(const Body& body, const Pose& pose, const glm::dvec3& centre, 
 
 }  // namespace
 
+void bound_query_shape(QueryShape& shape) {
+  shape.bound_centre_m = glm::dvec3(0.0);
+  if (shape.kind != ShapeKind::convex_hull || shape.polytope == nullptr || shape.polytope->vertices_m.empty()) {
+    shape.bound_radius_m = reach_of(shape);
+    return;
+  }
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const glm::dvec3& v : shape.polytope->vertices_m) {
+    lo = glm::min(lo, v);
+    hi = glm::max(hi, v);
+  }
+  shape.bound_centre_m = 0.5 * (lo + hi);
+  double r = 0.0;
+  for (const glm::dvec3& v : shape.polytope->vertices_m) r = std::max(r, glm::length(v - shape.bound_centre_m));
+  shape.bound_radius_m = r;
+}
+
 QueryScratch::QueryScratch(const Model& model, std::span<const ConvexPolytope* const> query_polytopes) {
   std::size_t vertices = std::max<std::size_t>(model.max_polytope_vertices, 8);
   std::size_t faces = std::max<std::size_t>(model.max_polytope_faces, 6);
@@ -63,13 +80,15 @@ std::size_t query_contacts(const Model& model, const State& state, const QuerySh
   const NarrowphaseBuffers buffers{w.vertices_, w.face_normals_, w.edge_arcs_, w.clip_in_, w.clip_out_,
                                    w.clip_in_ids_, w.clip_out_ids_, w.candidates_};
   const ConvexShape query{shape.kind, shape.polytope, shape.radius_m, shape.half_height_m};
-  const double reach = reach_of(shape) + margin_m;
+  const bool bounded = shape.bound_radius_m > 0.0;
+  const double reach = (bounded ? shape.bound_radius_m : reach_of(shape)) + margin_m;
+  const glm::dvec3 centre = bounded ? pose.position_m + pose.orientation * shape.bound_centre_m : pose.position_m;
   std::size_t found = 0;
   ContactManifold m;
   for (BodyId b = 0; b < model.body_count(); ++b) {
     const Body& body = model.bodies[b];
     const Pose pb = state.pose(b);
-    if (!ball_reaches(body, pb, pose.position_m, reach)) continue;
+    if (!ball_reaches(body, pb, centre, reach)) continue;
     const bool compound = body.kind == ShapeKind::compound;
     const std::size_t parts = compound ? body.parts.size() : 1;
     for (std::size_t k = 0; k < parts; ++k) {

@@ -20,7 +20,15 @@ struct QueryShape {
   const ConvexPolytope* polytope = nullptr;  ///< convex_hull
   double radius_m = 0.0;                     ///< sphere, capsule
   double half_height_m = 0.0;                ///< capsule
+  /// A ball holding the shape, in its frame (bound_query_shape sets it; a radius of 0: the ball
+  /// about the origin is found at each query, by a pass over a polytope's vertices).
+  glm::dvec3 bound_centre_m{0.0};
+  double bound_radius_m = 0.0;
 };
+
+/// Sets the shape's bounding ball once (its centre the middle of its extent), so that a query
+/// tests bodies against it and not against a larger ball about the frame's origin.
+void bound_query_shape(QueryShape& shape);
 
 /// One point where a query shape touches a body.
 struct QueryContact {

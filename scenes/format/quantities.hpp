@@ -94,6 +94,22 @@ enum : std::size_t { normal_force, tangential_force, slipping, count };
 }
 static_assert(contact_q::count == kContactQuantities.size() && kContactQuantities[contact_q::slipping].name == "slipping");
 
+/// Per hand segment ("hand.<segment>.<name>", segment as "index.mp", "palm") with whole-hand
+/// contact: what its contacts did this tick.
+inline constexpr std::array<QuantityInfo, 3> kSegmentQuantities = {{
+    {"normal_force_n", "the segment's contact forces on objects, summed (N; 0 while it touches nothing)"},
+    {"depth_m", "how deep its deepest contact is in the object, after the tick's posture (m; 0 while apart)"},
+    {"object", "the object its strongest contact pushes (its index in the scene's objects), -1 while none"},
+}};
+/// The segments recorded: every skinning slot but the thumb's middle phalanx, which it has not.
+inline constexpr std::size_t kRecordedSegments = 20;
+/// Whether skinning slot s is a recorded segment (every slot but the thumb's middle phalanx).
+constexpr bool recorded_segment(int s) { return s != 2; }
+namespace segment_q {
+enum : std::size_t { normal_force, depth, object, count };
+}
+static_assert(segment_q::count == kSegmentQuantities.size() && kSegmentQuantities[segment_q::object].name == "object");
+
 /// Per object, computed from the columns by `graspsim check` (not written to forces.csv).
 inline constexpr std::array<QuantityInfo, 6> kDerivedObjectQuantities = {{
     {"lift_m", "height gained since the start, z - z(0) (m)"},

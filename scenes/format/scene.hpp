@@ -103,6 +103,11 @@ struct HandDescription {
       posture_stiffness_n_m_per_rad, wrist_gain_m_per_n, max_stretch_m;
   std::vector<double> start_z;  ///< empty: the mean posture
   ScenePose wrist;              ///< palm frame in the world at the start
+  /// "contact": "whole": every segment touches (scenes/hand/whole_hand.hpp), the joints compliant
+  /// about the synergies' posture; "fingertips" (the default): only the haptic fingertips do.
+  bool whole_hand_contact = false;
+  double joint_stiffness_n_m_per_rad = 0.5;  ///< K_q of the soft-synergy hand, every joint
+  double segment_force_limit_n = 20.0;       ///< the most one segment contact pushes
 };
 
 /// How a device's frame sits in the world: x_world = offset_m + scale * orientation * x_device,

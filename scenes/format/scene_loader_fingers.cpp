@@ -140,7 +140,8 @@ FingerDescription read_finger(const Context& c, const JsonValue& v) {
 }  // namespace
 
 void read_hand(Context& c, const JsonValue& v) {
-  v.expect_keys({"side", "synergies", "scale", "distal_lengths_m", "gains", "start"});
+  v.expect_keys({"side", "synergies", "scale", "distal_lengths_m", "gains", "start", "contact", "joint_stiffness_n_m_per_rad",
+                 "segment_force_limit_n"});
   HandDescription h;
   if (const auto x = v.find("side")) h.side = x->choice({"left", "right"}) == "left" ? HandDescription::Side::left : HandDescription::Side::right;
   if (const auto x = v.find("synergies")) h.synergies = x->integer_in(1, 15, "a synergy count n_z from 1 to 15");
@@ -174,6 +175,15 @@ void read_hand(Context& c, const JsonValue& v) {
       }
     }
     if (const auto w = s->find("wrist")) h.wrist = read_pose(*w);
+  }
+  if (const auto x = v.find("contact")) h.whole_hand_contact = x->choice({"fingertips", "whole"}) == "whole";
+  if (const auto x = v.find("joint_stiffness_n_m_per_rad")) {
+    h.joint_stiffness_n_m_per_rad = x->number_in(0.01, 100.0, "a joint stiffness from 0.01 to 100 N m/rad");
+  }
+  if (const auto x = v.find("segment_force_limit_n")) h.segment_force_limit_n = x->number_in(0.01, 1000.0, "a force from 0.01 to 1000 N");
+  if (!h.whole_hand_contact) {
+    for (const char* key : {"joint_stiffness_n_m_per_rad", "segment_force_limit_n"})
+      if (const auto x = v.find(key)) x->fail_with(std::string("\"") + key + "\" is for \"contact\": \"whole\": add it, or remove the key");
   }
   c.scene.hand = h;
 }

@@ -42,6 +42,18 @@ sim::QueryShape WholeHandModel::shape_of(const Part& p) const {
   return s;
 }
 
+namespace {
+// each part's bounding ball, found once (the polytope pointer is only borrowed for it)
+void bound_parts(WholeHandModel& m) {
+  for (WholeHandModel::Part& p : m.parts) {
+    sim::QueryShape s = m.shape_of(p);
+    sim::bound_query_shape(s);
+    p.shape.bound_centre_m = s.bound_centre_m;
+    p.shape.bound_radius_m = s.bound_radius_m;
+  }
+}
+}  // namespace
+
 WholeHandModel compile_whole_hand(const avatar::HandMesh& mesh, std::span<const avatar::Finger> haptic,
                                   const avatar::SoftHandSettings& soft) {
   WholeHandModel m;
@@ -59,6 +71,7 @@ WholeHandModel compile_whole_hand(const avatar::HandMesh& mesh, std::span<const 
         m.parts.push_back({s, static_cast<int>(h), {sim::ShapeKind::convex_hull, nullptr, 0.0, 0.0}, {}});
     }
   }
+  bound_parts(m);
   return m;
 }
 

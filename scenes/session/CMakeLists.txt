@@ -20,5 +20,5 @@ add_library(graspsim_session STATIC
 add_library(graspsim::session ALIAS graspsim_session)
 target_include_directories(graspsim_session PUBLIC ${GRASPSIM_INCLUDE_ROOT})
 target_link_libraries(graspsim_session
-  PUBLIC graspsim::scene_format graspsim::sim graspsim::contact graspsim::avatar graspsim::haptics
+  PUBLIC graspsim::scene_format graspsim::scene_hand graspsim::sim graspsim::contact graspsim::avatar graspsim::haptics
          nlohmann_json::nlohmann_json glm::glm)

@@ -16,6 +16,7 @@
 #include "contact/contact_state.hpp"
 #include "contact/sim_bridge.hpp"
 #include "haptics/device.hpp"
+#include "scenes/hand/whole_hand.hpp"
 #include "scenes/session/recording.hpp"
 #include "scenes/format/scene.hpp"
 #include "sim/sim.hpp"
@@ -74,6 +75,8 @@ struct SessionModel {
   std::optional<avatar::HandModel> hand;
   std::optional<avatar::HandMesh> hand_mesh;       ///< the skinned hand fitted to `hand` (drawn)
   avatar::HandState hand_start;                      ///< the posture and wrist the run starts from
+  std::optional<WholeHandModel> whole_hand;          ///< "contact": "whole": the segments' shapes and the soft hand
+  std::size_t segment_columns = 0;                   ///< first column of the hand segments' block
   double dt_s = 1e-3;
   std::uint64_t ticks = 0;                 ///< the run's length: duration / dt
   std::vector<std::string> column_names;   ///< of the recording (quantities.hpp)
@@ -128,6 +131,7 @@ struct SessionState {
   contact::ContactState contact;
   contact::SimContact bridge;
   avatar::HandState hand;
+  std::optional<WholeHandState> whole_hand;  ///< with whole-hand contact: the shown, compliant posture and its contacts
   std::vector<glm::dvec3> device_points_m;  ///< this tick's, world, one per haptic finger
   /// Each object's body pose (centre of mass frame) at the tick's start, read from sim once a
   /// tick: contact touches these, and the recording's object block is their shape frames.
@@ -153,7 +157,8 @@ ScenePose pose_on_path(const KinematicPath& path, double t_s);
 /// The most triangles contact may touch, summed over the objects (about 120 bytes each in the
 /// meshes and BVHs: some 1 GB); compile_session refuses a scene past it.
 inline constexpr std::size_t kMaxContactTriangles = 8'000'000;
-/// Columns of the recording: t_s, 24 per haptic finger, 7 per object, 3 per recorded contact.
+/// Columns of the recording: t_s, 24 per haptic finger, 7 per object, 3 per recorded contact,
+/// 3 per hand segment with whole-hand contact.
 std::size_t recording_columns(const SceneDescription& scene);
 /// The bytes the recording of the whole run takes (its row file: ticks x columns doubles).
 double recording_bytes(const SceneDescription& scene);

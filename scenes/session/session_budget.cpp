@@ -81,8 +81,9 @@ double recording_bytes(const SceneDescription& scene) {
 }
 
 std::size_t recording_columns(const SceneDescription& scene) {
+  const std::size_t segments = scene.hand && scene.hand->whole_hand_contact ? kRecordedSegments : 0;
   return 1 + scene.fingers.size() * kFingerQuantities.size() + scene.objects.size() * kObjectQuantities.size() +
-         scene.outputs.contacts.size() * kContactQuantities.size();
+         scene.outputs.contacts.size() * kContactQuantities.size() + segments * kSegmentQuantities.size();
 }
 
 double forces_csv_bytes(const SceneDescription& scene, int every) {

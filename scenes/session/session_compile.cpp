@@ -180,7 +180,8 @@ avatar::HandState start_posture(const HandDescription& h, const avatar::HandMode
   return state;
 }
 
-std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& object_columns, std::size_t& contact_columns) {
+std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& object_columns, std::size_t& contact_columns,
+                                    std::size_t& segment_columns) {
   std::vector<std::string> out{"t_s"};
   for (const FingerDescription& f : scene.fingers) {
     for (const QuantityInfo& q : kFingerQuantities) out.push_back(std::string(kFingerNames[static_cast<std::size_t>(f.finger)]) + "." + std::string(q.name));
@@ -194,7 +195,29 @@ std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& 
     const std::string pair = scene.objects[p.a].name + "/" + scene.objects[p.b].name;
     for (const QuantityInfo& q : kContactQuantities) out.push_back(pair + "." + std::string(q.name));
   }
+  segment_columns = out.size();
+  if (scene.hand && scene.hand->whole_hand_contact) {
+    for (int s = 0; s < avatar::kSkinSlots; ++s) {
+      if (!recorded_segment(s)) continue;
+      for (const QuantityInfo& q : kSegmentQuantities) out.push_back("hand." + avatar::segment_name(s) + "." + std::string(q.name));
+    }
+  }
   return out;
+}
+
+// The whole hand's segments and soft-synergy settings; the haptic fingers' distal segments are
+// their proxies'.
+WholeHandModel build_whole_hand(const SceneDescription& scene, const avatar::HandMesh& mesh) {
+  std::vector<avatar::Finger> haptic;
+  for (const FingerDescription& f : scene.fingers) haptic.push_back(static_cast<avatar::Finger>(f.finger));
+  avatar::SoftHandSettings soft;
+  soft.joint_stiffness_n_m_per_rad = scene.hand->joint_stiffness_n_m_per_rad;
+  soft.max_force_n = scene.hand->segment_force_limit_n;
+  try {
+    return compile_whole_hand(mesh, haptic, soft);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(scene.file + ": /hand/contact: " + e.what());
+  }
 }
 
 // The ramp's keyframes as linear segments, each with its slope, so that the tick only evaluates
@@ -237,6 +260,7 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
     m->hand = build_hand(*scene.hand, options, scene.file);
     m->hand_mesh = build_hand_mesh(scene, *m->hand, options);
     m->hand_start = start_posture(*scene.hand, *m->hand);
+    if (scene.hand->whole_hand_contact) m->whole_hand = build_whole_hand(scene, *m->hand_mesh);
   }
   for (const FingerDescription& f : scene.fingers) m->fingers.push_back({static_cast<avatar::Finger>(f.finger), f.device.map});
   for (std::size_t b = 0; b < scene.objects.size(); ++b) {
@@ -246,7 +270,7 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
   m->object_count = scene.objects.size();
   m->dt_s = scene.time_step_s;
   m->ticks = static_cast<std::uint64_t>(std::llround(scene.duration_s / scene.time_step_s));
-  m->column_names = columns_of(scene, m->object_columns, m->contact_columns);
+  m->column_names = columns_of(scene, m->object_columns, m->contact_columns, m->segment_columns);
   // sim keeps a pair's manifolds under (lower id, higher id): the tick looks them up by that key
   for (const RecordedContact& p : scene.outputs.contacts) {
     m->recorded_contacts.push_back({std::min(p.a, p.b), std::max(p.a, p.b)});

@@ -52,6 +52,30 @@ void contact_between(const SessionModel& model, const SessionState& state, const
   out[contact_q::slipping] = slipping ? 1.0 : 0.0;
 }
 
+// Each recorded segment's block: its contacts' forces summed, its deepest contact after the
+// tick's posture (the gap linearised about where the contacts were found, as the solve saw it),
+// the object of its strongest contact. Returns the columns written.
+std::size_t segments_into(const WholeHandState& w, double* out) {
+  std::size_t c = 0;
+  for (int s = 0; s < avatar::kSkinSlots; ++s) {
+    if (!recorded_segment(s)) continue;
+    double force = 0.0, depth = 0.0, strongest = 0.0;
+    double object = -1.0;
+    for (int i = 0; i < w.contact_count; ++i) {
+      if (w.contacts[static_cast<std::size_t>(i)].slot != s) continue;
+      const double f = w.result.force_n[static_cast<std::size_t>(i)];
+      force += f;
+      depth = std::max(depth, -w.result.gap_m[static_cast<std::size_t>(i)]);
+      if (f > strongest) strongest = f, object = static_cast<double>(w.bodies[static_cast<std::size_t>(i)]);
+    }
+    out[c + segment_q::normal_force] = force;
+    out[c + segment_q::depth] = depth;
+    out[c + segment_q::object] = object;
+    c += segment_q::count;
+  }
+  return c;
+}
+
 }  // namespace
 
 double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm::dvec3& w) {
@@ -119,9 +143,17 @@ avatar::FingerTargets hand_targets(const SessionModel& model, const SessionState
 bool follow_with_hand(const SessionModel& model, SessionState& state) {
   if (!model.hand) return true;
   const avatar::UpdateStatus s = avatar::update(*model.hand, hand_targets(model, state), state.hand).status;
-  if (s == avatar::UpdateStatus::ok || s == avatar::UpdateStatus::no_active_finger) return true;
-  state.refusal.hand = s;
-  return false;
+  if (s != avatar::UpdateStatus::ok && s != avatar::UpdateStatus::no_active_finger) {
+    state.refusal.hand = s;
+    return false;
+  }
+  // the whole hand: the segments stop on what they touch, about the synergies' posture, and
+  // push it (their forces go into this tick's step)
+  if (model.whole_hand) {
+    touch_with_hand(*model.whole_hand, *model.hand, model.sim, state.sim, avatar::wrist_pose(*model.hand, state.hand), state.hand.q,
+                    *state.whole_hand);
+  }
+  return true;
 }
 
 bool step_objects(const SessionModel& model, SessionState& state) {
@@ -198,10 +230,13 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
       contact_between(model, state, pair, &row[c]);
       c += contact_q::count;
     }
+    if (state.whole_hand) c += segments_into(*state.whole_hand, &row[c]);
     recording.commit_row();
   }
   if (model.hand) {
-    for (int j = 0; j < 20; ++j) s.joint_angles_rad[static_cast<std::size_t>(j)] = state.hand.q[j];
+    // the shown posture: with whole-hand contact the compliant one, resting on what it touches
+    const avatar::JointVector& q = state.whole_hand ? state.whole_hand->q : state.hand.q;
+    for (int j = 0; j < 20; ++j) s.joint_angles_rad[static_cast<std::size_t>(j)] = q[j];
     s.wrist = avatar::wrist_pose(*model.hand, state.hand);
   }
   for (std::size_t i = 0; i < s.fingers.size(); ++i) {

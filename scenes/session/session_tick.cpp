@@ -14,6 +14,8 @@ SessionState::SessionState(const SessionModel& model)
       contact(*model.contact),
       bridge(*model.contact),
       hand(model.hand_start),
+      whole_hand(model.whole_hand ? std::optional<WholeHandState>(std::in_place, *model.whole_hand, model.sim, model.hand_start.q)
+                                  : std::nullopt),
       device_points_m(model.fingers.size(), glm::dvec3(0.0)),
       body_poses(model.object_count),
       clutches(model.fingers.size()) {}
@@ -26,6 +28,7 @@ SessionState& SessionState::operator=(const SessionState& other) {
   sim = other.sim;
   contact = other.contact;
   hand = other.hand;
+  whole_hand = other.whole_hand;
   device_points_m = other.device_points_m;
   body_poses = other.body_poses;
   clutches = other.clutches;
@@ -41,6 +44,7 @@ void reset_session(const SessionModel& model, SessionState& state) {
   state.tick = start.tick;
   state.sim = start.sim;
   state.hand = start.hand;
+  state.whole_hand = start.whole_hand;
   state.clutches = start.clutches;
   state.last_step = start.last_step;
   state.status = SessionStatus::ok;
@@ -94,6 +98,8 @@ std::uint64_t hash_session(const SessionState& state) {
   std::vector<std::uint8_t> hand;  // avatar knows nothing of sim's hash: it gives its bytes
   avatar::save_state(state.hand, hand);
   h.bytes(hand.data(), hand.size());
+  // the compliant posture is state only with whole-hand contact (other hashes stay as they were)
+  if (state.whole_hand) h.bytes(state.whole_hand->q.data(), sizeof(double) * avatar::kJointCount);
   for (const Clutch& c : state.clutches) {
     const unsigned char held = c.held;
     h.value_of(held);
