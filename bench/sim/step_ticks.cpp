@@ -3,7 +3,9 @@
 // it under callgrind.
 //
 //   step_ticks SCENE [STEPS]   SCENE: mixed (100 resting boxes, spheres, hulls), boxes (100
-//                              resting boxes), pile (100 falling shapes, from the start)
+//                              resting boxes), pile (100 falling shapes, from the start);
+//                              on the soft step: boxes_soft (the 100 boxes), tower20 (20 boxes
+//                              of 100 g), tower6 (6 boxes alternating 10 g and 1 kg)
 // Prints the state hash after the run (the same for the same binary and inputs).
 #include <cstdio>
 #include <cstdlib>
@@ -23,16 +25,24 @@ int main(int argc, char** argv) {
   using namespace graspsim::sim;
   const std::string scene = argc > 1 ? argv[1] : "";
   const long steps = argc > 2 ? std::atol(argv[2]) : 1000;
-  if ((scene != "mixed" && scene != "boxes" && scene != "pile") || steps <= 0) {
-    std::fprintf(stderr, "usage: step_ticks mixed|boxes|pile [STEPS > 0]\n");
+  WorldSettings soft;
+  soft.contact_solver = ContactSolver::soft_step;
+  auto ten_grams_then_a_kilogram = [](int i) { return i % 2 == 0 ? 0.01 : 1.0; };
+  Model model;
+  if (scene == "mixed") model = scenes::resting_mixed(100);
+  else if (scene == "boxes") model = scenes::resting_boxes(100);
+  else if (scene == "pile") model = scenes::falling_pile(100);
+  else if (scene == "boxes_soft") model = scenes::resting_boxes(100, soft);
+  else if (scene == "tower20") model = scenes::tower(20, [](int) { return 0.1; }, soft);
+  else if (scene == "tower6") model = scenes::tower(6, ten_grams_then_a_kilogram, soft);
+  if (model.body_count() == 0 || steps <= 0) {
+    std::fprintf(stderr, "usage: step_ticks mixed|boxes|pile|boxes_soft|tower20|tower6 [STEPS > 0]\n");
     return 2;
   }
-  const Model model = scene == "mixed" ? scenes::resting_mixed(100)
-                      : scene == "boxes" ? scenes::resting_boxes(100)
-                                         : scenes::falling_pile(100);
   State state = make_state(model);
   // the benchmarks' warm-up: 1 s of settling for the mixed table, 100 steps for the boxes
-  scenes::run(model, state, scene == "mixed" ? 1000 : scene == "boxes" ? 100 : 0);
+  const bool boxes = scene == "boxes" || scene == "boxes_soft";
+  scenes::run(model, state, scene == "mixed" ? 1000 : boxes ? 100 : 0);
   for (long i = 0; i < steps; ++i) timed_step(model, state);
   std::printf("%s, %ld steps: %zu manifolds, hash %016llx\n", scene.c_str(), steps, state.manifold_count,
               static_cast<unsigned long long>(hash_state(state)));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "sim/sim.hpp"
@@ -122,6 +123,26 @@ inline Model falling_pile(int n, std::uint64_t seed = 7) {
                                    0.1 + 0.12 * layer);
     b.pose.orientation = glm::normalize(glm::dquat(1.0, rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5));
     b.material.restitution = 0.2;
+    builder.add_body(b);
+  }
+  return builder.build();
+}
+
+/// A tower of n boxes of 4 cm (mu 0.6) resting face on face on the ground, box i of mass
+/// mass_kg(i) (issue 27's towers; tests/sim/stack_test.cpp).
+template <class Mass>
+Model tower(int n, Mass&& mass_kg, const WorldSettings& world = {}) {
+  ModelBuilder builder(world);
+  const Material material{0.6, 0.6, 0.0};
+  builder.add_body(ground(material));
+  const double h = 0.02;
+  for (int i = 0; i < n; ++i) {
+    BodySettings b;
+    b.shape = BoxSettings{glm::dvec3(h)};
+    b.mass_kg = mass_kg(i);
+    b.material = material;
+    b.pose.position_m = glm::dvec3(0.0, 0.0, h + 2.0 * h * i);
+    b.name = "box " + std::to_string(i);
     builder.add_body(b);
   }
   return builder.build();

@@ -12,24 +12,11 @@
 namespace graspsim::sim {
 namespace {
 
-// A tower of 4 cm boxes resting face on face on the ground, box i of mass mass(i).
+// A tower of 4 cm boxes (tests/sim/sim_scenes.hpp) on the given solver.
 Model tower(int n, const std::function<double(int)>& mass, ContactSolver solver = ContactSolver::soft_step) {
   WorldSettings world;
   world.contact_solver = solver;
-  ModelBuilder builder(world);
-  const Material material{0.6, 0.6, 0.0};
-  builder.add_body(scenes::ground(material));
-  const double h = 0.02;
-  for (int i = 0; i < n; ++i) {
-    BodySettings b;
-    b.shape = BoxSettings{glm::dvec3(h)};
-    b.mass_kg = mass(i);
-    b.material = material;
-    b.pose.position_m = glm::dvec3(0.0, 0.0, h + 2.0 * h * i);
-    b.name = "box " + std::to_string(i);
-    builder.add_body(b);
-  }
-  return builder.build();
+  return scenes::tower(n, mass, world);
 }
 
 // The largest distance any box gets from its start over `steps` steps (sampled every 10).
