@@ -34,6 +34,24 @@ void BM_RestingBoxesSoftStep(benchmark::State& bench) {
 }
 BENCHMARK(BM_RestingBoxesSoftStep)->Arg(100)->Unit(benchmark::kMicrosecond);
 
+// The same with other soft-step settings: /N/SUBSTEPS/SOFT/RELAX (bench/sim/README.md's table).
+void BM_RestingBoxesSoftSettings(benchmark::State& bench) {
+  WorldSettings world;
+  world.contact_solver = ContactSolver::soft_step;
+  world.substeps = static_cast<int>(bench.range(1));
+  world.soft_iterations = static_cast<int>(bench.range(2));
+  world.relax_iterations = static_cast<int>(bench.range(3));
+  const Model model = scenes::resting_boxes(static_cast<int>(bench.range(0)), world);
+  State state = make_state(model);
+  scenes::run(model, state, 100);
+  run_steps(bench, model, state);
+}
+BENCHMARK(BM_RestingBoxesSoftSettings)
+    ->Args({100, 3, 2, 1})
+    ->Args({100, 2, 2, 1})
+    ->Args({100, 2, 3, 0})
+    ->Unit(benchmark::kMicrosecond);
+
 // 100 boxes, spheres and domed hulls resting on the table (issue 17's scene), timed after 1 s
 // of settling.
 void BM_RestingMixed(benchmark::State& bench) {

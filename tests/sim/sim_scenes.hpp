@@ -1,6 +1,7 @@
 #pragma once
 // Scenes shared by the sim tests and benchmarks (header-only, built inline like MuJoCo's
 // test models).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -146,6 +147,21 @@ Model tower(int n, Mass&& mass_kg, const WorldSettings& world = {}) {
     builder.add_body(b);
   }
   return builder.build();
+}
+
+/// Runs `steps` steps, each by step_fn(model, state), and returns the largest distance any body
+/// but body 0 (the ground) got from where it was when the run began, sampled every 10 steps.
+template <class StepFn>
+double largest_drift(const Model& model, State& state, long steps, StepFn&& step_fn) {
+  const State start = state;
+  double drift = 0.0;
+  for (long i = 1; i <= steps; ++i) {
+    step_fn(model, state);
+    if (i % 10 != 0) continue;
+    for (BodyId id = 1; id < model.body_count(); ++id)
+      drift = std::max(drift, glm::length(state.position_m[id] - start.position_m[id]));
+  }
+  return drift;
 }
 
 /// Runs n steps.

@@ -22,15 +22,7 @@ Model tower(int n, const std::function<double(int)>& mass, ContactSolver solver 
 // The largest distance any box gets from its start over `steps` steps (sampled every 10).
 double max_drift(const Model& model, int steps) {
   State state = make_state(model);
-  const State start = state;
-  double drift = 0.0;
-  for (int i = 1; i <= steps; ++i) {
-    step(model, state);
-    if (i % 10 != 0) continue;
-    for (BodyId id = 1; id < model.body_count(); ++id)
-      drift = std::max(drift, glm::length(state.position_m[id] - start.position_m[id]));
-  }
-  return drift;
+  return scenes::largest_drift(model, state, steps, [](const Model& m, State& s) { step(m, s); });
 }
 
 double hundred_grams(int) { return 0.1; }
