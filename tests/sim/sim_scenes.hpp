@@ -1,9 +1,11 @@
 #pragma once
 // Scenes shared by the sim tests and benchmarks (header-only, built inline like MuJoCo's
 // test models).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "sim/sim.hpp"
@@ -125,6 +127,41 @@ inline Model falling_pile(int n, std::uint64_t seed = 7) {
     builder.add_body(b);
   }
   return builder.build();
+}
+
+/// A tower of n boxes of 4 cm (mu 0.6) resting face on face on the ground, box i of mass
+/// mass_kg(i) (issue 27's towers; tests/sim/stack_test.cpp).
+template <class Mass>
+Model tower(int n, Mass&& mass_kg, const WorldSettings& world = {}) {
+  ModelBuilder builder(world);
+  const Material material{0.6, 0.6, 0.0};
+  builder.add_body(ground(material));
+  const double h = 0.02;
+  for (int i = 0; i < n; ++i) {
+    BodySettings b;
+    b.shape = BoxSettings{glm::dvec3(h)};
+    b.mass_kg = mass_kg(i);
+    b.material = material;
+    b.pose.position_m = glm::dvec3(0.0, 0.0, h + 2.0 * h * i);
+    b.name = "box " + std::to_string(i);
+    builder.add_body(b);
+  }
+  return builder.build();
+}
+
+/// Runs `steps` steps, each by step_fn(model, state), and returns the largest distance any body
+/// but body 0 (the ground) got from where it was when the run began, sampled every 10 steps.
+template <class StepFn>
+double largest_drift(const Model& model, State& state, long steps, StepFn&& step_fn) {
+  const State start = state;
+  double drift = 0.0;
+  for (long i = 1; i <= steps; ++i) {
+    step_fn(model, state);
+    if (i % 10 != 0) continue;
+    for (BodyId id = 1; id < model.body_count(); ++id)
+      drift = std::max(drift, glm::length(state.position_m[id] - start.position_m[id]));
+  }
+  return drift;
 }
 
 /// Runs n steps.
