@@ -10,6 +10,7 @@ add_library(graspsim_avatar STATIC
   range_qp.cpp
   controller.cpp
   evaluation.cpp
+  tracked_posture.cpp
   gltf_skin.cpp
   hand_mesh_fit.cpp
   hand_mesh.cpp)

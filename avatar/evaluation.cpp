@@ -7,6 +7,22 @@
 namespace graspsim::avatar {
 namespace {
 constexpr double kNoRangeRad = 1e3;  // "no range": far beyond any angle a run reaches
+
+// The value at quantile p of sorted values (nearest rank).
+double quantile(const std::vector<double>& v, double p) {
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+// Per finger median and max of errors[f][frame].
+FingerErrors summarise(std::array<std::vector<double>, kFingerCount>& errors) {
+  FingerErrors out;
+  for (std::size_t f = 0; f < errors.size(); ++f) {
+    std::sort(errors[f].begin(), errors[f].end());
+    out.median_m[f] = quantile(errors[f], 0.5);
+    out.max_m[f] = errors[f].back();
+  }
+  return out;
+}
 }  // namespace
 
 TrackRun track_pinch(const HandModel& model, const glm::dvec3& thumb_m, const glm::dvec3& index_m, int ticks, HandState& state,
@@ -63,9 +79,6 @@ std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData&
     for (double e : free_errors) row.free_mean_error_m += e / n;
     std::sort(errors.begin(), errors.end());
     std::sort(free_errors.begin(), free_errors.end());
-    auto quantile = [](const std::vector<double>& v, double p) {
-      return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-    };
     row.median_error_m = quantile(errors, 0.5);
     row.p95_error_m = quantile(errors, 0.95);
     row.max_error_m = errors.back();
@@ -74,6 +87,47 @@ std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData&
     if (progress) progress(n_z, kMaxSynergies);
   }
   return rows;
+}
+
+TrackedEvaluation evaluate_tracked_hand(Side side, const SynergyData& data, std::span<const TrackedJoints> frames,
+                                        int ticks_per_frame, const HandSize& size) {
+  if (frames.empty() || ticks_per_frame < 1) throw std::invalid_argument("evaluate: need at least one frame and one tick");
+  // the angles depend on the skeleton alone, which n_z does not change
+  const HandModel reader = build_hand_model(side, 1, data, size);
+  std::vector<TrackedPosture> postures;
+  for (const TrackedJoints& j : frames) postures.push_back(posture_of_tracked_joints(reader, j));
+  const auto tip_error = [&](const HandModel& m, std::size_t i, const JointVector& q, Finger f) {
+    const glm::dvec3 tracked = frames[i].pose[static_cast<std::size_t>(tracked_tip(f))].position_m;
+    return glm::length(fingertip_at(m, postures[i].palm, q, f) - tracked);
+  };
+  TrackedEvaluation out;
+  {
+    std::array<std::vector<double>, kFingerCount> e;
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      for (Finger f : kAllFingers) e[static_cast<std::size_t>(finger_index(f))].push_back(tip_error(reader, i, postures[i].q_rad, f));
+    out.measured = summarise(e);
+  }
+  for (int n_z = 1; n_z <= kMaxSynergies; ++n_z) {
+    HandModel model = build_hand_model(side, n_z, data, size);
+    std::array<std::vector<double>, kFingerCount> projected, tracked;
+    HandState state = mean_state(model);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const JointVector q = synergy_posture(model, project_on_synergies(model, postures[i].q_rad));
+      for (Finger f : kAllFingers) projected[static_cast<std::size_t>(finger_index(f))].push_back(tip_error(model, i, q, f));
+      // the palm where the wrist was tracked; the five tips pull with equal springs
+      model.palm_orientation = postures[i].palm.orientation;
+      state.wrist_m = glm::conjugate(model.palm_orientation) * postures[i].palm.position_m;
+      FingerTargets targets;
+      for (Finger f : kAllFingers) {
+        targets.active[static_cast<std::size_t>(finger_index(f))] = true;
+        targets.position_m[static_cast<std::size_t>(finger_index(f))] = frames[i].pose[static_cast<std::size_t>(tracked_tip(f))].position_m;
+      }
+      for (int k = 0; k < ticks_per_frame; ++k) update(model, targets, state);
+      for (Finger f : kAllFingers) tracked[static_cast<std::size_t>(finger_index(f))].push_back(tip_error(model, i, state.q, f));
+    }
+    out.rows.push_back({n_z, summarise(projected), summarise(tracked)});
+  }
+  return out;
 }
 
 }  // namespace graspsim::avatar

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
 #include "avatar/controller.hpp"
+#include "avatar/tracked_posture.hpp"
 
 namespace graspsim::avatar {
 
@@ -55,6 +57,34 @@ std::vector<std::pair<glm::dvec3, glm::dvec3>> random_pinch_targets(const HandMo
 std::vector<EvaluationRow> evaluate_synergy_counts(Side side, const SynergyData& data, int target_count, int ticks,
                                                    std::uint64_t seed,
                                                    const std::function<void(int done, int total)>& progress = {});
+
+/// Per finger (paper order), the median and the largest fingertip error over a recording (m).
+struct FingerErrors {
+  std::array<double, kFingerCount> median_m{};
+  std::array<double, kFingerCount> max_m{};
+};
+
+/// The fingertip error against tracked fingertips at one synergy count.
+struct TrackedEvaluationRow {
+  int synergy_count = 0;
+  /// q_m + S z with z = S^+ (q - q_m) of the tracked posture q (joint-space least squares,
+  /// ranges not applied).
+  FingerErrors projection;
+  /// The controller (update()) pulled by all five tracked fingertips for `ticks_per_frame`
+  /// ticks per frame from the previous frame's state, the palm at the tracked wrist pose
+  /// (fingertip-space least squares, ranges applied).
+  FingerErrors controller;
+};
+
+struct TrackedEvaluation {
+  FingerErrors measured;  ///< the tracked posture q itself on the model (angle read-out and noise)
+  std::vector<TrackedEvaluationRow> rows;  ///< n_z = 1..15
+};
+
+/// Fingertip errors of the model's hand against tracked frames (each frame's posture read by
+/// posture_of_tracked_joints) for n_z = 1..15.
+TrackedEvaluation evaluate_tracked_hand(Side side, const SynergyData& data, std::span<const TrackedJoints> frames,
+                                        int ticks_per_frame, const HandSize& size = {});
 
 // ---- implementation of the template
 

@@ -17,6 +17,8 @@ add_library(graspsim_haptics STATIC
   safety.cpp
   scripted.cpp
   session_log.cpp
+  tracked_hand.cpp
+  tracked_hand_device.cpp
   trajectory.cpp)
 add_library(graspsim::haptics ALIAS graspsim_haptics)
 graspsim_module(graspsim_haptics haptics)

@@ -1,4 +1,4 @@
-// The built-in backends: scripted, operator (virtual operator) and replay.
+// The built-in backends: scripted, operator (virtual operator), replay and tracked_hand.
 #include <memory>
 #include <stdexcept>
 
@@ -7,6 +7,7 @@
 #include "haptics/replay.hpp"
 #include "haptics/scripted.hpp"
 #include "haptics/session_log.hpp"
+#include "haptics/tracked_hand_device.hpp"
 
 namespace graspsim::haptics {
 namespace {
@@ -56,6 +57,23 @@ std::shared_ptr<const SessionLog> replay_log(const DeviceOptions& options, const
     return std::make_shared<const SessionLog>(read_session_log(file));
   } catch (const std::invalid_argument& e) {
     throw DeviceError(device + ": " + e.what());
+  }
+}
+
+// The recording and the joint of a tracked_hand device: both options are needed.
+std::unique_ptr<Device> tracked_hand_device(int index, const DeviceOptions& options) {
+  const std::string name = "tracked_hand:" + std::to_string(index);
+  const std::string file = option(options, "file", ""), joint = option(options, "joint", "");
+  if (file.empty())
+    throw DeviceError(name + ": tracked_hand needs the recording, option file=PATH (a .csv or .json of OpenXR hand joints)");
+  const int j = tracked_hand_joint(joint);
+  if (j < 0)
+    throw DeviceError(name + ": option joint='" + joint + "' is not a tracked joint; use one of palm, wrist, thumb_tip, "
+                      "index_tip, middle_tip, ring_tip, little_tip or another OpenXR joint name (e.g. index_distal)");
+  try {
+    return std::make_unique<TrackedHandDevice>(name, std::make_shared<const TrackedHandRecording>(read_tracked_hand_file(file)), j);
+  } catch (const std::invalid_argument& e) {
+    throw DeviceError(name + ": " + e.what());
   }
 }
 
@@ -121,6 +139,19 @@ void register_builtin_backends(Registry& registry) {
           throw DeviceError(std::string(e.what()) + " (" + option(options, "file", "") + ")");
         }
       }});
+  registry.add(Backend{
+      "tracked_hand",
+      "one joint of a recorded tracked hand, OpenXR layout (options file=REC.csv|REC.json, joint=index_tip)",
+      {{"file", "the recording (.csv or .json, 26 OpenXR hand joints per frame; haptics/README.md)"},
+       {"joint", "the joint whose position is the device's: e.g. index_tip, thumb_tip (OpenXR names, lower case)"}},
+      [](const DeviceOptions& options) {
+        std::vector<DeviceInfo> out;
+        if (options.find("file") == options.end()) return out;
+        out.push_back({"tracked_hand:0", "tracked_hand", "recorded hand joint " + option(options, "joint", "(option joint)") +
+                                                             " of " + option(options, "file", "")});
+        return out;
+      },
+      tracked_hand_device});
 }
 
 }  // namespace graspsim::haptics

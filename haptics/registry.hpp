@@ -96,10 +96,10 @@ class Registry {
   std::vector<Backend> backends_;
 };
 
-/// The built-in backends: scripted, operator, replay. The program adds the hardware ones.
+/// The built-in backends: scripted, operator, replay, tracked_hand. The program adds the hardware ones.
 Registry default_registry();
 
-/// Registers scripted, operator and replay (builtin_backends.cpp).
+/// Registers scripted, operator, replay and tracked_hand (builtin_backends.cpp).
 void register_builtin_backends(Registry& registry);
 
 }  // namespace graspsim::haptics

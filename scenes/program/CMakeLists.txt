@@ -12,7 +12,7 @@ if(TARGET graspsim::haptics_hw)
   target_compile_definitions(graspsim_program_registry PRIVATE GRASPSIM_HAVE_HW)
 endif()
 
-add_executable(graspsim main.cpp cli.cpp cli_hand.cpp cli_devices.cpp cli_run.cpp cli_check.cpp check_report.cpp cli_bench.cpp
+add_executable(graspsim main.cpp cli.cpp cli_hand.cpp cli_hand_tracked.cpp cli_devices.cpp cli_run.cpp cli_check.cpp check_report.cpp cli_bench.cpp
   # its operator new counts every call: graspsim bench reports the allocations per tick
   ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
 # where the README and the scripts name it: build/scenes/graspsim

@@ -20,6 +20,7 @@
 #include "haptics/file_io.hpp"
 #include "haptics/numbers.hpp"
 #include "scenes/program/cli.hpp"
+#include "scenes/program/cli_hand_tracked.hpp"
 #include "scenes/render/process.hpp"
 
 namespace graspsim::cli {
@@ -212,6 +213,8 @@ struct EvaluateOptions {
   int ticks = 1000;
   std::string out_dir;
   bool json = false;
+  std::string tracked;  // a tracked-hand recording: its fingertip errors instead of the pinch targets
+  int ticks_per_frame = 300;
 };
 
 // The output folder is made (and shown writable) before the work, not after 15 s of it.
@@ -257,6 +260,11 @@ void write_plot(const std::string& dir, const std::string& dat, const std::vecto
 void print_evaluation(const EvaluateOptions& o, const std::vector<avatar::EvaluationRow>& rows, std::uint64_t seed);
 
 void run_evaluate(const EvaluateOptions& o) {
+  if (!o.tracked.empty()) {
+    load_model(o.side, 1);  // checks the data file
+    run_evaluate_tracked({o.tracked, o.side, o.ticks_per_frame, o.out_dir, o.json}, synergy_data());
+    return;
+  }
   if (o.targets < 1 || o.targets > 100000) throw CliError("--targets must be 1 to 100000");
   if (o.ticks < 1 || o.ticks > 100000) throw CliError("--ticks must be 1 to 100000");
   // each target is tracked for --ticks ticks at every synergy count, with and without the joint
@@ -350,7 +358,13 @@ void add_hand_commands(CLI::App& app) {
   e->add_option("--ticks", eval->ticks, "ticks per target (default 1000)");
   e->add_option("--out", eval->out_dir, "directory for hand_evaluate.dat and the gnuplot image hand_evaluate.png");
   e->add_flag("--json", eval->json, "print JSON");
+  e->add_option("--tracked", eval->tracked,
+                "a tracked-hand recording (.csv/.json, OpenXR joints): fingertip errors per finger against it instead "
+                "(table and hand_evaluate_tracked.png in --out)");
+  e->add_option("--ticks-per-frame", eval->ticks_per_frame, "with --tracked: controller ticks per recorded frame (default 300)");
   e->callback([eval] { run_evaluate(*eval); });
+
+  add_make_tracking_command(*hand, synergy_data);
 }
 
 }  // namespace graspsim::cli

@@ -10,6 +10,7 @@ graspsim_add_test(NAME haptics_tests LABEL haptics
     test_safety.cpp
     test_replay.cpp
     test_session_log.cpp
+    test_tracked_hand.cpp
     test_trajectory.cpp
   LIBS graspsim::haptics)
 

@@ -17,10 +17,11 @@ TEST(Registry, ParsesStableNames) {
 TEST(Registry, DefaultHasTheBuiltInBackendsInOrder) {
   const Registry r = default_registry();
   // the hardware backends are the program's to register (haptics/hw/register.hpp)
-  ASSERT_EQ(r.backends().size(), 3u);
+  ASSERT_EQ(r.backends().size(), 4u);
   EXPECT_EQ(r.backends()[0].name, "scripted");
   EXPECT_EQ(r.backends()[1].name, "operator");
   EXPECT_EQ(r.backends()[2].name, "replay");
+  EXPECT_EQ(r.backends()[3].name, "tracked_hand");
   std::vector<std::string> errors;
   const auto devices = r.enumerate({}, &errors);
   ASSERT_GE(devices.size(), 2u);

@@ -36,8 +36,9 @@ void make_folders() {
     std::ofstream(d / "parts.json") << "[[[0,0,0],[0.01,0,0],[0,0.01,0],[0,0,0.01]]]";
     std::ofstream(d / "tap.csv") << "t,x,y,z,buttons\n0,0,0,0.01,0\n0.5,0,0,-0.002,1\n";
     std::ofstream(d / "log.gslog") << "a log";
+    std::ofstream(d / "rec.csv") << "a recording";
   }
-  for (const char* f : {"box.glb", "parts.json", "tap.csv", "log.gslog"}) {
+  for (const char* f : {"box.glb", "parts.json", "tap.csv", "log.gslog", "rec.csv"}) {
     fs::create_symlink(fs::path("..") / "outside" / f, scene_dir() / (std::string("link_") + f));
   }
   fs::create_directory_symlink("../outside", scene_dir() / "linkdir");
@@ -50,8 +51,9 @@ struct Kind {
     const std::string box = R"({"name": "box", "shape": {"type": "mesh", "file": )";
     if (name == "mesh") return R"({"objects": [)" + box + "\"" + path + "\"}}]}";
     if (name == "parts") return R"({"objects": [)" + box + R"("box.glb", "convex_parts": ")" + path + "\"}}]}";
-    const std::string device = name == "trajectory" ? R"({"backend": "scripted", "trajectory": ")" + path + "\"}"
-                                                    : R"({"backend": "replay", "options": {"file": ")" + path + "\"}}";
+    const std::string device = name == "trajectory"     ? R"({"backend": "scripted", "trajectory": ")" + path + "\"}"
+                               : name == "tracked_hand" ? R"({"backend": "tracked_hand", "options": {"joint": "index_tip", "file": ")" + path + "\"}}"
+                                                        : R"({"backend": "replay", "options": {"file": ")" + path + "\"}}";
     return R"({"objects": [], "fingers": [{"finger": "index", "device": )" + device + "}]}";
   }
 };
@@ -59,7 +61,8 @@ struct Kind {
 const std::vector<Kind> kKinds{{"mesh", "box.glb", "/objects/0/shape/file"},
                                {"parts", "parts.json", "/objects/0/shape/convex_parts"},
                                {"trajectory", "tap.csv", "/fingers/0/device/trajectory"},
-                               {"replay", "log.gslog", "/fingers/0/device/options/file"}};
+                               {"replay", "log.gslog", "/fingers/0/device/options/file"},
+                               {"tracked_hand", "rec.csv", "/fingers/0/device/options/file"}};
 
 struct Spelling {
   std::string name;
