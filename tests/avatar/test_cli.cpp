@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tests/support/run_graspsim.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -96,6 +99,45 @@ TEST(AvatarCli, EvaluateRefusesWorkPastItsLimitBeforeStarting) {
     EXPECT_NE(r.out.find("more than the limit of 1000000"), std::string::npos) << args << ": " << r.out;
     EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << args << ": not one line: " << r.out;
   }
+}
+
+}  // namespace
+
+namespace {
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+const std::string kExampleRecording = std::string(GRASPSIM_SOURCE_DIR) + "/scenes/examples/tracked/grasp_and_turn.csv";
+
+// The committed example recording is what its generator writes, byte for byte.
+TEST(AvatarCli, MakeTrackingWritesTheCommittedExample) {
+  graspsim::test::ScratchDir dir("make_tracking");
+  const std::string out = dir.sub("rec.csv");
+  ASSERT_EQ(run("hand make-tracking --out " + out).exit_code, 0);
+  const std::string made = file_text(out);
+  EXPECT_GT(made.size(), 100000u);
+  EXPECT_EQ(made, file_text(kExampleRecording));
+}
+
+TEST(AvatarCli, EvaluateTrackedHasPerFingerErrorsForEverySynergyCount) {
+  const CliRun r = run("hand evaluate --tracked " + kExampleRecording + " --ticks-per-frame 50 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 15u);
+  EXPECT_EQ(j["frames"].get<int>(), 61);
+  for (const char* f : {"thumb", "index", "middle", "ring", "little"}) {
+    // the recording's noise (0.3 mm per axis) is what the measured posture leaves: under 3 mm
+    EXPECT_LT(j["measured"][f]["max_m"].get<double>(), 3e-3) << f;
+    EXPECT_GE(j["rows"][0]["projection"][f]["max_m"].get<double>(), j["rows"][0]["projection"][f]["median_m"].get<double>());
+  }
+  // one synergy cannot close the thumb onto the grasp: centimetres off
+  EXPECT_GT(j["rows"][0]["projection"]["thumb"]["median_m"].get<double>(), 0.02);
+  const CliRun left = run("hand evaluate --side left --tracked " + kExampleRecording, true);
+  EXPECT_EQ(left.exit_code, 2);
+  EXPECT_NE(left.out.find("records a right hand but --side is left: give --side right"), std::string::npos) << left.out;
 }
 
 }  // namespace
