@@ -8,6 +8,16 @@
 
 namespace graspsim::avatar {
 
+/// The reflection x -> -x between the hands applied to a frame, M H M (it keeps H a rotation,
+/// and is its own inverse: it maps the right-hand layout to the left and back).
+inline Transform mirror(const Transform& h) {
+  Transform m = h;
+  m.linear().row(0) *= -1.0;
+  m.linear().col(0) *= -1.0;
+  m.translation().x() *= -1.0;
+  return m;
+}
+
 /// The frames of finger_frames() as transforms.
 std::array<Transform, kJointsPerFinger + 1> finger_transforms(const Skeleton& skeleton, Finger finger,
                                                               const FingerJoints& q);

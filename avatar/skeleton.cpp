@@ -47,15 +47,6 @@ Transform rot_z(double angle) {
   return t;
 }
 
-// Reflection x -> -x of the left hand, applied to a frame: M H M keeps it a rotation.
-Transform mirror(const Transform& h) {
-  Transform m = h;
-  m.linear().row(0) *= -1.0;
-  m.linear().col(0) *= -1.0;
-  m.translation().x() *= -1.0;
-  return m;
-}
-
 // Frame in which every chain starts: the DH x axis along the palm's +y.
 const Transform& chain_root() {
   static const Transform root = rot_z(90.0 * kDeg);

@@ -48,20 +48,12 @@ glm::dquat to_glm_quat(const Mat3& r) {
   return {q.w(), q.x(), q.y(), q.z()};
 }
 
-// The right-hand layout of a frame of the left hand (the mirror undone): the angle formulas
-// below are the right hand's, and the left hand's joint angles are the same numbers.
-Transform right_layout(const Transform& h) {
-  Transform m = h;
-  m.linear().row(0) *= -1.0;
-  m.linear().col(0) *= -1.0;
-  m.translation().x() *= -1.0;
-  return m;
-}
-
+// The right-hand layout of the left hand's frames (the mirror undone): the angle formulas below
+// are the right hand's, and the left hand's joint angles are the same numbers.
 std::array<Transform, kJointsPerFinger + 1> right_frames(const HandModel& model, Finger f, const FingerJoints& q) {
   auto t = finger_transforms(model.skeleton, f, q);
   if (model.side == Side::left)
-    for (auto& h : t) h = right_layout(h);
+    for (auto& h : t) h = mirror(h);
   return t;
 }
 

@@ -18,7 +18,6 @@ add_library(graspsim_haptics STATIC
   scripted.cpp
   session_log.cpp
   tracked_hand.cpp
-  tracked_hand_device.cpp
   trajectory.cpp)
 add_library(graspsim::haptics ALIAS graspsim_haptics)
 graspsim_module(graspsim_haptics haptics)

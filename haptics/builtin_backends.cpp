@@ -7,7 +7,7 @@
 #include "haptics/replay.hpp"
 #include "haptics/scripted.hpp"
 #include "haptics/session_log.hpp"
-#include "haptics/tracked_hand_device.hpp"
+#include "haptics/tracked_hand.hpp"
 
 namespace graspsim::haptics {
 namespace {
@@ -70,8 +70,12 @@ std::unique_ptr<Device> tracked_hand_device(int index, const DeviceOptions& opti
   if (j < 0)
     throw DeviceError(name + ": option joint='" + joint + "' is not a tracked joint; use one of palm, wrist, thumb_tip, "
                       "index_tip, middle_tip, ring_tip, little_tip or another OpenXR joint name (e.g. index_distal)");
+  // the joint's path is a keyframed trajectory, interpolated as the scripted backend's; nothing
+  // renders the force (a tracked hand has no actuator), so the loop's safety sends zero
+  DeviceLimits limits = virtual_device_limits();
+  limits.has_force_output = false;
   try {
-    return std::make_unique<TrackedHandDevice>(name, std::make_shared<const TrackedHandRecording>(read_tracked_hand_file(file)), j);
+    return std::make_unique<ScriptedDevice>(name, tracked_joint_trajectory(read_tracked_hand_file(file), j), limits);
   } catch (const std::invalid_argument& e) {
     throw DeviceError(name + ": " + e.what());
   }

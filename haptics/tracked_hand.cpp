@@ -210,6 +210,15 @@ TrackedHandRecording parse_tracked_hand_json(std::string_view text, std::string_
   return r;
 }
 
+Trajectory tracked_joint_trajectory(const TrackedHandRecording& recording, int joint) {
+  if (joint < 0 || joint >= kTrackedHandJoints)
+    throw std::invalid_argument(recording.source + ": joint " + std::to_string(joint) + " is not one of the 26 tracked joints");
+  std::vector<Keyframe> keys;
+  keys.reserve(recording.frames.size());
+  for (const TrackedHandFrame& f : recording.frames) keys.push_back({f.time_s, f.joints[static_cast<std::size_t>(joint)].position_m, 0});
+  return Trajectory(std::move(keys), Interpolation::linear, false, recording.source);
+}
+
 std::string tracked_hand_csv(const TrackedHandRecording& recording, int digits) {
   std::string out = "# graspsim tracked-hand recording: OpenXR XR_EXT_hand_tracking joints, m, s\n";
   if (recording.side) out += "# side: " + *recording.side + "\n";

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "haptics/trajectory.hpp"
+
 namespace graspsim::haptics {
 
 inline constexpr int kTrackedHandJoints = 26;
@@ -54,6 +56,11 @@ struct TrackedHandRecording {
 TrackedHandRecording read_tracked_hand_file(const std::string& path);
 TrackedHandRecording parse_tracked_hand_csv(std::string_view text, std::string_view where);
 TrackedHandRecording parse_tracked_hand_json(std::string_view text, std::string_view where);
+
+/// One joint's positions over the recording as a linear, non-looping trajectory: the path the
+/// tracked_hand backend's device follows (a ScriptedDevice on it: sample k is the joint at k ms,
+/// interpolated between frames, held at the first frame before it and the last after it).
+Trajectory tracked_joint_trajectory(const TrackedHandRecording& recording, int joint);
 
 /// The CSV header: t, then per joint <name>_px,_py,_pz,_qx,_qy,_qz,_qw,_radius.
 std::string tracked_hand_csv_header();

@@ -4,7 +4,7 @@
 # corpus (corpus/<target>/, crash regressions included): seconds, in the Release and the
 # sanitizer runs of scripts/test.sh alike.
 option(GRASPSIM_FUZZ "Build the libFuzzer harnesses (clang only; see scripts/fuzz.sh)" OFF)
-foreach(target session_log trajectory_json trajectory_csv gravity scene gltf)
+foreach(target session_log trajectory_json trajectory_csv tracked_hand gravity scene gltf)
   if(GRASPSIM_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

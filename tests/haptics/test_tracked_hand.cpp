@@ -10,7 +10,6 @@
 #include "haptics/file_io.hpp"
 #include "haptics/registry.hpp"
 #include "haptics/tracked_hand.hpp"
-#include "haptics/tracked_hand_device.hpp"
 #include "tests/support/alloc_counter.hpp"
 #include "tests/support/scratch_dir.hpp"
 
