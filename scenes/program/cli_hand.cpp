@@ -354,14 +354,15 @@ void add_hand_commands(CLI::App& app) {
   auto eval = std::make_shared<EvaluateOptions>();
   CLI::App* e = hand->add_subcommand("evaluate", "residual pinch error against the number of synergies, n_z = 1..15");
   e->add_option("--side", eval->side, "right or left")->check(sides);
-  e->add_option("--targets", eval->targets, "number of seeded pinch targets (default 200)");
-  e->add_option("--ticks", eval->ticks, "ticks per target (default 1000)");
+  CLI::Option* targets = e->add_option("--targets", eval->targets, "number of seeded pinch targets (default 200)");
+  CLI::Option* ticks = e->add_option("--ticks", eval->ticks, "ticks per target (default 1000)");
   e->add_option("--out", eval->out_dir, "directory for hand_evaluate.dat and the gnuplot image hand_evaluate.png");
   e->add_flag("--json", eval->json, "print JSON");
-  e->add_option("--tracked", eval->tracked,
+  CLI::Option* tracked = e->add_option("--tracked", eval->tracked,
                 "a tracked-hand recording (.csv/.json, OpenXR joints): fingertip errors per finger against it instead "
-                "(table and hand_evaluate_tracked.png in --out)");
-  e->add_option("--ticks-per-frame", eval->ticks_per_frame, "with --tracked: controller ticks per recorded frame (default 300)");
+                "(table and hand_evaluate_tracked.png in --out)")->excludes(targets)->excludes(ticks);
+  e->add_option("--ticks-per-frame", eval->ticks_per_frame, "with --tracked: controller ticks per recorded frame (default 300)")
+      ->needs(tracked);
   e->callback([eval] { run_evaluate(*eval); });
 
   add_make_tracking_command(*hand, synergy_data);
