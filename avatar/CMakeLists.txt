@@ -12,7 +12,8 @@ add_library(graspsim_avatar STATIC
   evaluation.cpp
   gltf_skin.cpp
   hand_mesh_fit.cpp
-  hand_mesh.cpp)
+  hand_mesh.cpp
+  glove_posture.cpp)
 add_library(graspsim::avatar ALIAS graspsim_avatar)
 graspsim_module(graspsim_avatar avatar)
 find_package(TinyGLTF CONFIG REQUIRED)

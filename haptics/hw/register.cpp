@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "haptics/hw/backends.hpp"
+#include "haptics/hw/glove_backend.hpp"
 
 namespace graspsim::haptics::hw {
 namespace {
@@ -37,6 +38,11 @@ void register_backends(Registry& registry) {
                 [](int index, const DeviceOptions& o) {
                   return make_spacemouse("spacemouse:" + std::to_string(index), spacemouse_options_from(o));
                 }});
+  registry.add({"glove",
+                "OpenGloves force-feedback glove (LucidGloves and compatible) on a serial port, one device per finger",
+                glove_option_infos(),
+                [](const DeviceOptions& o) { return describe_gloves(o); },
+                [](int index, const DeviceOptions& o) { return make_glove_finger(index, o); }});
 }
 
 }  // namespace graspsim::haptics::hw

@@ -1,5 +1,6 @@
 // A session's devices: the offline backends built from the scene's scripts (scripted, operator),
 // the others by name through the registry, or every one replayed from a session log.
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -102,7 +103,12 @@ std::vector<std::unique_ptr<haptics::Device>> make_devices(const SessionModel& m
       if (other->name() == name) throw SceneError(d.where + ": device " + name + " is already used by another finger");
     }
     try {
-      out.push_back(make_one(d, name, model.dt_s, *options.registry));
+      // a glove's device drives the scene finger it is given to unless it names another
+      DeviceDescription with_finger = d;
+      const bool names_finger = std::any_of(d.options.begin(), d.options.end(), [](const auto& kv) { return kv.first == "finger"; });
+      if (d.backend == "glove" && !names_finger)
+        with_finger.options.emplace_back("finger", std::string(kFingerNames[static_cast<std::size_t>(f.finger)]));
+      out.push_back(make_one(with_finger, name, model.dt_s, *options.registry));
     } catch (const SceneError&) {
       throw;
     } catch (const std::exception& e) {

@@ -9,7 +9,7 @@ pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)  # the error codes
 graspsim_add_test(NAME haptics_hw_tests LABEL haptics
   SOURCES falcon_codec_test.cpp open_errors_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp spacemouse_enterprise_test.cpp
     falcon_transient_test.cpp spacemouse_reconnect_test.cpp
-    backends_test.cpp
+    backends_test.cpp opengloves_protocol_test.cpp glove_pty_test.cpp
   LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::LIBUSB)
 
 # Layer 3: the real libusb/hidapi transports against umockdev testbeds. The program runs with
