@@ -328,6 +328,34 @@ def realtime_two_falcons():
     return s
 
 
+def realtime_falcons_glove():
+    # the two Falcons of realtime_two_falcons as thumb and index, and the middle, ring and pinky
+    # of an OpenGloves glove: each glove finger's device point is its fingertip in the palm frame
+    # (in the posture its curls give), so its map is the avatar's palm: the start wrist's
+    # orientation and position
+    s = realtime_two_falcons()
+    h = s["hand"]
+    wrist = h["start"]["wrist"]
+    for name in ("middle", "ring", "pinky"):
+        f = finger(name, [])
+        f["stiffness_n_per_m"] = 800
+        f["damping_ns_per_m"] = 2
+        f["device"] = {"backend": "glove", "options": {"port": "/dev/ttyUSB0", "baud": 115200},
+                       "map": {"orientation": {"quaternion_wxyz": wrist["orientation"]["quaternion_wxyz"]},
+                               "offset_m": wrist["position_m"]}}
+        s["fingers"].append(f)
+    s["name"] = "real time: two Novint Falcons and a force-feedback glove grasp a ball"
+    s["description"] = (
+        "A template for graspsim run --realtime mixing backends: falcon:0 the thumb, falcon:1 the index (set up as in "
+        "realtime_two_falcons.json), and the middle, ring and pinky of an OpenGloves glove (LucidGloves) on "
+        "/dev/ttyUSB0 at 115200 baud (options.port: its path or a /dev/serial/by-id name; graspsim devices lists the "
+        "ports). Each glove finger feels its force as its brake. It needs the hardware: graspsim check leaves it out "
+        "(no expectations), and the test RealtimeFalconsGlove.TwoFalconsAndAGloveRunTwoSecondsAndReadBack "
+        "(tests/scenes/hw, ctest -L scenes) runs the same mix for 2 s against emulators: two Falcons under umockdev and "
+        "a glove on a pseudo-terminal. No expectations: driven by a person.")
+    return s
+
+
 def realtime_spacemouse():
     # the SpaceMouse's cap, in position mode, moves the index's point within 5 cm of the ball
     f = finger("index", [])
@@ -510,6 +538,7 @@ def main():
         write(os.path.join(HERE, "examples", f"paper_demo_{side}.json"), paper_demo(side))
     write(os.path.join(HERE, "examples", "realtime_two_falcons.json"), realtime_two_falcons())
     write(os.path.join(HERE, "examples", "realtime_spacemouse.json"), realtime_spacemouse())
+    write(os.path.join(HERE, "examples", "realtime_falcons_glove.json"), realtime_falcons_glove())
     reg = os.path.join(HERE, "regression")
     os.makedirs(reg, exist_ok=True)
     for side in ("left", "right"):

@@ -1,5 +1,7 @@
 #include "haptics/hw/glove_backend.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 
 #include "haptics/numbers.hpp"
@@ -41,6 +43,7 @@ GloveOptions glove_options_from(const DeviceOptions& o) {
     throw DeviceError("glove: give option port or option usb_id, not both");
   if (port != o.end()) {
     g.port = port->second;
+    if (g.port.empty()) throw DeviceError("glove: option port is empty: name the glove's serial port, e.g. port=/dev/ttyUSB0");
   } else if (usb != o.end()) {
     g.port = find_serial_port_by_id(usb->second);
     if (g.port.empty())
@@ -83,6 +86,8 @@ std::vector<DeviceInfo> describe_gloves(const DeviceOptions& o) {
   std::vector<DeviceInfo> out;
   if (o.count("port") != 0 || o.count("usb_id") != 0) {
     const GloveOptions g = glove_options_from(o);
+    if (::access(g.port.c_str(), F_OK) != 0)
+      throw DeviceError("no port " + g.port + ": plug the glove in, or see `ls /dev/serial/by-id`");
     static constexpr const char* kNames[] = {"thumb", "index", "middle", "ring", "pinky"};
     for (int f = 0; f < kGloveFingers; ++f)
       out.push_back({"glove:" + std::to_string(f), "glove",

@@ -3,15 +3,12 @@
 // it would /dev/ttyUSB0 (raw termios, non-blocking). No hardware.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <stdlib.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <string>
 
 #include "haptics/hw/glove_backend.hpp"
+#include "tests/haptics/hw/emulated_glove.hpp"
 #include "haptics/loop.hpp"
 #include "tests/haptics/loop_config.hpp"
 #include "tests/haptics/probe_device.hpp"
@@ -20,47 +17,7 @@
 namespace graspsim::haptics::hw {
 namespace {
 
-// The emulated glove: the master side of a pty.
-class EmulatedGlove {
- public:
-  EmulatedGlove() {
-    master_ = posix_openpt(O_RDWR | O_NOCTTY);
-    if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) throw std::runtime_error("no pty");
-    path_ = ptsname(master_);
-  }
-  ~EmulatedGlove() { hang_up(); }
-  const std::string& path() const { return path_; }
-  void send(std::string_view bytes) const {
-    ASSERT_EQ(::write(master_, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
-  }
-  // Every byte the host has written so far.
-  std::string received() const {
-    std::string out;
-    char buf[512];
-    pollfd p{master_, POLLIN, 0};
-    while (::poll(&p, 1, 20) > 0 && (p.revents & POLLIN)) {
-      const ssize_t n = ::read(master_, buf, sizeof buf);
-      if (n <= 0) break;
-      out.append(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
-  // Reads and drops what the host wrote, without allocating (for the allocation count).
-  void drain() const {
-    char buf[512];
-    pollfd p{master_, POLLIN, 0};
-    while (::poll(&p, 1, 0) > 0 && (p.revents & POLLIN) && ::read(master_, buf, sizeof buf) > 0) {
-    }
-  }
-  void hang_up() {
-    if (master_ >= 0) ::close(master_);
-    master_ = -1;
-  }
-
- private:
-  int master_ = -1;
-  std::string path_;
-};
+using test::EmulatedGlove;
 
 struct Glove {
   explicit Glove(const std::string& port, DeviceOptions extra = {}) {
