@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 
+#include "avatar/synergies.hpp"
+
 namespace graspsim::avatar {
 namespace {
 
@@ -37,23 +39,6 @@ SynergyVector fit_synergies(const HandModel& model, const JointVector& q) {
   return gram.ldlt().solve(rhs);
 }
 
-JointLimits glove_limits(const Skeleton& skeleton) {
-  // as reconciled_limits maps them (the long fingers' abduction is on its own axis, unmapped),
-  // without the thumb's slide, which needs the data's mean
-  const JointMapping mapping = data_to_skeleton(skeleton);
-  const JointLimits data = table2_limits_data_convention();
-  JointLimits l;
-  for (int j = 0; j < kJointCount; ++j) {
-    const bool own_axis_abduction = j >= kJointsPerFinger && j % kJointsPerFinger == 0;
-    double a = data.lower_rad[j], b = data.upper_rad[j];
-    if (!own_axis_abduction) {
-      a = mapping.sign[j] * a + mapping.offset_rad[j];
-      b = mapping.sign[j] * b + mapping.offset_rad[j];
-    }
-    l.lower_rad[j] = std::min(a, b);
-    l.upper_rad[j] = std::max(a, b);
-  }
-  return l;
-}
+JointLimits glove_limits(const Skeleton& skeleton) { return table2_limits(data_to_skeleton(skeleton)); }
 
 }  // namespace graspsim::avatar

@@ -136,7 +136,7 @@ JointLimits table2_limits_data_convention() {
   return l;
 }
 
-JointLimits reconciled_limits(const JointMapping& mapping, const JointVector& mean_skeleton_rad) {
+JointLimits table2_limits(const JointMapping& mapping) {
   const JointLimits data = table2_limits_data_convention();
   JointLimits l;
   for (int j = 0; j < kJointCount; ++j) {
@@ -146,19 +146,26 @@ JointLimits reconciled_limits(const JointMapping& mapping, const JointVector& me
       a = mapping.sign[j] * a + mapping.offset_rad[j];
       b = mapping.sign[j] * b + mapping.offset_rad[j];
     }
-    double lo = std::min(a, b), hi = std::max(a, b);
-    if (j < kJointsPerFinger) {
-      // thumb: slide the range (keeping Table 2's width) until the mean is the margin inside
-      const double mean = mean_skeleton_rad[j];
-      if (mean > hi - kThumbMeanMarginRad) {
-        const double shift = mean + kThumbMeanMarginRad - hi;
-        lo += shift;
-        hi += shift;
-      } else if (mean < lo + kThumbMeanMarginRad) {
-        const double shift = lo - (mean - kThumbMeanMarginRad);
-        lo -= shift;
-        hi -= shift;
-      }
+    l.lower_rad[j] = std::min(a, b);
+    l.upper_rad[j] = std::max(a, b);
+  }
+  return l;
+}
+
+JointLimits reconciled_limits(const JointMapping& mapping, const JointVector& mean_skeleton_rad) {
+  JointLimits l = table2_limits(mapping);
+  for (int j = 0; j < kJointsPerFinger; ++j) {
+    // thumb: slide the range (keeping Table 2's width) until the mean is the margin inside
+    double lo = l.lower_rad[j], hi = l.upper_rad[j];
+    const double mean = mean_skeleton_rad[j];
+    if (mean > hi - kThumbMeanMarginRad) {
+      const double shift = mean + kThumbMeanMarginRad - hi;
+      lo += shift;
+      hi += shift;
+    } else if (mean < lo + kThumbMeanMarginRad) {
+      const double shift = lo - (mean - kThumbMeanMarginRad);
+      lo -= shift;
+      hi -= shift;
     }
     l.lower_rad[j] = lo;
     l.upper_rad[j] = hi;

@@ -41,6 +41,10 @@ struct JointLimits {
   JointVector upper_rad = JointVector::Zero();  ///< per joint, paper order
 };
 
+/// Table 2 of the seed paper mapped into the skeleton's convention (the long fingers' abduction,
+/// measured on its own axis, as it is), before the thumb's slide of reconciled_limits.
+JointLimits table2_limits(const JointMapping& mapping);
+
 /// Table 2 of the seed paper (after Chao 1989) mapped into the skeleton's convention, each bound
 /// the thumb's ranges slid so that the mapped mean lies 15 deg inside them (synergies.cpp).
 JointLimits reconciled_limits(const JointMapping& mapping, const JointVector& mean_skeleton_rad);

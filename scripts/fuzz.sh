@@ -3,10 +3,10 @@
 # and runs it for SECONDS, starting from its committed corpus (tests/fuzz/corpus/TARGET/).
 # New inputs go to build-fuzz/corpus/TARGET/, crashes to build-fuzz/artifacts/TARGET/; commit a
 # crash into the corpus (it then replays in CTest) with the fix.
-#   scripts/fuzz.sh TARGET SECONDS     TARGET: session_log trajectory_json trajectory_csv gravity scene gltf
+#   scripts/fuzz.sh TARGET SECONDS     TARGET: session_log trajectory_json trajectory_csv gravity scene gltf glove_line
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-targets="session_log trajectory_json trajectory_csv gravity scene gltf"
+targets="session_log trajectory_json trajectory_csv gravity scene gltf glove_line"
 if [ $# -ne 2 ] || ! [[ " $targets " == *" $1 "* ]] || ! [[ "$2" =~ ^[0-9]+$ ]] || [ "$2" -lt 1 ]; then
   echo "usage: scripts/fuzz.sh TARGET SECONDS (TARGET one of: $targets; SECONDS a whole number >= 1)" >&2
   exit 2

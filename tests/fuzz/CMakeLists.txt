@@ -4,7 +4,7 @@
 # corpus (corpus/<target>/, crash regressions included): seconds, in the Release and the
 # sanitizer runs of scripts/test.sh alike.
 option(GRASPSIM_FUZZ "Build the libFuzzer harnesses (clang only; see scripts/fuzz.sh)" OFF)
-foreach(target session_log trajectory_json trajectory_csv gravity scene gltf)
+foreach(target session_log trajectory_json trajectory_csv gravity scene gltf glove_line)
   if(GRASPSIM_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -21,6 +21,8 @@ foreach(target session_log trajectory_json trajectory_csv gravity scene gltf)
     if(NOT GRASPSIM_FUZZ)
       set_tests_properties(fuzz_corpus.${target} PROPERTIES LABELS "scenes;fuzz")
     endif()
+  elseif(target STREQUAL "glove_line")
+    target_link_libraries(fuzz_${target} PRIVATE graspsim::haptics_hw)
   else()
     target_link_libraries(fuzz_${target} PRIVATE graspsim::haptics)
   endif()

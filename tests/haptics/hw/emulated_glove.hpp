@@ -27,30 +27,19 @@ class EmulatedGlove {
   void send(std::string_view bytes) const {
     if (::write(master_, bytes.data(), bytes.size()) != static_cast<ssize_t>(bytes.size())) throw std::runtime_error("pty write");
   }
-  // Every byte the host has written so far.
-  std::string received() const {
-    std::string out;
-    char buf[512];
-    pollfd p{master_, POLLIN, 0};
-    while (::poll(&p, 1, 20) > 0 && (p.revents & POLLIN)) {
-      const ssize_t n = ::read(master_, buf, sizeof buf);
-      if (n <= 0) break;
-      out.append(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
   // Whether the host has the port open in raw mode (the master reads the slave's settings):
   // until then the line discipline echoes what the glove sends back to it.
   bool host_is_raw() const {
     termios t{};
     return ::tcgetattr(master_, &t) == 0 && (t.c_lflag & ECHO) == 0;
   }
-  // What the host wrote, without waiting.
-  std::string received_now() const {
+  // What the host has written: every byte that comes within wait_ms of the one before (0:
+  // what is there now, without waiting).
+  std::string received(int wait_ms = 20) const {
     std::string out;
     char buf[512];
     pollfd p{master_, POLLIN, 0};
-    while (::poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) {
+    while (::poll(&p, 1, wait_ms) > 0 && (p.revents & POLLIN)) {
       const ssize_t n = ::read(master_, buf, sizeof buf);
       if (n <= 0) break;
       out.append(buf, static_cast<std::size_t>(n));

@@ -124,7 +124,7 @@ TEST(RealtimeFalconsGlove, TwoFalconsAndAGloveRunTwoSecondsAndReadBack) {
       }
       const bool pressing = running && std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300);
       glove.send(pressing ? press : "A0B0C0D0E0\n");
-      commands += glove.received_now();
+      commands += glove.received(0);
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     commands += glove.received();
