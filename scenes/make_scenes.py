@@ -350,8 +350,8 @@ def realtime_falcons_glove():
         "realtime_two_falcons.json), and the middle, ring and pinky of an OpenGloves glove (LucidGloves) on "
         "/dev/ttyUSB0 at 115200 baud (options.port: its path or a /dev/serial/by-id name; graspsim devices lists the "
         "ports). Each glove finger feels its force as its brake. It needs the hardware: graspsim check leaves it out "
-        "(no expectations), and the test RealtimeFalconsGlove.TwoFalconsAndAGloveRunTwoSecondsAndReadBack "
-        "(tests/scenes/hw, ctest -L scenes) runs the same mix for 2 s against emulators: two Falcons under umockdev and "
+        "(no expectations), and the test RealtimeFalcons.TwoFalconsAndAGloveRunTwoSecondsAndReadBack "
+        "(tests/scenes/hw/realtime_falcons_test.cpp, ctest -L scenes) runs the same mix for 2 s against emulators: two Falcons under umockdev and "
         "a glove on a pseudo-terminal. No expectations: driven by a person.")
     return s
 

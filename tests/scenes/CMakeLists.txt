@@ -40,7 +40,7 @@ if(TARGET graspsim_haptics_hw_emulators AND UMOCKDEV_WRAPPER AND UMOCKDEV_FOUND)
   set(CMAKE_CROSSCOMPILING_EMULATOR env UMOCKDEV_WRAPPER=${UMOCKDEV_WRAPPER} /bin/sh
     ${PROJECT_SOURCE_DIR}/tests/haptics/hw/run_under_umockdev.sh)
   graspsim_add_test(NAME scenes_hw_tests LABEL scenes
-    SOURCES hw/realtime_falcons_test.cpp hw/realtime_falcons_glove_test.cpp ${PROJECT_SOURCE_DIR}/tests/haptics/hw/umockdev_falcon.cpp
+    SOURCES hw/realtime_falcons_test.cpp ${PROJECT_SOURCE_DIR}/tests/haptics/hw/umockdev_falcon.cpp
     LIBS graspsim::session graspsim::program_registry graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
   unset(CMAKE_CROSSCOMPILING_EMULATOR)
 endif()
