@@ -203,6 +203,27 @@ TEST(GlovePty, AStalledGloveTripsItsWatchdog) {
   EXPECT_EQ(commands.substr(commands.size() - 11), "A0B0C0D0E0\n");  // the brakes released last
 }
 
+TEST(GloveBackend, ListsTheFiveFingersOfANamedPortAndRefusesAMissingOne) {
+  EmulatedGlove glove;
+  const std::vector<DeviceInfo> found = describe_gloves({{"port", glove.path()}});
+  ASSERT_EQ(found.size(), 5u);
+  EXPECT_EQ(found[0].name, "glove:0");
+  EXPECT_EQ(found[4].name, "glove:4");
+  EXPECT_EQ(found[2].description, "OpenGloves glove on " + glove.path() + " at 115200 baud, middle");
+  try {
+    describe_gloves({{"port", "/dev/no_such_glove"}});
+    FAIL();
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("no port /dev/no_such_glove"), std::string::npos) << e.what();
+  }
+  try {
+    make_glove_finger(0, {{"usb_id", "no_such_maker_3f9a"}});
+    FAIL();
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("'no_such_maker_3f9a'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GloveBackend, OptionsAreCheckedAndNamed) {
   EXPECT_THROW(make_glove_finger(0, {}), DeviceError);  // no port
   try {
