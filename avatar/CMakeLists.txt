@@ -15,7 +15,8 @@ add_library(graspsim_avatar STATIC
   hand_mesh_fit.cpp
   hand_mesh.cpp
   hand_collision.cpp
-  soft_hand.cpp)
+  soft_hand.cpp
+  glove_posture.cpp)
 add_library(graspsim::avatar ALIAS graspsim_avatar)
 graspsim_module(graspsim_avatar avatar)
 find_package(TinyGLTF CONFIG REQUIRED)
