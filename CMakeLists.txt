@@ -52,12 +52,43 @@ if(PROJECT_IS_TOP_LEVEL)
   include(CTest)
 endif()
 
+# The Python module `graspsim` (python/README.md): on where pybind11 and the Debian interpreter's
+# headers are found. Never under a sanitizer: an extension built with ASan loads into a python
+# that is not, and works only with the sanitizer's runtime preloaded (LD_PRELOAD=libasan.so), so
+# the sanitized build leaves the module and its tests out.
+set(GRASPSIM_PYTHON_FOUND OFF)
+if(NOT GRASPSIM_SANITIZE)
+  # the Debian interpreter, which has numpy and pytest: not a pyenv shim found first on PATH
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.10 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(GRASPSIM_PYTHON_FOUND ON)
+    endif()
+  endif()
+endif()
+option(GRASPSIM_PYTHON "Build the Python module graspsim (pybind11)" ${GRASPSIM_PYTHON_FOUND})
+if(GRASPSIM_PYTHON AND GRASPSIM_SANITIZE)
+  message(STATUS "graspsim: the Python module is left out of a sanitized build (GRASPSIM_SANITIZE)")
+  set(GRASPSIM_PYTHON OFF)
+elseif(GRASPSIM_PYTHON AND NOT GRASPSIM_PYTHON_FOUND)
+  message(FATAL_ERROR "GRASPSIM_PYTHON is ON but pybind11 or the Python 3 headers were not found: install pybind11-dev and "
+                      "python3-dev (scripts/setup.sh does), or configure with -DGRASPSIM_PYTHON=OFF")
+endif()
+
 # Layers, lowest first (docs/architecture.md): each folder links only the ones above it here.
 add_subdirectory(sim)
 add_subdirectory(contact)
 add_subdirectory(avatar)
 add_subdirectory(haptics)
 add_subdirectory(scenes)
+if(GRASPSIM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The installed tree: the module libraries, their headers, and graspsimConfig.cmake, which finds
 # what the libraries link (their PRIVATE dependencies are linked by whoever links a static library).

@@ -17,6 +17,7 @@ packages=(
   libusb-1.0-0-dev libhidapi-dev umockdev libumockdev-dev
   libosmesa6-dev libpng-dev libturbojpeg0-dev libcpp-httplib-dev
   gnuplot-nox ffmpeg strace
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-distributed
   chromium
 )
 
