@@ -115,6 +115,17 @@ void bind_scene(py::module_& m) {
       .def("copy", [](const Scene& s) { return Scene(s); })
       .def("__copy__", [](const Scene& s) { return Scene(s); })
       .def("__deepcopy__", [](const Scene& s, const py::dict&) { return Scene(s); })
+      // Dask and multiprocessing send scenes to other processes: the document, read again there
+      .def(py::pickle([](const Scene& s) { return py::make_tuple(s.doc.dump(), s.file, s.folder); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 3) throw std::runtime_error("graspsim.Scene: not a pickled Scene");
+                        Scene s;
+                        s.doc = nlohmann::ordered_json::parse(t[0].cast<std::string>());
+                        s.file = t[1].cast<std::string>();
+                        s.folder = t[2].cast<std::string>();
+                        s.description = parse(s.doc, s.file, s.folder);
+                        return s;
+                      }))
       .def_property_readonly("name", [](const Scene& s) { return s.description.name; })
       .def_property_readonly("file", [](const Scene& s) { return s.file; })
       .def_property_readonly("folder", [](const Scene& s) { return s.folder; })

@@ -153,3 +153,33 @@ def test_run_releases_the_gil(pinch_path):
     middle = [t for t in seen if start + 0.25 * (end - start) < t < start + 0.75 * (end - start)]
     # with the GIL held through the run, this thread could not run in its middle half at all
     assert middle
+
+
+def diverging(pinch_path):
+    """The pinch with a push no grasp survives: 1e5 N on the 60 g cube from 0.1 s."""
+    scene = graspsim.load_scene(pinch_path)
+    scene.set("/forces", [{"object": "cube", "start_s": 0.1, "end_s": 0.2, "force_n": [1e5, 0, 0]}])
+    return scene
+
+
+def test_a_run_that_stops_early_says_why_as_the_program_does(pinch_path, program, scratch):
+    scene = diverging(pinch_path)
+    result = graspsim.run(scene, duration_s=0.5)
+    assert result.ticks == 101  # the tick at 0.1 s saw the cube leave at 1667 m/s
+    assert "\"cube\") diverged" in result.error
+    path = scratch / "diverging.json"
+    path.write_text(json.dumps(scene.to_dict()))
+    cli = subprocess.run([program, "run", str(path), "--no-frames", "--no-plots", "--out", str(scratch / "out"), "--duration", "0.5"],
+                         capture_output=True, text=True)
+    assert cli.returncode == 1
+    assert result.error in cli.stderr
+
+
+def test_a_session_tick_that_diverges_raises(pinch_path):
+    session = graspsim.Session(diverging(pinch_path))
+    far = np.array([[0.0, -0.045, 0.09], [0.0, 0.045, 0.09]])  # the fingers above, touching nothing
+    for _ in range(100):
+        session.tick(far)
+    with pytest.raises(graspsim.SessionError, match="diverged"):
+        session.tick(far)
+    assert session.tick_index == 101

@@ -122,3 +122,13 @@ def test_copy_is_independent(pinch_path):
     other = scene.copy()
     other.set("/duration_s", 7.5)
     assert scene.duration_s == 8.0 and other.duration_s == 7.5
+
+
+def test_a_pickled_scene_runs_as_the_original(pinch_path):
+    import pickle
+
+    scene = graspsim.load_scene(pinch_path)
+    scene.set("/objects/1/mass_kg", 0.05)
+    back = pickle.loads(pickle.dumps(scene))
+    assert back.to_dict() == scene.to_dict() and back.file == scene.file and back.folder == scene.folder
+    assert graspsim.run(back, duration_s=1.0).state_hash == graspsim.run(scene, duration_s=1.0).state_hash
