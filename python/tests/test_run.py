@@ -52,6 +52,7 @@ def test_columns_are_read_only_views_kept_alive_by_the_result(pinch_path):
     first = cols[result.column_names[0]]
     second = cols[result.column_names[1]]
     assert second.__array_interface__["data"][0] - first.__array_interface__["data"][0] == 8 * result.rows
+    assert t.base is result  # the view holds the Result, which owns the block
     copy = t.copy()
     del result, cols
     gc.collect()

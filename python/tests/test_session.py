@@ -46,6 +46,7 @@ def test_session_records_what_it_ticked(recorded):
     for name in result.column_names:
         np.testing.assert_array_equal(cols[name], result.columns[name][:100])
     assert not cols["t_s"].flags.writeable
+    assert cols["t_s"].base is session  # a view on the session's recording, which it keeps alive
 
 
 def test_save_restore_gives_the_uninterrupted_hash(recorded):
