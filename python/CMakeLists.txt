@@ -6,7 +6,7 @@
 # Every library the extension links goes into a shared object: position-independent code.
 # -fno-semantic-interposition: nothing interposes their functions (they are linked statically), so
 # the optimiser inlines across them as it does without -fPIC (the tick keeps its speed).
-foreach(lib graspsim_sim graspsim_sim_hull graspsim_contact graspsim_avatar graspsim_haptics graspsim_scene_format
+foreach(lib graspsim_sim graspsim_sim_hull graspsim_contact graspsim_avatar graspsim_haptics graspsim_scene_format graspsim_scene_hand
             graspsim_session)
   if(TARGET ${lib})
     set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
