@@ -17,3 +17,4 @@ graspsim_add_test(NAME contact_tests LABEL contact
     crease_test.cpp
     coupling_test.cpp
   LIBS graspsim::contact)
+graspsim_add_test(NAME grasp_quality_tests LABEL contact SOURCES grasp_quality_test.cpp LIBS graspsim::grasp_quality)
