@@ -125,6 +125,28 @@ def single_pinch(side, shape):
                  path[-1][0], [TABLE, obj], fingers, [lifted(n, 3.5, 5.5, 0.095), held(n, 4.0, 5.5)], hand(side, (0.0, 0.09)))
 
 
+def graded_pinch():
+    """The sphere pinch with its grasp graded (Ferrari & Canny's epsilon, 4 cone edges, every 50th
+    tick: a hull in 6-D per evaluation). Two soft fingers all but antipodal on the ball:
+    epsilon_L1 = 1 / sqrt(max(2 / k^2 + 1 / g^2, 1 + 4 / k^2)), k = mu sqrt2 cos(pi / 4),
+    g = gamma / rho, gamma = (2/3) mu a, rho the ball's radius."""
+    s = single_pinch("left", "sphere")
+    k = MU * math.sqrt(2.0) * math.cos(math.pi / 4)
+    g = (2.0 / 3.0) * MU * PATCH_A / 0.02
+    eps = 1.0 / math.sqrt(max(2.0 / k ** 2 + 1.0 / g ** 2, 1.0 + 4.0 / k ** 2))
+    graded = {"label": f"the pinch's grasp epsilon at least 0.95 of the antipodal closed form {eps:.4f} while held",
+              "grasp_quality": "ball", "at_least": round(0.95 * eps, 4), "over_s": [4.0, 5.5]}
+    out = {}
+    for key, value in s.items():
+        if key == "expect":
+            out["outputs"] = {"grasp_quality": ["ball"], "grasp_quality_edges": 4, "grasp_quality_every": 50}
+        out[key] = value
+    out["name"] = "sphere pinch, left hand, its grasp quality graded"
+    out["description"] = s["description"] + " The grasp's Ferrari-Canny epsilon is recorded every 50 ticks."
+    out["expect"] = [graded] + s["expect"]
+    return out
+
+
 def slip_threshold(factor):
     """Held in the air with a firm squeeze, then the squeeze eased to factor * m g / (2 mu)."""
     mass = 0.05
@@ -515,6 +537,7 @@ def main():
     for side in ("left", "right"):
         for shape in ("sphere", "cube"):
             write(os.path.join(reg, f"{shape}_pinch_{side}.json"), single_pinch(side, shape))
+    write(os.path.join(reg, "sphere_pinch_grasp_quality.json"), graded_pinch())
     write(os.path.join(reg, "slip_just_above_threshold.json"), slip_threshold(1.1))
     write(os.path.join(reg, "slip_just_below_threshold.json"), slip_threshold(0.9))
     write(os.path.join(reg, "torsion_held.json"), torsion(0.8))

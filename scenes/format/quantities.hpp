@@ -94,6 +94,22 @@ enum : std::size_t { normal_force, tangential_force, slipping, count };
 }
 static_assert(contact_q::count == kContactQuantities.size() && kContactQuantities[contact_q::slipping].name == "slipping");
 
+/// Per object named in "outputs": {"grasp_quality": [...]}, columns "<object>.<name>" after the
+/// recorded contacts': the grasp wrench space of the haptic fingers touching it (Ferrari & Canny
+/// 1992; contact/grasp_quality.hpp), filled off the tick by the recording's writer thread. 0 on a
+/// row where fewer than two fingers touch the object.
+inline constexpr std::array<QuantityInfo, 3> kGraspQuantities = {{
+    {"grasp_epsilon", "Ferrari-Canny epsilon, L1 form: the wrench (f, tau / rho) resisted in every direction per unit of summed normal force"},
+    {"grasp_epsilon_linf", "Ferrari-Canny epsilon, L-infinity form: per unit of the largest normal force"},
+    {"grasp_volume", "the 6-D volume of the L1 grasp wrench space"},
+}};
+
+/// Where each grasp quantity sits in its object's block of columns.
+namespace grasp_q {
+enum : std::size_t { epsilon, epsilon_linf, volume, count };
+}
+static_assert(grasp_q::count == kGraspQuantities.size() && kGraspQuantities[grasp_q::volume].name == "grasp_volume");
+
 /// Per object, computed from the columns by `graspsim check` (not written to forces.csv).
 inline constexpr std::array<QuantityInfo, 6> kDerivedObjectQuantities = {{
     {"lift_m", "height gained since the start, z - z(0) (m)"},

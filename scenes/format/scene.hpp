@@ -200,6 +200,11 @@ struct Outputs {
   int log_every = 1;          ///< forces.csv gets one row every this many ticks
   double frame_rate_hz = 30;  ///< rendered frames per simulated second
   std::vector<RecordedContact> contacts;  ///< object pairs whose contact forces are recorded
+  /// objects whose grasp quality is recorded ("grasp_quality": ["ball"]), by index, in the
+  /// scene's order of that list: kGraspQuantities columns each
+  std::vector<std::uint32_t> grasp_quality;
+  int grasp_quality_edges = 8;  ///< each friction cone linearised by this many edges (3 to 64)
+  int grasp_quality_every = 1;  ///< evaluated every this many rows; the rows between repeat it
 };
 
 /// How the objects are simulated and felt ("simulation"; scenes/README.md): sim's solver and
@@ -218,7 +223,7 @@ struct SimulationSettings {
 
 /// One line of `graspsim check`: a quantity against a bound.
 struct Expectation {
-  enum class Kind { quantity, friction_cone, held, slipped, no_penetration } kind = Kind::quantity;
+  enum class Kind { quantity, friction_cone, held, slipped, no_penetration, grasp_quality } kind = Kind::quantity;
   /// slope / acceleration: of a least-squares line / parabola through the interval's values;
   /// difference: the value at to_s less the value at from_s
   enum class Statistic { at, min, max, mean, final, drift, slope, acceleration, difference } statistic = Statistic::at;

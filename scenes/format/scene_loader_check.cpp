@@ -31,6 +31,13 @@ bool check_quantity(const Context& c, const JsonValue& v, const std::string& q) 
     if (subject == o.name) {
       found = true;
       for (const QuantityInfo& info : kObjectQuantities) known.push_back(info.name);
+      const auto& graded = c.scene.outputs.grasp_quality;
+      const bool grasp = std::any_of(graded.begin(), graded.end(), [&](std::uint32_t i) { return c.scene.objects[i].name == o.name; });
+      if (grasp) {
+        for (const QuantityInfo& info : kGraspQuantities) known.push_back(info.name);
+      } else if (name.starts_with("grasp_")) {
+        v.fail_with("\"" + q + "\": add \"" + o.name + "\" to \"outputs\": {\"grasp_quality\": [...]} to record its grasp quality");
+      }
       for (const QuantityInfo& info : kDerivedObjectQuantities) {
         known.push_back(info.name);
         if (info.vector) vectors.push_back(info.name);
@@ -95,14 +102,34 @@ std::string read_subject(const Context& c, const JsonValue& v, bool fingers) {
               (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)"));
 }
 
+// {"grasp_quality": "ball", "at_least": 0.05, "over_s": [a, b]}: the L1 epsilon at every row of
+// the interval (its minimum) at least the bound
+Expectation read_grasp_expectation(const Context& c, const JsonValue& v, const JsonValue& g, Expectation e) {
+  e.kind = Expectation::Kind::grasp_quality;
+  e.subject = g.string("an object name");
+  const auto& graded = c.scene.outputs.grasp_quality;
+  if (std::none_of(graded.begin(), graded.end(), [&](std::uint32_t i) { return c.scene.objects[i].name == e.subject; })) {
+    g.fail_with("\"" + e.subject + "\" is not in \"outputs\": {\"grasp_quality\": [...]}: add it there to record its grasp quality");
+  }
+  if (!v.has("over_s")) v.fail_with("missing key \"over_s\": the interval over which the grasp holds");
+  e.at_least = v.at("at_least", "the least epsilon over the interval").number_in(0.0, 10.0, "an epsilon from 0 to 10");
+  for (const char* key : {"axis", "statistic", "at_most", "between_s", "at_s", "turned_about_gravity_deg", "within", "tolerance",
+                          "tolerance_m", "tolerance_n", "tolerance_rad", "before_clamp"}) {
+    if (v.has(key)) v.at(key, "").fail_with(std::string("\"") + key + "\" is not for grasp_quality: give \"at_least\" and \"over_s\"");
+  }
+  return e;
+}
+
 Expectation read_expectation(const Context& c, const JsonValue& v) {
   v.expect_keys({"label", "quantity", "axis", "at_s", "over_s", "statistic", "at_least", "at_most", "friction_cone",
                  "between_s", "held", "slipped", "no_penetration", "tolerance", "tolerance_m", "tolerance_n", "tolerance_rad",
-                 "before_clamp", "turned_about_gravity_deg", "within"});
+                 "before_clamp", "turned_about_gravity_deg", "within", "grasp_quality"});
   Expectation e;
   const int kinds = int(v.has("quantity")) + int(v.has("friction_cone")) + int(v.has("held")) + int(v.has("slipped")) +
-                    int(v.has("no_penetration"));
-  if (kinds != 1) v.fail("an expectation with exactly one of \"quantity\", \"friction_cone\", \"held\", \"slipped\", \"no_penetration\"");
+                    int(v.has("no_penetration")) + int(v.has("grasp_quality"));
+  if (kinds != 1) {
+    v.fail("an expectation with exactly one of \"quantity\", \"friction_cone\", \"held\", \"slipped\", \"no_penetration\", \"grasp_quality\"");
+  }
   if (const auto l = v.find("label")) e.label = l->string("a label");
   e.to_s = c.scene.duration_s;
   if (int(v.has("at_s")) + int(v.has("over_s")) + int(v.has("between_s")) > 1) {
@@ -165,6 +192,7 @@ Expectation read_expectation(const Context& c, const JsonValue& v) {
     if (v.has("before_clamp")) v.at("before_clamp", "").fail_with("\"before_clamp\" is for friction_cone");
     return e;
   }
+  if (const auto g = v.find("grasp_quality")) return read_grasp_expectation(c, v, *g, e);
   for (const char* key : {"axis", "statistic", "at_least", "at_most", "between_s", "turned_about_gravity_deg", "within"}) {
     if (v.has(key)) v.at(key, "").fail_with(std::string("\"") + key + "\" is for quantity expectations only");
   }
@@ -241,8 +269,24 @@ void read_camera(Context& c, const JsonValue& v) {
   if (!(glm::length(glm::cross(cam.up, cam.target_m - cam.position_m)) > 1e-9)) v.fail_with("\"up\" is along the viewing direction");
 }
 
+// "grasp_quality": ["ball", ...], the objects whose grasp quality is recorded
+void read_grasp_quality(Context& c, const JsonValue& v) {
+  for (const JsonValue& n : v.elements("an array of object names [\"ball\", ...]", 0, 1000)) {
+    const std::uint32_t o = read_object_name(c, n, false);
+    std::vector<std::uint32_t>& list = c.scene.outputs.grasp_quality;
+    if (std::find(list.begin(), list.end(), o) != list.end()) n.fail_with("this object's grasp quality is recorded already: remove one");
+    list.push_back(o);
+  }
+}
+
 void read_outputs(Context& c, const JsonValue& v) {
-  v.expect_keys({"log_every", "frame_rate_hz", "contacts"});
+  v.expect_keys({"log_every", "frame_rate_hz", "contacts", "grasp_quality", "grasp_quality_edges", "grasp_quality_every"});
+  if (const auto x = v.find("grasp_quality")) read_grasp_quality(c, *x);
+  if (const auto x = v.find("grasp_quality_edges")) c.scene.outputs.grasp_quality_edges = x->integer_in(3, 64, "a friction cone's edges, 3 to 64 (8 is usual)");
+  if (const auto x = v.find("grasp_quality_every")) c.scene.outputs.grasp_quality_every = x->integer_in(1, 1000000, "an evaluation every 1 or more rows");
+  if ((v.has("grasp_quality_edges") || v.has("grasp_quality_every")) && !v.has("grasp_quality")) {
+    v.fail_with("\"grasp_quality_edges\" and \"grasp_quality_every\" set the grasp quality: name its objects in \"grasp_quality\"");
+  }
   if (const auto x = v.find("log_every")) c.scene.outputs.log_every = x->integer_in(1, 1000000, "a row every 1 or more ticks");
   if (const auto x = v.find("frame_rate_hz")) c.scene.outputs.frame_rate_hz = x->number_in(1.0, 1000.0, "a frame rate from 1 to 1000 Hz");
   if (const auto x = v.find("contacts")) read_recorded_contacts(c, *x);

@@ -16,9 +16,10 @@ add_library(graspsim_session STATIC
   check.cpp
   check_penetration.cpp
   check_variants.cpp
-  outputs.cpp)
+  outputs.cpp
+  grasp_columns.cpp)
 add_library(graspsim::session ALIAS graspsim_session)
 target_include_directories(graspsim_session PUBLIC ${GRASPSIM_INCLUDE_ROOT})
 target_link_libraries(graspsim_session
-  PUBLIC graspsim::scene_format graspsim::sim graspsim::contact graspsim::avatar graspsim::haptics
+  PUBLIC graspsim::scene_format graspsim::sim graspsim::contact graspsim::grasp_quality graspsim::avatar graspsim::haptics
          nlohmann_json::nlohmann_json glm::glm)

@@ -295,6 +295,22 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         res.detail = "motion relative to the fingers' device points (m), turned " + number(turned) + " rad, " + interval_text(e);
         break;
       }
+      case Expectation::Kind::grasp_quality: {
+        // the grasp holds over the whole interval: its least epsilon (0 on a row without a grasp)
+        const auto column = static_cast<std::size_t>(rec.column(e.subject + ".grasp_epsilon"));
+        double worst = std::numeric_limits<double>::infinity();
+        double worst_t = 0.0;
+        for (std::size_t r = a; r < b; ++r) {
+          if (const double v = rec.at(r, column); !(v >= worst)) worst = v, worst_t = rec.at(r, 0);
+        }
+        res.measured = worst;
+        res.passed = worst >= *e.at_least;
+        res.bound = ">= " + number(*e.at_least);
+        res.label = e.label.empty() ? e.subject + " grasp epsilon " + interval_text(e) : e.label;
+        res.detail = "least Ferrari-Canny epsilon (L1) of the fingers' grasp on " + e.subject + " (0 where fewer than two touch it), at " +
+                     number(worst_t) + " s";
+        break;
+      }
       case Expectation::Kind::no_penetration: {
         double worst = -std::numeric_limits<double>::infinity();
         double worst_t = 0.0;

@@ -2,6 +2,8 @@
 #include "scenes/session/outputs.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +11,7 @@
 
 #include "haptics/file_io.hpp"
 #include "scenes/format/quantities.hpp"
+#include "scenes/session/grasp_columns.hpp"
 #include "scenes/session/json_names.hpp"
 #include "scenes/session/forces_csv.hpp"
 
@@ -51,6 +54,33 @@ double max_lift_m(const SessionModel& model, const Recording& rec, std::size_t o
   double lift = 0.0;
   for (std::size_t r = 0; r < rec.rows(); ++r) lift = std::max(lift, rec.at(r, z) - rec.at(0, z));
   return lift;
+}
+
+// Per graded object, over the rows where a grasp exists (two or more fingers touch it): the least
+// and the median of each grasp column; "nan" when no row has one.
+nlohmann::ordered_json grasp_summary(const SessionModel& model, const Recording& rec) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  std::vector<contact::GraspContact> contacts(model.fingers.size());
+  for (std::size_t k = 0; k < model.grasp.objects.size(); ++k) {
+    const std::uint32_t o = model.grasp.objects[k].object;
+    std::array<std::vector<double>, grasp_q::count> values;
+    for (std::size_t r = 0; r < rec.rows(); ++r) {
+      if (grasp_contacts_of_row(model, rec.row(r), o, contacts) < 2) continue;
+      for (std::size_t q = 0; q < grasp_q::count; ++q) values[q].push_back(rec.at(r, model.grasp.first_column + k * grasp_q::count + q));
+    }
+    nlohmann::ordered_json jo;
+    jo["rows_with_grasp"] = values[0].size();
+    for (std::size_t q = 0; q < grasp_q::count; ++q) {
+      std::vector<double>& v = values[q];
+      std::sort(v.begin(), v.end());
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      const std::string name(kGraspQuantities[q].name);
+      jo[name + "_min"] = json_number(v.empty() ? nan : v.front());
+      jo[name + "_median"] = json_number(v.empty() ? nan : 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]));
+    }
+    out[model.scene.objects[o].name] = jo;
+  }
+  return out;
 }
 
 }  // namespace
@@ -120,6 +150,7 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
     objects[model.scene.objects[o].name] = {{"max_lift_m", max_lift_m(model, rec, o)}};
   }
   j["objects"] = objects;
+  if (!model.grasp.objects.empty()) j["grasp_quality"] = grasp_summary(model, rec);
   nlohmann::ordered_json ex = nlohmann::ordered_json::array();
   for (const ExpectationResult& e : expectations) {
     ex.push_back(expectation_json(e));

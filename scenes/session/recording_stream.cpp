@@ -44,7 +44,9 @@ RecordingStream::RecordingStream(const SessionModel& model, const StreamFiles& f
     : model_(model),
       ring_(ring_rows > 0 ? ring_rows : rows_in_ring_bytes(model.column_names.size()), model.column_names.size()),
       recording_(model.column_names, ring_, !realtime),
-      every_(std::max(1, files.every)) {
+      every_(std::max(1, files.every)),
+      grasp_(model),
+      graded_row_(model.grasp.objects.empty() ? 0 : model.column_names.size()) {
   rows_fd_ = unlinked_file(files.rows_dir, rows_name_);
   try {
     if (!files.csv_path.empty()) {
@@ -72,7 +74,13 @@ void RecordingStream::fail(const std::string& message) {
   if (error_.empty()) error_ = message;
 }
 
-void RecordingStream::take(std::span<const double> row) {
+void RecordingStream::take(std::span<const double> ring_row) {
+  std::span<const double> row = ring_row;
+  if (!graded_row_.empty()) {
+    std::copy(ring_row.begin(), ring_row.end(), graded_row_.begin());
+    grasp_.fill(graded_row_);
+    row = graded_row_;
+  }
   if (!rows_failed_) raw_.append(reinterpret_cast<const char*>(row.data()), row.size_bytes());
   if (csv_ && taken_ % static_cast<std::uint64_t>(every_) == 0) append_csv_row(text_, model_, row);
   ++taken_;

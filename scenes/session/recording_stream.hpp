@@ -10,6 +10,9 @@
 // real time the tick never waits: a full ring drops the row, counted in dropped_rows. A write
 // error (a full disk) is kept, naming the file, for the run to report; the writer keeps
 // draining, so the tick never waits on a dead disk.
+//
+// The writer also fills each row's grasp-quality columns (grasp_columns.hpp) before writing it:
+// the tick hands it the contacts in the row, through the ring, and never evaluates a hull.
 #include <atomic>
 #include <cstdint>
 #include <optional>
@@ -17,6 +20,7 @@
 #include <thread>
 
 #include "haptics/file_io.hpp"
+#include "scenes/session/grasp_columns.hpp"
 #include "scenes/session/recording.hpp"
 #include "scenes/session/row_ring.hpp"
 #include "scenes/session/session.hpp"
@@ -72,6 +76,8 @@ class RecordingStream {
   std::string rows_name_;
   std::optional<haptics::OutputFile> csv_;
   std::string raw_, text_;          // the writer's buffers, flushed at kFlushBytes
+  GraspColumnFiller grasp_;         // the writer's: fills a row's grasp-quality columns
+  std::vector<double> graded_row_;  // the row being filled (a copy: the ring's is read-only)
   std::uint64_t taken_ = 0;         // rows taken from the ring
   std::uint64_t file_bytes_ = 0;    // bytes the row file holds
   std::uint64_t in_file_ = 0;       // whole rows the row file holds

@@ -60,6 +60,19 @@ struct WrenchDrive {
   double scale_at(double t_s) const;
 };
 
+/// An object whose grasp quality is recorded (grasp_columns.hpp).
+struct GradedObject {
+  std::uint32_t object = 0;           ///< scene object index (= sim body)
+  glm::dvec3 centre_in_shape_m{0.0};  ///< its centre of mass in its shape frame (the row's pose)
+  double bounding_radius_m = 1.0;     ///< rho: the farthest vertex of its mesh from the centre of mass
+};
+struct GraspObjects {
+  std::vector<GradedObject> objects;  ///< in "grasp_quality"'s order
+  std::size_t first_column = 0;      ///< kGraspQuantities columns each, from here
+  int cone_edges = 8;
+  int every = 1;
+};
+
 /// Everything constant about a session. Build it with compile_session. The tick reads only the
 /// compiled parts (sim, contact, hand, fingers, paths, wrenches); `scene` is kept for what comes
 /// before and after the ticks (making the devices, the outputs, the expectations).
@@ -82,6 +95,7 @@ struct SessionModel {
   /// the recorded contacts' sim body pairs, the lower id first (sim's manifold order), in the
   /// scene's order: kContactQuantities columns each
   std::vector<RecordedContact> recorded_contacts;
+  GraspObjects grasp;  ///< the objects whose grasp quality the writer records (none: no columns)
   /// kDivergedSpeed plus twice the fastest start speed of a dynamic object (a fault beyond it)
   double diverged_speed_m_per_s = kDivergedSpeed;
 };

@@ -12,6 +12,7 @@
 #include "scenes/format/json_reader.hpp"
 #include "scenes/format/quantities.hpp"
 #include "scenes/session/session.hpp"
+#include "scenes/session/grasp_columns.hpp"
 #include "scenes/session/session_stages.hpp"
 
 namespace graspsim::scenes {
@@ -194,6 +195,7 @@ std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& 
     const std::string pair = scene.objects[p.a].name + "/" + scene.objects[p.b].name;
     for (const QuantityInfo& q : kContactQuantities) out.push_back(pair + "." + std::string(q.name));
   }
+  append_grasp_columns(scene, out);
   return out;
 }
 
@@ -251,6 +253,7 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
   for (const RecordedContact& p : scene.outputs.contacts) {
     m->recorded_contacts.push_back({std::min(p.a, p.b), std::max(p.a, p.b)});
   }
+  m->grasp = compile_grasp_objects(scene, m->sim, m->contact_columns + scene.outputs.contacts.size() * kContactQuantities.size());
   // a scene may start an object fast (a throw): only what it reaches beyond twice that diverges
   for (sim::BodyId b = 0; b < m->sim.body_count(); ++b) {
     const sim::Body& body = m->sim.body(b);

@@ -198,6 +198,8 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
       contact_between(model, state, pair, &row[c]);
       c += contact_q::count;
     }
+    // the grasp quality's columns: the recording's writer fills them from this row (grasp_columns.hpp)
+    for (std::size_t k = 0; k < model.grasp.objects.size() * grasp_q::count; ++k) row[c++] = 0.0;
     recording.commit_row();
   }
   if (model.hand) {
