@@ -230,6 +230,8 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
       contact_between(model, state, pair, &row[c]);
       c += contact_q::count;
     }
+    // the grasp quality's columns: the recording's writer fills them from this row (grasp_columns.hpp)
+    for (std::size_t k = 0; k < model.grasp.objects.size() * grasp_q::count; ++k) row[c++] = 0.0;
     if (state.whole_hand) c += segments_into(*state.whole_hand, &row[c]);
     recording.commit_row();
   }
