@@ -9,6 +9,7 @@ add_library(graspsim_avatar STATIC
   hand_model.cpp
   range_qp.cpp
   controller.cpp
+  wrist_turn.cpp
   evaluation.cpp
   gltf_skin.cpp
   hand_mesh_fit.cpp

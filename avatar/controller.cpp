@@ -7,15 +7,26 @@
 
 #include "avatar/linalg.hpp"
 #include "avatar/range_qp.hpp"
+#include "avatar/wrist_turn.hpp"
 
 namespace graspsim::avatar {
 namespace {
 
 bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-bool state_fits(const HandModel& model, const HandState& state) {
-  return state.z.size() == model.synergy_count && state.z.allFinite() && state.q.allFinite() && finite(state.wrist_m);
+bool unit(const glm::dquat& q) {
+  const double n = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+  return std::isfinite(n) && std::abs(n - 1.0) < 1e-9;
 }
+
+bool state_fits(const HandModel& model, const HandState& state) {
+  return state.z.size() == model.synergy_count && state.z.allFinite() && state.q.allFinite() && finite(state.wrist_m) &&
+         unit(state.wrist_turn);
+}
+
+// a point on the hand's (turned) axes onto the palm's start axes: the unturned wrist takes the
+// paper's path, no rotation at all, so that its bits are what they were
+glm::dvec3 unturn(const glm::dquat& turn, const glm::dvec3& x) { return is_identity(turn) ? x : turn * x; }
 
 }  // namespace
 
@@ -37,15 +48,17 @@ HandState mean_state(const HandModel& model, const glm::dvec3& wrist_m) {
 }
 
 Pose wrist_pose(const HandModel& model, const HandState& state) {
-  return {model.palm_orientation * state.wrist_m, model.palm_orientation};
+  const glm::dquat r = is_identity(state.wrist_turn) ? model.palm_orientation
+                                                     : glm::normalize(model.palm_orientation * state.wrist_turn);
+  return {model.palm_orientation * state.wrist_m, r};
 }
 
 glm::dvec3 world_fingertip(const HandModel& model, const HandState& state, Finger f) {
-  return model.palm_orientation * (state.wrist_m + fingertip(model, f, state.q));
+  return model.palm_orientation * (state.wrist_m + unturn(state.wrist_turn, fingertip(model, f, state.q)));
 }
 
 glm::dvec3 world_tracked_point(const HandModel& model, const HandState& state, Finger f) {
-  return model.palm_orientation * (state.wrist_m + tracked_point(model, f, state.q));
+  return model.palm_orientation * (state.wrist_m + unturn(state.wrist_turn, tracked_point(model, f, state.q)));
 }
 
 std::string_view to_string(UpdateStatus status) {
@@ -73,23 +86,30 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
   if (active == 0) return {UpdateStatus::no_active_finger, 0};
 
   // springs and sigma = S_bar^T J^T F, G = S_bar^T J^T J S_bar (per finger blocks of eq. 4), on
-  // the palm's axes: the targets are turned there once
+  // the hand's axes: the targets are turned there once (a turned wrist: onto the start's axes,
+  // less the wrist, then back by the turn)
   const glm::dquat to_palm = glm::conjugate(model.palm_orientation);
+  const bool turned = !is_identity(state.wrist_turn);
+  const glm::dquat to_hand = glm::conjugate(state.wrist_turn);
   const Vec3 wrist = to_eigen(state.wrist_m);
   SynergyVector sigma = SynergyVector::Zero(n);
   SynergySquare gram = SynergySquare::Zero(n, n);
   Vec3 force_sum = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();  // M_w on the hand's axes: the tracked points are their own lever arms
   for (Finger f : kAllFingers) {
     const int i = finger_index(f);
     if (!targets.active[static_cast<std::size_t>(i)]) continue;
     glm::dvec3 tip;
     const FingerJacobian j = distal_point_jacobian(model.skeleton, f, finger_joints(state.q, f),
                                                    model.tracked_point_m[static_cast<std::size_t>(i)], &tip);
-    Vec3 stretch = to_eigen(to_palm * targets.position_m[static_cast<std::size_t>(i)]) - (wrist + to_eigen(tip));
+    const glm::dvec3 target = to_palm * targets.position_m[static_cast<std::size_t>(i)];
+    Vec3 stretch = turned ? Vec3(to_eigen(to_hand * (target - state.wrist_m)) - to_eigen(tip))
+                          : Vec3(to_eigen(target) - (wrist + to_eigen(tip)));
     const double len = stretch.norm();
     if (len > g.max_stretch_m) stretch *= g.max_stretch_m / len;
     const Vec3 force = g.spring_n_per_m * stretch;
     force_sum += force;
+    moment += to_eigen(tip).cross(force);
     const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSynergies> js =
         j * model.synergies.middleRows<kJointsPerFinger>(i * kJointsPerFinger);
     sigma.noalias() += js.transpose() * force;
@@ -119,8 +139,10 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
   state.active_ranges = working;
   UpdateResult result;
   result.ranges_met = step.active;
-  // eq. 5: the wrist follows the mean spring force
-  state.wrist_m = to_glm(wrist + g.wrist_gain_m_per_n * (force_sum / static_cast<double>(active)));
+  // eq. 5: the wrist follows the mean spring force (on the start's axes); and turns by its moment
+  const glm::dvec3 mean_force = unturn(state.wrist_turn, to_glm(force_sum / static_cast<double>(active)));
+  state.wrist_m = to_glm(wrist + g.wrist_gain_m_per_n * to_eigen(mean_force));
+  if (g.wrist_rotation_gain_rad_per_n_m != 0.0) state.wrist_turn = turn_step(g, state.wrist_turn, moment);
   return result;
 }
 
@@ -143,8 +165,8 @@ std::string explain(UpdateStatus status, const HandModel& model, const FingerTar
       if (state.z.size() != model.synergy_count)
         return "avatar::update: the state has " + std::to_string(state.z.size()) + " synergies but the model has " +
                std::to_string(model.synergy_count) + ": make the state with mean_state(model)";
-      return "avatar::update: the state's z, q or wrist_m is not finite: restore a saved state or start again from "
-             "mean_state(model)";
+      return "avatar::update: the state's z, q or wrist_m is not finite, or its wrist_turn is not a unit quaternion: "
+             "restore a saved state or start again from mean_state(model)";
     case UpdateStatus::numerical_failure:
       return "avatar::update: the step was not finite: check ControllerGains (damping_m2_per_rad2 > 0, finite gains)";
   }
@@ -155,7 +177,8 @@ std::string explain(UpdateStatus status, const HandModel& model, const FingerTar
 
 namespace {
 
-constexpr std::uint32_t kStateTag = 0x41565431;  // "AVT1"
+constexpr std::uint32_t kStateTag = 0x41565431;        // "AVT1": the unturned wrist
+constexpr std::uint32_t kTurnedStateTag = 0x41565432;  // "AVT2": the same, then T (w, x, y, z)
 
 void put(std::vector<std::uint8_t>& out, const void* p, std::size_t n) {
   const std::size_t at = out.size();
@@ -177,7 +200,8 @@ struct Reader {
 
 void save_state(const HandState& state, std::vector<std::uint8_t>& bytes_out) {
   bytes_out.clear();
-  const std::uint32_t tag = kStateTag;
+  const bool turned = !is_identity(state.wrist_turn);
+  const std::uint32_t tag = turned ? kTurnedStateTag : kStateTag;
   const auto n = static_cast<std::uint32_t>(state.z.size());
   put(bytes_out, &tag, sizeof tag);
   put(bytes_out, &n, sizeof n);
@@ -185,13 +209,17 @@ void save_state(const HandState& state, std::vector<std::uint8_t>& bytes_out) {
   put(bytes_out, state.q.data(), sizeof(double) * kJointCount);
   put(bytes_out, &state.wrist_m[0], 3 * sizeof(double));
   put(bytes_out, &state.active_ranges, sizeof state.active_ranges);
+  if (turned) {
+    const double t[4] = {state.wrist_turn.w, state.wrist_turn.x, state.wrist_turn.y, state.wrist_turn.z};
+    put(bytes_out, t, sizeof t);
+  }
 }
 
 void restore_state(const HandModel& model, std::span<const std::uint8_t> bytes, HandState& state_out) {
   Reader r{bytes};
   std::uint32_t tag = 0, n = 0;
   r.get(&tag, sizeof tag);
-  if (tag != kStateTag) throw std::invalid_argument("avatar::restore_state: the bytes are not a saved hand state");
+  if (tag != kStateTag && tag != kTurnedStateTag) throw std::invalid_argument("avatar::restore_state: the bytes are not a saved hand state");
   r.get(&n, sizeof n);
   if (n != static_cast<std::uint32_t>(model.synergy_count))
     throw std::invalid_argument("avatar::restore_state: the state was saved with " + std::to_string(n) +
@@ -202,6 +230,13 @@ void restore_state(const HandModel& model, std::span<const std::uint8_t> bytes, 
   r.get(s.q.data(), sizeof(double) * kJointCount);
   r.get(&s.wrist_m[0], 3 * sizeof(double));
   r.get(&s.active_ranges, sizeof s.active_ranges);
+  if (tag == kTurnedStateTag) {
+    double t[4] = {};
+    r.get(t, sizeof t);
+    s.wrist_turn = glm::dquat(t[0], t[1], t[2], t[3]);
+    if (!unit(s.wrist_turn) || is_identity(s.wrist_turn))
+      throw std::invalid_argument("avatar::restore_state: the saved wrist turn is not a unit quaternion other than the identity");
+  }
   if (r.at != bytes.size()) throw std::invalid_argument("avatar::restore_state: extra bytes after the saved state");
   state_out = s;
 }

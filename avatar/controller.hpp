@@ -6,6 +6,8 @@
 //   dz    = k_sigma (I + S_bar^T J^T J S_bar / mu)^-1 sigma
 //   z    <- z + dz, restricted to the joint ranges (no wind-up), q = q_m + S z
 //   P_w  <- P_w + k_w F_w                        wrist translation, F_w the mean spring force
+//   T    <- T exp(k_r (M_w - k_r0 log T))        wrist rotation, M_w = sum (p_i - p_w) x F_i
+//                                                (wrist_turn.hpp; off with k_r = 0, the default)
 // Why the damped step: the paper's plain step k_sigma sigma has a loop gain k_sigma k_vc |J S|^2
 // of about 2 per tick with its SI-converted gains, which rings at 1 kHz. (I + G/mu)^-1, with
 // G = S_bar^T J^T J S_bar, keeps the step a descent direction built from the paper's sigma,
@@ -38,9 +40,9 @@ struct FingerTargets {
 };
 
 /// The mutable state the tick updates in place. The palm frame is the wrist frame: world =
-/// R (wrist_m + x_palm), R = HandModel::palm_orientation, fixed (the paper neglects wrist
-/// rotation). Copying it is a save (no allocation: z is stored inline); save_state /
-/// restore_state give the same as bytes.
+/// R (wrist_m + T x_palm), R = HandModel::palm_orientation (the start orientation), T =
+/// wrist_turn (the identity unless the wrist rotation gain turns it). Copying it is a save (no
+/// allocation: z is stored inline); save_state / restore_state give the same as bytes.
 struct HandState {
   SynergyVector z;                         ///< synergy coordinates (n_z)
   JointVector q = JointVector::Zero();     ///< shown posture q_m + S z (rad)
@@ -48,12 +50,15 @@ struct HandState {
   /// Joint range bounds holding the last step (bit 2 j: joint j's lower bound, 2 j + 1: its
   /// upper), the warm start of the next tick's active-set solve; 0 at the mean posture.
   std::uint64_t active_ranges = 0;
+  /// T, the wrist's turn from its start orientation, on the palm's start axes (unit quaternion):
+  /// the palm frame's orientation in the world is R T.
+  glm::dquat wrist_turn{1.0, 0.0, 0.0, 0.0};
 };
 
 /// The mean posture (z = 0) with the palm's origin at `wrist_m` in the world.
 HandState mean_state(const HandModel& model, const glm::dvec3& wrist_m = glm::dvec3(0.0));
 
-/// The palm frame in the world: its origin R wrist_m and orientation R.
+/// The palm frame in the world: its origin R wrist_m and orientation R T.
 Pose wrist_pose(const HandModel& model, const HandState& state);
 
 /// What a tick did. Anything but ok left the state as it was.
@@ -61,7 +66,7 @@ enum class UpdateStatus {
   ok,
   no_active_finger,   ///< nothing to track
   invalid_target,     ///< an active target is NaN or infinite
-  invalid_state,      ///< the state has another n_z than the model, or a non-finite z, q or wrist
+  invalid_state,      ///< the state has another n_z than the model, a non-finite z, q or wrist, or a turn that is not a unit quaternion
   numerical_failure,  ///< the step was not finite (e.g. gains that make M singular)
 };
 
@@ -90,7 +95,9 @@ glm::dvec3 world_fingertip(const HandModel& model, const HandState& state, Finge
 glm::dvec3 world_tracked_point(const HandModel& model, const HandState& state, Finger f);
 
 /// Writes every field of the state as bytes (clearing them first), for the session to hash and
-/// keep. The same state always gives the same bytes.
+/// keep. The same state always gives the same bytes. An unturned wrist (T exactly the identity)
+/// writes the bytes of the paper's state, without T, so that hashes of runs without wrist
+/// rotation stay what they were; a turned one adds T under another tag.
 void save_state(const HandState& state, std::vector<std::uint8_t>& bytes_out);
 
 /// Reads bytes written by save_state into `state_out`. Throws std::invalid_argument, leaving

@@ -1,12 +1,26 @@
 #pragma once
 // The constant hand model: skeleton, synergy subspace and joint ranges, built once (at load time)
 // and read by every controller tick.
+#include <numbers>
 #include <string>
 
 #include "avatar/skeleton.hpp"
 #include "avatar/synergies.hpp"
 
 namespace graspsim::avatar {
+
+/// The wrist's range about its start orientation (rad), wrist_turn.hpp. The start is the scene's
+/// neutral posture. Defaults: the normal ranges of the American Academy of Orthopaedic Surgeons
+/// ("Joint Motion: Method of Measuring and Recording", 1965): wrist flexion 80 and extension 70
+/// deg, radial deviation 20 and ulnar 30 deg, forearm pronation and supination 80 deg each. The
+/// swing's cone is an ellipse symmetric about the start, so each semi-axis is the smaller of its
+/// pair (extension 70, radial deviation 20): the hand never bends further than a person's would.
+struct WristRange {
+  double flexion_rad = 70.0 * std::numbers::pi / 180.0;    ///< swing about the palm's x (flexion/extension)
+  double deviation_rad = 20.0 * std::numbers::pi / 180.0;  ///< swing about the palm's z (radial/ulnar)
+  double twist_min_rad = -80.0 * std::numbers::pi / 180.0; ///< twist about the palm's +y, least
+  double twist_max_rad = 80.0 * std::numbers::pi / 180.0;  ///< twist about the palm's +y, most
+};
 
 /// Gains of the synergy controller (seed paper section 3), SI units. See controller.hpp.
 struct ControllerGains {
@@ -29,6 +43,15 @@ struct ControllerGains {
   double posture_stiffness_n_m_per_rad = 1.0e-4;
   /// k_w, wrist gain of eq. 5 (m of wrist motion per N per tick); 0 keeps the palm still.
   double wrist_gain_m_per_n = 0.0;
+  /// k_r, wrist rotation gain (rad of wrist turn per N m of the couplings' moment per tick,
+  /// wrist_turn.hpp); 0 (the default) keeps the wrist's turn as it is, as in the paper. The
+  /// moment's loop gain per tick is about k_r k_vc sum |p_i - p_w|^2 (2 x 50 N/m x (0.1 m)^2 = 1
+  /// per unit k_r for a pinch): below about 1 it settles without ringing.
+  double wrist_rotation_gain_rad_per_n_m = 0.0;
+  /// k_r0, the turn's spring back to the start orientation (N m per rad of turn).
+  double wrist_rotation_stiffness_n_m_per_rad = 0.0;
+  /// Where the turn stops.
+  WristRange wrist_range;
   /// Spring stretch above which the force saturates (m), so far targets pull at a bounded rate.
   double max_stretch_m = 0.05;
 };
@@ -47,10 +70,10 @@ struct HandModel {
   /// phalanx, in its distal bone frame (m; see bone_poses()). build_hand_model sets the chain's
   /// tip (tip_in_distal_frame()); the session may set e.g. the finger pad less the proxy radius.
   std::array<glm::dvec3, kFingerCount> tracked_point_m{};
-  /// The palm frame's orientation in the world. The wrist translates (eq. 5) but does not turn
-  /// (the paper leaves wrist rotation for later), so it is constant; HandState::wrist_m is on
-  /// these axes. Every world point and target of the avatar goes through it here, not at the
-  /// caller: world = palm_orientation * (wrist_m + x_palm).
+  /// The palm frame's start orientation in the world. The wrist translates (eq. 5) and, with
+  /// ControllerGains::wrist_rotation_gain_rad_per_n_m, turns by HandState::wrist_turn on these
+  /// axes; HandState::wrist_m is on them too. Every world point and target of the avatar goes
+  /// through it here, not at the caller: world = palm_orientation * (wrist_m + wrist_turn * x_palm).
   glm::dquat palm_orientation{1.0, 0.0, 0.0, 0.0};
 };
 

@@ -490,6 +490,151 @@ def squeeze_3cm():
                  fingers, expect)
 
 
+# ---- wrist rotation: the hand from above, its long axis (the palm frame's +y) pointing down, so
+# that a turn about the vertical is the forearm's pronation/supination (avatar/README.md)
+
+def qmul(a, b):
+    return [a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+            a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]]
+
+
+def qrot(q, v):
+    w, x, y, z = q
+    r = qmul(qmul(q, [0.0] + list(v)), [w, -x, -y, -z])
+    return r[1:]
+
+
+def mat_to_quat(m):
+    """Rows m[i][j] of a rotation matrix to (w, x, y, z), w >= 0 (Shepperd's method)."""
+    tr = m[0][0] + m[1][1] + m[2][2]
+    if tr > 0:
+        s = 2 * math.sqrt(1 + tr)
+        q = [s / 4, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s]
+    else:
+        i = max(range(3), key=lambda k: m[k][k])
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2 * math.sqrt(1 + m[i][i] - m[j][j] - m[k][k])
+        q = [0.0] * 4
+        q[0] = (m[k][j] - m[j][k]) / s
+        q[1 + i] = s / 4
+        q[1 + j] = (m[j][i] + m[i][j]) / s
+        q[1 + k] = (m[k][i] + m[i][k]) / s
+    return q if q[0] >= 0 else [-c for c in q]
+
+
+def hand_from_above(side, tips_centre, wrist_settings):
+    """The left hand's palm frame (the mirror image for the right) with its +y pointing down and the
+    mean posture's thumb-to-index direction, less its part along +y, along world +y; the wrist placed
+    so that the mean posture's tip midpoint is at tips_centre."""
+    q0 = [0.9463566870790335, -0.24277856632729794, -0.052986589063905916, -0.2065429977806816]
+    inv = [q0[0], -q0[1], -q0[2], -q0[3]]
+    d = qrot(inv, [0, 1, 0])                       # thumb to index, palm frame (hand() puts it on world +y)
+    mid = qrot(inv, [0.0826, 0.0011, -0.0884])     # the tips' midpoint from the wrist, palm frame
+    d_perp = [d[0], 0.0, d[2]]
+    n = math.hypot(d_perp[0], d_perp[2])
+    d_perp = [c / n for c in d_perp]
+    third = [d_perp[1] * 0 - d_perp[2] * 1, d_perp[2] * 0 - d_perp[0] * 0, d_perp[0] * 1 - d_perp[1] * 0]  # d_perp x y
+    palm = [d_perp, [0.0, 1.0, 0.0], third]        # palm-frame vectors ...
+    world = [[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]]  # ... and their world images (a x b kept)
+    m = [[sum(world[k][i] * palm[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    q = mat_to_quat(m)
+    wrist = [tips_centre[i] - c for i, c in enumerate(qrot(q, mid))]
+    if side == "right":
+        q = [q[0], q[1], -q[2], -q[3]]
+        wrist[0] = -wrist[0]
+    h = {"side": side, "synergies": 6, "gains": {"wrist_gain_m_per_n": 0.004}}
+    if wrist_settings:
+        h["wrist"] = wrist_settings
+    h["start"] = {"wrist": {"position_m": [round(w, 6) for w in wrist], "orientation": {"quaternion_wxyz": q}}}
+    return h
+
+
+def prism(name, r, height, mass, colour, sides=32):
+    """A cylinder as a convex prism of `sides` faces standing on the table (sim has no cylinder)."""
+    pts = [[round(r * math.cos(2 * math.pi * k / sides), 7), round(r * math.sin(2 * math.pi * k / sides), 7), z]
+           for z in (-height / 2, height / 2) for k in range(sides)]
+    return {"name": name, "shape": {"type": "hull", "points_m": pts}, "mass_kg": mass,
+            "pose": {"position_m": [0, 0, height / 2]}, "material": "plastic", "colour": colour}
+
+
+WRIST_TURN = {"rotation_gain_rad_per_n_m": 0.3, "rotation_stiffness_n_m_per_rad": 0.001}
+
+
+def turn_path(r, zc, lift, turn_deg, t_turn, step_deg=3.0, squeeze_m=0.001):
+    """Per finger (thumb -1, index +1) world keyframes: approach from above, squeeze a cylinder of
+    radius r at height zc, lift it, then orbit its (vertical) axis by turn_deg over t_turn s, hold."""
+    apart, open_gap, above = r + FINGER_R - squeeze_m, r + 0.025, zc + 0.06
+    plain = [(0.0, above, open_gap), (1.0, zc, open_gap), (1.8, zc, apart), (2.3, zc, apart), (3.3, zc + lift, apart)]
+    t0 = 3.8
+    frames = {}
+    for side, name in ((-1, "thumb"), (1, "index")):
+        k = [{"t_s": t, "position_m": [0.0, round(side * h, 6), round(z, 6)]} for t, z, h in plain]
+        n = int(round(abs(turn_deg) / step_deg))
+        for i in range(n + 1):
+            a = math.radians(turn_deg) * i / n
+            k.append({"t_s": round(t0 + t_turn * i / n, 4),
+                      "position_m": [round(-side * apart * math.sin(a), 7), round(side * apart * math.cos(a), 7), round(zc + lift, 6)]})
+        k.append({"t_s": round(t0 + t_turn + 1.0, 4), "position_m": k[-1]["position_m"]})
+        frames[name] = k
+    return frames, t0, t0 + t_turn
+
+
+def turn_fingers(frames):
+    out = []
+    for name in ("thumb", "index"):
+        f = finger(name, frames[name])
+        f["device"]["trajectory"]["interpolation"] = "linear"
+        out.append(f)
+    return out
+
+
+def error_bound(name, t_from, t_to, at_most):
+    return {"label": f"{name} fingertip within {at_most * 1000:g} mm of its proxy from {t_from:g} to {t_to:g} s",
+            "quantity": f"{name}.hand_error_m", "over_s": [t_from, t_to], "statistic": "max", "at_most": at_most}
+
+
+def turned(name, t_from, t_to, deg, within_deg=5.0):
+    lo, hi = sorted((math.radians(deg - within_deg), math.radians(deg + within_deg)))
+    return {"label": f"{name} turned {deg:g} deg about the vertical within {within_deg:g} deg from {t_from:g} to {t_to:g} s",
+            "quantity": f"{name}.rotation_about_rad", "axis": [0, 0, 1], "over_s": [t_from, t_to], "statistic": "final",
+            "at_least": round(lo, 6), "at_most": round(hi, 6)}
+
+
+def wrist_turn_held_cylinder(wrist_settings=dict(WRIST_TURN, range_deg={"twist": [-110, 50]})):
+    r, height = 0.02, 0.05
+    frames, t0, t1 = turn_path(r, 0.035, 0.03, 90.0, 3.0)
+    cyl = prism("cylinder", r, height, 0.05, "#5aa9e6")
+    expect = [error_bound(n, t0, t1 + 1.0, 0.002) for n in ("thumb", "index")]
+    expect.append(turned("cylinder", t0, t1 + 1.0, 90.0))
+    return scene("wrist turn: a held cylinder turned 90 deg, left hand",
+                 "Thumb and index pinch a 4 cm cylinder (a 32-sided prism) from above, lift it 3 cm and orbit its axis "
+                 "by 90 deg in 3 s: the wrist turns with them (k_r 0.3 rad per N m per tick), so the avatar's "
+                 "fingertips stay within 2 mm of their proxies over the turn (without wrist rotation they do not). The "
+                 "hand starts 30 deg pronated, so 110 deg of the forearm's 80 + 80 deg are left for supination (a left "
+                 "hand's negative twist).", t1 + 1.0, [TABLE, cyl],
+                 turn_fingers(frames), expect, hand_from_above("left", [0.0, 0.0, 0.06], wrist_settings))
+
+
+def wrist_turn_knob():
+    r, height = 0.02, 0.03
+    # 2 N a finger (2 mm): mu F_n r = 0.064 N m at the two pads against the table's friction torque
+    # on the knob's base, about mu_table m g r = 0.015 N m
+    frames, t0, t1 = turn_path(r, 0.02, 0.0, -90.0, 3.0, squeeze_m=0.002)
+    knob = prism("knob", r, height, 0.15, "#c0392b")
+    settings = dict(WRIST_TURN, range_deg={"twist": [-50, 110]})
+    expect = [error_bound(n, t0, t1 + 1.0, 0.002) for n in ("thumb", "index")]
+    expect += [turned("knob", t0, t1 + 1.0, -90.0),
+               {"label": "the knob stays on its spot (within 3 mm)", "quantity": "knob.position_m", "over_s": [0.0, t1 + 1.0],
+                "statistic": "drift", "at_most": 0.003}]
+    return scene("wrist turn: a knob turned 90 deg, right hand",
+                 "A knob (a 4 cm, 150 g cylinder, a 32-sided prism, standing on the table, whose friction resists its "
+                 "turn: sim has no hinge) pinched from above by thumb and index (2 N each) and turned 90 deg clockwise in 3 s. "
+                 "The proxies turn it; the wrist turns with them (k_r 0.3 rad per N m per tick), so the avatar's "
+                 "fingertips stay within 2 mm of their proxies. The hand starts 30 deg pronated, so 110 deg of the "
+                 "forearm's 80 + 80 deg are left for supination.", t1 + 1.0, [TABLE, knob],
+                 turn_fingers(frames), expect, hand_from_above("right", [0.0, 0.0, 0.05], settings))
+
+
 def write(path, s):
     # a scene's golden state hash is the program's to write (graspsim check --update-hashes): kept
     # from the file as it is, as its last key, where that command puts it
@@ -538,6 +683,8 @@ def main():
           tower(6, lambda i: 0.01 if i % 2 == 0 else 1.0, "a tower of 10 g and 1 kg boxes",
                 "Six 4 cm boxes alternating 10 g and 1 kg (mu 0.6) stacked on the table, on the soft step: they stand."))
     write(os.path.join(reg, "sphere_squeezed_for_one_newton.json"), squeeze_3cm())
+    write(os.path.join(reg, "wrist_turn_held_cylinder.json"), wrist_turn_held_cylinder())
+    write(os.path.join(reg, "wrist_turn_knob.json"), wrist_turn_knob())
 
 
 main()

@@ -101,6 +101,9 @@ struct HandDescription {
   // controller gains (avatar::ControllerGains); defaults there
   std::optional<double> spring_n_per_m, synergy_gain_rad_per_n_m, damping_m2_per_rad2,
       posture_stiffness_n_m_per_rad, wrist_gain_m_per_n, max_stretch_m;
+  // wrist rotation ("hand": {"wrist": {...}}, avatar::ControllerGains); defaults there
+  std::optional<double> wrist_rotation_gain_rad_per_n_m, wrist_rotation_stiffness_n_m_per_rad;
+  std::optional<double> wrist_flexion_deg, wrist_deviation_deg, wrist_twist_min_deg, wrist_twist_max_deg;
   std::vector<double> start_z;  ///< empty: the mean posture
   ScenePose wrist;              ///< palm frame in the world at the start
 };

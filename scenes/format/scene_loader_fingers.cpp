@@ -139,8 +139,32 @@ FingerDescription read_finger(const Context& c, const JsonValue& v) {
 
 }  // namespace
 
+// "wrist": {"rotation_gain_rad_per_n_m": k_r, "rotation_stiffness_n_m_per_rad": k_r0,
+//           "range_deg": {"flexion": 70, "deviation": 20, "twist": [-80, 80]}}
+void read_wrist_rotation(const JsonValue& w, HandDescription& h) {
+  w.expect_keys({"rotation_gain_rad_per_n_m", "rotation_stiffness_n_m_per_rad", "range_deg"});
+  // k_r k_vc sum |p_i - p_w|^2 is the turn's loop gain per tick (about k_r for a pinch): past 10
+  // the wrist rings or flies
+  if (const auto x = w.find("rotation_gain_rad_per_n_m")) {
+    h.wrist_rotation_gain_rad_per_n_m = x->number_in(0.0, 10.0, "a wrist rotation gain from 0 to 10 rad per N m per tick (0: the wrist does not turn)");
+  }
+  if (const auto x = w.find("rotation_stiffness_n_m_per_rad")) {
+    h.wrist_rotation_stiffness_n_m_per_rad = x->number_in(0.0, 10.0, "a wrist rotation stiffness from 0 to 10 N m/rad");
+  }
+  if (const auto r = w.find("range_deg")) {
+    r->expect_keys({"flexion", "deviation", "twist"});
+    if (const auto x = r->find("flexion")) h.wrist_flexion_deg = x->number_in(1.0, 90.0, "a flexion/extension range from 1 to 90 deg");
+    if (const auto x = r->find("deviation")) h.wrist_deviation_deg = x->number_in(1.0, 90.0, "a radial/ulnar deviation range from 1 to 90 deg");
+    if (const auto t = r->find("twist")) {
+      const auto pair = t->elements("[least, most] twist about the hand's long axis in deg, least <= 0 <= most", 2, 2);
+      h.wrist_twist_min_deg = pair[0].number_in(-180.0, 0.0, "a least twist from -180 to 0 deg");
+      h.wrist_twist_max_deg = pair[1].number_in(0.0, 180.0, "a most twist from 0 to 180 deg");
+    }
+  }
+}
+
 void read_hand(Context& c, const JsonValue& v) {
-  v.expect_keys({"side", "synergies", "scale", "distal_lengths_m", "gains", "start"});
+  v.expect_keys({"side", "synergies", "scale", "distal_lengths_m", "gains", "wrist", "start"});
   HandDescription h;
   if (const auto x = v.find("side")) h.side = x->choice({"left", "right"}) == "left" ? HandDescription::Side::left : HandDescription::Side::right;
   if (const auto x = v.find("synergies")) h.synergies = x->integer_in(1, 15, "a synergy count n_z from 1 to 15");
@@ -165,6 +189,7 @@ void read_hand(Context& c, const JsonValue& v) {
     gain("wrist_gain_m_per_n", 0.0, 0.1, h.wrist_gain_m_per_n);
     gain("max_stretch_m", 1e-4, 1.0, h.max_stretch_m);
   }
+  if (const auto w = v.find("wrist")) read_wrist_rotation(*w, h);
   if (const auto s = v.find("start")) {
     s->expect_keys({"z", "wrist"});
     if (const auto z = s->find("z")) {

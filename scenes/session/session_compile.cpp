@@ -3,6 +3,7 @@
 // once, before the first tick.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "avatar/hand_model.hpp"
@@ -149,6 +150,13 @@ avatar::HandModel build_hand(const HandDescription& h, const CompileOptions& opt
   if (h.posture_stiffness_n_m_per_rad) g.posture_stiffness_n_m_per_rad = *h.posture_stiffness_n_m_per_rad;
   if (h.wrist_gain_m_per_n) g.wrist_gain_m_per_n = *h.wrist_gain_m_per_n;
   if (h.max_stretch_m) g.max_stretch_m = *h.max_stretch_m;
+  if (h.wrist_rotation_gain_rad_per_n_m) g.wrist_rotation_gain_rad_per_n_m = *h.wrist_rotation_gain_rad_per_n_m;
+  if (h.wrist_rotation_stiffness_n_m_per_rad) g.wrist_rotation_stiffness_n_m_per_rad = *h.wrist_rotation_stiffness_n_m_per_rad;
+  constexpr double rad = std::numbers::pi / 180.0;
+  if (h.wrist_flexion_deg) g.wrist_range.flexion_rad = *h.wrist_flexion_deg * rad;
+  if (h.wrist_deviation_deg) g.wrist_range.deviation_rad = *h.wrist_deviation_deg * rad;
+  if (h.wrist_twist_min_deg) g.wrist_range.twist_min_rad = *h.wrist_twist_min_deg * rad;
+  if (h.wrist_twist_max_deg) g.wrist_range.twist_max_rad = *h.wrist_twist_max_deg * rad;
   m.palm_orientation = h.wrist.orientation;
   return m;
 }

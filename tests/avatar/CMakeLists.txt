@@ -1,7 +1,7 @@
 # avatar tests (label avatar): skeleton, synergies, controller, and the hand command line.
 graspsim_add_test(NAME avatar_tests LABEL avatar
   SOURCES test_skeleton.cpp test_synergies.cpp test_controller.cpp test_range_qp.cpp
-    test_hand_mesh.cpp test_hand_mesh_errors.cpp
+    test_hand_mesh.cpp test_hand_mesh_errors.cpp test_wrist_turn.cpp
   LIBS graspsim::avatar graspsim::haptics nlohmann_json::nlohmann_json)
 
 # The command line, run as the built executable.

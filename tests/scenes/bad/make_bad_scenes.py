@@ -155,6 +155,12 @@ CASES = [
     ("mesh_open.json", mesh("open_box.glb"), "open_box.glb: the mesh is not a closed surface"),
     ("mesh_flat.json", mesh("flat.glb"), "flat.glb: the mesh encloses no volume"),
     ("mesh_inside_out.json", mesh("inside_out.glb"), "inside_out.glb: the mesh is wound inside out"),
+    ("wrist_unknown_key.json", change(lambda s: s.__setitem__("hand", {"wrist": {"rotation_gain": 0.5}})),
+     '/hand/wrist/rotation_gain: unknown key "rotation_gain" (did you mean "rotation_gain_rad_per_n_m"?)'),
+    ("wrist_twist_backwards.json", change(lambda s: s.__setitem__("hand", {"wrist": {"range_deg": {"twist": [30, 80]}}})),
+     "/hand/wrist/range_deg/twist/0: expected a least twist from -180 to 0 deg"),
+    ("wrist_negative_gain.json", change(lambda s: s.__setitem__("hand", {"wrist": {"rotation_gain_rad_per_n_m": -1}})),
+     "/hand/wrist/rotation_gain_rad_per_n_m: expected a wrist rotation gain from 0 to 10"),
 ]
 
 
