@@ -45,8 +45,8 @@ struct ControllerGains {
   double wrist_gain_m_per_n = 0.0;
   /// k_r, wrist rotation gain (rad of wrist turn per N m of the couplings' moment per tick,
   /// wrist_turn.hpp); 0 (the default) keeps the wrist's turn as it is, as in the paper. The
-  /// moment's loop gain per tick is about k_r k_vc sum |p_i - p_w|^2 (2 x 50 N/m x (0.1 m)^2 = 1
-  /// per unit k_r for a pinch): below about 1 it settles without ringing.
+  /// moment's loop gain per tick is about k_r k_vc sum |p_i - p_w|^2 (2 x 50 N/m x (0.12 m)^2 =
+  /// 1.4 per unit k_r for a pinch): keep it well under 1 (the scenes use k_r = 0.3).
   double wrist_rotation_gain_rad_per_n_m = 0.0;
   /// k_r0, the turn's spring back to the start orientation (N m per rad of turn).
   double wrist_rotation_stiffness_n_m_per_rad = 0.0;

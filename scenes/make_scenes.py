@@ -550,8 +550,10 @@ def hand_from_above(side, tips_centre, wrist_settings):
 
 
 def prism(name, r, height, mass, colour, sides=32):
-    """A cylinder as a convex prism of `sides` faces standing on the table (sim has no cylinder)."""
-    pts = [[round(r * math.cos(2 * math.pi * k / sides), 7), round(r * math.sin(2 * math.pi * k / sides), 7), z]
+    """A cylinder as a convex prism of `sides` faces standing on the table (sim has no cylinder), turned by
+    half a face so that a pinch along y presses on the middle of two faces, not on an edge (where which
+    face is touched is a tie)."""
+    pts = [[round(r * math.cos(2 * math.pi * (k + 0.5) / sides), 7), round(r * math.sin(2 * math.pi * (k + 0.5) / sides), 7), z]
            for z in (-height / 2, height / 2) for k in range(sides)]
     return {"name": name, "shape": {"type": "hull", "points_m": pts}, "mass_kg": mass,
             "pose": {"position_m": [0, 0, height / 2]}, "material": "plastic", "colour": colour}
@@ -600,39 +602,39 @@ def turned(name, t_from, t_to, deg, within_deg=5.0):
             "at_least": round(lo, 6), "at_most": round(hi, 6)}
 
 
-def wrist_turn_held_cylinder(wrist_settings=dict(WRIST_TURN, range_deg={"twist": [-110, 50]})):
-    r, height = 0.02, 0.05
-    frames, t0, t1 = turn_path(r, 0.035, 0.03, 90.0, 3.0)
-    cyl = prism("cylinder", r, height, 0.05, "#5aa9e6")
+def turn_scene(title, text, obj, frames, t0, t1, deg, side, tips_centre, settings, extra=()):
+    """The device points orbit the object's vertical axis by deg from t0 to t1: the avatar's tips stay
+    within 2 mm of their proxies and the object turns with them."""
     expect = [error_bound(n, t0, t1 + 1.0, 0.002) for n in ("thumb", "index")]
-    expect.append(turned("cylinder", t0, t1 + 1.0, 90.0))
-    return scene("wrist turn: a held cylinder turned 90 deg, left hand",
-                 "Thumb and index pinch a 4 cm cylinder (a 32-sided prism) from above, lift it 3 cm and orbit its axis "
-                 "by 90 deg in 3 s: the wrist turns with them (k_r 0.3 rad per N m per tick), so the avatar's "
-                 "fingertips stay within 2 mm of their proxies over the turn (without wrist rotation they do not). The "
-                 "hand starts 30 deg pronated, so 110 deg of the forearm's 80 + 80 deg are left for supination (a left "
-                 "hand's negative twist).", t1 + 1.0, [TABLE, cyl],
-                 turn_fingers(frames), expect, hand_from_above("left", [0.0, 0.0, 0.06], wrist_settings))
+    expect += [turned(obj["name"], t0, t1 + 1.0, deg)] + list(extra)
+    return scene(title, text, t1 + 1.0, [TABLE, obj], turn_fingers(frames), expect, hand_from_above(side, tips_centre, settings))
+
+
+def wrist_turn_held_cylinder():
+    frames, t0, t1 = turn_path(0.02, 0.035, 0.03, 90.0, 3.0)
+    return turn_scene("wrist turn: a held cylinder turned 90 deg, left hand",
+                      "Thumb and index pinch a 4 cm cylinder (a 32-sided prism) from above, lift it 3 cm and orbit its "
+                      "axis by 90 deg in 3 s: the wrist turns with them (k_r 0.3 rad per N m per tick), so the avatar's "
+                      "fingertips stay within 2 mm of their proxies over the turn (without wrist rotation they do not). "
+                      "The hand starts 30 deg pronated, so 110 deg of the forearm's 80 + 80 deg are left for supination "
+                      "(a left hand's negative twist).", prism("cylinder", 0.02, 0.05, 0.05, "#5aa9e6"), frames, t0, t1,
+                      90.0, "left", [0.0, 0.0, 0.06], dict(WRIST_TURN, range_deg={"twist": [-110, 50]}))
 
 
 def wrist_turn_knob():
-    r, height = 0.02, 0.03
     # 2 N a finger (2 mm): mu F_n r = 0.064 N m at the two pads against the table's friction torque
     # on the knob's base, about mu_table m g r = 0.015 N m
-    frames, t0, t1 = turn_path(r, 0.02, 0.0, -90.0, 3.0, squeeze_m=0.002)
-    knob = prism("knob", r, height, 0.15, "#c0392b")
-    settings = dict(WRIST_TURN, range_deg={"twist": [-50, 110]})
-    expect = [error_bound(n, t0, t1 + 1.0, 0.002) for n in ("thumb", "index")]
-    expect += [turned("knob", t0, t1 + 1.0, -90.0),
-               {"label": "the knob stays on its spot (within 3 mm)", "quantity": "knob.position_m", "over_s": [0.0, t1 + 1.0],
-                "statistic": "drift", "at_most": 0.003}]
-    return scene("wrist turn: a knob turned 90 deg, right hand",
-                 "A knob (a 4 cm, 150 g cylinder, a 32-sided prism, standing on the table, whose friction resists its "
-                 "turn: sim has no hinge) pinched from above by thumb and index (2 N each) and turned 90 deg clockwise in 3 s. "
-                 "The proxies turn it; the wrist turns with them (k_r 0.3 rad per N m per tick), so the avatar's "
-                 "fingertips stay within 2 mm of their proxies. The hand starts 30 deg pronated, so 110 deg of the "
-                 "forearm's 80 + 80 deg are left for supination.", t1 + 1.0, [TABLE, knob],
-                 turn_fingers(frames), expect, hand_from_above("right", [0.0, 0.0, 0.05], settings))
+    frames, t0, t1 = turn_path(0.02, 0.02, 0.0, -90.0, 3.0, squeeze_m=0.002)
+    stays = {"label": "the knob stays on its spot (within 3 mm)", "quantity": "knob.position_m", "over_s": [0.0, t1 + 1.0],
+             "statistic": "drift", "at_most": 0.003}
+    return turn_scene("wrist turn: a knob turned 90 deg, right hand",
+                      "A knob (a 4 cm, 150 g cylinder, a 32-sided prism, standing on the table, whose friction resists "
+                      "its turn: sim has no hinge) pinched from above by thumb and index (2 N each) and turned 90 deg "
+                      "clockwise in 3 s. The proxies turn it; the wrist turns with them (k_r 0.3 rad per N m per tick), "
+                      "so the avatar's fingertips stay within 2 mm of their proxies. The hand starts 30 deg pronated, so "
+                      "110 deg of the forearm's 80 + 80 deg are left for supination.",
+                      prism("knob", 0.02, 0.03, 0.15, "#c0392b"), frames, t0, t1, -90.0, "right", [0.0, 0.0, 0.05],
+                      dict(WRIST_TURN, range_deg={"twist": [-50, 110]}), [stays])
 
 
 def write(path, s):

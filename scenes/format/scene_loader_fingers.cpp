@@ -143,8 +143,8 @@ FingerDescription read_finger(const Context& c, const JsonValue& v) {
 //           "range_deg": {"flexion": 70, "deviation": 20, "twist": [-80, 80]}}
 void read_wrist_rotation(const JsonValue& w, HandDescription& h) {
   w.expect_keys({"rotation_gain_rad_per_n_m", "rotation_stiffness_n_m_per_rad", "range_deg"});
-  // k_r k_vc sum |p_i - p_w|^2 is the turn's loop gain per tick (about k_r for a pinch): past 10
-  // the wrist rings or flies
+  // k_r k_vc sum |p_i - p_w|^2 is the turn's loop gain per tick (1.4 k_r for a pinch): far past 1
+  // the wrist rings, past 10 it flies whatever the hand
   if (const auto x = w.find("rotation_gain_rad_per_n_m")) {
     h.wrist_rotation_gain_rad_per_n_m = x->number_in(0.0, 10.0, "a wrist rotation gain from 0 to 10 rad per N m per tick (0: the wrist does not turn)");
   }

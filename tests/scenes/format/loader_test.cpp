@@ -53,6 +53,30 @@ TEST(SceneLoader, TheThreeRotationFormsAgree) {
             std::string::npos);
 }
 
+// "hand": {"wrist": ...}: the rotation's gains and range read as written, absent without the block
+// (so the avatar keeps its defaults: rotation off).
+TEST(SceneLoader, TheWristRotationBlockIsRead) {
+  const SceneDescription s = parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+    "hand": {"wrist": {"rotation_gain_rad_per_n_m": 0.3, "rotation_stiffness_n_m_per_rad": 0.002,
+                       "range_deg": {"flexion": 60, "deviation": 25, "twist": [-50, 110]}}}})", "s.json", "");
+  ASSERT_TRUE(s.hand.has_value());
+  EXPECT_EQ(s.hand->wrist_rotation_gain_rad_per_n_m, 0.3);
+  EXPECT_EQ(s.hand->wrist_rotation_stiffness_n_m_per_rad, 0.002);
+  EXPECT_EQ(s.hand->wrist_flexion_deg, 60.0);
+  EXPECT_EQ(s.hand->wrist_deviation_deg, 25.0);
+  EXPECT_EQ(s.hand->wrist_twist_min_deg, -50.0);
+  EXPECT_EQ(s.hand->wrist_twist_max_deg, 110.0);
+  const SceneDescription plain = parse_scene(R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}],
+    "hand": {}})", "s.json", "");
+  EXPECT_FALSE(plain.hand->wrist_rotation_gain_rad_per_n_m.has_value());
+  EXPECT_FALSE(plain.hand->wrist_twist_max_deg.has_value());
+  const std::string one_bound =
+      R"({"objects": [{"name": "ball", "shape": {"type": "sphere", "radius_m": 0.02}}], "hand": {"wrist": {"range_deg": {"twist": [-10]}}}})";
+  EXPECT_NE(error_of(one_bound)
+                .find("/hand/wrist/range_deg/twist: expected [least, most] twist"),
+            std::string::npos);
+}
+
 TEST(SceneLoader, DefaultsAreTheDocumentedOnes) {
   const SceneDescription s = parse_scene(kMinimal, "s.json", "");
   EXPECT_EQ(s.gravity_m_per_s2, glm::dvec3(0.0, 0.0, -9.81));
