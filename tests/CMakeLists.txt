@@ -16,7 +16,7 @@ function(graspsim_add_test)
   gtest_discover_tests(${T_NAME} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(folder sim contact avatar haptics scenes)
+foreach(folder sim contact avatar haptics scenes sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

@@ -12,7 +12,7 @@ if(TARGET graspsim::haptics_hw)
   target_compile_definitions(graspsim_program_registry PRIVATE GRASPSIM_HAVE_HW)
 endif()
 
-add_executable(graspsim main.cpp cli.cpp cli_hand.cpp cli_devices.cpp cli_run.cpp cli_check.cpp check_report.cpp cli_bench.cpp
+add_executable(graspsim main.cpp cli.cpp cli_hand.cpp cli_devices.cpp cli_run.cpp cli_check.cpp check_report.cpp cli_bench.cpp cli_sweep.cpp
   # its operator new counts every call: graspsim bench reports the allocations per tick
   ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
 # where the README and the scripts name it: build/scenes/graspsim
@@ -20,3 +20,12 @@ set_target_properties(graspsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 target_link_libraries(graspsim PRIVATE graspsim::session graspsim::render graspsim::scene_bench
   graspsim::program_registry CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_source_files_properties(cli.cpp PROPERTIES COMPILE_DEFINITIONS GRASPSIM_DATA_DIR="${GRASPSIM_DATA_DIR}")
+# `graspsim sweep` execs the Debian interpreter (it has Dask, pandas, numpy) on the build tree's package
+if(NOT DEFINED GRASPSIM_SWEEP_PYTHON)
+  set(GRASPSIM_SWEEP_PYTHON /usr/bin/python3)
+  if(DEFINED Python3_EXECUTABLE)
+    set(GRASPSIM_SWEEP_PYTHON ${Python3_EXECUTABLE})
+  endif()
+endif()
+set_source_files_properties(cli_sweep.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GRASPSIM_PYTHON=\"${GRASPSIM_SWEEP_PYTHON}\";GRASPSIM_PYTHON_BUILD_DIR=\"${PROJECT_BINARY_DIR}/python\"")

@@ -54,5 +54,9 @@ void add_hand_commands(CLI::App& app);     // cli_hand.cpp
 void add_devices_commands(CLI::App& app);  // cli_devices.cpp
 void add_run_commands(CLI::App& app);      // cli_run.cpp: run
 void add_check_command(CLI::App& app);     // cli_check.cpp: check
+void add_sweep_command(CLI::App& app);     // cli_sweep.cpp: sweep (listed; main hands it to exec_sweep)
+/// Replaces the process with `python3 -m graspsim.sweep_cli` and the words after `sweep`; returns
+/// (exit status 2) only when the interpreter cannot be started.
+int exec_sweep(int argc, char** argv);
 
 }  // namespace graspsim::cli

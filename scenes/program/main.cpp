@@ -73,6 +73,8 @@ bool standard_output_ok() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // `graspsim sweep ...` is the Python module's command, every word after `sweep` its own
+  if (argc >= 2 && std::string_view(argv[1]) == "sweep") return graspsim::cli::exec_sweep(argc - 2, argv + 2);
   CLI::App app{"graspsim: a grasp simulator for haptics"};
   app.require_subcommand(1);
   app.failure_message(CLI::FailureMessage::simple);
@@ -81,6 +83,7 @@ int main(int argc, char** argv) {
   graspsim::cli::add_run_commands(app);
   graspsim::cli::add_check_command(app);
   graspsim::cli::add_bench_commands(app);
+  graspsim::cli::add_sweep_command(app);
   // CLI11 takes `--view ""` for `--view` (its value is optional): an empty port is refused here
   for (int i = 1; i < argc; ++i) {
     const std::string_view word = argv[i];
