@@ -97,8 +97,8 @@ def sweep(scene, grid, client=None, *, workers=None, duration_s=None, folder=Non
     scene: a Scene, a scene dict (folder: where its files are, default ".") or a scene file's path.
     grid: {pointer: [values]} (the product of the lists, the first pointer varying slowest) or
       [{pointer: value, ...}, ...] (those settings). A pointer is a JSON pointer into the scene
-      ("/objects/1/mass_kg", "/hand/synergies"), checked as Scene.set checks it: a bad field or value
-      is that row's `error`.
+      ("/objects/1/mass_kg", "/hand/synergies"), applied as Scene.set applies it (the whole setting,
+      then the scene loader once): a bad field or value is that row's `error`.
     client: a distributed.Client (e.g. Client("tcp://host:8786")) to run on; None starts a
       LocalCluster of `workers` processes with one thread each (default one per core) and closes it.
     workers: with no client, the LocalCluster's size; 0 runs every setting here, one after the other.
