@@ -54,7 +54,8 @@ def _cell_text(value):
 def plot_table(df, x, figure, others):
     """The data file: a block per setting of the other pointers (two blank lines between), the rows by x."""
     blocks = []
-    groups = df.groupby(others, sort=True, dropna=False) if others else [((), df)]
+    by = others[0] if len(others) == 1 else others  # one pointer: its value is the key (not a 1-tuple)
+    groups = df.groupby(by, sort=True, dropna=False) if others else [((), df)]
     for key, part in groups:
         key = key if isinstance(key, tuple) else (key,)
         title = ", ".join(f"{p} = {v}" for p, v in zip(others, key)) or figure
