@@ -107,7 +107,7 @@ def main():
     if a.scheduler:
         client = Client(a.scheduler)
     else:
-        cluster = LocalCluster(n_workers=a.jobs or default_workers(), threads_per_worker=1, dashboard_address=None)
+        cluster = LocalCluster(n_workers=a.jobs or default_workers(), threads_per_worker=1, dashboard_address=":0")
         client = Client(cluster)
     try:
         df = find_thresholds(masses, mus, rounds=9, client=client, log=sys.stderr)

@@ -29,7 +29,7 @@ def main():
     grid = {"/objects/1/mass_kg": [round(0.03 + 0.0002 * k, 6) for k in range(a.tasks)]}
     clusters = {}
     for n in (1, 2):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
         clusters[n] = (cluster, Client(cluster))
     walls = {0: [], 1: [], 2: []}
     overheads = {1: [], 2: []}

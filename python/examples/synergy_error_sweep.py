@@ -110,7 +110,7 @@ def main():
     from distributed import Client, LocalCluster
     from graspsim.sweep import default_workers
     from graspsim.sweep_plot import make_plots
-    cluster = LocalCluster(n_workers=a.jobs or default_workers(), threads_per_worker=1, dashboard_address=None)
+    cluster = LocalCluster(n_workers=a.jobs or default_workers(), threads_per_worker=1, dashboard_address=":0")
     client = Client(cluster)
     try:
         rows, table = evaluate(pinch_targets(a.targets), client=client)

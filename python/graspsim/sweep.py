@@ -81,7 +81,8 @@ def _batch_size(task_s, overhead_s, count, workers):
 
 def _local_cluster(workers):
     from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+    # the dashboard on a free port: None means the default 8787, which another cluster on the machine may hold
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
     return cluster, Client(cluster)
 
 
