@@ -12,7 +12,6 @@ rounds in turn. The ratio f* is 1 when the simulator recovers the closed form.
     PYTHONPATH=build/python /usr/bin/python3 python/examples/slip_threshold_sweep.py [--out docs/sweeps] [--jobs N]
 prints the table and writes OUT/slip_threshold.csv and OUT/plots/threshold_ratio.png."""
 import argparse
-import math
 import os
 import sys
 
@@ -98,8 +97,8 @@ def main():
     p.add_argument("--jobs", type=int, default=None, help="workers of the local cluster (default one per core)")
     p.add_argument("--scheduler", default=None, help="a running Dask scheduler's address instead")
     a = p.parse_args()
-    from distributed import Client, LocalCluster
-    from graspsim.sweep import default_workers
+    from distributed import Client
+    from graspsim.sweep import default_workers, local_cluster
     from graspsim.sweep_plot import make_plots
     masses = [round(0.02 * 1.35 ** k, 5) for k in range(8)]   # 20 g to 163 g
     mus = [round(0.3 + 0.1 * k, 2) for k in range(8)]         # 0.3 to 1.0
@@ -107,8 +106,7 @@ def main():
     if a.scheduler:
         client = Client(a.scheduler)
     else:
-        cluster = LocalCluster(n_workers=a.jobs or default_workers(), threads_per_worker=1, dashboard_address=":0")
-        client = Client(cluster)
+        cluster, client = local_cluster(a.jobs or default_workers())
     try:
         df = find_thresholds(masses, mus, rounds=9, client=client, log=sys.stderr)
     finally:

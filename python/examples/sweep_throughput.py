@@ -13,7 +13,6 @@ import argparse
 import os
 import statistics
 import sys
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENE = os.path.join(os.path.dirname(os.path.dirname(HERE)), "scenes", "regression", "sphere_pinch_left.json")
@@ -24,13 +23,11 @@ def main():
     p.add_argument("--trials", type=int, default=3)
     p.add_argument("--tasks", type=int, default=200)
     a = p.parse_args()
-    from distributed import Client, LocalCluster
-    from graspsim.sweep import sweep
+    from graspsim.sweep import local_cluster, sweep
     grid = {"/objects/1/mass_kg": [round(0.03 + 0.0002 * k, 6) for k in range(a.tasks)]}
     clusters = {}
     for n in (1, 2):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
-        clusters[n] = (cluster, Client(cluster))
+        clusters[n] = local_cluster(n)
     walls = {0: [], 1: [], 2: []}
     overheads = {1: [], 2: []}
     task_s, batches, dask_s = [], {}, {}

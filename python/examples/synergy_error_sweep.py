@@ -81,7 +81,6 @@ def evaluate(targets, synergy_counts=range(1, 16), sides=("left", "right"), clie
     and n_z the mean, median, 95th percentile and max of the max error in mm."""
     import pandas as pd
     from graspsim.sweep import sweep
-    from graspsim.sweep_rows import run_error  # noqa: F401  (the error column's meaning)
     runs = []
     for side in sides:
         scene, folder = base_scene(side)
@@ -107,11 +106,9 @@ def main():
     p.add_argument("--out", default=os.path.join(SOURCE, "docs", "sweeps"))
     p.add_argument("--jobs", type=int, default=None, help="workers of the local cluster (default one per core)")
     a = p.parse_args()
-    from distributed import Client, LocalCluster
-    from graspsim.sweep import default_workers
+    from graspsim.sweep import default_workers, local_cluster
     from graspsim.sweep_plot import make_plots
-    cluster = LocalCluster(n_workers=a.jobs or default_workers(), threads_per_worker=1, dashboard_address=":0")
-    client = Client(cluster)
+    cluster, client = local_cluster(a.jobs or default_workers())
     try:
         rows, table = evaluate(pinch_targets(a.targets), client=client)
     finally:

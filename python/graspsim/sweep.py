@@ -79,10 +79,19 @@ def _batch_size(task_s, overhead_s, count, workers):
     return max(1, min(max(need, share), math.ceil(count / max(workers, 1))))
 
 
-def _local_cluster(workers):
+def local_cluster(workers):
+    """(LocalCluster, Client): `workers` processes of one thread each. Without distributed's
+    MALLOC_TRIM_THRESHOLD_: its nanny sets it (65536) in every worker's environment, which fixes glibc's
+    thresholds, so a run's recording buffers are mapped and unmapped anew on every run: a one-second
+    scene took twice as long on a worker as in this process (sweep_throughput.py). The thread counts it
+    sets (OMP, MKL, OpenBLAS at 1) stay."""
+    import dask
     from distributed import Client, LocalCluster
-    # the dashboard on a free port: None means the default 8787, which another cluster on the machine may hold
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+    environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
+               if k != "MALLOC_TRIM_THRESHOLD_"}
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+        # the dashboard on a free port: None means the default 8787, which another cluster may hold
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
     return cluster, Client(cluster)
 
 
@@ -130,7 +139,7 @@ def sweep(scene, grid, client=None, *, workers=None, duration_s=None, folder=Non
         return rows_to_frame(rows, settings)
     own = None
     if client is None:
-        own = _local_cluster(workers or default_workers())
+        own = local_cluster(workers or default_workers())
         client = own[1]
     try:
         rows = _run_on(client, scene_dict, folder, tasks, duration_s, batch_size, on_rows, measured)

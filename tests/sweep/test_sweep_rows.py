@@ -7,7 +7,6 @@ from conftest import need_module, slip_scene_path
 
 need_module()
 
-import graspsim  # noqa: E402
 from graspsim.sweep import sweep  # noqa: E402
 from graspsim.sweep_grid import GridError, expand_grid  # noqa: E402
 
