@@ -23,4 +23,8 @@ for _name in ("Result", "Scene", "SceneError", "Session", "SessionError"):
     globals()[_name].__module__ = __name__  # graspsim.SceneError in tracebacks, not graspsim._core.SceneError
 del _name
 
-__all__ = ["Result", "Scene", "SceneError", "Session", "SessionError", "load_scene", "run", "scene_from_dict"]
+# graspsim.sweep is the function (the submodule's, bound after it loads; Dask is imported only
+# when a sweep runs)
+from graspsim.sweep import sweep  # noqa: E402
+
+__all__ = ["Result", "Scene", "SceneError", "Session", "SessionError", "load_scene", "run", "scene_from_dict", "sweep"]

@@ -15,7 +15,8 @@ def test_installed_package_imports_and_runs(scratch, pinch_path):
     env = dict(os.environ, DESTDIR=str(scratch))
     subprocess.run(["cmake", "--install", BUILD, "--component", "python"], check=True, capture_output=True, env=env)
     site = scratch / pathlib.Path(INSTALL_DIR).relative_to("/")
-    assert sorted(p.name.split(".")[0] for p in (site / "graspsim").iterdir() if p.suffix in (".py", ".so")) == ["__init__", "_core"]
+    installed = {p.name.split(".")[0] for p in (site / "graspsim").iterdir() if p.suffix in (".py", ".so")}
+    assert {"__init__", "_core", "sweep", "sweep_cli"} <= installed, installed
     code = ("import graspsim, sys; r = graspsim.run(graspsim.load_scene(sys.argv[1]), duration_s=0.1); "
             "print(graspsim.__file__); print(r.state_hash)")
     out = subprocess.run([sys.executable, "-c", code, pinch_path], check=True, capture_output=True, text=True,
