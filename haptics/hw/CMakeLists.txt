@@ -19,11 +19,9 @@ add_library(graspsim_haptics_hw STATIC
   hidapi_transport.cpp
   opengloves_protocol.cpp
   glove_serial.cpp
-  glove_device.cpp
-  glove_backend.cpp
   backends.cpp
   register.cpp
 )
 add_library(graspsim::haptics_hw ALIAS graspsim_haptics_hw)
 graspsim_module(graspsim_haptics_hw haptics_hw)
-target_link_libraries(graspsim_haptics_hw PUBLIC graspsim::haptics graspsim::avatar PRIVATE PkgConfig::LIBUSB PkgConfig::HIDAPI)
+target_link_libraries(graspsim_haptics_hw PUBLIC graspsim::haptics PRIVATE PkgConfig::LIBUSB PkgConfig::HIDAPI)

@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "haptics/hw/backends.hpp"
-#include "haptics/hw/glove_backend.hpp"
 
 namespace graspsim::haptics::hw {
 namespace {
@@ -38,11 +37,8 @@ void register_backends(Registry& registry) {
                 [](int index, const DeviceOptions& o) {
                   return make_spacemouse("spacemouse:" + std::to_string(index), spacemouse_options_from(o));
                 }});
-  registry.add({"glove",
-                "OpenGloves force-feedback glove (LucidGloves and compatible) on a serial port, one device per finger",
-                glove_option_infos(),
-                [](const DeviceOptions& o) { return describe_gloves(o); },
-                [](int index, const DeviceOptions& o) { return make_glove_finger(index, o); }});
+  // the glove is registered by the program (scenes/program/glove_backend.hpp): its fingertips
+  // come from the avatar's hand, which haptics does not know
 }
 
 }  // namespace graspsim::haptics::hw

@@ -8,7 +8,10 @@ add_library(graspsim::program_registry ALIAS graspsim_program_registry)
 target_include_directories(graspsim_program_registry PUBLIC ${GRASPSIM_INCLUDE_ROOT})
 target_link_libraries(graspsim_program_registry PUBLIC graspsim::haptics)
 if(TARGET graspsim::haptics_hw)
-  target_link_libraries(graspsim_program_registry PRIVATE graspsim::haptics_hw)
+  # the glove joins the hardware's serial link and codec to the avatar's hand (its fingertips
+  # from the curls), so it lives here, where both may be included, and not in haptics/hw
+  target_sources(graspsim_program_registry PRIVATE glove_device.cpp glove_backend.cpp)
+  target_link_libraries(graspsim_program_registry PUBLIC graspsim::haptics_hw graspsim::avatar)
   target_compile_definitions(graspsim_program_registry PRIVATE GRASPSIM_HAVE_HW)
 endif()
 

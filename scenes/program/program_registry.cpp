@@ -2,6 +2,7 @@
 
 #ifdef GRASPSIM_HAVE_HW
 #include "haptics/hw/register.hpp"
+#include "scenes/program/glove_backend.hpp"
 #endif
 
 namespace graspsim::scenes {
@@ -10,6 +11,7 @@ haptics::Registry program_registry() {
   haptics::Registry registry = haptics::default_registry();
 #ifdef GRASPSIM_HAVE_HW
   haptics::hw::register_backends(registry);
+  haptics::hw::register_glove(registry);
 #endif
   return registry;
 }

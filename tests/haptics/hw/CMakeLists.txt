@@ -10,7 +10,7 @@ graspsim_add_test(NAME haptics_hw_tests LABEL haptics
   SOURCES falcon_codec_test.cpp open_errors_test.cpp falcon_kinematics_test.cpp falcon_device_test.cpp spacemouse_test.cpp spacemouse_enterprise_test.cpp
     falcon_transient_test.cpp spacemouse_reconnect_test.cpp
     backends_test.cpp opengloves_protocol_test.cpp glove_pty_test.cpp
-  LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators PkgConfig::LIBUSB)
+  LIBS graspsim::haptics graspsim::haptics_hw graspsim_haptics_hw_emulators graspsim::program_registry PkgConfig::LIBUSB)
 
 # Layer 3: the real libusb/hidapi transports against umockdev testbeds. The program runs with
 # libumockdev-preload (umockdev-wrapper), for discovery and for every test.

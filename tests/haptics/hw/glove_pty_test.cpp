@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "haptics/hw/glove_backend.hpp"
+#include "scenes/program/glove_backend.hpp"
 #include "tests/haptics/hw/emulated_glove.hpp"
 #include "haptics/loop.hpp"
 #include "tests/haptics/loop_config.hpp"

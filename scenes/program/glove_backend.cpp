@@ -1,4 +1,4 @@
-#include "haptics/hw/glove_backend.hpp"
+#include "scenes/program/glove_backend.hpp"
 
 #include <unistd.h>
 
@@ -105,6 +105,14 @@ std::unique_ptr<Device> make_glove_finger(int index, const DeviceOptions& o) {
   const GloveOptions g = glove_options_from(o);
   const int finger = glove_finger_from(o, index);
   return std::make_unique<GloveFingerDevice>("glove:" + std::to_string(index), glove_link_for(g), finger);
+}
+
+void register_glove(Registry& registry) {
+  registry.add({"glove",
+                "OpenGloves force-feedback glove (LucidGloves and compatible) on a serial port, one device per finger",
+                glove_option_infos(),
+                [](const DeviceOptions& o) { return describe_gloves(o); },
+                [](int index, const DeviceOptions& o) { return make_glove_finger(index, o); }});
 }
 
 }  // namespace graspsim::haptics::hw

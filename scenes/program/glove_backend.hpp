@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "haptics/registry.hpp"
-#include "haptics/hw/glove_device.hpp"
+#include "scenes/program/glove_device.hpp"
 
 namespace graspsim::haptics::hw {
 
@@ -25,5 +25,8 @@ int glove_finger_from(const DeviceOptions& options, int index);
 std::vector<DeviceInfo> describe_gloves(const DeviceOptions& options);
 
 std::unique_ptr<Device> make_glove_finger(int index, const DeviceOptions& options);
+
+/// Adds the "glove" backend to `registry` (after the other hardware backends).
+void register_glove(Registry& registry);
 
 }  // namespace graspsim::haptics::hw

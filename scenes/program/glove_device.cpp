@@ -1,4 +1,4 @@
-#include "haptics/hw/glove_device.hpp"
+#include "scenes/program/glove_device.hpp"
 
 #include <cmath>
 #include <cstdio>
