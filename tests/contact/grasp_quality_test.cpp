@@ -224,6 +224,81 @@ TEST(GraspQuality, TooLargeAMinkowskiSumIsNotEvaluated) {
   EXPECT_GT(q.epsilon_l1, 0.0);
 }
 
+// The whole hand's segments join the haptic fingers as point contacts with friction (no torsion:
+// hard fingers, scenes/session/grasp_columns.hpp). A segment pressing where the first soft finger
+// does, with more friction (mu_s > mu), widens that contact's cone: the first contact's edge
+// constraints on the polar body, -a + h(P1) <= 1, become the segment's (same normal, so the same
+// edge directions), the torsion's g |b| <= 1 - |a| stay. With K = mu sqrt2 cos(pi / m) per cone,
+// |u|^2 = a^2 + (1 + a)^2 / K_s^2 + (1 - a)^2 / K^2 + (1 - |a|)^2 / g^2, convex on each half of
+// [-1, 1]: its largest value is at a = -1, 0 or 1.
+double pair_and_segment_l1(double mu, double gamma_m, double mu_segment, int m) {
+  const double c = std::numbers::sqrt2 * std::cos(std::numbers::pi / m);
+  const double k = mu * c, ks = std::max(mu, mu_segment) * c, g = gamma_m / kR;
+  return 1.0 / std::sqrt(std::max({1.0 + 4.0 / (k * k), 1.0 / (k * k) + 1.0 / (ks * ks) + 1.0 / (g * g), 1.0 + 4.0 / (ks * ks)}));
+}
+
+std::vector<GraspContact> with(std::vector<GraspContact> c, const GraspContact& more) {
+  c.push_back(more);
+  return c;
+}
+
+TEST(GraspQuality, TwoSoftFingersAndASegmentMatchTheClosedForm) {
+  for (const int m : {4, 8, 16}) {
+    for (const double mu_segment : {0.8, 1.2}) {
+      const GraspContact segment{.point_m = {kR, 0, 0}, .normal = {1, 0, 0}, .mu = mu_segment};
+      const GraspQuality q =
+          grasp_quality(with(antipodal(0.5, 0.2 * kR), segment), sphere_at_origin(), {.cone_edges = m, .max_minkowski_points = 0});
+      EXPECT_NEAR(q.epsilon_l1, pair_and_segment_l1(0.5, 0.2 * kR, mu_segment, m), 1e-6) << "m " << m << " mu " << mu_segment;
+      // and it grew: the torsion branch of the pair alone, 2 / K^2 + 1 / g^2, lost 1 / K^2 - 1 / K_s^2
+      EXPECT_GT(q.epsilon_l1, antipodal_l1(0.5, 0.2 * kR, m) + 1e-3) << "m " << m;
+    }
+  }
+}
+
+TEST(GraspQuality, ASegmentContactNeverLowersEpsilon) {
+  // A palm under the ball, a phalanx over it and one on a flank, added one by one to the soft
+  // pair: each hull holds the one before. The palm alone leaves epsilon as it was (the pair's
+  // farthest polar vertices come in mirror pairs, and one contact cuts only some of them); palm
+  // and phalanx together resist the twist about the pair's axis by their friction and raise it
+  // strictly, checked against the polar body's farthest vertex.
+  const GraspObject object = sphere_at_origin();
+  const glm::dvec3 flank = glm::normalize(glm::dvec3(0.3, -1, -0.4));
+  const std::vector<GraspContact> segments = {{.point_m = {0, 0, -kR}, .normal = {0, 0, -1}, .mu = 0.6},
+                                              {.point_m = {0, 0, kR}, .normal = {0, 0, 1}, .mu = 0.6},
+                                              {.point_m = kR * flank, .normal = flank, .mu = 0.6}};
+  std::vector<GraspContact> c = antipodal(0.5, 0.2 * kR);
+  double last = grasp_quality(c, object, {.cone_edges = 4, .max_minkowski_points = 0}).epsilon_l1;
+  ASSERT_NEAR(last, antipodal_l1(0.5, 0.2 * kR, 4), 1e-6);
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    c.push_back(segments[i]);
+    const double now = grasp_quality(c, object, {.cone_edges = 4, .max_minkowski_points = 0}).epsilon_l1;
+    EXPECT_GE(now, last - 1e-12) << "segment " << i;
+    if (i == 1) {
+      EXPECT_GT(now, last + 0.1) << "palm and phalanx";
+      std::vector<double> w;
+      for (const GraspContact& g : c) {
+        std::vector<double> p(primitive_count(g, 4) * 6);
+        primitive_wrenches(g, object, 4, p);
+        w.insert(w.end(), p.begin(), p.end());
+      }
+      EXPECT_NEAR(now, polar_epsilon(w), 1e-6);
+    }
+    last = now;
+  }
+}
+
+TEST(GraspQuality, TurningTheWholeHandsGraspChangesNothing) {
+  const glm::dquat q = glm::angleAxis(-2.3, glm::normalize(glm::dvec3(-0.7, 0.2, 0.5)));
+  const glm::dvec3 t(-0.3, 0.8, 0.25);
+  const std::vector<GraspContact> c = with(antipodal(0.5, 0.2 * kR), {.point_m = {0, 0, -kR}, .normal = {0, 0, -1}, .mu = 0.6});
+  const GraspQualitySettings settings{.cone_edges = 6, .max_minkowski_points = 0};
+  const GraspQuality a = grasp_quality(c, sphere_at_origin(), settings);
+  ASSERT_GT(a.epsilon_l1, 0.05);
+  const GraspQuality b = grasp_quality(moved(c, q, t), {.centre_of_mass_m = t, .orientation = q, .characteristic_length_m = kR}, settings);
+  EXPECT_NEAR(b.epsilon_l1, a.epsilon_l1, 1e-9);
+  EXPECT_NEAR(b.volume_l1, a.volume_l1, 1e-9 * a.volume_l1);
+}
+
 TEST(GraspQuality, BadSettingsAreRefused) {
   EXPECT_THROW(grasp_quality(tripod(0.5), sphere_at_origin(), {.cone_edges = 2}), std::invalid_argument);
   EXPECT_THROW(grasp_quality(tripod(0.5), {.characteristic_length_m = 0.0}), std::invalid_argument);
