@@ -147,6 +147,27 @@ def graded_pinch():
     return out
 
 
+def graded_whole_hand_pinch():
+    """The cube pinch with whole-hand contact, its grasp graded (4 cone edges, every 50th tick):
+    the thumb's proximal phalanx rests on the cube (about 1.1 N while held), and the grasp wrench
+    space of the two soft fingers and that hard contact has epsilon_L1 0.106 where the fingers
+    alone have 0.062; the bound between them fails without the segment."""
+    s = single_pinch("left", "cube")
+    s["hand"]["contact"] = "whole"
+    graded = {"label": "the whole hand's grasp epsilon at least 0.09 while held (the fingers alone: 0.062)",
+              "grasp_quality": "cube", "at_least": 0.09, "over_s": [4.0, 5.5]}
+    out = {}
+    for key, value in s.items():
+        if key == "expect":
+            out["outputs"] = {"grasp_quality": ["cube"], "grasp_quality_edges": 4, "grasp_quality_every": 50}
+        out[key] = value
+    out["name"] = "cube pinch, left hand, whole-hand contact, its grasp quality graded"
+    out["description"] = s["description"] + (" Every segment touches; the thumb's proximal phalanx rests on the cube and joins"
+                                             " the grasp's wrench space.")
+    out["expect"] = [graded] + s["expect"]
+    return out
+
+
 def slip_threshold(factor):
     """Held in the air with a firm squeeze, then the squeeze eased to factor * m g / (2 mu)."""
     mass = 0.05
@@ -714,6 +735,7 @@ def main():
         for shape in ("sphere", "cube"):
             write(os.path.join(reg, f"{shape}_pinch_{side}.json"), single_pinch(side, shape))
     write(os.path.join(reg, "sphere_pinch_grasp_quality.json"), graded_pinch())
+    write(os.path.join(reg, "cube_pinch_whole_hand_grasp_quality.json"), graded_whole_hand_pinch())
     write(os.path.join(reg, "slip_just_above_threshold.json"), slip_threshold(1.1))
     write(os.path.join(reg, "slip_just_below_threshold.json"), slip_threshold(0.9))
     write(os.path.join(reg, "torsion_held.json"), torsion(0.8))

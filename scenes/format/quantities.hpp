@@ -95,9 +95,10 @@ enum : std::size_t { normal_force, tangential_force, slipping, count };
 static_assert(contact_q::count == kContactQuantities.size() && kContactQuantities[contact_q::slipping].name == "slipping");
 
 /// Per object named in "outputs": {"grasp_quality": [...]}, columns "<object>.<name>" after the
-/// recorded contacts': the grasp wrench space of the haptic fingers touching it (Ferrari & Canny
-/// 1992; contact/grasp_quality.hpp), filled off the tick by the recording's writer thread. 0 on a
-/// row where fewer than two fingers touch the object.
+/// recorded contacts': the grasp wrench space of the haptic fingers touching it and, with
+/// whole-hand contact, of the hand segments pushing it (Ferrari & Canny 1992;
+/// contact/grasp_quality.hpp), filled off the tick by the recording's writer thread. 0 on a row
+/// where fewer than two contacts hold the object.
 inline constexpr std::array<QuantityInfo, 3> kGraspQuantities = {{
     {"grasp_epsilon", "Ferrari-Canny epsilon, L1 form: the wrench (f, tau / rho) resisted in every direction per unit of summed normal force"},
     {"grasp_epsilon_linf", "Ferrari-Canny epsilon, L-infinity form: per unit of the largest normal force"},
@@ -112,19 +113,26 @@ static_assert(grasp_q::count == kGraspQuantities.size() && kGraspQuantities[gras
 
 /// Per hand segment ("hand.<segment>.<name>", segment as "index.mp", "palm") with whole-hand
 /// contact: what its contacts did this tick.
-inline constexpr std::array<QuantityInfo, 3> kSegmentQuantities = {{
+inline constexpr std::array<QuantityInfo, 9> kSegmentQuantities = {{
     {"normal_force_n", "the segment's contact forces on objects, summed (N; 0 while it touches nothing)"},
     {"depth_m", "how deep its deepest contact is in the object, after the tick's posture (m; 0 while apart)"},
     {"object", "the object its strongest contact pushes (its index in the scene's objects), -1 while none"},
+    {"normal_x", "its contacts' normal on that object, force-weighted, from the object towards the segment, x (0 while apart)"},
+    {"normal_y", "that normal, y"},
+    {"normal_z", "that normal, z"},
+    {"contact_x_m", "its centre of pressure on that object (its contact points weighted by their forces), x (m; 0 while apart)"},
+    {"contact_y_m", "centre of pressure, y (m)"},
+    {"contact_z_m", "centre of pressure, z (m)"},
 }};
 /// The segments recorded: every skinning slot but the thumb's middle phalanx, which it has not.
 inline constexpr std::size_t kRecordedSegments = 20;
 /// Whether skinning slot s is a recorded segment (every slot but the thumb's middle phalanx).
 constexpr bool recorded_segment(int s) { return s != 2; }
 namespace segment_q {
-enum : std::size_t { normal_force, depth, object, count };
+enum : std::size_t { normal_force, depth, object, normal_x, normal_y, normal_z, contact_x, contact_y, contact_z, count };
 }
-static_assert(segment_q::count == kSegmentQuantities.size() && kSegmentQuantities[segment_q::object].name == "object");
+static_assert(segment_q::count == kSegmentQuantities.size() && kSegmentQuantities[segment_q::object].name == "object" &&
+              kSegmentQuantities[segment_q::contact_z].name == "contact_z_m");
 
 /// Per object, computed from the columns by `graspsim check` (not written to forces.csv).
 inline constexpr std::array<QuantityInfo, 6> kDerivedObjectQuantities = {{

@@ -307,7 +307,7 @@ std::vector<ExpectationResult> evaluate_expectations(const SessionModel& model, 
         res.passed = worst >= *e.at_least;
         res.bound = ">= " + number(*e.at_least);
         res.label = e.label.empty() ? e.subject + " grasp epsilon " + interval_text(e) : e.label;
-        res.detail = "least Ferrari-Canny epsilon (L1) of the fingers' grasp on " + e.subject + " (0 where fewer than two touch it), at " +
+        res.detail = "least Ferrari-Canny epsilon (L1) of the grasp on " + e.subject + " (0 where fewer than two contacts hold it), at " +
                      number(worst_t) + " s";
         break;
       }

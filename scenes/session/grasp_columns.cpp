@@ -17,6 +17,13 @@ constexpr std::size_t kFingerBlock = kFingerQuantities.size();
 
 }  // namespace
 
+double segment_grasp_friction(const SessionModel& model, std::uint32_t object) {
+  // The segments have no friction of their own yet (their contacts are frictionless in the
+  // soft-hand solve): the object's own mu_s, the pair rule's value for a segment of like
+  // material. The one place to switch to the hand's segment friction once the scene has it.
+  return model.sim.body(object).material.static_friction;
+}
+
 void append_grasp_columns(const SceneDescription& scene, std::vector<std::string>& columns) {
   for (const std::uint32_t o : scene.outputs.grasp_quality) {
     for (const QuantityInfo& q : kGraspQuantities) columns.push_back(scene.objects[o].name + "." + std::string(q.name));
@@ -73,24 +80,68 @@ std::size_t grasp_contacts_of_row(const SessionModel& model, std::span<const dou
   return n;
 }
 
+std::size_t segment_contacts_of_row(const SessionModel& model, std::span<const double> row, std::uint32_t object,
+                                    std::span<contact::GraspContact> out) {
+  if (!model.whole_hand) return 0;
+  std::size_t n = 0;
+  for (std::size_t s = 0; s < kRecordedSegments && n < out.size(); ++s) {
+    const double* b = row.data() + model.segment_columns + s * segment_q::count;
+    const glm::dvec3 normal(b[segment_q::normal_x], b[segment_q::normal_y], b[segment_q::normal_z]);
+    // a point contact with friction (a hard finger: no torsion) where the segment pushes
+    if (!(b[segment_q::normal_force] > 0.0) || b[segment_q::object] != static_cast<double>(object) || normal == glm::dvec3(0.0)) continue;
+    out[n++] = {.point_m = {b[segment_q::contact_x], b[segment_q::contact_y], b[segment_q::contact_z]},
+                .normal = normal,
+                .mu = segment_grasp_friction(model, object),
+                .torsion_m = 0.0};
+  }
+  return n;
+}
+
+std::size_t object_contacts_of_row(const SessionModel& model, std::span<const double> row, std::uint32_t object,
+                                   std::span<contact::GraspContact> out, std::size_t* fingers) {
+  const std::size_t f = grasp_contacts_of_row(model, row, object, out);
+  if (fingers != nullptr) *fingers = f;
+  return f + segment_contacts_of_row(model, row, object, out.subspan(f));
+}
+
+std::size_t max_contacts_in_row(const SessionModel& model) { return model.fingers.size() + (model.whole_hand ? kRecordedSegments : 0); }
+
 GraspColumnFiller::GraspColumnFiller(const SessionModel& model)
     : model_(model),
       last_(model.grasp.objects.size() * kGraspQuantities.size(), 0.0),
       counts_(model.grasp.objects.size(), 0),
-      contacts_(model.fingers.size()) {}
+      fingers_(model.grasp.objects.size(), 0),
+      pending_(model.grasp.objects.size(), 0),
+      contacts_(max_contacts_in_row(model)) {
+  // the L-infinity form within what the scene's fingers alone reach (compile_grasp_objects
+  // refuses a scene past kMaxMinkowskiPoints): a segment's contact multiplies its points by
+  // m + 1 and its cost about tenfold (contact/README.md), so past that bound it is NaN
+  for (std::size_t f = 0; f < model.fingers.size(); ++f) linf_points_ *= static_cast<std::size_t>(model.grasp.cone_edges) + 3;
+}
 
-void GraspColumnFiller::fill(std::span<double> row) {
+bool GraspColumnFiller::fill(std::span<double> row, bool may_evaluate) {
   const GraspObjects& g = model_.grasp;
-  if (g.objects.empty()) return;
+  if (g.objects.empty()) return false;
   const bool due = calls_++ % static_cast<std::uint64_t>(g.every) == 0;
+  bool deferred = false;
   for (std::size_t k = 0; k < g.objects.size(); ++k) {
     const GradedObject& o = g.objects[k];
     double* v = last_.data() + k * kGraspQuantities.size();
-    const std::size_t n = grasp_contacts_of_row(model_, row, o.object, contacts_);
-    // also when a finger touches or leaves: a grasp made or lost between evaluations is not
-    // carried over from the rows before it
-    if (!due && n == counts_[k]) continue;
+    std::size_t fingers = 0;
+    const std::size_t n = object_contacts_of_row(model_, row, o.object, contacts_, &fingers);
+    // also when a finger touches or leaves, or a grasp is made or lost: it is not carried over
+    // from the rows before it. A segment's contact coming or going alone waits for the next
+    // due row, so that a hand resting on an object's facets does not evaluate every tick.
+    const bool changed = fingers != fingers_[k] || (n >= 2) != (counts_[k] >= 2);
+    if (!due && !changed && pending_[k] == 0) continue;
+    if (!may_evaluate && n >= 2) {  // the writer is behind: repeat the last value, evaluate later
+      pending_[k] = 1;
+      deferred = true;
+      continue;
+    }
+    pending_[k] = 0;
     counts_[k] = n;
+    fingers_[k] = fingers;
     if (n < 2) {  // no grasp: nothing resists every wrench
       std::fill(v, v + kGraspQuantities.size(), 0.0);
       continue;
@@ -101,12 +152,13 @@ void GraspColumnFiller::fill(std::span<double> row) {
                                       .orientation = q,
                                       .characteristic_length_m = o.bounding_radius_m};
     const contact::GraspQuality quality =
-        contact::grasp_quality(std::span<const contact::GraspContact>(contacts_.data(), n), object, {.cone_edges = g.cone_edges});
+        contact::grasp_quality(std::span<const contact::GraspContact>(contacts_.data(), n), object, {.cone_edges = g.cone_edges, .max_minkowski_points = linf_points_});
     v[grasp_q::epsilon] = quality.epsilon_l1;
     v[grasp_q::epsilon_linf] = quality.epsilon_linf;
     v[grasp_q::volume] = quality.volume_l1;
   }
   std::copy(last_.begin(), last_.end(), row.begin() + static_cast<std::ptrdiff_t>(g.first_column));
+  return deferred;
 }
 
 }  // namespace graspsim::scenes

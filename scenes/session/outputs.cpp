@@ -56,17 +56,21 @@ double max_lift_m(const SessionModel& model, const Recording& rec, std::size_t o
   return lift;
 }
 
-// Per graded object, over the rows where a grasp exists (two or more fingers touch it): the least
-// and the median of each grasp column; "nan" when no row has one.
+// Per graded object, over the rows where a grasp exists (two or more contacts, fingers' or
+// segments', hold it): the least and the median of each grasp column over the rows where it was
+// evaluated (the L-infinity form is NaN past its limit); "nan" when no row has one.
 nlohmann::ordered_json grasp_summary(const SessionModel& model, const Recording& rec) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
-  std::vector<contact::GraspContact> contacts(model.fingers.size());
+  std::vector<contact::GraspContact> contacts(max_contacts_in_row(model));
   for (std::size_t k = 0; k < model.grasp.objects.size(); ++k) {
     const std::uint32_t o = model.grasp.objects[k].object;
     std::array<std::vector<double>, grasp_q::count> values;
     for (std::size_t r = 0; r < rec.rows(); ++r) {
-      if (grasp_contacts_of_row(model, rec.row(r), o, contacts) < 2) continue;
-      for (std::size_t q = 0; q < grasp_q::count; ++q) values[q].push_back(rec.at(r, model.grasp.first_column + k * grasp_q::count + q));
+      if (object_contacts_of_row(model, rec.row(r), o, contacts) < 2) continue;
+      for (std::size_t q = 0; q < grasp_q::count; ++q) {
+        const double v = rec.at(r, model.grasp.first_column + k * grasp_q::count + q);
+        if (!std::isnan(v)) values[q].push_back(v);
+      }
     }
     nlohmann::ordered_json jo;
     jo["rows_with_grasp"] = values[0].size();

@@ -45,6 +45,7 @@ RecordingStream::RecordingStream(const SessionModel& model, const StreamFiles& f
       ring_(ring_rows > 0 ? ring_rows : rows_in_ring_bytes(model.column_names.size()), model.column_names.size()),
       recording_(model.column_names, ring_, !realtime),
       every_(std::max(1, files.every)),
+      realtime_(realtime),
       grasp_(model),
       graded_row_(model.grasp.objects.empty() ? 0 : model.column_names.size()) {
   rows_fd_ = unlinked_file(files.rows_dir, rows_name_);
@@ -78,7 +79,11 @@ void RecordingStream::take(std::span<const double> ring_row) {
   std::span<const double> row = ring_row;
   if (!graded_row_.empty()) {
     std::copy(ring_row.begin(), ring_row.end(), graded_row_.begin());
-    grasp_.fill(graded_row_);
+    // In real time the tick never waits and a full ring drops rows: past half full, the writer
+    // stops evaluating hulls (the last value repeats, counted) until it has caught up, so that
+    // no row is lost to them. Offline the tick waits instead, and every evaluation is made.
+    const bool behind = realtime_ && ring_.ready() > ring_.capacity() / 2;
+    if (grasp_.fill(graded_row_, !behind)) ++grasp_deferred_;
     row = graded_row_;
   }
   if (!rows_failed_) raw_.append(reinterpret_cast<const char*>(row.data()), row.size_bytes());

@@ -12,7 +12,9 @@
 // draining, so the tick never waits on a dead disk.
 //
 // The writer also fills each row's grasp-quality columns (grasp_columns.hpp) before writing it:
-// the tick hands it the contacts in the row, through the ring, and never evaluates a hull.
+// the tick hands it the contacts in the row, through the ring, and never evaluates a hull. In
+// real time a writer more than half a ring behind defers the evaluations (the last value repeats)
+// until it has caught up, so that the hulls never cost a row; grasp_deferred() counts them.
 #include <atomic>
 #include <cstdint>
 #include <optional>
@@ -59,6 +61,8 @@ class RecordingStream {
   Recording finish();
   /// The first write error, naming the file ("" when none): the rows after it are not in that file.
   const std::string& error() const { return error_; }
+  /// Rows whose grasp evaluation was deferred because the writer was behind (real time only).
+  std::uint64_t grasp_deferred() const { return grasp_deferred_.load(std::memory_order_acquire); }
   /// The row file's name in messages.
   const std::string& rows_name() const { return rows_name_; }
 
@@ -72,6 +76,8 @@ class RecordingStream {
   RowRing ring_;
   Recording recording_;
   int every_ = 1;
+  bool realtime_ = false;
+  std::atomic<std::uint64_t> grasp_deferred_{0};
   int rows_fd_ = -1;
   std::string rows_name_;
   std::optional<haptics::OutputFile> csv_;

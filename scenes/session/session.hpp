@@ -172,7 +172,7 @@ ScenePose pose_on_path(const KinematicPath& path, double t_s);
 /// meshes and BVHs: some 1 GB); compile_session refuses a scene past it.
 inline constexpr std::size_t kMaxContactTriangles = 8'000'000;
 /// Columns of the recording: t_s, 24 per haptic finger, 7 per object, 3 per recorded contact,
-/// 3 per graded object (grasp quality), 3 per hand segment with whole-hand contact.
+/// 3 per graded object (grasp quality), 9 per hand segment with whole-hand contact.
 std::size_t recording_columns(const SceneDescription& scene);
 /// The bytes the recording of the whole run takes (its row file: ticks x columns doubles).
 double recording_bytes(const SceneDescription& scene);

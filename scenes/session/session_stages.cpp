@@ -54,7 +54,9 @@ void contact_between(const SessionModel& model, const SessionState& state, const
 
 // Each recorded segment's block: its contacts' forces summed, its deepest contact after the
 // tick's posture (the gap linearised about where the contacts were found, as the solve saw it),
-// the object of its strongest contact. Returns the columns written.
+// the object of its strongest contact, and its contacts on that object as one (the force-weighted
+// normal and centre of pressure: what the grasp quality's writer reads, grasp_columns.hpp).
+// Returns the columns written.
 std::size_t segments_into(const WholeHandState& w, double* out) {
   std::size_t c = 0;
   for (int s = 0; s < avatar::kSkinSlots; ++s) {
@@ -68,9 +70,31 @@ std::size_t segments_into(const WholeHandState& w, double* out) {
       depth = std::max(depth, -w.result.gap_m[static_cast<std::size_t>(i)]);
       if (f > strongest) strongest = f, object = static_cast<double>(w.bodies[static_cast<std::size_t>(i)]);
     }
+    glm::dvec3 normal(0.0), point(0.0);
+    double on_object = 0.0;
+    for (int i = 0; i < w.contact_count && object >= 0.0; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double f = w.result.force_n[k];
+      if (w.contacts[k].slot != s || !(f > 0.0) || static_cast<double>(w.bodies[k]) != object) continue;
+      normal += f * w.contacts[k].normal;
+      point += f * w.contacts[k].point_m;
+      on_object += f;
+    }
+    // (opposite normals that cancel, a thin plate pinched by one segment, give no single contact: 0)
+    const double length = glm::length(normal);
+    if (on_object > 0.0 && length > 1e-9 * on_object) {
+      normal /= length;
+      point /= on_object;
+    } else {
+      normal = point = glm::dvec3(0.0);
+    }
     out[c + segment_q::normal_force] = force;
     out[c + segment_q::depth] = depth;
     out[c + segment_q::object] = object;
+    for (std::size_t a = 0; a < 3; ++a) {
+      out[c + segment_q::normal_x + a] = normal[static_cast<glm::length_t>(a)];
+      out[c + segment_q::contact_x + a] = point[static_cast<glm::length_t>(a)];
+    }
     c += segment_q::count;
   }
   return c;

@@ -1,16 +1,23 @@
 // The grasp-quality columns and expectation (scenes/session/grasp_columns.hpp): two soft fingers
 // squeeze a static 2 cm sphere from +-y, so the recorded epsilon is the antipodal closed form
 // (tests/contact/grasp_quality_test.cpp derives it), 0 before they touch; the expectation passes
-// on the squeeze and fails on a scene built to violate it.
+// on the squeeze and fails on a scene built to violate it; with whole-hand contact a segment on
+// the object joins the grasp.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "scenes/format/json_reader.hpp"
+#include "scenes/format/quantities.hpp"
 #include "scenes/format/scene_loader.hpp"
 #include "scenes/session/check.hpp"
+#include "scenes/session/grasp_columns.hpp"
 #include "scenes/session/outputs.hpp"
 #include "scenes/session/run.hpp"
 #include "tests/scenes/session/offline_options.hpp"
@@ -103,6 +110,77 @@ TEST(GraspColumns, AnUnknownObjectOrAnUngradedOneIsRefused) {
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("limit of 1024"), std::string::npos) << e.what();
   }
+}
+
+// A real-time writer more than half a ring behind defers the hulls (recording_stream.cpp): the
+// deferred row repeats the last value, and the next row it may evaluate does, due or not.
+TEST(GraspColumns, ADeferredEvaluationIsMadeOnTheNextRowAllowed) {
+  const RunResult r = run_scene(parse_scene(squeeze("[]", 5), "squeeze.json", ""), offline());
+  const Recording& rec = r.recording;
+  const std::size_t eps = r.model->grasp.first_column;
+  const auto thumb = static_cast<std::size_t>(rec.column("thumb.in_contact")), index = static_cast<std::size_t>(rec.column("index.in_contact"));
+  std::size_t made = 0;  // the first row where both fingers touch: the grasp is made
+  while (made < rec.rows() && rec.at(made, thumb) + rec.at(made, index) < 2.0) ++made;
+  ASSERT_LT(made, rec.rows());
+  ASSERT_NE((made + 1) % 5, 0u) << "the row after is not due: only the deferral evaluates it";
+  GraspColumnFiller filler(*r.model);
+  std::vector<double> row;
+  const auto fill = [&](std::size_t k, bool may) {
+    row.assign(rec.row(k).begin(), rec.row(k).end());
+    const bool deferred = filler.fill(row, may);
+    return std::pair(deferred, row[eps]);
+  };
+  for (std::size_t k = 0; k < made; ++k) EXPECT_FALSE(fill(k, true).first);
+  const auto [deferred, value] = fill(made, false);
+  EXPECT_TRUE(deferred);
+  EXPECT_EQ(value, 0.0) << "the last value, from before the grasp";
+  const auto [again, evaluated] = fill(made + 1, true);
+  EXPECT_FALSE(again);
+  EXPECT_GT(evaluated, 0.1);
+  EXPECT_EQ(evaluated, rec.at(made + 1, eps));
+}
+
+// With "contact": "whole" the segments pushing the graded object join the fingers' contacts: in
+// the regression scene the thumb's proximal phalanx rests on the held cube, and the recorded
+// epsilon is that of the three contacts, well above the two fingers' alone (before the segments
+// were read the column held the fingers' 0.062 and the scene's expectation failed).
+TEST(GraspColumns, TheWholeHandsSegmentsJoinTheGrasp) {
+  const RunResult r =
+      run_scene(load_scene(std::string(GRASPSIM_SOURCE_DIR) + "/scenes/regression/cube_pinch_whole_hand_grasp_quality.json"), offline());
+  ASSERT_TRUE(r.session_error.empty()) << r.session_error;
+  const SessionModel& model = *r.model;
+  const Recording& rec = r.recording;
+  const std::uint32_t cube = 1;  // after the table
+  ASSERT_EQ(model.scene.objects[cube].name, "cube");
+  const std::size_t held = 4500;  // 4.5 s, an evaluated row (every 50th)
+  const std::span<const double> row = rec.row(held);
+  std::vector<contact::GraspContact> contacts(max_contacts_in_row(model));
+  std::size_t fingers = 0;
+  const std::size_t n = object_contacts_of_row(model, row, cube, contacts, &fingers);
+  ASSERT_EQ(fingers, 2u);
+  ASSERT_EQ(n, 3u) << "the thumb's proximal phalanx on the cube";
+  const contact::GraspContact& segment = contacts[2];
+  const auto col = [&](const std::string& name) { return rec.at(held, static_cast<std::size_t>(rec.column(name))); };
+  EXPECT_GT(col("hand.thumb.pp.normal_force_n"), 0.5);
+  EXPECT_EQ(segment.point_m, glm::dvec3(col("hand.thumb.pp.contact_x_m"), col("hand.thumb.pp.contact_y_m"), col("hand.thumb.pp.contact_z_m")));
+  EXPECT_NEAR(glm::length(segment.normal), 1.0, 1e-12);
+  EXPECT_EQ(segment.mu, 0.8) << "the cube's plastic, mu_s 0.8";
+  EXPECT_EQ(segment.torsion_m, 0.0) << "a hard finger";
+  // the recorded value is the three contacts' quality, the object's pose from the row
+  const double* pose = row.data() + model.object_columns + cube * kObjectQuantities.size();
+  const glm::dquat q(pose[object_q::qw], pose[object_q::qx], pose[object_q::qy], pose[object_q::qz]);
+  const GradedObject& g = model.grasp.objects[0];
+  const contact::GraspObject object{.centre_of_mass_m = glm::dvec3(pose[object_q::x], pose[object_q::y], pose[object_q::z]) + q * g.centre_in_shape_m,
+                                    .orientation = q,
+                                    .characteristic_length_m = g.bounding_radius_m};
+  const contact::GraspQualitySettings settings{.cone_edges = 4, .max_minkowski_points = 0};
+  const double all = contact::grasp_quality(std::span(contacts.data(), 3), object, settings).epsilon_l1;
+  const double tips = contact::grasp_quality(std::span(contacts.data(), 2), object, settings).epsilon_l1;
+  std::printf("[ measured ] cube's epsilon_L1 at 4.5 s: %.4f with the segment, %.4f the fingers alone\n", all, tips);
+  EXPECT_EQ(col("cube.grasp_epsilon"), all);
+  EXPECT_GT(all, tips + 0.03);
+  EXPECT_TRUE(std::isnan(col("cube.grasp_epsilon_linf"))) << "past the fingers' own 49 Minkowski points: not evaluated";
+  for (const ExpectationResult& e : evaluate_expectations(model, rec)) EXPECT_TRUE(e.passed) << e.label << ": " << e.detail;
 }
 
 }  // namespace
