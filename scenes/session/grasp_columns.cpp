@@ -104,6 +104,14 @@ std::size_t object_contacts_of_row(const SessionModel& model, std::span<const do
   return f + segment_contacts_of_row(model, row, object, out.subspan(f));
 }
 
+contact::GraspObject grasp_object_of_row(const SessionModel& model, std::span<const double> row, const GradedObject& o) {
+  const double* pose = row.data() + model.object_columns + o.object * kObjectQuantities.size();
+  const glm::dquat q(pose[object_q::qw], pose[object_q::qx], pose[object_q::qy], pose[object_q::qz]);
+  return {.centre_of_mass_m = glm::dvec3(pose[object_q::x], pose[object_q::y], pose[object_q::z]) + q * o.centre_in_shape_m,
+          .orientation = q,
+          .characteristic_length_m = o.bounding_radius_m};
+}
+
 std::size_t max_contacts_in_row(const SessionModel& model) { return model.fingers.size() + (model.whole_hand ? kRecordedSegments : 0); }
 
 GraspColumnFiller::GraspColumnFiller(const SessionModel& model)
@@ -146,13 +154,8 @@ bool GraspColumnFiller::fill(std::span<double> row, bool may_evaluate) {
       std::fill(v, v + kGraspQuantities.size(), 0.0);
       continue;
     }
-    const double* pose = row.data() + model_.object_columns + o.object * kObjectQuantities.size();
-    const glm::dquat q(pose[object_q::qw], pose[object_q::qx], pose[object_q::qy], pose[object_q::qz]);
-    const contact::GraspObject object{.centre_of_mass_m = glm::dvec3(pose[object_q::x], pose[object_q::y], pose[object_q::z]) + q * o.centre_in_shape_m,
-                                      .orientation = q,
-                                      .characteristic_length_m = o.bounding_radius_m};
     const contact::GraspQuality quality =
-        contact::grasp_quality(std::span<const contact::GraspContact>(contacts_.data(), n), object, {.cone_edges = g.cone_edges, .max_minkowski_points = linf_points_});
+        contact::grasp_quality(std::span<const contact::GraspContact>(contacts_.data(), n), grasp_object_of_row(model_, row, o), {.cone_edges = g.cone_edges, .max_minkowski_points = linf_points_});
     v[grasp_q::epsilon] = quality.epsilon_l1;
     v[grasp_q::epsilon_linf] = quality.epsilon_linf;
     v[grasp_q::volume] = quality.volume_l1;

@@ -35,6 +35,8 @@ std::size_t segment_contacts_of_row(const SessionModel& model, std::span<const d
 std::size_t object_contacts_of_row(const SessionModel& model, std::span<const double> row, std::uint32_t object,
                                    std::span<contact::GraspContact> out, std::size_t* fingers = nullptr);
 std::size_t max_contacts_in_row(const SessionModel& model);
+/// The graded object as the row has it: its centre of mass and orientation, rho its bounding radius.
+contact::GraspObject grasp_object_of_row(const SessionModel& model, std::span<const double> row, const GradedObject& o);
 /// The friction coefficient of a segment's contact on `object` in the grasp wrench space: the
 /// object's mu_s (grasp_columns.cpp says why).
 double segment_grasp_friction(const SessionModel& model, std::uint32_t object);

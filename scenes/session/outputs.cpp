@@ -154,7 +154,10 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
     objects[model.scene.objects[o].name] = {{"max_lift_m", max_lift_m(model, rec, o)}};
   }
   j["objects"] = objects;
-  if (!model.grasp.objects.empty()) j["grasp_quality"] = grasp_summary(model, rec);
+  if (!model.grasp.objects.empty()) {
+    j["grasp_quality"] = grasp_summary(model, rec);
+    j["grasp_deferred_rows"] = run.grasp_deferred_rows;  // real time: evaluations a writer behind put off
+  }
   nlohmann::ordered_json ex = nlohmann::ordered_json::array();
   for (const ExpectationResult& e : expectations) {
     ex.push_back(expectation_json(e));
@@ -201,6 +204,10 @@ std::string summary_text(const RunResult& run, const std::vector<ExpectationResu
   }
   if (rec.dropped_rows() > 0) out += "  " + dropped_rows_text(rec) + "\n";
   if (!run.recording_error.empty()) out += "  recording: " + run.recording_error + "\n";
+  if (run.grasp_deferred_rows > 0) {
+    out += "  grasp quality: " + std::to_string(run.grasp_deferred_rows) +
+           " rows repeat the value before them (the writer was behind the tick; lower \"grasp_quality_edges\" or raise \"grasp_quality_every\")\n";
+  }
   if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
     out += "  stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error) + "\n";
   }

@@ -249,6 +249,7 @@ RunResult run_scene(SceneDescription scene, const RunOptions& options) {
     throw SceneError(e.what());
   }
   r.recording_error = stream->error();
+  r.grasp_deferred_rows = stream->grasp_deferred();
   r.forces_csv_path = options.forces_csv_path;
   r.times = tick_us.summary();
   r.tick_histogram = tick_us;

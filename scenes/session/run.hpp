@@ -78,6 +78,9 @@ struct RunResult {
   std::string forces_csv_path;
   /// A write of the recording that failed (a full disk), naming the file: "" when none.
   std::string recording_error;
+  /// Rows whose grasp-quality evaluation a real-time writer deferred while behind (the value
+  /// before repeats; recording_stream.hpp).
+  std::uint64_t grasp_deferred_rows = 0;
 };
 
 /// The haptic devices of a session, one per haptic finger in finger order, made (closed) from

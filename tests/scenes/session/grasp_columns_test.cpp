@@ -14,7 +14,6 @@
 #include <glm/geometric.hpp>
 
 #include "scenes/format/json_reader.hpp"
-#include "scenes/format/quantities.hpp"
 #include "scenes/format/scene_loader.hpp"
 #include "scenes/session/check.hpp"
 #include "scenes/session/grasp_columns.hpp"
@@ -167,12 +166,7 @@ TEST(GraspColumns, TheWholeHandsSegmentsJoinTheGrasp) {
   EXPECT_EQ(segment.mu, 0.8) << "the cube's plastic, mu_s 0.8";
   EXPECT_EQ(segment.torsion_m, 0.0) << "a hard finger";
   // the recorded value is the three contacts' quality, the object's pose from the row
-  const double* pose = row.data() + model.object_columns + cube * kObjectQuantities.size();
-  const glm::dquat q(pose[object_q::qw], pose[object_q::qx], pose[object_q::qy], pose[object_q::qz]);
-  const GradedObject& g = model.grasp.objects[0];
-  const contact::GraspObject object{.centre_of_mass_m = glm::dvec3(pose[object_q::x], pose[object_q::y], pose[object_q::z]) + q * g.centre_in_shape_m,
-                                    .orientation = q,
-                                    .characteristic_length_m = g.bounding_radius_m};
+  const contact::GraspObject object = grasp_object_of_row(model, row, model.grasp.objects[0]);
   const contact::GraspQualitySettings settings{.cone_edges = 4, .max_minkowski_points = 0};
   const double all = contact::grasp_quality(std::span(contacts.data(), 3), object, settings).epsilon_l1;
   const double tips = contact::grasp_quality(std::span(contacts.data(), 2), object, settings).epsilon_l1;
