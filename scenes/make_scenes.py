@@ -136,13 +136,20 @@ def graded_pinch():
     eps = 1.0 / math.sqrt(max(2.0 / k ** 2 + 1.0 / g ** 2, 1.0 + 4.0 / k ** 2))
     graded = {"label": f"the pinch's grasp epsilon at least 0.95 of the antipodal closed form {eps:.4f} while held",
               "grasp_quality": "ball", "at_least": round(0.95 * eps, 4), "over_s": [4.0, 5.5]}
+    return with_grade(s, graded, "sphere pinch, left hand, its grasp quality graded",
+                      " The grasp's Ferrari-Canny epsilon is recorded every 50 ticks.")
+
+
+def with_grade(s, graded, name, more_description):
+    """The scene s with its object graded (4 cone edges, every 50th tick; "outputs" before
+    "expect", the graded expectation first)."""
     out = {}
     for key, value in s.items():
         if key == "expect":
-            out["outputs"] = {"grasp_quality": ["ball"], "grasp_quality_edges": 4, "grasp_quality_every": 50}
+            out["outputs"] = {"grasp_quality": [graded["grasp_quality"]], "grasp_quality_edges": 4, "grasp_quality_every": 50}
         out[key] = value
-    out["name"] = "sphere pinch, left hand, its grasp quality graded"
-    out["description"] = s["description"] + " The grasp's Ferrari-Canny epsilon is recorded every 50 ticks."
+    out["name"] = name
+    out["description"] = s["description"] + more_description
     out["expect"] = [graded] + s["expect"]
     return out
 
@@ -156,16 +163,8 @@ def graded_whole_hand_pinch():
     s["hand"]["contact"] = "whole"
     graded = {"label": "the whole hand's grasp epsilon at least 0.09 while held (the fingers alone: 0.062)",
               "grasp_quality": "cube", "at_least": 0.09, "over_s": [4.0, 5.5]}
-    out = {}
-    for key, value in s.items():
-        if key == "expect":
-            out["outputs"] = {"grasp_quality": ["cube"], "grasp_quality_edges": 4, "grasp_quality_every": 50}
-        out[key] = value
-    out["name"] = "cube pinch, left hand, whole-hand contact, its grasp quality graded"
-    out["description"] = s["description"] + (" Every segment touches; the thumb's proximal phalanx rests on the cube and joins"
-                                             " the grasp's wrench space.")
-    out["expect"] = [graded] + s["expect"]
-    return out
+    return with_grade(s, graded, "cube pinch, left hand, whole-hand contact, its grasp quality graded",
+                      " Every segment touches; the thumb's proximal phalanx rests on the cube and joins the grasp's wrench space.")
 
 
 def slip_threshold(factor):
