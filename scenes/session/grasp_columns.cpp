@@ -155,7 +155,8 @@ bool GraspColumnFiller::fill(std::span<double> row, bool may_evaluate) {
       continue;
     }
     const contact::GraspQuality quality =
-        contact::grasp_quality(std::span<const contact::GraspContact>(contacts_.data(), n), grasp_object_of_row(model_, row, o), {.cone_edges = g.cone_edges, .max_minkowski_points = linf_points_});
+        contact::grasp_quality(std::span<const contact::GraspContact>(contacts_.data(), n), grasp_object_of_row(model_, row, o),
+                               {.cone_edges = g.cone_edges, .max_minkowski_points = linf_points_});
     v[grasp_q::epsilon] = quality.epsilon_l1;
     v[grasp_q::epsilon_linf] = quality.epsilon_linf;
     v[grasp_q::volume] = quality.volume_l1;
