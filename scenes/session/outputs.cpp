@@ -56,17 +56,21 @@ double max_lift_m(const SessionModel& model, const Recording& rec, std::size_t o
   return lift;
 }
 
-// Per graded object, over the rows where a grasp exists (two or more fingers touch it): the least
-// and the median of each grasp column; "nan" when no row has one.
+// Per graded object, over the rows where a grasp exists (two or more contacts, fingers' or
+// segments', hold it): the least and the median of each grasp column over the rows where it was
+// evaluated (the L-infinity form is NaN past its limit); "nan" when no row has one.
 nlohmann::ordered_json grasp_summary(const SessionModel& model, const Recording& rec) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
-  std::vector<contact::GraspContact> contacts(model.fingers.size());
+  std::vector<contact::GraspContact> contacts(max_contacts_in_row(model));
   for (std::size_t k = 0; k < model.grasp.objects.size(); ++k) {
     const std::uint32_t o = model.grasp.objects[k].object;
     std::array<std::vector<double>, grasp_q::count> values;
     for (std::size_t r = 0; r < rec.rows(); ++r) {
-      if (grasp_contacts_of_row(model, rec.row(r), o, contacts) < 2) continue;
-      for (std::size_t q = 0; q < grasp_q::count; ++q) values[q].push_back(rec.at(r, model.grasp.first_column + k * grasp_q::count + q));
+      if (object_contacts_of_row(model, rec.row(r), o, contacts) < 2) continue;
+      for (std::size_t q = 0; q < grasp_q::count; ++q) {
+        const double v = rec.at(r, model.grasp.first_column + k * grasp_q::count + q);
+        if (!std::isnan(v)) values[q].push_back(v);
+      }
     }
     nlohmann::ordered_json jo;
     jo["rows_with_grasp"] = values[0].size();
@@ -150,7 +154,10 @@ std::string summary_json(const RunResult& run, const std::vector<ExpectationResu
     objects[model.scene.objects[o].name] = {{"max_lift_m", max_lift_m(model, rec, o)}};
   }
   j["objects"] = objects;
-  if (!model.grasp.objects.empty()) j["grasp_quality"] = grasp_summary(model, rec);
+  if (!model.grasp.objects.empty()) {
+    j["grasp_quality"] = grasp_summary(model, rec);
+    j["grasp_deferred_rows"] = run.grasp_deferred_rows;  // real time: evaluations a writer behind put off
+  }
   nlohmann::ordered_json ex = nlohmann::ordered_json::array();
   for (const ExpectationResult& e : expectations) {
     ex.push_back(expectation_json(e));
@@ -197,6 +204,10 @@ std::string summary_text(const RunResult& run, const std::vector<ExpectationResu
   }
   if (rec.dropped_rows() > 0) out += "  " + dropped_rows_text(rec) + "\n";
   if (!run.recording_error.empty()) out += "  recording: " + run.recording_error + "\n";
+  if (run.grasp_deferred_rows > 0) {
+    out += "  grasp quality: " + std::to_string(run.grasp_deferred_rows) +
+           " rows repeat the value before them (the writer was behind the tick; lower \"grasp_quality_edges\" or raise \"grasp_quality_every\")\n";
+  }
   if (run.loop.reason != haptics::StopReason::requested || !run.session_error.empty()) {
     out += "  stopped early: " + run.loop.message + (run.session_error.empty() ? "" : "; " + run.session_error) + "\n";
   }
