@@ -112,19 +112,31 @@ static_assert(grasp_q::count == kGraspQuantities.size() && kGraspQuantities[gras
 
 /// Per hand segment ("hand.<segment>.<name>", segment as "index.mp", "palm") with whole-hand
 /// contact: what its contacts did this tick.
-inline constexpr std::array<QuantityInfo, 3> kSegmentQuantities = {{
+inline constexpr std::array<QuantityInfo, 4> kSegmentQuantities = {{
     {"normal_force_n", "the segment's contact forces on objects, summed (N; 0 while it touches nothing)"},
     {"depth_m", "how deep its deepest contact is in the object, after the tick's posture (m; 0 while apart)"},
     {"object", "the object its strongest contact pushes (its index in the scene's objects), -1 while none"},
+    {"tangential_force_n", "the friction force of its contacts on objects, the length of their sum (N)"},
 }};
 /// The segments recorded: every skinning slot but the thumb's middle phalanx, which it has not.
 inline constexpr std::size_t kRecordedSegments = 20;
 /// Whether skinning slot s is a recorded segment (every slot but the thumb's middle phalanx).
 constexpr bool recorded_segment(int s) { return s != 2; }
 namespace segment_q {
-enum : std::size_t { normal_force, depth, object, count };
+enum : std::size_t { normal_force, depth, object, tangential_force, count };
 }
-static_assert(segment_q::count == kSegmentQuantities.size() && kSegmentQuantities[segment_q::object].name == "object");
+static_assert(segment_q::count == kSegmentQuantities.size() && kSegmentQuantities[segment_q::tangential_force].name == "tangential_force_n");
+
+/// Per object ("<object>.<name>") with whole-hand contact, after the segments' block: what the
+/// hand's segments (not the haptic fingertips) do to it.
+inline constexpr std::array<QuantityInfo, 2> kHandObjectQuantities = {{
+    {"hand_weight_share", "the upward component of the segments' forces on it (normal and friction) over its weight m g (0 for a static object)"},
+    {"hand_depth_m", "how deep the deepest segment contact is in it, after the tick's posture (m; 0 while none is in)"},
+}};
+namespace hand_object_q {
+enum : std::size_t { weight_share, depth, count };
+}
+static_assert(hand_object_q::count == kHandObjectQuantities.size() && kHandObjectQuantities[hand_object_q::depth].name == "hand_depth_m");
 
 /// Per object, computed from the columns by `graspsim check` (not written to forces.csv).
 inline constexpr std::array<QuantityInfo, 6> kDerivedObjectQuantities = {{

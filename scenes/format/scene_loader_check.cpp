@@ -31,6 +31,8 @@ bool check_quantity(const Context& c, const JsonValue& v, const std::string& q) 
     if (subject == o.name) {
       found = true;
       for (const QuantityInfo& info : kObjectQuantities) known.push_back(info.name);
+      if (c.scene.hand && c.scene.hand->whole_hand_contact)
+        for (const QuantityInfo& info : kHandObjectQuantities) known.push_back(info.name);
       const auto& graded = c.scene.outputs.grasp_quality;
       const bool grasp = std::any_of(graded.begin(), graded.end(), [&](std::uint32_t i) { return c.scene.objects[i].name == o.name; });
       if (grasp) {

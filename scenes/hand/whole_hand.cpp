@@ -84,7 +84,8 @@ void touch_with_hand(const WholeHandModel& model, const avatar::HandModel& hand,
   avatar::bone_transforms(hand.skeleton, state.q, bones);
   state.contact_count = 0;
   state.contacts_left_out = 0;
-  for (const WholeHandModel::Part& part : model.parts) {
+  for (std::size_t part_index = 0; part_index < model.parts.size(); ++part_index) {
+    const WholeHandModel::Part& part = model.parts[part_index];
     // the part in the world: wrist * bone * in_bone (the palm's bone frame is the palm frame)
     sim::Pose in_palm = part.in_bone;
     if (part.slot < avatar::kPalmSlot) {
@@ -105,6 +106,7 @@ void touch_with_hand(const WholeHandModel& model, const avatar::HandModel& hand,
       const auto k = static_cast<std::size_t>(state.contact_count++);
       state.contacts[k] = {part.slot, c.position_m, c.normal, c.separation_m};
       state.bodies[k] = c.body;
+      state.parts[k] = static_cast<int>(part_index);
     }
     if (n > state.found.size()) state.contacts_left_out += n - state.found.size();
   }
@@ -112,11 +114,18 @@ void touch_with_hand(const WholeHandModel& model, const avatar::HandModel& hand,
                        std::span<const avatar::SegmentContact>(state.contacts.data(), static_cast<std::size_t>(state.contact_count)),
                        model.soft, state.result);
   for (int i = 0; i < state.contact_count; ++i) {
-    const double f = state.result.force_n[static_cast<std::size_t>(i)];
-    const sim::BodyId b = state.bodies[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i);
+    state.friction_in[k] = {state.parts[k], state.bodies[k], state.contacts[k].point_m, state.contacts[k].normal, state.result.force_n[k]};
+  }
+  const auto n = static_cast<std::size_t>(state.contact_count);
+  segment_friction(world, sim, model.segment_friction, std::span<const FrictionContact>(state.friction_in.data(), n), state.anchors,
+                   std::span<glm::dvec3>(state.friction_n.data(), n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = state.result.force_n[i];
+    const sim::BodyId b = state.bodies[i];
     if (!(f > 0.0) || world.body(b).motion != sim::MotionType::dynamic) continue;
-    const avatar::SegmentContact& c = state.contacts[static_cast<std::size_t>(i)];
-    sim::apply_force_at_point(world, sim, b, -f * c.normal, c.point_m);
+    const avatar::SegmentContact& c = state.contacts[i];
+    sim::apply_force_at_point(world, sim, b, -f * c.normal + state.friction_n[i], c.point_m);
   }
   state.q = state.result.q;
 }

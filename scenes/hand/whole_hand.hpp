@@ -8,13 +8,14 @@
 // the table's included, and pushes a dynamic object at most SoftHandSettings::max_force_n hard
 // per contact. The haptic fingers' distal segments are left to their god-object proxies: what
 // the operator feels is the proxies' force, unchanged where no other segment touches anything.
-// Segment contacts are frictionless in this first form.
+// Each pushing contact also takes Coulomb friction (segment_friction.hpp) onto the body.
 #include <array>
 #include <span>
 #include <vector>
 
 #include "avatar/soft_hand.hpp"
 #include "scenes/hand/hand_shapes.hpp"
+#include "scenes/hand/segment_friction.hpp"
 #include "sim/query.hpp"
 
 namespace graspsim::scenes {
@@ -34,6 +35,7 @@ struct WholeHandModel {
   sim::QueryShape shape_of(const Part& p) const;
   std::array<bool, avatar::kSkinSlots> left_to_proxy{};  ///< segments that do not collide (the haptic fingertips)
   avatar::SoftHandSettings soft;
+  double segment_friction = kDefaultSegmentFriction;  ///< mu between a segment and any object
   /// Contacts are found this far out: a contact the last tick closed (to the linearisation's
   /// rounding, about a millimetre on a turning phalanx) is seen again and keeps its force; with
   /// a margin under that step the posture would jump back to the reference every other tick.
@@ -52,11 +54,15 @@ struct WholeHandState {
   int contact_count = 0;
   std::array<avatar::SegmentContact, avatar::kMaxSegmentContacts> contacts{};
   std::array<sim::BodyId, avatar::kMaxSegmentContacts> bodies{};
+  std::array<int, avatar::kMaxSegmentContacts> parts{};  ///< each contact's part (WholeHandModel::parts index)
   avatar::SoftHandResult result;
+  FrictionAnchors anchors;  ///< the stick anchors of the pushing contacts (hashed)
+  std::array<glm::dvec3, avatar::kMaxSegmentContacts> friction_n{};  ///< each contact's friction force on its body
   std::size_t contacts_left_out = 0;  ///< over kMaxSegmentContacts this tick
   // scratch, not state
   sim::QueryScratch scratch;
   std::array<sim::QueryContact, 32> found{};
+  std::array<FrictionContact, avatar::kMaxSegmentContacts> friction_in{};
 };
 
 /// One tick: contacts at the shown posture, the soft posture about q_reference with the palm at

@@ -84,7 +84,7 @@ std::size_t recording_columns(const SceneDescription& scene) {
   const std::size_t segments = scene.hand && scene.hand->whole_hand_contact ? kRecordedSegments : 0;
   return 1 + scene.fingers.size() * kFingerQuantities.size() + scene.objects.size() * kObjectQuantities.size() +
          scene.outputs.contacts.size() * kContactQuantities.size() + scene.outputs.grasp_quality.size() * kGraspQuantities.size() +
-         segments * kSegmentQuantities.size();
+         segments * kSegmentQuantities.size() + (segments > 0 ? scene.objects.size() * kHandObjectQuantities.size() : 0);
 }
 
 double forces_csv_bytes(const SceneDescription& scene, int every) {

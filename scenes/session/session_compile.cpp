@@ -211,6 +211,8 @@ std::vector<std::string> columns_of(const SceneDescription& scene, std::size_t& 
       if (!recorded_segment(s)) continue;
       for (const QuantityInfo& q : kSegmentQuantities) out.push_back("hand." + avatar::segment_name(s) + "." + std::string(q.name));
     }
+    for (const SceneObject& o : scene.objects)
+      for (const QuantityInfo& q : kHandObjectQuantities) out.push_back(o.name + "." + std::string(q.name));
   }
   return out;
 }
@@ -224,7 +226,9 @@ WholeHandModel build_whole_hand(const SceneDescription& scene, const avatar::Han
   soft.joint_stiffness_n_m_per_rad = scene.hand->joint_stiffness_n_m_per_rad;
   soft.max_force_n = scene.hand->segment_force_limit_n;
   try {
-    return compile_whole_hand(mesh, haptic, soft);
+    WholeHandModel m = compile_whole_hand(mesh, haptic, soft);
+    m.segment_friction = scene.hand->segment_friction;
+    return m;
   } catch (const std::invalid_argument& e) {
     throw SceneError(scene.file + ": /hand/contact: " + e.what());
   }

@@ -52,26 +52,48 @@ void contact_between(const SessionModel& model, const SessionState& state, const
   out[contact_q::slipping] = slipping ? 1.0 : 0.0;
 }
 
-// Each recorded segment's block: its contacts' forces summed, its deepest contact after the
-// tick's posture (the gap linearised about where the contacts were found, as the solve saw it),
-// the object of its strongest contact. Returns the columns written.
-std::size_t segments_into(const WholeHandState& w, double* out) {
+// Each recorded segment's block: its contacts' forces summed (the normal ones, and the length of
+// the friction ones' sum), its deepest contact after the tick's posture (the gap linearised about
+// where the contacts were found, as the solve saw it), the object of its strongest contact; then
+// each object's share of its weight the segments carry and the deepest segment in it. Returns
+// the columns written.
+std::size_t segments_into(const SessionModel& model, const WholeHandState& w, double* out) {
   std::size_t c = 0;
   for (int s = 0; s < avatar::kSkinSlots; ++s) {
     if (!recorded_segment(s)) continue;
     double force = 0.0, depth = 0.0, strongest = 0.0;
     double object = -1.0;
+    glm::dvec3 friction(0.0);
     for (int i = 0; i < w.contact_count; ++i) {
       if (w.contacts[static_cast<std::size_t>(i)].slot != s) continue;
       const double f = w.result.force_n[static_cast<std::size_t>(i)];
       force += f;
+      friction += w.friction_n[static_cast<std::size_t>(i)];
       depth = std::max(depth, -w.result.gap_m[static_cast<std::size_t>(i)]);
       if (f > strongest) strongest = f, object = static_cast<double>(w.bodies[static_cast<std::size_t>(i)]);
     }
     out[c + segment_q::normal_force] = force;
     out[c + segment_q::depth] = depth;
     out[c + segment_q::object] = object;
+    out[c + segment_q::tangential_force] = glm::length(friction);
     c += segment_q::count;
+  }
+  const glm::dvec3 g = model.sim.settings.gravity_m_per_s2;
+  const double g_n = glm::length(g);
+  for (sim::BodyId b = 0; b < model.sim.body_count(); ++b) {
+    const sim::Body& body = model.sim.body(b);
+    double up = 0.0, depth = 0.0;
+    for (int i = 0; i < w.contact_count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (w.bodies[k] != b) continue;
+      depth = std::max(depth, -w.result.gap_m[k]);
+      // the force touch_with_hand gave the body, along -g
+      if (w.result.force_n[k] > 0.0) up -= glm::dot(-w.result.force_n[k] * w.contacts[k].normal + w.friction_n[k], g) / g_n;
+    }
+    const double weight = body.mass_kg * g_n;
+    out[c + hand_object_q::weight_share] = body.motion == sim::MotionType::dynamic && weight > 0.0 ? up / weight : 0.0;
+    out[c + hand_object_q::depth] = depth;
+    c += hand_object_q::count;
   }
   return c;
 }
@@ -232,7 +254,7 @@ void publish(const SessionModel& model, const SessionState& state, Recording& re
     }
     // the grasp quality's columns: the recording's writer fills them from this row (grasp_columns.hpp)
     for (std::size_t k = 0; k < model.grasp.objects.size() * grasp_q::count; ++k) row[c++] = 0.0;
-    if (state.whole_hand) c += segments_into(*state.whole_hand, &row[c]);
+    if (state.whole_hand) c += segments_into(model, *state.whole_hand, &row[c]);
     recording.commit_row();
   }
   if (model.hand) {

@@ -99,7 +99,18 @@ std::uint64_t hash_session(const SessionState& state) {
   avatar::save_state(state.hand, hand);
   h.bytes(hand.data(), hand.size());
   // the compliant posture is state only with whole-hand contact (other hashes stay as they were)
-  if (state.whole_hand) h.bytes(state.whole_hand->q.data(), sizeof(double) * avatar::kJointCount);
+  if (state.whole_hand) {
+    h.bytes(state.whole_hand->q.data(), sizeof(double) * avatar::kJointCount);
+    // and the friction's stick anchors, which the next tick's forces depend on
+    const FrictionAnchors& a = state.whole_hand->anchors;
+    h.value_of(a.count);
+    for (int k = 0; k < a.count; ++k) {
+      const FrictionAnchors::Anchor& x = a.anchors[static_cast<std::size_t>(k)];
+      h.value_of(x.part);
+      h.value_of(x.body);
+      h.bytes(&x.in_body_m.x, sizeof(double) * 3);
+    }
+  }
   for (const Clutch& c : state.clutches) {
     const unsigned char held = c.held;
     h.value_of(held);

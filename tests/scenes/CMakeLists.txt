@@ -15,7 +15,7 @@ if(TARGET graspsim)
   find_package(Python3 COMPONENTS Interpreter)
   target_compile_definitions(session_tests PRIVATE GRASPSIM_PYTHON="$<$<BOOL:${Python3_Interpreter_FOUND}>:${Python3_EXECUTABLE}>")
   graspsim_add_test(NAME scene_hand_tests LABEL scenes
-    SOURCES hand/hand_shapes_test.cpp hand/whole_hand_test.cpp
+    SOURCES hand/hand_shapes_test.cpp hand/whole_hand_test.cpp hand/segment_friction_test.cpp
     LIBS graspsim::scene_hand graspsim::haptics)
   graspsim_add_test(NAME scene_bench_tests LABEL scenes
     SOURCES bench/bench_test.cpp

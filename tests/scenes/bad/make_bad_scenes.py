@@ -132,6 +132,8 @@ CASES = [
      '/hand/joint_stiffness_n_m_per_rad: "joint_stiffness_n_m_per_rad" is for "contact": "whole": add it, or remove the key'),
     ("hand_force_limit_zero.json", change(lambda s: s.__setitem__("hand", {"contact": "whole", "segment_force_limit_n": 0})),
      "/hand/segment_force_limit_n: expected a force from 0.01 to 1000 N, found 0"),
+    ("hand_friction_negative.json", change(lambda s: s.__setitem__("hand", {"contact": "whole", "segment_friction": -0.1})),
+     "/hand/segment_friction: expected a friction coefficient from 0 to 2, found -0.1"),
     ("expect_hash_upper_case.json", change(lambda s: s.__setitem__("expect_hash", "0123456789ABCDEF")),
      '/expect_hash: expected 16 lower-case hex digits, the state_hash of summary.json'),
     ("expect_hash_too_short.json", change(lambda s: s.__setitem__("expect_hash", "123abc")),

@@ -122,8 +122,8 @@ TEST(WholeHand, TouchingNothingLeavesTheReference) {
 }
 
 // A 100 g ball the middle finger's reference closes into: the forces on it are the hand's,
-// reversed, at the contact points (its momentum after one step is dt times their sum), each
-// within the bound.
+// reversed, at the contact points, with their friction (its momentum after one step is dt times
+// their sum), each within the bound and its friction within the cone.
 TEST(WholeHand, AnObjectIsPushedByTheReactionsOfTheSegments) {
   const avatar::HandModel hand = avatar::build_hand_model(avatar::Side::right, 6, santello());
   const WholeHandModel whole = compile_whole_hand(load(hand), {}, avatar::SoftHandSettings{});
@@ -149,7 +149,10 @@ TEST(WholeHand, AnObjectIsPushedByTheReactionsOfTheSegments) {
     const double f = state.result.force_n[static_cast<std::size_t>(i)];
     EXPECT_GE(f, 0.0);
     EXPECT_LE(f, whole.soft.max_force_n);
-    pushed -= f * state.contacts[static_cast<std::size_t>(i)].normal;
+    const glm::dvec3 t = state.friction_n[static_cast<std::size_t>(i)];
+    EXPECT_LE(glm::length(t), whole.segment_friction * f * (1.0 + 1e-12));
+    EXPECT_NEAR(glm::dot(t, state.contacts[static_cast<std::size_t>(i)].normal), 0.0, 1e-12);
+    pushed += t - f * state.contacts[static_cast<std::size_t>(i)].normal;
   }
   ASSERT_GT(glm::length(pushed), 0.0);
   sim::step(world, sim);

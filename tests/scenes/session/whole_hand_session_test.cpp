@@ -1,6 +1,7 @@
 // Whole-hand contact in the session (issue 24): the paper demo with "contact": "whole" feels the
 // same, bit for bit, until a segment other than the haptic fingertips touches something; the
-// segments then rest on the table, no deeper than their joint ranges leave them.
+// segments then rest on the table, no deeper than their joint ranges leave them, and their
+// friction stays in its cone.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -66,6 +67,45 @@ TEST(WholeHandSession, TheFingersFeelTheSameUntilASegmentTouches) {
   // joints reach their ranges (the soft hand cannot yield past them; the wrist does not yet
   // take the reaction): bounded, and recorded
   EXPECT_LT(deepest, 0.003);
+}
+
+// The segments' friction and the weight they carry, as recorded: each segment's friction within
+// mu times its normal force every row (the thumb's proximal phalanx presses the ball and the
+// cube: it carries something), each object's share of its weight no more than all the segments'
+// forces could lift (normal and friction, (1 + mu) sum F_n over m g), and 0 on the static table.
+TEST(WholeHandSession, SegmentFrictionStaysInItsConeAndTheWeightShareIsBounded) {
+  const SceneDescription scene = demo(true);
+  const RunResult whole = run_scene(scene, test::offline());
+  ASSERT_TRUE(whole.session_error.empty()) << whole.session_error;
+  const Recording& b = whole.recording;
+  const std::vector<int> normal = columns_ending(b, ".normal_force_n", "hand.");
+  const std::vector<int> tangential = columns_ending(b, ".tangential_force_n", "hand.");
+  ASSERT_EQ(tangential.size(), normal.size());
+  const double mu = scene.hand->segment_friction;
+  double largest_t = 0.0, worst_ratio = 0.0, share_max[2] = {0.0, 0.0}, share_excess = 0.0, table_share = 0.0;
+  const char* names[2] = {"ball", "cube"};
+  const double masses[2] = {0.05, 0.06};
+  for (std::size_t r = 0; r < b.rows(); ++r) {
+    double all_normal = 0.0;
+    for (std::size_t k = 0; k < normal.size(); ++k) {
+      const double fn = b.at(r, static_cast<std::size_t>(normal[k])), ft = b.at(r, static_cast<std::size_t>(tangential[k]));
+      all_normal += fn;
+      largest_t = std::max(largest_t, ft);
+      if (ft > 0.0) worst_ratio = std::max(worst_ratio, ft / (mu * fn));
+    }
+    for (int o = 0; o < 2; ++o) {
+      const double share = b.at(r, static_cast<std::size_t>(b.column(std::string(names[o]) + ".hand_weight_share")));
+      share_max[o] = std::max(share_max[o], share);
+      share_excess = std::max(share_excess, share - (1.0 + mu) * all_normal / (masses[o] * 9.81));
+    }
+    table_share = std::max(table_share, std::abs(b.at(r, static_cast<std::size_t>(b.column("table.hand_weight_share")))));
+  }
+  std::printf("[ measured ] largest segment friction %.3f N, |F_t| / (mu F_n) at most %.6f, weight share at most %.3f (ball) %.3f (cube)\n",
+              largest_t, worst_ratio, share_max[0], share_max[1]);
+  EXPECT_GT(largest_t, 0.0);
+  EXPECT_LE(worst_ratio, 1.0 + 1e-9);
+  EXPECT_LE(share_excess, 1e-9);
+  EXPECT_EQ(table_share, 0.0);
 }
 
 }  // namespace
