@@ -93,6 +93,8 @@ CASES = [
      "/fingers/0/device/operator: \"operator\" (the virtual finger's impedance) is for the operator backend only"),
     ("expectation_unknown_quantity.json", change(lambda s: s["expect"][0].__setitem__("quantity", "ball.hieght_m")),
      '"ball" has no quantity "hieght_m"'),
+    ("expectation_hand_share_without_whole.json", change(lambda s: s["expect"][0].__setitem__("quantity", "ball.hand_weight_share")),
+     '"ball" has no quantity "hand_weight_share"'),
     ("expectation_unknown_subject.json", change(lambda s: s["expect"][0].__setitem__("quantity", "bal.z_m")),
      '"bal.z_m" names no haptic finger or object of this scene (did you mean "ball"?)'),
     ("expectation_after_the_end.json", change(lambda s: s["expect"].__setitem__(0, {"held": "ball", "over_s": [0.1, 5]})),

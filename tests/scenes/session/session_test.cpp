@@ -174,8 +174,9 @@ SceneDescription paper_demo() { return parse_scene(default_scene_json(true), "<p
 // The whole pinch, lift and hold of the default scene, through the haptic loop: after the first
 // ticks, nothing allocates (the loop, the devices, contact, the hand, sim, the recording with
 // recorded object contacts, a scheduled force with a ramp of keyframes).
-TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) {
+void expect_no_allocation_after_warm_up(bool whole_hand) {
   SceneDescription demo = paper_demo();
+  demo.hand->whole_hand_contact = whole_hand;
   for (std::uint32_t o = 0; o < demo.objects.size(); ++o) {
     if (demo.objects[o].motion != Motion::dynamic) continue;
     ScheduledWrench w;
@@ -203,9 +204,14 @@ TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) {
   });
   EXPECT_EQ(recording.rows(), ticks);
   EXPECT_EQ(at_end - at_warm, 0u) << "allocations during " << ticks - warm << " ticks of the grasp";
-  std::printf("[ measured ] allocations over ticks %llu..%llu of the paper demo: %zu\n", static_cast<unsigned long long>(warm),
-              static_cast<unsigned long long>(ticks), at_end - at_warm);
+  std::printf("[ measured ] allocations over ticks %llu..%llu of the paper demo%s: %zu\n", static_cast<unsigned long long>(warm),
+              static_cast<unsigned long long>(ticks), whole_hand ? " with whole-hand contact" : "", at_end - at_warm);
 }
+
+TEST(Session, AWholeGraspAllocatesNothingAfterWarmUp) { expect_no_allocation_after_warm_up(false); }
+
+// and with the whole hand touching: the segments' contacts, the soft posture and their friction
+TEST(Session, AWholeHandGraspAllocatesNothingAfterWarmUp) { expect_no_allocation_after_warm_up(true); }
 
 // Two offline runs of one scene give the same bits: the same forces.csv and state hash; a run
 // recorded to a session log and replayed from it gives a bit-identical forces.csv, and every
