@@ -113,10 +113,11 @@ static_assert(grasp_q::count == kGraspQuantities.size() && kGraspQuantities[gras
 
 /// Per hand segment ("hand.<segment>.<name>", segment as "index.mp", "palm") with whole-hand
 /// contact: what its contacts did this tick.
-inline constexpr std::array<QuantityInfo, 9> kSegmentQuantities = {{
+inline constexpr std::array<QuantityInfo, 10> kSegmentQuantities = {{
     {"normal_force_n", "the segment's contact forces on objects, summed (N; 0 while it touches nothing)"},
     {"depth_m", "how deep its deepest contact is in the object, after the tick's posture (m; 0 while apart)"},
     {"object", "the object its strongest contact pushes (its index in the scene's objects), -1 while none"},
+    {"tangential_force_n", "the friction force of its contacts on objects, the length of their sum (N)"},
     {"normal_x", "its contacts' normal on that object, force-weighted, from the object towards the segment, x (0 while apart)"},
     {"normal_y", "that normal, y"},
     {"normal_z", "that normal, z"},
@@ -129,10 +130,21 @@ inline constexpr std::size_t kRecordedSegments = 20;
 /// Whether skinning slot s is a recorded segment (every slot but the thumb's middle phalanx).
 constexpr bool recorded_segment(int s) { return s != 2; }
 namespace segment_q {
-enum : std::size_t { normal_force, depth, object, normal_x, normal_y, normal_z, contact_x, contact_y, contact_z, count };
+enum : std::size_t { normal_force, depth, object, tangential_force, normal_x, normal_y, normal_z, contact_x, contact_y, contact_z, count };
 }
-static_assert(segment_q::count == kSegmentQuantities.size() && kSegmentQuantities[segment_q::object].name == "object" &&
-              kSegmentQuantities[segment_q::contact_z].name == "contact_z_m");
+static_assert(segment_q::count == kSegmentQuantities.size() && kSegmentQuantities[segment_q::tangential_force].name == "tangential_force_n" &&
+              kSegmentQuantities[segment_q::object].name == "object" && kSegmentQuantities[segment_q::contact_z].name == "contact_z_m");
+
+/// Per object ("<object>.<name>") with whole-hand contact, after the segments' block: what the
+/// hand's segments (not the haptic fingertips) do to it.
+inline constexpr std::array<QuantityInfo, 2> kHandObjectQuantities = {{
+    {"hand_weight_share", "the upward component of the segments' forces on it (normal and friction) over its weight m g (0 for a static object)"},
+    {"hand_depth_m", "how deep the deepest segment contact is in it, after the tick's posture (m; 0 while none is in)"},
+}};
+namespace hand_object_q {
+enum : std::size_t { weight_share, depth, count };
+}
+static_assert(hand_object_q::count == kHandObjectQuantities.size() && kHandObjectQuantities[hand_object_q::depth].name == "hand_depth_m");
 
 /// Per object, computed from the columns by `graspsim check` (not written to forces.csv).
 inline constexpr std::array<QuantityInfo, 6> kDerivedObjectQuantities = {{

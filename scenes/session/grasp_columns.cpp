@@ -18,10 +18,9 @@ constexpr std::size_t kFingerBlock = kFingerQuantities.size();
 }  // namespace
 
 double segment_grasp_friction(const SessionModel& model, std::uint32_t object) {
-  // The segments have no friction of their own yet (their contacts are frictionless in the
-  // soft-hand solve): the object's own mu_s, the pair rule's value for a segment of like
-  // material. The one place to switch to the hand's segment friction once the scene has it.
-  return model.sim.body(object).material.static_friction;
+  // the mu the segments' friction is solved with (scene "hand": {"segment_friction"}), the
+  // object's own mu_s only where no whole hand is (a test's hand-made row)
+  return model.whole_hand ? model.whole_hand->segment_friction : model.sim.body(object).material.static_friction;
 }
 
 void append_grasp_columns(const SceneDescription& scene, std::vector<std::string>& columns) {

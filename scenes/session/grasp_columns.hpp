@@ -38,7 +38,7 @@ std::size_t max_contacts_in_row(const SessionModel& model);
 /// The graded object as the row has it: its centre of mass and orientation, rho its bounding radius.
 contact::GraspObject grasp_object_of_row(const SessionModel& model, std::span<const double> row, const GradedObject& o);
 /// The friction coefficient of a segment's contact on `object` in the grasp wrench space: the
-/// object's mu_s (grasp_columns.cpp says why).
+/// hand's segment friction, the one its contacts are solved with.
 double segment_grasp_friction(const SessionModel& model, std::uint32_t object);
 
 /// Fills the grasp columns of a row in sequence. Allocates (the hull): not for the tick.
