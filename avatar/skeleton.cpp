@@ -29,10 +29,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // Fixed-row angles of the long fingers (rad), from the paradigmatic MCP base positions.
 double base_angle_from_position(double x_mm, double y_mm) { return std::atan2(-x_mm, y_mm); }
 
-Transform dh_transform(const DhRow& row, double q) {
-  const double theta = q + row.theta_offset_rad;
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(row.alpha_rad), sa = std::sin(row.alpha_rad);
+// ct, st: cos and sin of theta = q + the row's offset; ca, sa: of its alpha (FingerChain keeps
+// them: a tick computes only theta's)
+Transform dh_transform(const DhRow& row, double ca, double sa, double ct, double st) {
   Transform t = Transform::Identity();
   t.linear() << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,            //
@@ -71,11 +70,57 @@ FingerChain thumb(const BoneLengths& b, double scale) {
 // Frames in the right-hand layout (before mirroring).
 using ChainFrames = std::array<Transform, kJointsPerFinger + 1>;
 
-ChainFrames unmirrored_frames(const FingerChain& c, const FingerJoints& q) {
+Transform dh_transform(const DhRow& row, double q) {
+  const double theta = q + row.theta_offset_rad;
+  return dh_transform(row, std::cos(row.alpha_rad), std::sin(row.alpha_rad), std::cos(theta), std::sin(theta));
+}
+
+Transform frame_of(const FingerChain::Frame& m) {
+  Transform t;
+  t.matrix() = m;
+  return t;
+}
+
+// The constants of the chain's kinematics (FingerChain): computed here as the tick computed them
+// before they were kept, so the kept numbers are those bits.
+void keep_constants(FingerChain& c) {
+  c.first_frame = (chain_root() * dh_transform(c.fixed, 0.0)).matrix();
+  c.metacarpal_frame = Transform(chain_root() * rot_z(c.fixed.theta_offset_rad)).matrix();
+  for (int k = 0; k < kJointsPerFinger; ++k) {
+    c.cos_alpha[static_cast<std::size_t>(k)] = std::cos(c.rows[static_cast<std::size_t>(k)].alpha_rad);
+    c.sin_alpha[static_cast<std::size_t>(k)] = std::sin(c.rows[static_cast<std::size_t>(k)].alpha_rad);
+  }
+}
+
+// The joint rows' cos and sin of theta, for bone_transforms, which turns by the same angles.
+struct RowTurns {
+  std::array<double, kJointsPerFinger> c{}, s{};
+};
+
+ChainFrames unmirrored_frames(const FingerChain& c, const FingerJoints& q, RowTurns* turns = nullptr) {
   ChainFrames f;
-  f[0] = chain_root() * dh_transform(c.fixed, 0.0);
-  for (int k = 0; k < kJointsPerFinger; ++k) f[k + 1] = f[k] * dh_transform(c.rows[k], q[k]);
+  f[0] = frame_of(c.first_frame);
+  for (int k = 0; k < kJointsPerFinger; ++k) {
+    const auto r = static_cast<std::size_t>(k);
+    const double theta = q[k] + c.rows[r].theta_offset_rad;
+    const double ct = std::cos(theta), st = std::sin(theta);
+    f[r + 1] = f[r] * dh_transform(c.rows[r], c.cos_alpha[r], c.sin_alpha[r], ct, st);
+    if (turns != nullptr) turns->c[r] = ct, turns->s[r] = st;
+  }
   return f;
+}
+
+// rot_z(angle) given cos and sin of the angle: Eigen's AngleAxis::toRotationMatrix for the axis
+// (0, 0, 1) written out term by term, zeros and all, so its entries are rot_z's bits (signed
+// zeros included) without a second sin and cos of an angle the chain's row already turned by
+Transform rot_z(double c, double s) {
+  Transform t = Transform::Identity();
+  const double one_less = 1.0 - c;
+  const double sx = s * 0.0, sy = s * 0.0, cx = one_less * 0.0, cy = one_less * 0.0;
+  t.linear() << cx * 0.0 + c, cx * 0.0 - s, cx * 1.0 + sy,  //
+      cx * 0.0 + s, cy * 0.0 + c, cy * 1.0 - sx,            //
+      cx * 1.0 - sy, cy * 1.0 + sx, one_less * 1.0 * 1.0 + c;
+  return t;
 }
 
 }  // namespace
@@ -91,6 +136,7 @@ Skeleton build_skeleton(Side side, const HandSize& size) {
   s.chains[2] = long_finger(s.bones[2], base_angle_from_position(-8.0, 73.0));
   s.chains[3] = long_finger(s.bones[3], base_angle_from_position(8.0, 73.0));
   s.chains[4] = long_finger(s.bones[4], base_angle_from_position(24.0, 73.0));
+  for (FingerChain& c : s.chains) keep_constants(c);
   return s;
 }
 
@@ -189,11 +235,13 @@ void bone_transforms(const Skeleton& skeleton, const JointVector& q, BoneTransfo
     const int fi = finger_index(finger);
     const FingerChain& c = skeleton.chains[fi];
     const FingerJoints qf = finger_joints(q, finger);
-    const ChainFrames f = unmirrored_frames(c, qf);
+    RowTurns turns;
+    const ChainFrames f = unmirrored_frames(c, qf, &turns);
     // A bone frame: the proximal joint's frame turned by that joint, before the bone's length.
     auto bone_at_row = [&](int row) {  // row 0 = the fixed row, 1..4 = joint rows
-      if (row == 0) return Transform(chain_root() * rot_z(c.fixed.theta_offset_rad));
-      return Transform(f[row - 1] * rot_z(qf[row - 1] + c.rows[row - 1].theta_offset_rad));
+      if (row == 0) return frame_of(c.metacarpal_frame);
+      const auto r = static_cast<std::size_t>(row - 1);
+      return Transform(f[r] * rot_z(turns.c[r], turns.s[r]));
     };
     Transform* slot = &out[static_cast<std::size_t>(fi * kBonesPerFinger)];
     if (finger == Finger::thumb) {

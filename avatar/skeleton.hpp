@@ -30,6 +30,14 @@ struct DhRow {
 struct FingerChain {
   DhRow fixed;                               ///< the carpus to the first joint (theta fixed)
   std::array<DhRow, kJointsPerFinger> rows;  ///< one per joint variable
+  /// What of the chain's kinematics no joint moves, found once by build_skeleton so that a tick
+  /// computes only what its joints move (the same numbers, so the same bits): the frame after
+  /// the fixed row (the chain's root times it), the metacarpal's bone frame (the root turned by
+  /// the fixed row's theta), and each joint row's cos and sin of alpha. Right-hand layout.
+  using Frame = Eigen::Matrix<double, 4, 4, Eigen::DontAlign>;
+  Frame first_frame = Frame::Identity();
+  Frame metacarpal_frame = Frame::Identity();
+  std::array<double, kJointsPerFinger> cos_alpha{}, sin_alpha{};
 };
 
 /// Bones per finger slot: mc, pp, mp, dp. The thumb has no mp (slot 2).
