@@ -62,11 +62,12 @@ std::string pinch_mjcf(const MujocoSettings& s) {
   return x + "  </contact>\n</mujoco>\n";
 }
 
-scenes::SceneDescription peer_scene(bool with_hand) {
+scenes::SceneDescription peer_scene(bool with_hand, bool whole_hand) {
   scenes::SceneDescription s = scenes::pinch_scene();
-  s.name = with_hand ? "graspsim pinch, with the hand" : "graspsim pinch, bare proxies";
+  s.name = !with_hand ? "graspsim pinch, bare proxies" : whole_hand ? "graspsim pinch, whole hand" : "graspsim pinch, with the hand";
   std::erase_if(s.objects, [](const scenes::SceneObject& o) { return o.name == "cube"; });
   if (!with_hand) s.hand.reset();
+  else s.hand->whole_hand_contact = whole_hand;
   return s;
 }
 
@@ -158,6 +159,7 @@ struct HoldTracker {
 // instructions (count_instructions.sh): noipa keeps them from being merged.
 [[gnu::noipa]] scenes::SessionStatus graspsim_tick_with_hand(scenes::BenchSession& s) { return s.tick(); }
 [[gnu::noipa]] scenes::SessionStatus graspsim_tick_bare(scenes::BenchSession& s) { return s.tick(); }
+[[gnu::noipa]] scenes::SessionStatus graspsim_tick_whole_hand(scenes::BenchSession& s) { return s.tick(); }
 [[gnu::noipa]] void mujoco_step(MujocoPinch& m) { m.step(); }
 
 void finish(PeerSide& side, std::string name, const HoldTracker& t) {
@@ -175,19 +177,24 @@ PeerResult run_side_by_side(const PeerOptions& o) {
   const auto with_hand = scenes::compile_session(peer_scene(true), compile);
   const auto bare = scenes::compile_session(peer_scene(false), compile);
   scenes::BenchSession ours(*with_hand, *o.registry), ours_bare(*bare, *o.registry);
+  // the whole hand, if asked: the same scene with every segment touching
+  const auto whole = o.whole_hand ? scenes::compile_session(peer_scene(true, true), compile) : nullptr;
+  std::unique_ptr<scenes::BenchSession> ours_whole = whole ? std::make_unique<scenes::BenchSession>(*whole, *o.registry) : nullptr;
   std::vector<std::unique_ptr<MujocoPinch>> mujoco;
   for (const MujocoSettings& m : o.mujoco) mujoco.push_back(std::make_unique<MujocoPinch>(m));
   PeerResult r;
   r.mujoco.resize(mujoco.size());
   r.ours.tick_ns.reserve(static_cast<std::size_t>(o.ticks));
   r.ours_no_hand.tick_ns.reserve(static_cast<std::size_t>(o.ticks));
+  if (ours_whole) r.ours_whole_hand.tick_ns.reserve(static_cast<std::size_t>(o.ticks));
   for (PeerSide& s : r.mujoco) s.tick_ns.reserve(static_cast<std::size_t>(o.ticks));
   std::size_t ball = 0;
   while (with_hand->scene.objects[ball].name != "ball") ++ball;
-  HoldTracker hold_ours, hold_bare;
+  HoldTracker hold_ours, hold_bare, hold_whole;
   std::vector<HoldTracker> hold_mujoco(mujoco.size());
   hold_ours.initial(with_hand->scene.objects[ball].pose.position_m);
   hold_bare.initial(bare->scene.objects[ball].pose.position_m);
+  if (whole) hold_whole.initial(whole->scene.objects[ball].pose.position_m);
   for (std::size_t m = 0; m < mujoco.size(); ++m) hold_mujoco[m].initial(mujoco[m]->ball_m());
   const auto timed = [](auto&& f) {
     const std::int64_t t0 = haptics::monotonic_ns();
@@ -206,6 +213,12 @@ PeerResult run_side_by_side(const PeerOptions& o) {
     scenes::SessionStatus s1 = scenes::SessionStatus::ok, s2 = s1;
     const std::uint32_t ns_ours = timed([&] { s1 = graspsim_tick_with_hand(ours); });
     const std::uint32_t ns_bare = timed([&] { s2 = graspsim_tick_bare(ours_bare); });
+    scenes::SessionStatus s3 = scenes::SessionStatus::ok;
+    if (ours_whole) {
+      ours_whole->prepare();
+      const std::uint32_t ns_whole = timed([&] { s3 = graspsim_tick_whole_hand(*ours_whole); });
+      if (measured) r.ours_whole_hand.tick_ns.push_back(ns_whole);
+    }
     const std::vector<glm::dvec3>& targets = ours.state().device_points_m;
     if (measured) {
       r.ours.tick_ns.push_back(ns_ours);
@@ -220,7 +233,11 @@ PeerResult run_side_by_side(const PeerOptions& o) {
     ours_bare.finish();
     if (s1 != scenes::SessionStatus::ok) r.error = scenes::explain_status(*with_hand, ours.state());
     if (s2 != scenes::SessionStatus::ok) r.error = scenes::explain_status(*bare, ours_bare.state());
-    bool same = ours_bare.state().device_points_m == targets;
+    if (ours_whole) {
+      ours_whole->finish();
+      if (s3 != scenes::SessionStatus::ok) r.error = scenes::explain_status(*whole, ours_whole->state());
+    }
+    bool same = ours_bare.state().device_points_m == targets && (!ours_whole || ours_whole->state().device_points_m == targets);
     for (const auto& m : mujoco)
       for (int f = 0; f < 2; ++f) same = same && m->target_m(f) == targets[static_cast<std::size_t>(f)];
     if (!same) ++r.target_mismatches;
@@ -231,10 +248,12 @@ PeerResult run_side_by_side(const PeerOptions& o) {
     const bool in_hold = t + kDtS >= o.hold_from_s;
     hold_ours.sample(in_hold, ball_of(*with_hand, ours.state()), targets[0], targets[1]);
     hold_bare.sample(in_hold, ball_of(*bare, ours_bare.state()), targets[0], targets[1]);
+    if (ours_whole) hold_whole.sample(in_hold, ball_of(*whole, ours_whole->state()), targets[0], targets[1]);
     for (std::size_t m = 0; m < mujoco.size(); ++m) hold_mujoco[m].sample(in_hold, mujoco[m]->ball_m(), targets[0], targets[1]);
   }
   finish(r.ours, "graspsim tick, with the hand", hold_ours);
   finish(r.ours_no_hand, "graspsim tick, bare proxies", hold_bare);
+  if (ours_whole) finish(r.ours_whole_hand, "graspsim tick, whole hand", hold_whole);
   for (std::size_t m = 0; m < mujoco.size(); ++m) finish(r.mujoco[m], o.mujoco[m].name, hold_mujoco[m]);
   return r;
 }

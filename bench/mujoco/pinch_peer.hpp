@@ -42,8 +42,9 @@ struct MujocoSettings {
 std::string pinch_mjcf(const MujocoSettings& settings);
 
 /// graspsim's scene of the pinch: the built-in pinch without the cube; `with_hand` false drops
-/// the avatar (bare proxies, as MuJoCo's fingertips are).
-scenes::SceneDescription peer_scene(bool with_hand);
+/// the avatar (bare proxies, as MuJoCo's fingertips are); `whole_hand` gives the hand
+/// whole-hand contact (scenes/hand: every segment touches the ball and the table).
+scenes::SceneDescription peer_scene(bool with_hand, bool whole_hand = false);
 
 /// MuJoCo's pinch: load once, then drive() and step() every tick.
 class MujocoPinch {
@@ -90,6 +91,9 @@ struct PeerOptions {
   std::uint64_t ticks = 14000;       ///< 3.5 s to lift, then the hold
   std::uint64_t warmup_ticks = 100;  ///< not timed
   double hold_from_s = 4.0;          ///< the hold is measured from here to the end
+  /// also graspsim with whole-hand contact, a third side (off by default: valgrind, which
+  /// count_instructions.sh runs this under, cannot build the hand's CGAL hulls)
+  bool whole_hand = false;
   /// MuJoCo as its documentation sets it against slip, with its default contact softness, and
   /// with the stiffest contacts it recommends at a 1 ms step (solref 0.002 s, two steps): its
   /// soft contacts otherwise take up part of the squeeze, which graspsim's proxies do not
@@ -106,6 +110,7 @@ struct PeerSide {
 
 struct PeerResult {
   PeerSide ours, ours_no_hand;
+  PeerSide ours_whole_hand;  ///< with PeerOptions::whole_hand only (else no ticks)
   std::vector<PeerSide> mujoco;  ///< one per PeerOptions::mujoco
   /// ticks at which MuJoCo's targets were not bit for bit graspsim's device points (both
   /// graspsim sessions' too): 0 when both ran on the same targets
@@ -116,8 +121,8 @@ struct PeerResult {
   std::string error;  ///< a graspsim session that refused its inputs
 };
 
-/// Runs them side by side: each tick graspsim with the hand, graspsim without it, then each
-/// MuJoCo, each timed alone.
+/// Runs them side by side: each tick graspsim with the hand, graspsim without it (and with
+/// whole-hand contact if asked), then each MuJoCo, each timed alone.
 PeerResult run_side_by_side(const PeerOptions& options);
 
 /// One graspsim side over one MuJoCo side, statistic by statistic (graspsim's / MuJoCo's).
@@ -126,7 +131,8 @@ struct PeerRatio {
   const PeerSide* mujoco = nullptr;
   double median = 0.0, p99 = 0.0, p999 = 0.0, max = 0.0;
 };
-/// Each MuJoCo side in order, graspsim with the hand then bare against it.
+/// Each MuJoCo side in order, graspsim with the hand, bare (and with whole-hand contact, if it
+/// ran) against it.
 std::vector<PeerRatio> peer_ratios(const PeerResult& result);
 
 /// What bench_pinch_vs_mujoco prints (pinch_report.cpp): a row per side (times in

@@ -17,8 +17,15 @@ namespace {
   out += buf;
 }
 
+// graspsim's sides that ran: the whole hand's only when asked for
+std::vector<const PeerSide*> ours_of(const PeerResult& r) {
+  std::vector<const PeerSide*> ours = {&r.ours, &r.ours_no_hand};
+  if (!r.ours_whole_hand.tick_ns.empty()) ours.push_back(&r.ours_whole_hand);
+  return ours;
+}
+
 std::vector<const PeerSide*> sides_of(const PeerResult& r) {
-  std::vector<const PeerSide*> sides = {&r.ours, &r.ours_no_hand};
+  std::vector<const PeerSide*> sides = ours_of(r);
   for (const PeerSide& m : r.mujoco) sides.push_back(&m);
   return sides;
 }
@@ -28,7 +35,7 @@ std::vector<const PeerSide*> sides_of(const PeerResult& r) {
 std::vector<PeerRatio> peer_ratios(const PeerResult& r) {
   std::vector<PeerRatio> out;
   for (const PeerSide& m : r.mujoco)
-    for (const PeerSide* s : {&r.ours, &r.ours_no_hand}) {
+    for (const PeerSide* s : ours_of(r)) {
       const scenes::TimeStats &a = s->stats, &b = m.stats;
       out.push_back({s, &m, a.median / b.median, a.p99 / b.p99, a.p999 / b.p999, a.max / b.max});
     }

@@ -1,8 +1,9 @@
 // The pinch side by side with MuJoCo: medians and tails of graspsim's tick and of mj_step in one
 // run, their ratios, and whether each holds the ball without creep over the 10 s hold.
-//   bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--ratios-csv FILE] [--realtime-priority] [--mujoco both|soft|stiff]
+//   bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--ratios-csv FILE] [--realtime-priority] [--mujoco both|soft|stiff] [--whole-hand]
 // --csv writes the sides' table, --ratios-csv the ratios graspsim / MuJoCo. --mujoco picks
 // MuJoCo's contacts: its default softness, the stiff ones (solref 0.002), or both.
+// --whole-hand adds graspsim with whole-hand contact as a third side (not under valgrind).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -16,7 +17,7 @@
 namespace {
 
 int usage(const char* why) {
-  std::fprintf(stderr, "bench_pinch_vs_mujoco: %s\nusage: bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--ratios-csv FILE] [--realtime-priority] [--mujoco both|soft|stiff]\n", why);
+  std::fprintf(stderr, "bench_pinch_vs_mujoco: %s\nusage: bench_pinch_vs_mujoco [--ticks N] [--csv FILE] [--ratios-csv FILE] [--realtime-priority] [--mujoco both|soft|stiff] [--whole-hand]\n", why);
   return 2;
 }
 
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
       if (which == "soft") o.mujoco.resize(1);
       else if (which == "stiff") o.mujoco.erase(o.mujoco.begin());
       else if (which != "both") return usage("--mujoco takes both, soft or stiff");
+    } else if (a == "--whole-hand") {
+      o.whole_hand = true;
     } else if (a == "--realtime-priority") {
       realtime = true;
     } else {
