@@ -4,7 +4,9 @@
 // compounds (part by part) and the ground exactly as the bodies touch each other. The world is
 // not changed: the caller decides what the contacts do (scenes/hand: the soft-synergy hand).
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "sim/contact_manifold.hpp"
@@ -39,10 +41,16 @@ struct QueryContact {
 };
 
 /// The narrowphase's working memory for queries of the given shapes on one model, sized once so
-/// that a query allocates nothing.
+/// that a query allocates nothing. It also keeps, for each of the query polytopes and each
+/// body, a face whose plane held the two apart at the last query (speed only: a query finds
+/// exactly what it would without it).
 class QueryScratch {
  public:
   QueryScratch(const Model& model, std::span<const ConvexPolytope* const> query_polytopes);
+
+  /// Shape-body pairs (a compound's parts each) the narrowphase has tested over this scratch's
+  /// queries: what the bounding tests before it leave (a cost counter, never reset).
+  std::uint64_t pair_tests() const { return pair_tests_; }
 
  private:
   friend std::size_t query_contacts(const Model&, const State&, const QueryShape&, const Pose&, double, QueryScratch&,
@@ -50,11 +58,20 @@ class QueryScratch {
   std::vector<glm::dvec3> vertices_, face_normals_, edge_arcs_, clip_in_, clip_out_;
   std::vector<std::uint32_t> clip_in_ids_, clip_out_ids_;
   std::vector<ContactPoint> candidates_;
+  // one pair's manifold, made once (zeroing its points on every query was a tenth of its time)
+  ContactManifold manifold_;
+  std::uint64_t pair_tests_ = 0;
+  // The last separating face of each query polytope and body (query.cpp, "separating faces"):
+  // the polytopes sorted by address with their rows, then a row of body_count entries each.
+  std::vector<std::pair<const ConvexPolytope*, std::uint32_t>> polytope_rows_;
+  std::vector<std::int32_t> separating_;
+  std::size_t body_count_ = 0;
 };
 
 /// The contacts (up to 4 per body or compound part) of `shape` at `pose` with every body whose
-/// box it reaches within margin_m, written into `out` in body order; returns how many were found
-/// (more than out.size() means some were left out). Allocates nothing.
+/// box (a half-space: whose plane) its bounding ball reaches within margin_m, written into `out`
+/// in body order; returns how many were found (more than out.size() means some were left out).
+/// Allocates nothing.
 std::size_t query_contacts(const Model& model, const State& state, const QueryShape& shape, const Pose& pose,
                            double margin_m, QueryScratch& scratch, std::span<QueryContact> out);
 

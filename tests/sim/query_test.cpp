@@ -40,6 +40,16 @@ World world() {
   return w;
 }
 
+// A model of one 2 cm cube, whose polytope stands for a hand segment's hull part.
+Model cube_hull_model() {
+  ModelBuilder builder;
+  BodySettings cube;
+  cube.shape = BoxSettings{glm::dvec3(0.01)};
+  cube.motion = MotionType::static_body;
+  builder.add_body(cube);
+  return builder.build();
+}
+
 // A capsule of radius 1 cm, lying along x (its z axis turned onto x), its axis 8 mm over the
 // ground: 2 mm into it at both ends, the normal straight up; the ball and the box are far.
 TEST(QueryContacts, ACapsuleLyingOnTheGroundIsInByItsRadiusLessItsHeight) {
@@ -83,12 +93,7 @@ TEST(QueryContacts, ACapsuleBesideASphereIsApartByTheCentresLessTheRadii) {
 // corner contacts 3 mm deep, the normal up out of the box; the state is unchanged.
 TEST(QueryContacts, AHullSunkIntoABoxTouchesWithItsFace) {
   World w = world();
-  ModelBuilder cube_builder;
-  BodySettings cube;
-  cube.shape = BoxSettings{glm::dvec3(0.01)};
-  cube.motion = MotionType::static_body;
-  cube_builder.add_body(cube);
-  const Model cube_model = cube_builder.build();
+  const Model cube_model = cube_hull_model();
   const ConvexPolytope* hull = &cube_model.body(0).polytope;
   const QueryShape shape{ShapeKind::convex_hull, hull, 0.0, 0.0};
   const Pose pose{{-0.5, 0.0, 0.1 + 0.01 - 0.003}, glm::dquat(1, 0, 0, 0)};
@@ -103,6 +108,98 @@ TEST(QueryContacts, AHullSunkIntoABoxTouchesWithItsFace) {
     EXPECT_NEAR(out[i].normal.z, 1.0, 1e-12);
   }
   EXPECT_EQ(hash_state(w.state), hash_state(before));
+}
+
+// The ground is tested only where the shape's bounding ball dips within the margin of it: an
+// upright capsule (radius 1 cm, core 6 cm, ball radius 4 cm about its centre) 0.9 mm over the
+// ground is found; 1.1 mm over, or 10 cm, it costs no pair test. A cube hull turned 45 degrees
+// about x (lowest edge 1.414 cm below its centre, ball radius 1.732 cm) is tested while its ball
+// is within reach, though its edge is not, and found 0.4 mm over.
+TEST(QueryContacts, TheGroundIsTestedOnlyWhereTheShapesBallReachesIt) {
+  World w = world();
+  const QueryShape capsule{ShapeKind::capsule, nullptr, 0.01, 0.03};
+  QueryScratch scratch(w.model, {});
+  std::array<QueryContact, 16> out{};
+  auto at = [&](const QueryShape& s, double z, const glm::dquat& turn) {
+    return query_contacts(w.model, w.state, s, {{0.0, 0.0, z}, turn}, 0.001, scratch, out);
+  };
+  const glm::dquat upright(1, 0, 0, 0);
+  ASSERT_EQ(at(capsule, 0.04 + 0.0009, upright), 1u);
+  EXPECT_NEAR(out[0].separation_m, 0.0009, 1e-12);
+  EXPECT_EQ(scratch.pair_tests(), 1u);
+  EXPECT_EQ(at(capsule, 0.04 + 0.0011, upright), 0u);
+  EXPECT_EQ(at(capsule, 0.14, upright), 0u);
+  EXPECT_EQ(scratch.pair_tests(), 1u);
+
+  const Model cube_model = cube_hull_model();
+  const ConvexPolytope* hull = &cube_model.body(0).polytope;
+  QueryShape shape{ShapeKind::convex_hull, hull, 0.0, 0.0};
+  bound_query_shape(shape);
+  ASSERT_NEAR(shape.bound_radius_m, std::sqrt(3.0) * 0.01, 1e-15);
+  QueryScratch hull_scratch(w.model, std::span<const ConvexPolytope* const>(&hull, 1));
+  const glm::dquat turn = glm::angleAxis(0.25 * 3.14159265358979323846, glm::dvec3(1, 0, 0));
+  const double edge = std::sqrt(2.0) * 0.01;
+  const auto query = [&](double z) { return query_contacts(w.model, w.state, shape, {{0.0, 0.0, z}, turn}, 0.001, hull_scratch, out); };
+  ASSERT_EQ(query(edge + 0.0004), 2u);  // the lowest edge's two ends
+  EXPECT_NEAR(out[0].separation_m, 0.0004, 1e-12);
+  EXPECT_EQ(hull_scratch.pair_tests(), 1u);
+  EXPECT_EQ(query(0.018), 0u);  // the ball's bottom 0.68 mm over the ground: tested, the edge 3.9 mm over
+  EXPECT_EQ(hull_scratch.pair_tests(), 2u);
+  EXPECT_EQ(query(0.0185), 0u);  // the ball 1.18 mm over: not tested
+  EXPECT_EQ(hull_scratch.pair_tests(), 2u);
+}
+
+// The face that held a hull part apart from a body is kept and tested first: the cube hull
+// 2 mm beside the 10 cm box (margin 1 mm) costs one pair test, then none while it stays apart
+// or comes to 1.5 mm; at 0.5 mm and sunk 1 mm it is tested again and found as a fresh scratch
+// finds it, bit for bit; a sphere (the ball) the same.
+TEST(QueryContacts, AKeptSeparatingFaceSparesThePairTestAndChangesNothing) {
+  World w = world();
+  const Model cube_model = cube_hull_model();
+  const ConvexPolytope* hull = &cube_model.body(0).polytope;
+  QueryShape shape{ShapeKind::convex_hull, hull, 0.0, 0.0};
+  bound_query_shape(shape);
+  const std::span<const ConvexPolytope* const> hulls(&hull, 1);
+  QueryScratch kept(w.model, hulls);
+  std::array<QueryContact, 16> out{}, fresh_out{};
+  const glm::dquat tilt = glm::angleAxis(0.1, glm::normalize(glm::dvec3(1, 2, 3)));
+  // beside the box's +x face (x = -0.45), the hull's half width 1 cm (tilted: a little more)
+  auto gap_pose = [&](double gap) { return Pose{{-0.45 + 0.01 + gap, 0.01, 0.06}, glm::dquat(1, 0, 0, 0)}; };
+  auto same_as_fresh = [&](const Pose& pose) {
+    QueryScratch fresh(w.model, hulls);
+    const std::size_t n = query_contacts(w.model, w.state, shape, pose, 0.001, kept, out);
+    const std::size_t n_fresh = query_contacts(w.model, w.state, shape, pose, 0.001, fresh, fresh_out);
+    EXPECT_EQ(n, n_fresh);
+    for (std::size_t i = 0; i < std::min(n, out.size()); ++i) {
+      EXPECT_EQ(out[i].body, fresh_out[i].body);
+      EXPECT_EQ(out[i].separation_m, fresh_out[i].separation_m);
+      EXPECT_EQ(out[i].position_m, fresh_out[i].position_m);
+      EXPECT_EQ(out[i].normal, fresh_out[i].normal);
+    }
+    return n;
+  };
+  EXPECT_EQ(same_as_fresh(gap_pose(0.002)), 0u);
+  EXPECT_EQ(kept.pair_tests(), 1u);
+  EXPECT_EQ(same_as_fresh(gap_pose(0.002)), 0u);
+  EXPECT_EQ(same_as_fresh(gap_pose(0.0015)), 0u);
+  EXPECT_EQ(kept.pair_tests(), 1u);
+  EXPECT_EQ(same_as_fresh(gap_pose(0.0005)), 4u);
+  EXPECT_NEAR(out[0].separation_m, 0.0005, 1e-12);
+  EXPECT_EQ(kept.pair_tests(), 2u);
+  EXPECT_GT(same_as_fresh({gap_pose(-0.001).position_m, tilt}), 0u);
+  EXPECT_EQ(kept.pair_tests(), 3u);
+  EXPECT_EQ(same_as_fresh(gap_pose(0.002)), 0u);
+  EXPECT_EQ(same_as_fresh(gap_pose(0.003)), 0u);
+  EXPECT_EQ(kept.pair_tests(), 4u);
+  // the ball (centre (0.5, 0, 0.02), radius 2 cm) from above, 3 mm over it, then touching
+  auto over_ball = [&](double gap) { return Pose{{0.5, 0.0, 0.04 + 0.01 + gap}, glm::dquat(1, 0, 0, 0)}; };
+  const std::uint64_t before = kept.pair_tests();
+  EXPECT_EQ(same_as_fresh(over_ball(0.003)), 0u);
+  EXPECT_EQ(same_as_fresh(over_ball(0.0025)), 0u);
+  EXPECT_EQ(kept.pair_tests(), before + 1);
+  EXPECT_EQ(same_as_fresh(over_ball(0.0002)), 1u);
+  EXPECT_EQ(out[0].body, w.ball);
+  EXPECT_EQ(kept.pair_tests(), before + 2);
 }
 
 }  // namespace
