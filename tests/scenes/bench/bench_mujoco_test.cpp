@@ -93,5 +93,32 @@ TEST(MujocoPeer, TheRatiosAreOursOverMujocosStatisticByStatistic) {
   EXPECT_NE(peer_sides_csv(r).find("\nMuJoCo,4,5,20,60,4.1,0.1,0.0002,0.12,0\n"), std::string::npos) << peer_sides_csv(r);
 }
 
+// The whole hand's side, when it ran (it has ticks), is a third graspsim side: its row in the
+// table and the CSV and its ratio over each MuJoCo side, after the bare one.
+TEST(MujocoPeer, TheWholeHandSideIsReportedOnlyWhenItRan) {
+  PeerResult r;
+  r.ours.name = "hand";
+  r.ours.stats = {2.0, 4.0, 10.0, 30.0, 2.5};
+  r.ours_no_hand.name = "bare";
+  r.ours_no_hand.stats = {1.0, 2.0, 5.0, 12.0, 1.2};
+  r.ours_whole_hand.name = "whole";
+  r.ours_whole_hand.stats = {6.0, 10.0, 40.0, 90.0, 7.0};
+  r.mujoco.resize(1);
+  r.mujoco[0].name = "MuJoCo";
+  r.mujoco[0].stats = {4.0, 5.0, 20.0, 60.0, 4.1};
+  EXPECT_EQ(peer_ratios(r).size(), 2u);
+  EXPECT_EQ(peer_sides_csv(r).find("\nwhole,"), std::string::npos);
+  r.ours_whole_hand.tick_ns = {6000};
+  const std::vector<PeerRatio> q = peer_ratios(r);
+  ASSERT_EQ(q.size(), 3u);
+  EXPECT_EQ(q[2].ours, &r.ours_whole_hand);
+  EXPECT_EQ(q[2].median, 1.5);
+  EXPECT_EQ(q[2].p99, 2.0);
+  EXPECT_EQ(q[2].p999, 2.0);
+  EXPECT_EQ(q[2].max, 1.5);
+  EXPECT_NE(peer_report(r).find("whole / MuJoCo: median 1.500, p99 2.000, p99.9 2.000, max 1.500\n"), std::string::npos) << peer_report(r);
+  EXPECT_NE(peer_sides_csv(r).find("\nwhole,6,10,40,90,7,"), std::string::npos) << peer_sides_csv(r);
+}
+
 }  // namespace
 }  // namespace graspsim::peer
