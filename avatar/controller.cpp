@@ -53,6 +53,14 @@ Pose wrist_pose(const HandModel& model, const HandState& state) {
   return {model.palm_orientation * state.wrist_m, r};
 }
 
+void set_wrist_pose(const HandModel& model, const Pose& palm, HandState& state) {
+  const glm::dquat to_start = glm::conjugate(model.palm_orientation);
+  state.wrist_m = to_start * palm.position_m;
+  const glm::dquat turn = glm::normalize(to_start * palm.orientation);
+  // the identity exactly, so that an unturned palm keeps the paper's path and saved bytes
+  state.wrist_turn = is_identity(turn) ? glm::dquat(1.0, 0.0, 0.0, 0.0) : turn;
+}
+
 glm::dvec3 world_fingertip(const HandModel& model, const HandState& state, Finger f) {
   return model.palm_orientation * (state.wrist_m + unturn(state.wrist_turn, fingertip(model, f, state.q)));
 }

@@ -61,6 +61,11 @@ HandState mean_state(const HandModel& model, const glm::dvec3& wrist_m = glm::dv
 /// The palm frame in the world: its origin R wrist_m and orientation R T.
 Pose wrist_pose(const HandModel& model, const HandState& state);
 
+/// Puts the palm frame at `palm` in the world (the inverse of wrist_pose): wrist_m = R^T p and
+/// wrist_turn = R^T Q, renormalised (exactly the identity when it is one). For a wrist driven from
+/// outside, e.g. a tracked hand's; the controller's gains then must not move it (k_w = k_r = 0).
+void set_wrist_pose(const HandModel& model, const Pose& palm, HandState& state);
+
 /// What a tick did. Anything but ok left the state as it was.
 enum class UpdateStatus {
   ok,

@@ -108,15 +108,15 @@ TrackedEvaluation evaluate_tracked_hand(Side side, const SynergyData& data, std:
     out.measured = summarise(e);
   }
   for (int n_z = 1; n_z <= kMaxSynergies; ++n_z) {
-    HandModel model = build_hand_model(side, n_z, data, size);
+    const HandModel model = build_hand_model(side, n_z, data, size);
     std::array<std::vector<double>, kFingerCount> projected, tracked;
     HandState state = mean_state(model);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const JointVector q = synergy_posture(model, project_on_synergies(model, postures[i].q_rad));
       for (Finger f : kAllFingers) projected[static_cast<std::size_t>(finger_index(f))].push_back(tip_error(model, i, q, f));
-      // the palm where the wrist was tracked; the five tips pull with equal springs
-      model.palm_orientation = postures[i].palm.orientation;
-      state.wrist_m = glm::conjugate(model.palm_orientation) * postures[i].palm.position_m;
+      // the palm where the wrist was tracked, as a session's "wrist_from" puts it (the model's
+      // start orientation the identity); the five tips pull with equal springs
+      set_wrist_pose(model, postures[i].palm, state);
       FingerTargets targets;
       for (Finger f : kAllFingers) {
         targets.active[static_cast<std::size_t>(finger_index(f))] = true;

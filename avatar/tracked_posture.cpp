@@ -63,6 +63,11 @@ double angle_about(const Vec3& a, const Vec3& b, const Vec3& n) {
   return std::atan2(pa.cross(pb).dot(n), pa.dot(pb));
 }
 
+// The palm frame's axes (columns, in the tracking space) of OpenXR's wrist joint.
+Mat3 palm_axes(const Pose& wrist) {
+  return to_eigen_quat(glm::normalize(wrist.orientation)).toRotationMatrix() * palm_to_openxr().transpose();
+}
+
 // How far an angle lies from the middle of its joint's range, in half-ranges.
 double off_centre(const HandModel& model, int joint, double angle) {
   const double lo = model.limits.lower_rad[joint], hi = model.limits.upper_rad[joint];
@@ -108,11 +113,13 @@ TrackedJoints tracked_joints_of_posture(const HandModel& model, const Pose& palm
   return out;
 }
 
+Pose palm_of_tracked_wrist(const Pose& wrist) { return {wrist.position_m, to_glm_quat(palm_axes(wrist))}; }
+
 TrackedPosture posture_of_tracked_joints(const HandModel& model, const TrackedJoints& joints) {
   TrackedPosture out;
   const Pose& wrist = joints.pose[kTrackedWrist];
-  const Mat3 r_palm = to_eigen_quat(glm::normalize(wrist.orientation)).toRotationMatrix() * palm_to_openxr().transpose();
-  out.palm = {wrist.position_m, to_glm_quat(r_palm)};
+  const Mat3 r_palm = palm_axes(wrist);
+  out.palm = palm_of_tracked_wrist(wrist);
   // a joint's position on the palm's axes, in the right-hand layout
   const auto local = [&](int j) {
     Vec3 p = r_palm.transpose() * (to_eigen(joints.pose[static_cast<std::size_t>(j)].position_m) - to_eigen(wrist.position_m));

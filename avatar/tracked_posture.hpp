@@ -37,6 +37,10 @@ struct TrackedPosture {
   double min_flexion_cos = 1.0;  ///< smallest cos of a proximal segment's angle out of the palm plane
 };
 
+/// The avatar's palm frame of OpenXR's wrist joint (same origin; axes x = X, y = -Z toward the
+/// fingers, z = Y out of the back; README "Tracked hands"), for either hand.
+Pose palm_of_tracked_wrist(const Pose& wrist_joint);
+
 /// Wrist pose and joint angles of tracked joints (README "Tracked hands": angles between segment
 /// directions about the model's joint axes, abduction in the palm plane). Exact for
 /// tracked_joints_of_posture() of the same model, up to rounding.
