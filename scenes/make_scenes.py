@@ -390,6 +390,28 @@ def realtime_spacemouse():
     return s
 
 
+def tracked_wrist():
+    # the example recording in a Z-up world: OpenXR's +Y up turned onto +Z (and its -Z forward onto
+    # +Y), the recorded wrist at (0.15, 1.0, -0.3) m put 15 cm above the table's origin
+    rec = "tracked/grasp_and_turn.csv"
+    world = {"orientation": {"axis": [1, 0, 0], "angle_deg": 90}, "offset_m": [-0.15, -0.3, -0.85]}
+    fingers = []
+    for name, joint in (("thumb", "thumb_tip"), ("index", "index_tip"), ("middle", "middle_tip"), ("ring", "ring_tip"),
+                        ("pinky", "little_tip")):
+        f = finger(name, [])
+        f["device"] = {"backend": "tracked_hand", "options": {"file": rec, "joint": joint}, "map": world}
+        fingers.append(f)
+    hand_desc = {"side": "right", "synergies": 10, "wrist_from": {"tracked_hand": rec, "map": world}}
+    # measured 4.99 mm (thumb) and 0.93 mm (index) with 10 synergies: the bounds leave room
+    expect = [{"label": f"{f} tip within {mm:g} mm of its tracked tip once the grasp closed", "quantity": f"{f}.hand_error_m",
+               "over_s": [1.5, 2.0], "statistic": "max", "at_most": mm * 1e-3} for f, mm in (("thumb", 6.0), ("index", 1.5))]
+    s = scene("tracked hand: a recorded grasp and wrist turn drive the avatar",
+              "Recorded hand tracking (OpenXR joints, 30 Hz) replayed: the five fingertips are haptic fingers on the "
+              "recording's tips, and the palm is set every tick from its wrist joint (\"wrist_from\"), moving 7 cm and "
+              "turning 35 deg about the forearm while the hand closes; 10 synergies.", 2.0, [TABLE], fingers, expect, hand_desc)
+    return s
+
+
 def steady(quantity, t_from, t_to, tol):
     return {"label": f"{quantity} steady within {tol:g} N from {t_from:g} to {t_to:g} s (no buzz)", "quantity": quantity,
             "over_s": [t_from, t_to], "statistic": "drift", "at_most": tol}
@@ -708,6 +730,7 @@ def main():
     write(os.path.join(HERE, "examples", "realtime_two_falcons.json"), realtime_two_falcons())
     write(os.path.join(HERE, "examples", "realtime_spacemouse.json"), realtime_spacemouse())
     write(os.path.join(HERE, "examples", "realtime_falcons_glove.json"), realtime_falcons_glove())
+    write(os.path.join(HERE, "examples", "tracked_wrist.json"), tracked_wrist())
     reg = os.path.join(HERE, "regression")
     os.makedirs(reg, exist_ok=True)
     for side in ("left", "right"):

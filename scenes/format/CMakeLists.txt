@@ -20,6 +20,7 @@ add_library(graspsim_scene_format STATIC
   scene_loader.cpp
   scene_loader_objects.cpp
   scene_loader_fingers.cpp
+  scene_loader_wrist.cpp
   scene_loader_check.cpp
   scene_loader_simulation.cpp
   expect_hash.cpp

@@ -92,6 +92,31 @@ struct SceneObject {
   KinematicPath path;  ///< kinematic objects only
 };
 
+/// How a device's frame sits in the world: x_world = offset_m + scale * orientation * x_device,
+/// F_device = force_scale * orientation^-1 * F_world.
+struct DeviceMap {
+  double scale = 1.0;
+  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
+  glm::dvec3 offset_m{0.0};
+  double force_scale = 1.0;
+  int clutch_button = -1;  ///< while held, moving the device does not move its world point
+};
+
+/// One frame of a tracked-hand recording's wrist joint (OpenXR axes) in its tracking space.
+struct TrackedWristKey {
+  double time_s = 0.0;
+  glm::dvec3 position_m{0.0};
+  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
+};
+
+/// "wrist_from": {"tracked_hand": FILE, "map": {...}}: the palm set each tick from a recording's
+/// wrist joint, mapped into the world as a device's point is (the map of the tracked fingers).
+struct WristFromDescription {
+  std::string file;                   ///< the recording, resolved in the scene's folder
+  std::vector<TrackedWristKey> keys;  ///< its wrist joint, one per frame, times increasing
+  DeviceMap map;                      ///< scale, orientation, offset_m (force_scale unused)
+};
+
 struct HandDescription {
   enum class Side { right, left } side = Side::left;
   int synergies = 3;
@@ -111,16 +136,8 @@ struct HandDescription {
   bool whole_hand_contact = false;
   double joint_stiffness_n_m_per_rad = 0.5;  ///< K_q of the soft-synergy hand, every joint
   double segment_force_limit_n = 20.0;       ///< the most one segment contact pushes
-};
-
-/// How a device's frame sits in the world: x_world = offset_m + scale * orientation * x_device,
-/// F_device = force_scale * orientation^-1 * F_world.
-struct DeviceMap {
-  double scale = 1.0;
-  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
-  glm::dvec3 offset_m{0.0};
-  double force_scale = 1.0;
-  int clutch_button = -1;  ///< while held, moving the device does not move its world point
+  /// The palm driven each tick from outside (scenes/session/tracked_wrist.hpp); none: eq. 5.
+  std::optional<WristFromDescription> wrist_from;
 };
 
 struct OperatorImpedance {

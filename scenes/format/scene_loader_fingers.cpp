@@ -68,16 +68,6 @@ TrajectoryDescription read_trajectory(const Context& c, const JsonValue& v) {
   return t;
 }
 
-DeviceMap read_map(const JsonValue& v) {
-  v.expect_keys({"scale", "orientation", "offset_m", "force_scale"});
-  DeviceMap m;
-  if (const auto x = v.find("scale")) m.scale = x->number_in(1e-3, 1e3, "a workspace scale from 1e-3 to 1e3");
-  if (const auto x = v.find("orientation")) m.orientation = read_orientation(*x);
-  if (const auto x = v.find("offset_m")) m.offset_m = x->vec3("an offset in metres");
-  if (const auto x = v.find("force_scale")) m.force_scale = x->number_in(0.0, 100.0, "a force scale from 0 to 100");
-  return m;
-}
-
 DeviceDescription read_device(const Context& c, const JsonValue& v) {
   v.expect_keys({"backend", "index", "options", "trajectory", "operator", "map", "clutch_button"});
   DeviceDescription d;
@@ -139,6 +129,16 @@ FingerDescription read_finger(const Context& c, const JsonValue& v) {
 
 }  // namespace
 
+DeviceMap read_map(const JsonValue& v) {
+  v.expect_keys({"scale", "orientation", "offset_m", "force_scale"});
+  DeviceMap m;
+  if (const auto x = v.find("scale")) m.scale = x->number_in(1e-3, 1e3, "a workspace scale from 1e-3 to 1e3");
+  if (const auto x = v.find("orientation")) m.orientation = read_orientation(*x);
+  if (const auto x = v.find("offset_m")) m.offset_m = x->vec3("an offset in metres");
+  if (const auto x = v.find("force_scale")) m.force_scale = x->number_in(0.0, 100.0, "a force scale from 0 to 100");
+  return m;
+}
+
 // "wrist": {"rotation_gain_rad_per_n_m": k_r, "rotation_stiffness_n_m_per_rad": k_r0,
 //           "range_deg": {"flexion": 70, "deviation": 20, "twist": [-80, 80]}}
 void read_wrist_rotation(const JsonValue& w, HandDescription& h) {
@@ -165,7 +165,7 @@ void read_wrist_rotation(const JsonValue& w, HandDescription& h) {
 
 void read_hand(Context& c, const JsonValue& v) {
   v.expect_keys({"side", "synergies", "scale", "distal_lengths_m", "gains", "wrist", "start", "contact",
-                 "joint_stiffness_n_m_per_rad", "segment_force_limit_n"});
+                 "joint_stiffness_n_m_per_rad", "segment_force_limit_n", "wrist_from"});
   HandDescription h;
   if (const auto x = v.find("side")) h.side = x->choice({"left", "right"}) == "left" ? HandDescription::Side::left : HandDescription::Side::right;
   if (const auto x = v.find("synergies")) h.synergies = x->integer_in(1, 15, "a synergy count n_z from 1 to 15");
@@ -191,6 +191,7 @@ void read_hand(Context& c, const JsonValue& v) {
     gain("max_stretch_m", 1e-4, 1.0, h.max_stretch_m);
   }
   if (const auto w = v.find("wrist")) read_wrist_rotation(*w, h);
+  if (const auto w = v.find("wrist_from")) read_wrist_from(c, *w, h);
   if (const auto s = v.find("start")) {
     s->expect_keys({"z", "wrist"});
     if (const auto z = s->find("z")) {
@@ -209,6 +210,15 @@ void read_hand(Context& c, const JsonValue& v) {
   if (!h.whole_hand_contact) {
     for (const char* key : {"joint_stiffness_n_m_per_rad", "segment_force_limit_n"})
       if (const auto x = v.find(key)) x->fail_with(std::string("\"") + key + "\" is for \"contact\": \"whole\": add it, or remove the key");
+  }
+  if (h.wrist_from) {
+    // the palm is set each tick from outside: nothing of the controller's may move it
+    const JsonValue w = v.at("wrist_from", "");
+    if (v.has("wrist")) w.fail_with("\"wrist_from\" sets the palm each tick: remove \"wrist\" (the turn's gains and range)");
+    if (const auto g = v.find("gains"); g && g->has("wrist_gain_m_per_n"))
+      w.fail_with("\"wrist_from\" sets the palm each tick: remove \"gains\": {\"wrist_gain_m_per_n\"} (eq. 5's wrist gain)");
+    if (const auto s = v.find("start"); s && s->has("wrist"))
+      w.fail_with("\"wrist_from\" sets the palm each tick, from its recording's first frame on: remove \"start\": {\"wrist\"}");
   }
   c.scene.hand = h;
 }

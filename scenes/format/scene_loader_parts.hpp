@@ -52,6 +52,8 @@ std::string read_named_file(const std::string& path, std::size_t max_bytes, std:
 void read_materials(Context& c, const JsonValue& v);              // scene_loader.cpp
 void read_objects(Context& c, const JsonValue& v);                // scene_loader_objects.cpp
 void read_hand(Context& c, const JsonValue& v);                   // scene_loader_fingers.cpp
+DeviceMap read_map(const JsonValue& v);                         // scene_loader_fingers.cpp
+void read_wrist_from(const Context& c, const JsonValue& v, HandDescription& h);  // scene_loader_wrist.cpp
 void read_fingers(Context& c, const JsonValue& v);                // scene_loader_fingers.cpp
 void read_wrenches(Context& c, const JsonValue& v);               // scene_loader_check.cpp
 void read_camera(Context& c, const JsonValue& v);                 // scene_loader_check.cpp

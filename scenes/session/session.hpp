@@ -18,6 +18,7 @@
 #include "haptics/device.hpp"
 #include "scenes/hand/whole_hand.hpp"
 #include "scenes/session/recording.hpp"
+#include "scenes/session/tracked_wrist.hpp"
 #include "scenes/format/scene.hpp"
 #include "sim/sim.hpp"
 
@@ -90,6 +91,7 @@ struct SessionModel {
   avatar::HandState hand_start;                      ///< the posture and wrist the run starts from
   std::optional<WholeHandModel> whole_hand;          ///< "contact": "whole": the segments' shapes and the soft hand
   std::size_t segment_columns = 0;                   ///< first column of the hand segments' block
+  std::optional<WristTrack> wrist_track;             ///< "wrist_from": the palm set each tick (tracked_wrist.hpp)
   double dt_s = 1e-3;
   std::uint64_t ticks = 0;                 ///< the run's length: duration / dt
   std::vector<std::string> column_names;   ///< of the recording (quantities.hpp)

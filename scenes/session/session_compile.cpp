@@ -173,6 +173,9 @@ avatar::HandMesh build_hand_mesh(const SceneDescription& scene, avatar::HandMode
     throw SceneError(std::string(e.what()) + " (the hand of " + scene.file + ")");
   }
   for (const FingerDescription& f : scene.fingers) {
+    // a recorded tracked hand's joint is a bone's end (its tip the distal phalanx's), as the
+    // chain's tip is, not a proxy resting on the pad: it keeps the chain's tip
+    if (f.device.backend == "tracked_hand") continue;
     const avatar::FingerPad& pad = mesh.pads[static_cast<std::size_t>(f.finger)];
     hand.tracked_point_m[static_cast<std::size_t>(f.finger)] = pad.point_m - f.radius_m * pad.normal;
   }
@@ -270,6 +273,13 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
     m->hand = build_hand(*scene.hand, options, scene.file);
     m->hand_mesh = build_hand_mesh(scene, *m->hand, options);
     m->hand_start = start_posture(*scene.hand, *m->hand);
+    if (scene.hand->wrist_from) {
+      // the palm follows the recording from its first frame; eq. 5 and the turn must not move it
+      m->hand->gains.wrist_gain_m_per_n = 0.0;
+      m->hand->gains.wrist_rotation_gain_rad_per_n_m = 0.0;
+      m->wrist_track = compile_wrist_track(*scene.hand->wrist_from);
+      place_tracked_wrist(*m->wrist_track, *m->hand, 0.0, m->hand_start);
+    }
     if (scene.hand->whole_hand_contact) m->whole_hand = build_whole_hand(scene, *m->hand_mesh);
   }
   for (const FingerDescription& f : scene.fingers) m->fingers.push_back({static_cast<avatar::Finger>(f.finger), f.device.map});

@@ -142,6 +142,8 @@ avatar::FingerTargets hand_targets(const SessionModel& model, const SessionState
 
 bool follow_with_hand(const SessionModel& model, SessionState& state) {
   if (!model.hand) return true;
+  // "wrist_from": the palm where the tracked wrist is at this tick's time, before the update
+  if (model.wrist_track) place_tracked_wrist(*model.wrist_track, *model.hand, static_cast<double>(state.tick) * model.dt_s, state.hand);
   const avatar::UpdateStatus s = avatar::update(*model.hand, hand_targets(model, state), state.hand).status;
   if (s != avatar::UpdateStatus::ok && s != avatar::UpdateStatus::no_active_finger) {
     state.refusal.hand = s;
