@@ -17,6 +17,7 @@ add_library(graspsim_contact STATIC
   cone_projection.cpp
   contact_model.cpp
   contact_state.cpp
+  contact_state_bytes.cpp
   explain_bad_input.cpp
   proxy_move.cpp
   contact_update.cpp

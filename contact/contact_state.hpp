@@ -113,6 +113,14 @@ class ContactState {
   /// (and of its last record, whether it touched and along which normal) and the scene's poses.
   /// Equal states hash equal.
   std::uint64_t hash() const;
+
+  /// The state as bytes that another process restores (contact_state_bytes.cpp): the proxies,
+  /// the scene's poses and per-proxy caches, the predictions, bit for bit, appended to `out`, so
+  /// that a state restored from them continues as this one would. Native little-endian doubles.
+  void append_bytes(std::vector<std::uint8_t>& out) const;
+  /// Puts back bytes append_bytes() wrote, into a state of a model with as many fingers and
+  /// bodies; throws std::invalid_argument saying what does not fit, the state left as it was.
+  void restore_bytes(std::span<const std::uint8_t> bytes);
 };
 
 /// The 1 kHz contact stage (docs/architecture.md, stage 3). Moves the instances to poses_in, moves every

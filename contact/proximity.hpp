@@ -187,6 +187,13 @@ class ProximityScene {
   /// The model the scene was made for.
   const ProximityModel& model() const { return *model_; }
 
+  /// The scene's state as bytes (contact_state_bytes.cpp): the poses, their rotations and the
+  /// per-proxy caches, appended to `out`; read_bytes() puts them into a scene of a model with as
+  /// many bodies and caches (the caller has checked that byte_size() bytes are there).
+  std::size_t byte_size() const;
+  void append_bytes(std::vector<std::uint8_t>& out) const;
+  void read_bytes(const std::uint8_t* bytes);
+
   /// How the queries of one cache were answered, for diagnostics and tests: from a neighbourhood
   /// (a list of the triangles about the proxy, proximity_cache.hpp), by a walk of the hierarchy,
   /// and how often a neighbourhood was built. Zero for a query without a cache.

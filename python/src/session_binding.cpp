@@ -7,17 +7,25 @@
 
 #include <chrono>
 #include <cstring>
-#include <random>
+#include <stdexcept>
 
 #include "python/src/bindings.hpp"
 #include "scenes/format/json_reader.hpp"
 #include "scenes/session/session.hpp"
+#include "scenes/session/session_bytes.hpp"
+#include "sim/hash.hpp"
 
 namespace graspsim::python {
 namespace {
 
-// What save() gives: this magic, the session's id, the save's index, the state's hash.
-constexpr char kSaveMagic[8] = {'g', 's', 's', 'a', 'v', 'e', '0', '1'};
+// The scene a save belongs to: FNV-1a of its JSON document's text (the loader's input, so two
+// Sessions of the same file or dict agree, in any process).
+std::uint64_t scene_hash(const Scene& scene) {
+  const std::string text = scene.doc.dump();
+  sim::Fnv1a h;
+  h.bytes(text.data(), text.size());
+  return h.value;
+}
 
 struct SessionError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -36,8 +44,7 @@ class Session {
     }
     samples_.resize(model_->fingers.size());
     commands_.resize(model_->fingers.size());
-    id_ = std::random_device{}();
-    id_ = (id_ << 32) ^ std::random_device{}();
+    scene_hash_ = scene_hash(scene);
   }
 
   std::size_t fingers() const { return model_->fingers.size(); }
@@ -121,25 +128,20 @@ class Session {
     return ns;
   }
 
-  py::bytes save() {
-    saves_.push_back(std::make_unique<scenes::SessionState>(*state_));
-    const std::uint64_t fields[3] = {id_, saves_.size() - 1, scenes::hash_session(*state_)};
-    std::string bytes(kSaveMagic, sizeof kSaveMagic);
-    bytes.append(reinterpret_cast<const char*>(fields), sizeof fields);
-    return py::bytes(bytes);
+  // The whole state as bytes (scenes/session/session_bytes.hpp): they restore into any Session of
+  // the same scene, in this process or another.
+  py::bytes save() const {
+    const std::vector<std::uint8_t> bytes = scenes::save_session(*model_, *state_, scene_hash_);
+    return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   }
 
   void restore(const py::bytes& data) {
-    const std::string bytes = data;
-    std::uint64_t fields[3] = {};
-    if (bytes.size() != sizeof kSaveMagic + sizeof fields || std::memcmp(bytes.data(), kSaveMagic, sizeof kSaveMagic) != 0) {
-      throw py::value_error("restore: these bytes are not a save of a graspsim.Session (give what its save() returned)");
+    const std::string_view bytes = data;
+    try {
+      scenes::restore_session(*model_, {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, scene_hash_, *state_);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
     }
-    std::memcpy(fields, bytes.data() + sizeof kSaveMagic, sizeof fields);
-    if (fields[0] != id_ || fields[1] >= saves_.size()) {
-      throw py::value_error("restore: this save is of another graspsim.Session: a save restores only the session that made it");
-    }
-    *state_ = *saves_[fields[1]];
   }
 
   std::uint64_t state_hash() const { return scenes::hash_session(*state_); }
@@ -158,9 +160,7 @@ class Session {
   scenes::SnapshotBuffer snapshots_;
   std::vector<haptics::DeviceSample> samples_;
   std::vector<haptics::DeviceCommand> commands_;
-  /// save()'s states, by index; the bytes name one (the contact state has no byte form to carry)
-  std::vector<std::unique_ptr<scenes::SessionState>> saves_;
-  std::uint64_t id_ = 0;
+  std::uint64_t scene_hash_ = 0;  ///< what save() writes and restore() asks of the bytes
 };
 
 // The rows ticked so far, column by column: strided views on the in-memory recording.
@@ -187,7 +187,7 @@ void bind_session(py::module_& m) {
       .def("tick", &Session::tick, py::arg("positions"), py::arg("buttons") = py::none(),
            "One tick on the fingers' device positions ((n, 3) metres); returns the commands, (n, 3) newtons in each "
            "device's frame. Raises SessionError when the tick refused its inputs (zero force was sent)")
-      .def("save", &Session::save, "The state now, as bytes that restore() takes (in this session)")
+      .def("save", &Session::save, "The whole state now, as bytes that restore() takes in any Session of the same scene (any process)")
       .def("restore", &Session::restore, py::arg("save"), "Back to the state save() gave")
       .def("reset", &Session::reset, "Back to the scene's start")
       .def("state_hash", &Session::state_hash, "The session state's hash (as graspsim.run's state_hash)")

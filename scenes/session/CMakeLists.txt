@@ -9,6 +9,7 @@ add_library(graspsim_session STATIC
   session_budget.cpp
   session_stages.cpp
   session_tick.cpp
+  session_bytes.cpp
   kinematic_path.cpp
   json_names.cpp
   devices.cpp

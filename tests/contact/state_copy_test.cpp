@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "helpers.hpp"
@@ -71,6 +73,51 @@ TEST(ContactStateCopy, CopyingIntoAStateOfTheSameModelAllocatesNothing) {
   r.d.state = saved;  // restore
   EXPECT_EQ(scope.count(), 0u);
   EXPECT_EQ(r.d.state.hash(), saved.hash());
+}
+
+// The byte form restores into the state of another model built from the same settings (as another
+// process would build it) and runs on to the same bits as the uninterrupted run.
+TEST(ContactStateBytes, RestoredIntoAnotherModelsStateTheSameTicksGiveTheSameHash) {
+  MovingRun r;
+  r.run(0, 500);
+  ASSERT_TRUE(r.d.record(0).in_contact);
+  std::vector<std::uint8_t> bytes;
+  r.d.state.append_bytes(bytes);
+  const std::uint64_t at_save = r.d.state.hash();
+  r.run(500, 1500);
+  MovingRun other;  // its own model, meshes and BVHs
+  other.d.state.restore_bytes(bytes);
+  EXPECT_EQ(other.d.state.hash(), at_save);
+  other.run(500, 1500);
+  EXPECT_EQ(other.d.state.hash(), r.d.state.hash());
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(other.d.record(i).force_n, r.d.record(i).force_n) << "finger " << i;
+    EXPECT_EQ(other.d.record(i).proxy_point_m, r.d.record(i).proxy_point_m) << "finger " << i;
+  }
+}
+
+TEST(ContactStateBytes, BytesThatDoNotFitAreRefusedAndTheStateIsLeftAsItWas) {
+  MovingRun r;
+  r.run(0, 200);
+  std::vector<std::uint8_t> bytes;
+  r.d.state.append_bytes(bytes);
+  MovingRun other;
+  const std::uint64_t before = other.d.state.hash();
+  const std::vector<std::uint8_t> cut(bytes.begin(), bytes.end() - 1);
+  EXPECT_THROW(other.d.state.restore_bytes(cut), std::invalid_argument);
+  std::vector<std::uint8_t> wrong = bytes;
+  wrong[0] ^= 0xff;  // the magic
+  EXPECT_THROW(other.d.state.restore_bytes(wrong), std::invalid_argument);
+  const ContactModel one_finger(test::settings_for({sphere_mesh(0.03, 24, 32), box_mesh({0.04, 0.04, 0.01}, 3)},
+                                                   {test::finger(0.0, 1200.0)}, 0.6, 0.5));
+  ContactState small(one_finger);
+  try {
+    small.restore_bytes(bytes);
+    ADD_FAILURE() << "bytes of two fingers restored into a state of one";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 fingers"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(other.d.state.hash(), before);
 }
 
 // The hash covers everything the next update reads: a change to any of it changes the hash.
