@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -248,22 +250,51 @@ void check_error(double radius_m, double max_radial_error_m, const char* what) {
   }
 }
 
+// A unit geodesic sphere of frequency n and its inner_fraction. Both are a pure function of n,
+// and a compile asks for the same few many times (the frequency search builds several, the cost
+// check and the contact model each mesh the same sphere, a sweep compiles the scene once a run:
+// three quarters of a one-second pinch's run went here), so they are kept for the process, up to
+// kKeptFrequency (20 n^2 triangles: some 2 MB at 64). A mutex: scenes compile on several threads.
+struct UnitSphere {
+  TriangleMesh mesh;
+  double inner = 0.0;
+};
+constexpr int kKeptFrequency = 64;
+
+std::shared_ptr<const UnitSphere> unit_sphere(int n) {
+  const auto make = [n] {
+    auto u = std::make_shared<UnitSphere>();
+    u->mesh = geodesic_unit_sphere(n);
+    u->inner = inner_fraction(u->mesh, 0.0);
+    return std::shared_ptr<const UnitSphere>(std::move(u));
+  };
+  if (n > kKeptFrequency) return make();
+  static std::mutex mutex;
+  static std::map<int, std::shared_ptr<const UnitSphere>> kept;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = kept.find(n);
+    if (it != kept.end()) return it->second;
+  }
+  std::shared_ptr<const UnitSphere> made = make();  // outside the lock: another n may be made meanwhile
+  const std::lock_guard<std::mutex> lock(mutex);
+  return kept.emplace(n, std::move(made)).first->second;
+}
+
 }  // namespace
 
 TriangleMesh sphere_surface_mesh(double radius_m, double max_radial_error_m) {
   check_error(radius_m, max_radial_error_m, "sphere_surface_mesh");
   const double relative = max_radial_error_m / radius_m;
   constexpr int kMaxFrequency = 512;  // 20 n^2: 5.2 million triangles
-  const int n = least_fine_enough(relative, kMaxFrequency,
-                                  [](int f) { return straddle_error(inner_fraction(geodesic_unit_sphere(f), 0.0)); });
+  const int n = least_fine_enough(relative, kMaxFrequency, [](int f) { return straddle_error(unit_sphere(f)->inner); });
   if (n > kMaxFrequency) {
     throw std::invalid_argument("sphere_surface_mesh: a radial error of " + std::to_string(max_radial_error_m) +
                                 " m on a radius of " + std::to_string(radius_m) +
                                 " m needs more than 5 million triangles; allow a larger error");
   }
-  TriangleMesh unit = geodesic_unit_sphere(n);
-  const double f = inner_fraction(unit, 0.0);
-  return pushed_out(std::move(unit), radius_m, 0.0, 0.0, f);
+  const std::shared_ptr<const UnitSphere> unit = unit_sphere(n);
+  return pushed_out(unit->mesh, radius_m, 0.0, 0.0, unit->inner);
 }
 
 TriangleMesh capsule_surface_mesh(double radius_m, double half_height_m, double max_radial_error_m) {

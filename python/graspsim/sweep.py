@@ -6,7 +6,8 @@ of the grid. A run is deterministic (same inputs, same bits), so a row does not 
 worker ran it, on how many there were, or on whether Dask ran it at all (workers=0: in this
 process). Settings are sent in batches: Dask's cost per task (scheduling, a round trip, pickling)
 is about a millisecond, while a one-second scene runs in a few; a batch holds enough runs that this
-cost stays under 5 % of the batch (measured at the start of each sweep, see _batch_size)."""
+cost stays under 5 % of the batch (measured at the start of a sweep whose runs are short enough for it
+to matter, see _batch_size and _needs_measuring)."""
 import copy
 import math
 import os
@@ -17,6 +18,11 @@ from graspsim.sweep_rows import error_row, result_row, rows_to_frame
 
 OVERHEAD_SHARE = 0.05  # Dask's cost per batch at most this share of the batch's runs
 BALANCE = 4            # batches per worker: the last to finish keeps the others idle for at most a quarter of a share
+# More than Dask was ever measured to spend on a task (3 ms on a quiet machine, 13 ms at load average
+# 22 on 2 cores): when batches of an even share keep even this under OVERHEAD_SHARE, the sweep does
+# not measure Dask's cost. The measurement is some 170 empty tasks on 2 workers: 0.8 s, a sixth of a
+# 200-run sweep's wall time on 2 workers, spent before any run.
+ASSUMED_TASK_COST_S = 0.03
 
 
 def _scene_source(scene, folder):
@@ -70,28 +76,65 @@ def _dask_overhead_s(client, workers):
     return samples[1]
 
 
+_DASK_COST_S = {}  # (scheduler address, workers) -> _dask_overhead_s: a cluster's cost per task, timed once
+
+
+def _dask_cost_s(client, workers):
+    """What one more task costs on this cluster of this many workers: timed by the first sweep that needs
+    it, kept for the later sweeps on it (the bursts are some 170 empty tasks on 2 workers)."""
+    key = (client.scheduler.address, workers)
+    if key not in _DASK_COST_S:
+        _DASK_COST_S[key] = _dask_overhead_s(client, workers)
+    return _DASK_COST_S[key]
+
+
 def _batch_size(task_s, overhead_s, count, workers):
     """Runs per batch: enough that overhead_s <= 5 % of the batch, and no fewer than an even share into
     BALANCE batches per worker (fewer tasks cost the one-process scheduler less; more would not balance
     better, the runs of a sweep taking much the same time); but never so many that a worker gets none."""
     need = math.ceil(overhead_s / (OVERHEAD_SHARE * max(task_s, 1e-6)))
-    share = math.ceil(count / (BALANCE * max(workers, 1)))
-    return max(1, min(max(need, share), math.ceil(count / max(workers, 1))))
+    return max(1, min(max(need, _share(count, workers)), math.ceil(count / max(workers, 1))))
+
+
+def _share(count, workers):
+    """An even share of `count` runs into BALANCE batches per worker."""
+    return math.ceil(count / (BALANCE * max(workers, 1)))
+
+
+def _needs_measuring(task_s, count, workers):
+    """Whether Dask's cost could decide the batch size: not when even ASSUMED_TASK_COST_S stays within
+    OVERHEAD_SHARE of a batch of an even share."""
+    return ASSUMED_TASK_COST_S > OVERHEAD_SHARE * task_s * _share(count, workers)
+
+
+# Dask's periodic work that a sweep does not need, turned down in the LocalCluster sweep() starts: the
+# workers' statistical profiler (a stack sample every 10 ms), the memory and system monitors (every
+# 100 and 500 ms) and the event loops' health check (20 ms). Measured idle on a LocalCluster of 2: this
+# process (scheduler and nannies) 27.5 -> 11.6 ms of CPU per second, the two workers 42.0 -> 8.3 ms,
+# CPU the workers' runs get back on a 2-core machine.
+QUIET_DASK = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.admin.tick.interval": "500ms",
+}
 
 
 def local_cluster(workers):
-    """(LocalCluster, Client): `workers` processes of one thread each. Without distributed's
+    """(LocalCluster, Client): `workers` processes of one thread each, and no dashboard (its web
+    server's periodic updates run in this process, on the cores the workers run on). Without distributed's
     MALLOC_TRIM_THRESHOLD_: its nanny sets it (65536) in every worker's environment, which fixes glibc's
     thresholds, so a run's recording buffers are mapped and unmapped anew on every run: a one-second
     scene took twice as long on a worker as in this process (sweep_throughput.py). The thread counts it
-    sets (OMP, MKL, OpenBLAS at 1) stay."""
+    sets (OMP, MKL, OpenBLAS at 1) stay. Dask's periodic work turned down (QUIET_DASK)."""
     import dask
     from distributed import Client, LocalCluster
     environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
                if k != "MALLOC_TRIM_THRESHOLD_"}
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
-        # the dashboard on a free port: None means the default 8787, which another cluster may hold
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ, **QUIET_DASK}):
+        # its HTTP server (health, metrics) on a free port, without the dashboard's pages
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               scheduler_kwargs={"dashboard": False})
     return cluster, Client(cluster)
 
 
@@ -166,9 +209,10 @@ def _run_on(client, scene_dict, folder, tasks, duration_s, batch_size, on_rows, 
         if on_rows:
             on_rows([first])
         tasks = tasks[1:]
-        overhead_s = _dask_overhead_s(client, workers)
-        batch_size = _batch_size(first["wall_s"], overhead_s, len(tasks), workers)
-        measured.update(task_s=first["wall_s"], overhead_s=overhead_s)
+        task_s = first["wall_s"]
+        overhead_s = _dask_cost_s(client, workers) if _needs_measuring(task_s, len(tasks), workers) else None
+        batch_size = _batch_size(task_s, overhead_s or 0.0, len(tasks), workers)
+        measured.update(task_s=task_s, overhead_s=overhead_s)
     measured.update(workers=workers, batch_size=batch_size)
     [source] = client.scatter([scene_dict], broadcast=True, hash=False)
     batches = [tasks[k:k + batch_size] for k in range(0, len(tasks), batch_size)]

@@ -23,6 +23,35 @@ def test_the_product_has_its_first_pointer_slowest_and_a_list_is_taken_as_it_is(
     assert expand_grid([{"/a": 1}, {"/b": [1, 2]}]) == [{"/a": 1}, {"/b": [1, 2]}]
 
 
+def test_dask_is_timed_only_when_its_cost_could_set_the_batch():
+    from graspsim.sweep import ASSUMED_TASK_COST_S, OVERHEAD_SHARE, _batch_size, _needs_measuring
+    # 199 runs on 2 workers: batches of an even share hold ceil(199 / 8) = 25 runs
+    assert not _needs_measuring(0.050, 199, 2)  # 30 ms <= 5 % of 25 x 50 ms = 62.5 ms: no bursts of empty tasks
+    assert _needs_measuring(0.002, 199, 2)      # 5 % of 25 x 2 ms = 2.5 ms: Dask's cost may decide
+    edge = ASSUMED_TASK_COST_S / (OVERHEAD_SHARE * 25)  # the run time at which an even share just suffices
+    assert not _needs_measuring(edge * 1.01, 199, 2) and _needs_measuring(edge * 0.99, 199, 2)
+    assert _batch_size(0.050, 0.0, 199, 2) == 25 and _batch_size(0.002, 0.01, 199, 2) == 100
+
+
+def test_dask_is_timed_once_per_cluster_not_once_per_sweep(monkeypatch):
+    import importlib
+    from graspsim.sweep import local_cluster
+    module = importlib.import_module("graspsim.sweep")  # the module: graspsim.sweep is also the function
+    timed = []
+    real = module._dask_overhead_s
+    monkeypatch.setattr(module, "_dask_overhead_s", lambda client, workers: timed.append(workers) or real(client, workers))
+    cluster, client = local_cluster(1)
+    try:
+        infos = [{}, {}]
+        for info in infos:  # 3 runs after the first in batches of 1: Dask's cost may decide, so it is needed
+            sweep(slip_scene_path(), {MASS: [0.04, 0.05, 0.06, 0.07]}, client=client, duration_s=0.1, info=info)
+    finally:
+        client.close()
+        cluster.close()
+    assert timed == [1]  # the second sweep on the cluster reused the first one's timing
+    assert infos[0]["overhead_s"] == infos[1]["overhead_s"] is not None
+
+
 @pytest.mark.parametrize("grid, words", [
     ({}, "no pointer"), ({"/a": []}, "empty list"), ({"a": [1]}, "not a JSON pointer"), ({"/a": 3}, "not a list"),
     ({"/a": [math.nan]}, "not a JSON value"), ([{"/a": 1}, 5], "grid[1]"), ([], "empty list"), ("x", "neither")])
