@@ -29,6 +29,7 @@ static_assert(std::is_trivially_copyable_v<Header> && sizeof(Header) == 40);
 static_assert(std::is_trivially_copyable_v<Clutch> && std::is_trivially_copyable_v<sim::Pose>);
 static_assert(std::is_trivially_copyable_v<sim::StepReport> && std::is_trivially_copyable_v<SessionState::Refusal>);
 static_assert(std::is_trivially_copyable_v<DivergedBody> && std::is_trivially_copyable_v<avatar::SegmentContact>);
+static_assert(std::is_trivially_copyable_v<FrictionAnchors> && std::is_trivially_copyable_v<glm::dvec3>);
 
 class Out {
  public:
@@ -89,6 +90,9 @@ void whole_hand_fields(Io& io, W& w) {
   io.value(w.contact_count);
   io.value(w.contacts);
   io.value(w.bodies);
+  io.value(w.parts);
+  io.value(w.anchors);
+  io.value(w.friction_n);
   io.values(w.result.q.data(), static_cast<std::size_t>(w.result.q.size()));
   io.value(w.result.force_n);
   io.value(w.result.gap_m);
