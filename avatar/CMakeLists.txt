@@ -17,6 +17,8 @@ add_library(graspsim_avatar STATIC
   hand_mesh.cpp
   hand_collision.cpp
   soft_hand.cpp
+  synergy_reaction.cpp
+  wrist_yield.cpp
   glove_posture.cpp)
 add_library(graspsim::avatar ALIAS graspsim_avatar)
 graspsim_module(graspsim_avatar avatar)

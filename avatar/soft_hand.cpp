@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "avatar/linalg.hpp"
@@ -30,6 +31,8 @@ void soft_posture(const HandModel& model, const Pose& wrist, const JointVector& 
     const glm::dvec3 x = to_palm * (c.point_m - wrist.position_m), normal = to_palm * c.normal;
     const FingerJacobian j = bone_point_jacobian(model.skeleton, f, bone, finger_joints(q_at_contacts, f), x);
     rows[static_cast<std::size_t>(i)] = to_eigen(normal).transpose() * j;
+    // a segment no joint moves along n (a long finger's metacarpal, fixed in the palm) is the palm's
+    if (rows[static_cast<std::size_t>(i)].isZero(0.0)) continue;
     finger_of[static_cast<std::size_t>(i)] = finger_index(f);
   }
   // b = s + A (q_r - q_0); W = A K^-1 A^T (zero between contacts on different fingers)
@@ -37,26 +40,43 @@ void soft_posture(const HandModel& model, const Pose& wrist, const JointVector& 
   for (int i = 0; i < n; ++i) {
     const int f = finger_of[static_cast<std::size_t>(i)];
     b[static_cast<std::size_t>(i)] = contacts[static_cast<std::size_t>(i)].separation_m;
-    if (f >= 0) {
+    if (f < 0) {  // the palm's damper: the gap c_p / k_p ahead at its present rate
+      b[static_cast<std::size_t>(i)] +=
+          settings.palm_damping_n_s_per_m / settings.palm_stiffness_n_per_m * contacts[static_cast<std::size_t>(i)].separation_rate_m_per_s;
+    } else {
       const auto dq = (q_reference - q_at_contacts).segment<kJointsPerFinger>(f * kJointsPerFinger);
       b[static_cast<std::size_t>(i)] += rows[static_cast<std::size_t>(i)].dot(dq);
     }
   }
   // projected Gauss-Seidel on w = b + W f >= 0, 0 <= f <= max, through each finger's joint
   // displacement u_f = K^-1 sum_k A_k^T f_k (W f's row i is A_i u_f), so a sweep costs four
-  // numbers a contact, not a row of W. A palm contact (W_ii = 0) cannot be relieved by the
-  // joints: the palm is held by the wrist, and its force is the bound's while it is in.
+  // numbers a contact, not a row of W. The palm follows no joint: it is a rigid plate on a
+  // translational spring k_p (palm_stiffness_n_per_m), so its contacts share one displacement
+  // u_p = sum_palm n_k f_k / k_p (W's palm block is n_i^T n_k / k_p): together they carry
+  // k_p times the depth whatever the number of hull parts reporting it, a load that varies
+  // continuously with the depth instead of switching between 0 and the bound.
   std::array<double, kMaxSegmentContacts> w_ii{};
-  for (int i = 0; i < n; ++i) w_ii[static_cast<std::size_t>(i)] = compliance * rows[static_cast<std::size_t>(i)].squaredNorm();
+  const double palm_compliance = 1.0 / settings.palm_stiffness_n_per_m;
+  for (int i = 0; i < n; ++i) {
+    w_ii[static_cast<std::size_t>(i)] = finger_of[static_cast<std::size_t>(i)] >= 0
+                                            ? compliance * rows[static_cast<std::size_t>(i)].squaredNorm()
+                                            : palm_compliance;  // n_i^T n_i / k_p, n_i unit
+  }
   std::array<Eigen::Matrix<double, kJointsPerFinger, 1>, kFingerCount> u;
   for (auto& v : u) v.setZero();
+  glm::dvec3& u_palm = out.palm_displacement_m;  // the palm's displacement (world), out of what it touches
+  u_palm = glm::dvec3(0.0);
   std::array<double, kMaxSegmentContacts>& f = out.force_n;
   for (int sweep = 0; sweep < settings.sweeps; ++sweep) {
     for (int i = 0; i < n; ++i) {
       const int fi = finger_of[static_cast<std::size_t>(i)];
       double& force = f[static_cast<std::size_t>(i)];
       if (fi < 0) {
-        force = b[static_cast<std::size_t>(i)] < 0.0 ? settings.max_force_n : 0.0;
+        const glm::dvec3& normal = contacts[static_cast<std::size_t>(i)].normal;
+        const double w = b[static_cast<std::size_t>(i)] + glm::dot(normal, u_palm);
+        const double next = std::clamp(force - w / palm_compliance, 0.0, settings.max_force_n);
+        u_palm += (palm_compliance * (next - force)) * normal;
+        force = next;
         continue;
       }
       const auto& row = rows[static_cast<std::size_t>(i)];
@@ -77,7 +97,10 @@ void soft_posture(const HandModel& model, const Pose& wrist, const JointVector& 
     const int fi = finger_of[static_cast<std::size_t>(i)];
     double gap = contacts[static_cast<std::size_t>(i)].separation_m;
     if (fi >= 0) gap += rows[static_cast<std::size_t>(i)].dot((out.q - q_at_contacts).segment<kJointsPerFinger>(fi * kJointsPerFinger));
+    else gap += glm::dot(contacts[static_cast<std::size_t>(i)].normal, u_palm);
     out.gap_m[static_cast<std::size_t>(i)] = gap;
+    const double wii = w_ii[static_cast<std::size_t>(i)];
+    out.unheld_n[static_cast<std::size_t>(i)] = fi >= 0 && gap < 0.0 && wii > 0.0 ? -gap / wii : 0.0;
   }
 }
 

@@ -3,12 +3,14 @@
 // linearised problem; the force bound; other fingers untouched.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <utility>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "avatar/hand_mesh.hpp"
 #include "avatar/soft_hand.hpp"
 #include "tests/avatar/test_support.hpp"
 
@@ -124,6 +126,39 @@ TEST(SoftHand, ContactsOnOneFingerShareItsJointsByComplementarity) {
   }
   EXPECT_GT(r.force_n[0] + r.force_n[1], 0.0);
   EXPECT_GT(r.force_n[3], 0.0);
+}
+
+
+// The palm follows no joint: its contacts share one displacement on the palm's spring k_p.
+// Two contacts 1 mm in with the same normal (two hull parts touching one flat surface) carry
+// k_p x 1 mm together, not each; with the depth growing at 10 mm/s the damper adds c_p x 10 mm/s;
+// two contacts with normals 60 deg apart solve the 2 x 2 system (W = N^T N / k_p) exactly.
+// Before the palm had a stiffness each took the full bound (20 N) while in.
+TEST(SoftHand, ThePalmYieldsOnItsSpringAndDamper) {
+  const HandModel m = test::model(Side::right, 6);
+  const JointVector q_r = m.mean_rad;
+  const Pose wrist{};
+  SoftHandSettings settings;
+  settings.sweeps = 400;
+  const glm::dvec3 up(0.0, 0.0, 1.0);
+  std::array<SegmentContact, 2> two{SegmentContact{kPalmSlot, {0.0, 0.01, 0.0}, up, -0.001},
+                                    SegmentContact{kPalmSlot, {0.0, 0.05, 0.0}, up, -0.001}};
+  SoftHandResult r;
+  soft_posture(m, wrist, q_r, q_r, two, settings, r);
+  EXPECT_NEAR(r.force_n[0] + r.force_n[1], settings.palm_stiffness_n_per_m * 0.001, 1e-9);
+  EXPECT_NEAR(r.palm_displacement_m.z, 0.001, 1e-12);
+  EXPECT_NEAR(r.gap_m[0], 0.0, 1e-12);
+  EXPECT_EQ(r.q, q_r);  // the fingers keep their posture
+  for (SegmentContact& c : two) c.separation_rate_m_per_s = -0.01;
+  soft_posture(m, wrist, q_r, q_r, two, settings, r);
+  EXPECT_NEAR(r.force_n[0] + r.force_n[1], settings.palm_stiffness_n_per_m * 0.001 + settings.palm_damping_n_s_per_m * 0.01, 1e-9);
+  // normals 60 deg apart, 1 and 1.5 mm in: f = -W^-1 b with W = [[1, 1/2], [1/2, 1]] / k_p
+  const glm::dvec3 tilted(std::sin(M_PI / 3.0), 0.0, std::cos(M_PI / 3.0));
+  two = {{SegmentContact{kPalmSlot, {0.0, 0.01, 0.0}, up, -0.001}, SegmentContact{kPalmSlot, {0.02, 0.01, 0.0}, tilted, -0.0015}}};
+  soft_posture(m, wrist, q_r, q_r, two, settings, r);
+  const double k = settings.palm_stiffness_n_per_m, det = 1.0 - 0.25;
+  EXPECT_NEAR(r.force_n[0], k * (0.001 - 0.5 * 0.0015) / det, 1e-9);
+  EXPECT_NEAR(r.force_n[1], k * (0.0015 - 0.5 * 0.001) / det, 1e-9);
 }
 
 }  // namespace
