@@ -687,6 +687,106 @@ def wrist_turn_knob():
                       dict(WRIST_TURN, range_deg={"twist": [-50, 110]}), [stays])
 
 
+SEGMENTS = [f"{f}.{b}" for f in ("thumb", "index", "middle", "ring", "pinky") for b in ("mc", "pp", "mp", "dp")
+            if not (f == "thumb" and b == "mp")] + ["palm"]
+
+
+def whole(h, **extra):
+    """A hand description with whole-hand contact (every segment touches)."""
+    return dict(h, contact="whole", **extra)
+
+
+def segments_shallow(t_to, at_most=0.001, leave=("thumb.dp", "index.dp")):
+    return [{"label": f"hand.{n} never more than {at_most * 1000:g} mm in anything", "quantity": f"hand.{n}.depth_m",
+             "over_s": [0.0, t_to], "statistic": "max", "at_most": at_most} for n in SEGMENTS if n not in leave]
+
+
+def paper_demo_whole_hand():
+    s = paper_demo("right")
+    s["name"] = "paper demo (right hand) with whole-hand contact"
+    s["description"] += (" Every segment of the hand touches (\"contact\": \"whole\"): the free fingers rest on the "
+                         "table and the objects instead of passing through, none more than 2 mm in (the deepest, the ring "
+                         "finger's tip on the table, 1.57 mm), and the thumb's proximal phalanx presses the held objects, "
+                         "so they move up to 0.1 mm against the devices while held (0.01 mm with the fingertips alone).")
+    s["hand"] = whole(s["hand"])
+    held_whole = [dict(e, label=e["label"].replace("0.01 mm", "0.1 mm"), tolerance_m=1e-4) if "held" in e else e
+                  for e in s["expect"][:-len(ALWAYS)]]
+    s["expect"] = held_whole + segments_shallow(s["duration_s"], at_most=0.002) + ALWAYS
+    return s
+
+
+CRADLE = [0.04, -0.005, 0.024]  # the hollow of the palm from the wrist, world (palm up), 5 mm above it
+KNOCK_CLOSE = 0.01          # the pinch's half gap once closed (m)
+KNOCK_BLOCK = (0.006, 0.02, 0.10)  # x, y, z size (m)
+KNOCK_AT = (0.007, 0.052)   # its centre on the table, just on the thumb side of the middle fingertip
+PALM_UP = [0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0]  # palm +x, +y, +z on world +y, +x, -z: the fingers along +x, palm up
+
+
+def palm_frame_tips(side):
+    """The mean posture's thumb and index tips in the palm frame (m), from hand()'s placement."""
+    q0 = [0.9463566870790335, -0.24277856632729794, -0.052986589063905916, -0.2065429977806816]
+    inv = [q0[0], -q0[1], -q0[2], -q0[3]]
+    mid, d = qrot(inv, [0.0826, 0.0011, -0.0884]), qrot(inv, [0, 1, 0])
+    tips = [[m + sgn * 0.045 * c for m, c in zip(mid, d)] for sgn in (-1, 1)]
+    if side == "right":
+        tips = [[-t[0], t[1], t[2]] for t in tips]
+    return tips
+
+
+def held_still(name, t, wrist, tip, side_of):
+    return finger(name, [{"t_s": 0.0, "position_m": [round(wrist[i] + c, 6) for i, c in enumerate(qrot(PALM_UP, tip))]},
+                         {"t_s": t, "position_m": [round(wrist[i] + c, 6) for i, c in enumerate(qrot(PALM_UP, tip))]}])
+
+
+def cradled_ball_in_palm():
+    r, mass, t = 0.02, 0.08, 3.0
+    wrist = [0.0, 0.0, 0.15]
+    thumb, index = palm_frame_tips("right")
+    fingers = [held_still("thumb", t, wrist, thumb, -1), held_still("index", t, wrist, index, 1)]
+    centre = [wrist[0] + CRADLE[0], wrist[1] + CRADLE[1], wrist[2] + CRADLE[2] + r]
+    obj = {"name": "ball", "shape": {"type": "sphere", "radius_m": r}, "mass_kg": mass, "pose": {"position_m": [round(c, 6) for c in centre]},
+           "material": "plastic", "colour": "#e8702a"}
+    w = mass * G
+    expect = [{"label": f"the palm carries the ball's weight {w:.4f} N (within 2 %) from 1.5 s", "quantity": "hand.palm.normal_force_n",
+               "over_s": [1.5, t], "statistic": st, "at_least" if st == "min" else "at_most": round(w * b, 6)}
+              for st, b in (("min", 0.98), ("max", 1.02))]
+    expect += [{"label": f"the {n} never touches the ball", "quantity": f"{n}.normal_force_n", "over_s": [0.0, t], "statistic": "max",
+                "at_most": 0.0} for n in ("thumb", "index")]
+    expect += [{"label": "the ball stays in the palm (within 1 cm of where it was put)", "quantity": "ball.position_m", "over_s": [0.0, t],
+                "statistic": "drift", "at_most": 0.01}]
+    h = {"side": "right", "synergies": 6, "gains": {"wrist_gain_m_per_n": 0.004},
+         "start": {"wrist": {"position_m": wrist, "orientation": {"quaternion_wxyz": [round(c, 15) for c in PALM_UP]}}}, "contact": "whole"}
+    return scene("a ball cradled in the open palm",
+                 f"The right hand turned palm up, its thumb and index devices held where the mean posture puts their tips; a "
+                 f"{mass * 1000:g} g ball of radius {r * 100:g} cm is let go just above the hollow of the palm. The palm "
+                 "(its spring and damper) carries the ball's weight; the haptic fingertips never touch it.",
+                 t, [TABLE, obj], fingers, expect, h, camera={"position_m": [0.05, -0.35, 0.35], "target_m": [0.05, 0, 0.15]})
+
+
+def middle_finger_knocks_block():
+    """The paper demo's right hand held above the table; thumb and index devices close the pinch in the
+    air and the middle finger, on the synergies alone, sweeps into a tall light block and knocks it over."""
+    t_close, t = 1.5, 3.5
+    path = [(0.0, 0.0, 0.09, 0.045), (0.5, 0.0, 0.09, 0.045), (t_close, 0.0, 0.09, KNOCK_CLOSE), (t, 0.0, 0.09, KNOCK_CLOSE)]
+    fingers = [finger("thumb", keyframes(path, -1, -1.0)), finger("index", keyframes(path, 1, -1.0))]
+    w, d, h = KNOCK_BLOCK
+    block = {"name": "block", "shape": {"type": "box", "size_m": [w, d, h]}, "mass_kg": 0.02,
+             "pose": {"position_m": [KNOCK_AT[0], KNOCK_AT[1], h / 2]}, "material": "plastic", "colour": "#7fb069"}
+    expect = [{"label": "the block is knocked over: tilted more than 1 rad toward the thumb-index line (about -y) at the end",
+               "quantity": "block.rotation_about_rad", "axis": [0, -1, 0], "over_s": [t - 0.2, t], "statistic": "min", "at_least": 1.0}]
+    expect += [{"label": f"the {n}'s proxy never touches the block", "quantity": f"{n}.normal_force_n", "over_s": [0.0, t],
+                "statistic": "max", "at_most": 0.0} for n in ("thumb", "index")]
+    expect += [{"label": "the middle finger pushes it", "quantity": "hand.middle.dp.normal_force_n", "over_s": [0.5, t_close + 0.5],
+                "statistic": "max", "at_least": 0.05}]
+    return scene("the middle finger knocks a block over",
+                 f"The right hand above the table as the paper demo starts; the thumb and index devices close the pinch in "
+                 f"the air (half gap 4.5 to {KNOCK_CLOSE * 100:g} cm in 1 s). The middle finger has no device: the synergies "
+                 f"close it with them, and with whole-hand contact it sweeps into a 20 g block {h * 100:g} cm tall and "
+                 f"{w * 1000:g} mm thin standing beside it and knocks it over. With the fingertips alone it would pass through.",
+                 t, [TABLE, block], fingers, expect, whole(hand("right", (0.0, 0.09))),
+                 camera={"position_m": [0.25, -0.30, 0.20], "target_m": [0.02, 0.04, 0.05]})
+
+
 def write(path, s):
     # a scene's golden state hash is the program's to write (graspsim check --update-hashes): kept
     # from the file as it is, as its last key, where that command puts it
@@ -739,6 +839,7 @@ def main():
     write(os.path.join(reg, "sphere_squeezed_for_one_newton.json"), squeeze_3cm())
     write(os.path.join(reg, "wrist_turn_held_cylinder.json"), wrist_turn_held_cylinder())
     write(os.path.join(reg, "wrist_turn_knob.json"), wrist_turn_knob())
+    write(os.path.join(reg, "paper_demo_whole_hand.json"), paper_demo_whole_hand())
 
 
 main()

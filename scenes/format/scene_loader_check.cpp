@@ -1,5 +1,8 @@
 // Scheduled forces on objects, the camera, the outputs and the expectations of `graspsim check`.
 #include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
 
 #include "scenes/format/expect_hash.hpp"
 #include "scenes/format/quantities.hpp"
@@ -52,6 +55,26 @@ bool check_quantity(const Context& c, const JsonValue& v, const std::string& q) 
       found = true;
       for (const QuantityInfo& info : kContactQuantities) known.push_back(info.name);
     }
+  }
+  // "hand.<segment>.<quantity>" of a hand with whole-hand contact (its columns, quantities.hpp)
+  std::vector<std::string> segment_columns;
+  if (c.scene.hand && c.scene.hand->whole_hand_contact) {
+    subjects.push_back("hand");
+    if (subject == "hand") {
+      found = true;
+      static constexpr std::array<const char*, 4> kBones = {"mc", "pp", "mp", "dp"};
+      for (std::size_t s = 0; s <= kFingerNames.size() * kBones.size(); ++s) {
+        if (!recorded_segment(static_cast<int>(s))) continue;
+        const std::string segment = s == kFingerNames.size() * kBones.size()
+                                        ? std::string("palm")
+                                        : std::string(kFingerNames[s / kBones.size()]) + "." + kBones[s % kBones.size()];
+        for (const QuantityInfo& info : kSegmentQuantities) segment_columns.push_back(segment + "." + std::string(info.name));
+      }
+      for (const std::string& n : segment_columns) known.push_back(n);
+    }
+  }
+  if (!found && subject == "hand") {
+    v.fail_with("\"" + q + "\": the hand's segments are recorded with whole-hand contact: add \"hand\": {\"contact\": \"whole\"}, or remove the expectation");
   }
   if (!found && subject.find('/') != std::string::npos) {
     v.fail_with("\"" + subject + "\" is no recorded contact: add [\"" + subject.substr(0, subject.find('/')) + "\", \"" +

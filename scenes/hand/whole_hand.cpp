@@ -103,7 +103,9 @@ void touch_with_hand(const WholeHandModel& model, const avatar::HandModel& hand,
       }
       const sim::QueryContact& c = state.found[i];
       const auto k = static_cast<std::size_t>(state.contact_count++);
-      state.contacts[k] = {part.slot, c.position_m, c.normal, c.separation_m};
+      // the gap's rate from the body's motion at the point (the palm's damper reads it)
+      const double rate = -glm::dot(c.normal, sim.point_velocity(c.body, c.position_m));
+      state.contacts[k] = {part.slot, c.position_m, c.normal, c.separation_m, rate};
       state.bodies[k] = c.body;
     }
     if (n > state.found.size()) state.contacts_left_out += n - state.found.size();

@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "avatar/synergy_reaction.hpp"
+#include "avatar/wrist_yield.hpp"
 #include "scenes/format/quantities.hpp"
 
 namespace graspsim::scenes::stages {
@@ -152,6 +154,13 @@ bool follow_with_hand(const SessionModel& model, SessionState& state) {
   if (model.whole_hand) {
     touch_with_hand(*model.whole_hand, *model.hand, model.sim, state.sim, avatar::wrist_pose(*model.hand, state.hand), state.hand.q,
                     *state.whole_hand);
+    // the reactions: what the joints' ranges cannot take moves the wrist (avatar/wrist_yield.hpp),
+    // what the joints hold moves z (avatar/synergy_reaction.hpp)
+    const WholeHandState& w = *state.whole_hand;
+    avatar::yield_wrist(*model.hand, std::span<const avatar::SegmentContact>(w.contacts.data(), static_cast<std::size_t>(w.contact_count)),
+                        w.result, state.hand);
+    const avatar::SoftHandSettings& soft = model.whole_hand->soft;
+    avatar::feed_reactions(*model.hand, w.q, soft.joint_stiffness_n_m_per_rad, soft.synergy_reaction_gain_per_n_m, state.hand);
   }
   return true;
 }

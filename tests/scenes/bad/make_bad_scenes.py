@@ -95,6 +95,8 @@ CASES = [
      '"ball" has no quantity "hieght_m"'),
     ("expectation_unknown_subject.json", change(lambda s: s["expect"][0].__setitem__("quantity", "bal.z_m")),
      '"bal.z_m" names no haptic finger or object of this scene (did you mean "ball"?)'),
+    ("expectation_hand_segment_without_whole_hand.json", change(lambda s: s["expect"][0].__setitem__("quantity", "hand.palm.depth_m")),
+     '"hand.palm.depth_m": the hand\'s segments are recorded with whole-hand contact: add "hand": {"contact": "whole"}'),
     ("expectation_after_the_end.json", change(lambda s: s["expect"].__setitem__(0, {"held": "ball", "over_s": [0.1, 5]})),
      "/expect/0/over_s/1: expected a time within the scene's duration_s"),
     ("expectation_without_bound.json", change(lambda s: s["expect"][0].pop("at_least")),

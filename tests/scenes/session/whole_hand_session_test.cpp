@@ -62,10 +62,10 @@ TEST(WholeHandSession, TheFingersFeelTheSameUntilASegmentTouches) {
   }
   std::printf("[ measured ] largest segment force %.3f N, deepest segment %.2f mm\n", largest, 1e3 * deepest);
   EXPECT_GT(largest, 0.0);
-  // the ring and little fingers' tips rest on the table top 0.8 and 2.9 mm deep where their
-  // joints reach their ranges (the soft hand cannot yield past them; the wrist does not yet
-  // take the reaction): bounded, and recorded
-  EXPECT_LT(deepest, 0.003);
+  // the ring and little fingers' tips rest on the table top where their joints reach their
+  // ranges: before the wrist took what the ranges leave (avatar/wrist_yield.hpp) they stayed up
+  // to 3.7 mm in, now under 2 mm
+  EXPECT_LT(deepest, 0.002);
 }
 
 }  // namespace
