@@ -111,6 +111,7 @@ struct HandDescription {
   bool whole_hand_contact = false;
   double joint_stiffness_n_m_per_rad = 0.5;  ///< K_q of the soft-synergy hand, every joint
   double segment_force_limit_n = 20.0;       ///< the most one segment contact pushes
+  double synergy_reaction_gain = 0.01;       ///< k_c, the joints' reaction into z (avatar/synergy_reaction.hpp)
 };
 
 /// How a device's frame sits in the world: x_world = offset_m + scale * orientation * x_device,

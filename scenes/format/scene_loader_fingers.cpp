@@ -165,7 +165,7 @@ void read_wrist_rotation(const JsonValue& w, HandDescription& h) {
 
 void read_hand(Context& c, const JsonValue& v) {
   v.expect_keys({"side", "synergies", "scale", "distal_lengths_m", "gains", "wrist", "start", "contact",
-                 "joint_stiffness_n_m_per_rad", "segment_force_limit_n"});
+                 "joint_stiffness_n_m_per_rad", "segment_force_limit_n", "synergy_reaction_gain"});
   HandDescription h;
   if (const auto x = v.find("side")) h.side = x->choice({"left", "right"}) == "left" ? HandDescription::Side::left : HandDescription::Side::right;
   if (const auto x = v.find("synergies")) h.synergies = x->integer_in(1, 15, "a synergy count n_z from 1 to 15");
@@ -206,8 +206,11 @@ void read_hand(Context& c, const JsonValue& v) {
     h.joint_stiffness_n_m_per_rad = x->number_in(0.01, 100.0, "a joint stiffness from 0.01 to 100 N m/rad");
   }
   if (const auto x = v.find("segment_force_limit_n")) h.segment_force_limit_n = x->number_in(0.01, 1000.0, "a force from 0.01 to 1000 N");
+  if (const auto x = v.find("synergy_reaction_gain")) {
+    h.synergy_reaction_gain = x->number_in(0.0, 1.0, "a gain from 0 to 1 (z per N m per tick; default 0.01)");
+  }
   if (!h.whole_hand_contact) {
-    for (const char* key : {"joint_stiffness_n_m_per_rad", "segment_force_limit_n"})
+    for (const char* key : {"joint_stiffness_n_m_per_rad", "segment_force_limit_n", "synergy_reaction_gain"})
       if (const auto x = v.find(key)) x->fail_with(std::string("\"") + key + "\" is for \"contact\": \"whole\": add it, or remove the key");
   }
   c.scene.hand = h;

@@ -223,6 +223,7 @@ WholeHandModel build_whole_hand(const SceneDescription& scene, const avatar::Han
   avatar::SoftHandSettings soft;
   soft.joint_stiffness_n_m_per_rad = scene.hand->joint_stiffness_n_m_per_rad;
   soft.max_force_n = scene.hand->segment_force_limit_n;
+  soft.synergy_reaction_gain_per_n_m = scene.hand->synergy_reaction_gain;
   try {
     return compile_whole_hand(mesh, haptic, soft);
   } catch (const std::invalid_argument& e) {
