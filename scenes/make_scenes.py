@@ -729,6 +729,34 @@ def wrist_turn_knob():
                       dict(WRIST_TURN, range_deg={"twist": [-50, 110]}), [stays])
 
 
+SEGMENTS = [f"{f}.{b}" for f in ("thumb", "index", "middle", "ring", "pinky") for b in ("mc", "pp", "mp", "dp")
+            if not (f == "thumb" and b == "mp")] + ["palm"]
+
+
+def whole(h, **extra):
+    """A hand description with whole-hand contact (every segment touches)."""
+    return dict(h, contact="whole", **extra)
+
+
+def segments_shallow(t_to, at_most=0.001, leave=("thumb.dp", "index.dp")):
+    return [{"label": f"hand.{n} never more than {at_most * 1000:g} mm in anything", "quantity": f"hand.{n}.depth_m",
+             "over_s": [0.0, t_to], "statistic": "max", "at_most": at_most} for n in SEGMENTS if n not in leave]
+
+
+def paper_demo_whole_hand():
+    s = paper_demo("right")
+    s["name"] = "paper demo (right hand) with whole-hand contact"
+    s["description"] += (" Every segment of the hand touches (\"contact\": \"whole\"): the free fingers rest on the "
+                         "table and the objects instead of passing through, none more than 2 mm in (the deepest, the ring "
+                         "finger's tip on the table, 1.57 mm), and the thumb's proximal phalanx presses the held objects, "
+                         "so they move up to 0.1 mm against the devices while held (0.01 mm with the fingertips alone).")
+    s["hand"] = whole(s["hand"])
+    held_whole = [dict(e, label=e["label"].replace("0.01 mm", "0.1 mm"), tolerance_m=1e-4) if "held" in e else e
+                  for e in s["expect"][:-len(ALWAYS)]]
+    s["expect"] = held_whole + segments_shallow(s["duration_s"], at_most=0.002) + ALWAYS
+    return s
+
+
 def write(path, s):
     # a scene's golden state hash is the program's to write (graspsim check --update-hashes): kept
     # from the file as it is, as its last key, where that command puts it
@@ -783,6 +811,7 @@ def main():
     write(os.path.join(reg, "sphere_squeezed_for_one_newton.json"), squeeze_3cm())
     write(os.path.join(reg, "wrist_turn_held_cylinder.json"), wrist_turn_held_cylinder())
     write(os.path.join(reg, "wrist_turn_knob.json"), wrist_turn_knob())
+    write(os.path.join(reg, "paper_demo_whole_hand.json"), paper_demo_whole_hand())
 
 
 main()

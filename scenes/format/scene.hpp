@@ -139,6 +139,7 @@ struct HandDescription {
   double segment_friction = 0.6;             ///< Coulomb mu at the segments (scenes::kDefaultSegmentFriction)
   /// The palm driven each tick from outside (scenes/session/tracked_wrist.hpp); none: eq. 5.
   std::optional<WristFromDescription> wrist_from;
+  double synergy_reaction_gain = 0.01;       ///< k_c, the joints' reaction into z (avatar/synergy_reaction.hpp)
 };
 
 struct OperatorImpedance {
