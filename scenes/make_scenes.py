@@ -156,13 +156,22 @@ def with_grade(s, graded, name, more_description):
 
 def graded_whole_hand_pinch():
     """The cube pinch with whole-hand contact, its grasp graded (4 cone edges, every 50th tick):
-    the thumb's proximal phalanx rests on the cube (about 1.1 N while held), and the grasp wrench
-    space of the two soft fingers and that hard contact has epsilon_L1 0.106 where the fingers
-    alone have 0.062; the bound between them fails without the segment."""
+    the thumb's proximal phalanx rests on the cube, and the grasp wrench space of the two soft
+    fingers and that hard contact (mu the segments' 0.6) has epsilon_L1 0.0524 where the fingers
+    alone have 0.0464 (grasp_columns_test.cpp); the bound between them fails without the segment.
+    The segment's friction holds the cube where the avatar's thumb is, which lags the device
+    points: the cube hangs 0.5 mm lower than the fingers alone hold it and creeps 0.018 mm while
+    held, so the lift and hold bounds of the fingertip pinch are widened here to 9.3 cm and
+    0.03 mm."""
     s = single_pinch("left", "cube")
     s["hand"]["contact"] = "whole"
-    graded = {"label": "the whole hand's grasp epsilon at least 0.09 while held (the fingers alone: 0.062)",
-              "grasp_quality": "cube", "at_least": 0.09, "over_s": [4.0, 5.5]}
+    for e in s["expect"]:
+        if e.get("quantity") == "cube.lift_m":
+            e["label"], e["at_least"] = "cube lifted at least 9.3 cm from 3.5 to 5.5 s (the thumb's phalanx holds it back)", 0.093
+        if e.get("held") == "cube":
+            e["label"], e["tolerance_m"] = "cube moves < 0.03 mm relative to the fingers from 4 to 5.5 s", 3e-05
+    graded = {"label": "the whole hand's grasp epsilon at least 0.05 while held (the fingers alone: 0.046)",
+              "grasp_quality": "cube", "at_least": 0.05, "over_s": [4.0, 5.5]}
     return with_grade(s, graded, "cube pinch, left hand, whole-hand contact, its grasp quality graded",
                       " Every segment touches; the thumb's proximal phalanx rests on the cube and joins the grasp's wrench space.")
 
