@@ -766,6 +766,57 @@ def paper_demo_whole_hand():
     return s
 
 
+CRADLE = [0.045, -0.0125, 0.0545]  # the ball's centre from the wrist, world (palm up): 1 to 2 mm above the hollow
+PALM_UP = [0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0]  # palm +x, +y, +z on world +y, +x, -z: the fingers along +x, palm up
+
+
+def palm_frame_tips(side):
+    """The mean posture's thumb and index tips in the palm frame (m), from hand()'s placement."""
+    q0 = [0.9463566870790335, -0.24277856632729794, -0.052986589063905916, -0.2065429977806816]
+    inv = [q0[0], -q0[1], -q0[2], -q0[3]]
+    mid, d = qrot(inv, [0.0826, 0.0011, -0.0884]), qrot(inv, [0, 1, 0])
+    tips = [[m + sgn * 0.045 * c for m, c in zip(mid, d)] for sgn in (-1, 1)]
+    if side == "right":
+        tips = [[-t[0], t[1], t[2]] for t in tips]
+    return tips
+
+
+def held_still(name, t, wrist, tip):
+    at = [round(wrist[i] + c, 6) for i, c in enumerate(qrot(PALM_UP, tip))]
+    return finger(name, [{"t_s": 0.0, "position_m": at}, {"t_s": t, "position_m": at}])
+
+
+def cradled_ball_in_palm():
+    """The right hand palm up, an 80 g ball let go just above the hollow of its palm: the hand's
+    segments there (the palm and the metacarpals under it) carry its whole weight, by their
+    normal forces and friction, and the haptic fingertips never touch it."""
+    r, mass, t = 0.02, 0.08, 3.0
+    wrist = [0.0, 0.0, 0.15]
+    thumb, index = palm_frame_tips("right")
+    fingers = [held_still("thumb", t, wrist, thumb), held_still("index", t, wrist, index)]
+    obj = {"name": "ball", "shape": {"type": "sphere", "radius_m": r}, "mass_kg": mass,
+           "pose": {"position_m": [round(wrist[i] + CRADLE[i], 6) for i in range(3)]}, "material": "plastic", "colour": "#e8702a"}
+    expect = [{"label": f"the hand's segments carry the ball's weight ({mass * G:.4f} N) within 2 % from 1.5 s", "quantity": "ball.hand_weight_share",
+               "over_s": [1.5, t], "statistic": st, bound: b} for st, bound, b in (("min", "at_least", 0.98), ("max", "at_most", 1.02))]
+    expect += [{"label": f"the {n} never touches the ball", "quantity": f"{n}.normal_force_n", "over_s": [0.0, t], "statistic": "max",
+                "at_most": 0.0} for n in ("thumb", "index")]
+    expect += [{"label": "no segment more than 1 mm in the ball", "quantity": "ball.hand_depth_m", "over_s": [0.0, t], "statistic": "max",
+                "at_most": 0.001},
+               {"label": "the ball settles in the hollow: within 1 cm of where it was let go", "quantity": "ball.position_m",
+                "over_s": [0.0, t], "statistic": "drift", "at_most": 0.01},
+               {"label": "and rests there: less than 1 mm of motion from 1.5 s", "quantity": "ball.position_m", "over_s": [1.5, t],
+                "statistic": "drift", "at_most": 0.001}]
+    h = {"side": "right", "synergies": 6, "gains": {"wrist_gain_m_per_n": 0.004},
+         "start": {"wrist": {"position_m": wrist, "orientation": {"quaternion_wxyz": [round(c, 15) for c in PALM_UP]}}}, "contact": "whole"}
+    return scene("a ball cradled in the open palm",
+                 f"The right hand turned palm up, its thumb and index devices held where the mean posture puts their tips; a "
+                 f"{mass * 1000:g} g ball of radius {r * 100:g} cm is let go just above the hollow of the palm. It rolls into the "
+                 "hollow, where the palm and the thumb's and middle finger's metacarpals carry its weight (normal forces on the "
+                 "palm's spring and damper, and friction); the haptic fingertips never touch it. (In the hollow three normals "
+                 "hold it: with \"segment_friction\": 0 it rests there as well.)",
+                 t, [TABLE, obj], fingers, expect, h, camera={"position_m": [0.05, -0.35, 0.35], "target_m": [0.05, 0, 0.15]})
+
+
 def write(path, s):
     # a scene's golden state hash is the program's to write (graspsim check --update-hashes): kept
     # from the file as it is, as its last key, where that command puts it
@@ -821,6 +872,7 @@ def main():
     write(os.path.join(reg, "wrist_turn_held_cylinder.json"), wrist_turn_held_cylinder())
     write(os.path.join(reg, "wrist_turn_knob.json"), wrist_turn_knob())
     write(os.path.join(reg, "paper_demo_whole_hand.json"), paper_demo_whole_hand())
+    write(os.path.join(reg, "cradled_ball_in_palm.json"), cradled_ball_in_palm())
 
 
 main()
