@@ -817,6 +817,34 @@ def cradled_ball_in_palm():
                  t, [TABLE, obj], fingers, expect, h, camera={"position_m": [0.05, -0.35, 0.35], "target_m": [0.05, 0, 0.15]})
 
 
+def middle_finger_knocks_block():
+    """The right hand in the air, whole-hand contact: the thumb and index devices close the pinch
+    (half gap 4.5 to 2 cm in 1 s), then carry the hand 8 cm along -x. The middle finger has no
+    device: its posture is the synergies', and it hangs lowest of the fingers (its tip about 2 cm
+    under the pinch), so its middle phalanx meets a light block standing in its way and knocks it
+    over; the haptic fingertips pass above it."""
+    t_close, t_move, t = 1.0, 2.5, 4.0
+    half = 0.02
+    path = [(0.0, 0.0, 0.09, 0.045), (t_close, 0.0, 0.09, half), (t_move, 0.08, 0.09, half), (t, 0.08, 0.09, half)]
+    fingers = [finger("thumb", keyframes(path, -1, -1.0)), finger("index", keyframes(path, 1, -1.0))]
+    size = [0.006, 0.02, 0.075]
+    block = {"name": "block", "shape": {"type": "box", "size_m": size}, "mass_kg": 0.02,
+             "pose": {"position_m": [-0.03, 0.051, size[2] / 2]}, "material": "plastic", "colour": "#7fb069"}
+    expect = [{"label": "the block is knocked over: turned more than 1.2 rad about -y (toward where the hand moves)",
+               "quantity": "block.rotation_about_rad", "axis": [0, -1, 0], "over_s": [0.0, t], "statistic": "max", "at_least": 1.2},
+              {"label": "the middle finger's middle phalanx pushes it", "quantity": "hand.middle.mp.normal_force_n",
+               "over_s": [t_close, t_move], "statistic": "max", "at_least": 0.05}]
+    expect += [{"label": f"the {n}'s proxy never touches anything", "quantity": f"{n}.normal_force_n", "over_s": [0.0, t],
+                "statistic": "max", "at_most": 0.0} for n in ("thumb", "index")]
+    return scene("the middle finger knocks a block over",
+                 "The right hand in the air with whole-hand contact; the thumb and index devices close the pinch (half gap 4.5 to "
+                 "2 cm in 1 s), then carry the hand 8 cm along -x. The middle finger has no device: the synergies give its posture, "
+                 "in which it hangs lowest, and its middle phalanx meets a 20 g block 7.5 cm tall and 6 mm thin standing in its "
+                 "way and knocks it over, while the haptic fingertips pass above it. With the fingertips alone it passes through.",
+                 t, [TABLE, block], fingers, expect, whole(hand("right", (0.0, 0.09))),
+                 camera={"position_m": [-0.25, -0.30, 0.20], "target_m": [-0.02, 0.04, 0.05]})
+
+
 def write(path, s):
     # a scene's golden state hash is the program's to write (graspsim check --update-hashes): kept
     # from the file as it is, as its last key, where that command puts it
@@ -873,6 +901,7 @@ def main():
     write(os.path.join(reg, "wrist_turn_knob.json"), wrist_turn_knob())
     write(os.path.join(reg, "paper_demo_whole_hand.json"), paper_demo_whole_hand())
     write(os.path.join(reg, "cradled_ball_in_palm.json"), cradled_ball_in_palm())
+    write(os.path.join(reg, "middle_finger_knocks_block.json"), middle_finger_knocks_block())
 
 
 main()
