@@ -66,16 +66,22 @@ TEST(MujocoPeer, BothSimulatorsPinchOnTheSameTargets) {
               r.mujoco[1].hold.lift_m * 1e3);
 }
 
-// The ratios and their report and CSV from known statistics.
-TEST(MujocoPeer, TheRatiosAreOursOverMujocosStatisticByStatistic) {
+// Known statistics for the graspsim sides (with the hand named `hand`, and bare) and one MuJoCo side.
+PeerResult known_sides(const std::string& hand) {
   PeerResult r;
-  r.ours.name = "graspsim tick, with the hand";
+  r.ours.name = hand;
   r.ours.stats = {2.0, 4.0, 10.0, 30.0, 2.5};
   r.ours_no_hand.name = "bare";
   r.ours_no_hand.stats = {1.0, 2.0, 5.0, 12.0, 1.2};
   r.mujoco.resize(1);
   r.mujoco[0].name = "MuJoCo";
   r.mujoco[0].stats = {4.0, 5.0, 20.0, 60.0, 4.1};
+  return r;
+}
+
+// The ratios and their report and CSV from known statistics.
+TEST(MujocoPeer, TheRatiosAreOursOverMujocosStatisticByStatistic) {
+  PeerResult r = known_sides("graspsim tick, with the hand");
   r.mujoco[0].hold = {0.1, 2e-4, 0.12};  // lifted, crept 0.2 mm: not held
   const std::vector<PeerRatio> q = peer_ratios(r);
   ASSERT_EQ(q.size(), 2u);
@@ -96,16 +102,9 @@ TEST(MujocoPeer, TheRatiosAreOursOverMujocosStatisticByStatistic) {
 // The whole hand's side, when it ran (it has ticks), is a third graspsim side: its row in the
 // table and the CSV and its ratio over each MuJoCo side, after the bare one.
 TEST(MujocoPeer, TheWholeHandSideIsReportedOnlyWhenItRan) {
-  PeerResult r;
-  r.ours.name = "hand";
-  r.ours.stats = {2.0, 4.0, 10.0, 30.0, 2.5};
-  r.ours_no_hand.name = "bare";
-  r.ours_no_hand.stats = {1.0, 2.0, 5.0, 12.0, 1.2};
+  PeerResult r = known_sides("hand");
   r.ours_whole_hand.name = "whole";
   r.ours_whole_hand.stats = {6.0, 10.0, 40.0, 90.0, 7.0};
-  r.mujoco.resize(1);
-  r.mujoco[0].name = "MuJoCo";
-  r.mujoco[0].stats = {4.0, 5.0, 20.0, 60.0, 4.1};
   EXPECT_EQ(peer_ratios(r).size(), 2u);
   EXPECT_EQ(peer_sides_csv(r).find("\nwhole,"), std::string::npos);
   r.ours_whole_hand.tick_ns = {6000};
