@@ -407,6 +407,43 @@ def realtime_falcons_glove():
     return s
 
 
+def glove_wrist_falcon():
+    # the five fingers of an OpenGloves glove, the palm on a Falcon (the wrist point): each glove
+    # finger's point is its fingertip in the palm frame, mapped each tick by the palm the Falcon
+    # gives ("wrist_from": {"device"}), so its map keeps only a scale. The Falcon's workspace
+    # (y up, z towards the user) is mapped 1.5 times larger, its y onto world z (Rx(90)), its
+    # centre (0, 0, 0.135) onto realtime_falcons_glove's start wrist; the palm keeps that wrist's
+    # orientation. The grip's button 0 (bit 0 of the Falcon's buttons) is the clutch: held, the palm stays put
+    # while the handle moves (re-centring the workspace).
+    scale = 1.5
+    start = realtime_two_falcons()["hand"]["start"]["wrist"]
+    centre = start["position_m"]
+    offset = [centre[0], round(centre[1] + scale * 0.135, 6), centre[2]]
+    wrist = {"backend": "falcon", "index": 0, "options": {"firmware": "falcon_firmware.bin"}, "clutch_button": 0,
+             "map": {"scale": scale, "orientation": {"axis": [1, 0, 0], "angle_deg": 90}, "offset_m": offset}}
+    fingers = []
+    for name in ("thumb", "index", "middle", "ring", "pinky"):
+        f = finger(name, [])
+        f["stiffness_n_per_m"] = 800
+        f["damping_ns_per_m"] = 2
+        f["device"] = {"backend": "glove", "options": {"port": "/dev/ttyUSB0", "baud": 115200}}
+        fingers.append(f)
+    hand_desc = {"side": "right", "synergies": 6, "start": {"wrist": {"orientation": start["orientation"]}},
+                 "wrist_from": {"device": wrist}}
+    s = scene("real time: a force-feedback glove, its wrist on a Novint Falcon, grasps a ball",
+              "A template for graspsim run --realtime: the five fingers of an OpenGloves glove (LucidGloves) on /dev/ttyUSB0 "
+              "at 115200 baud, and the palm on falcon:0 held as the wrist point (\"wrist_from\": {\"device\"}; copy "
+              "Novint's firmware beside this scene as falcon_firmware.bin, or drop options.firmware when it is loaded). "
+              "The glove's fingertips, in the palm frame, move with the Falcon; the Falcon gets zero force; its grip "
+              "button 0 is the clutch. It needs the hardware: graspsim check leaves it out (no expectations), and "
+              "GloveFalconWrist.TheExampleRunsUnderTheEmulators (tests/scenes/hw/glove_wrist_test.cpp, ctest -L scenes) "
+              "runs this file for 1 s against a glove on a pseudo-terminal and a Falcon under umockdev, records it, and "
+              "replays the log to the same bits. No expectations: driven by a person.", 60.0,
+              [TABLE, ball(0.0)], fingers, [], hand_desc)
+    s["expect"] = []
+    return s
+
+
 def realtime_spacemouse():
     # the SpaceMouse's cap, in position mode, moves the index's point within 5 cm of the ball
     f = finger("index", [])
@@ -867,6 +904,7 @@ def main():
     write(os.path.join(HERE, "examples", "realtime_spacemouse.json"), realtime_spacemouse())
     write(os.path.join(HERE, "examples", "realtime_falcons_glove.json"), realtime_falcons_glove())
     write(os.path.join(HERE, "examples", "tracked_wrist.json"), tracked_wrist())
+    write(os.path.join(HERE, "examples", "glove_wrist_falcon.json"), glove_wrist_falcon())
     reg = os.path.join(HERE, "regression")
     os.makedirs(reg, exist_ok=True)
     for side in ("left", "right"):

@@ -42,31 +42,37 @@ class Session {
       recording_ = record ? scenes::make_recording(*model_) : scenes::Recording(model_->column_names, 0);
       scenes::size_snapshots(*model_, snapshots_);
     }
-    samples_.resize(model_->fingers.size());
-    commands_.resize(model_->fingers.size());
+    samples_.resize(model_->devices());
+    commands_.resize(model_->devices());
     scene_hash_ = scene_hash(scene);
   }
 
   std::size_t fingers() const { return model_->fingers.size(); }
+  // Rows of a tick's samples and commands: one per haptic finger, then the wrist device's (a
+  // scene's "wrist_from": {"device"}; its rotation is zero from here, its command always zero).
+  std::size_t devices() const { return model_->devices(); }
+  std::string rows_words() const {
+    return std::to_string(devices()) + (model_->wrist_device ? " devices (the haptic fingers, then the wrist)" : " haptic fingers");
+  }
 
-  // The samples as (n, 3) metres, each finger's device position; buttons: one mask per finger.
+  // The samples as (n, 3) metres, each device's position; buttons: one mask per device.
   void read_samples(const py::handle& positions, const py::handle& buttons) {
     const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(positions);
     if (!a) {
       PyErr_Clear();
-      throw py::type_error("tick: give the device positions as an (n, 3) array or list of metres, n = " + std::to_string(fingers()) +
-                           " haptic fingers");
+      throw py::type_error("tick: give the device positions as an (n, 3) array or list of metres, n = " + rows_words());
     }
-    const bool empty = fingers() == 0 && a.size() == 0;
-    if (!empty && (a.ndim() != 2 || static_cast<std::size_t>(a.shape(0)) != fingers() || a.shape(1) != 3)) {
+    const bool empty = devices() == 0 && a.size() == 0;
+    if (!empty && (a.ndim() != 2 || static_cast<std::size_t>(a.shape(0)) != devices() || a.shape(1) != 3)) {
       std::string shape;
       for (py::ssize_t d = 0; d < a.ndim(); ++d) shape += (d ? ", " : "") + std::to_string(a.shape(d));
-      throw py::value_error("tick: the positions have shape (" + shape + "); the scene has " + std::to_string(fingers()) +
-                            " haptic fingers: give (" + std::to_string(fingers()) + ", 3) metres, one row per finger in the scene's order");
+      throw py::value_error("tick: the positions have shape (" + shape + "); the scene has " + rows_words() + ": give (" +
+                            std::to_string(devices()) + ", 3) metres, one row per finger in the scene's order" +
+                            (model_->wrist_device ? ", then the wrist's" : ""));
     }
     const double* p = a.data();
     const double t = static_cast<double>(state_->tick) * model_->dt_s;
-    for (std::size_t i = 0; i < fingers(); ++i) {
+    for (std::size_t i = 0; i < devices(); ++i) {
       haptics::DeviceSample& s = samples_[i];
       s.position_m = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
       s.timestamp_s = t;
@@ -76,11 +82,11 @@ class Session {
     }
     if (!buttons.is_none()) {
       const auto masks = buttons.cast<std::vector<std::uint32_t>>();
-      if (masks.size() != fingers()) {
-        throw py::value_error("tick: " + std::to_string(masks.size()) + " button masks for " + std::to_string(fingers()) +
-                              " haptic fingers: give one per finger (bit i = button i)");
+      if (masks.size() != devices()) {
+        throw py::value_error("tick: " + std::to_string(masks.size()) + " button masks for " + rows_words() +
+                              ": give one per device (bit i = button i)");
       }
-      for (std::size_t i = 0; i < fingers(); ++i) samples_[i].buttons = masks[i];
+      for (std::size_t i = 0; i < devices(); ++i) samples_[i].buttons = masks[i];
     }
   }
 
@@ -95,17 +101,17 @@ class Session {
   py::array_t<double> tick(const py::handle& positions, const py::handle& buttons) {
     read_samples(positions, buttons);
     raise_on(tick_once());
-    py::array_t<double> out({static_cast<py::ssize_t>(fingers()), py::ssize_t{3}});
+    py::array_t<double> out({static_cast<py::ssize_t>(devices()), py::ssize_t{3}});
     double* o = out.mutable_data();
-    for (std::size_t i = 0; i < fingers(); ++i) std::memcpy(o + 3 * i, &commands_[i].force_n.x, 3 * sizeof(double));
+    for (std::size_t i = 0; i < devices(); ++i) std::memcpy(o + 3 * i, &commands_[i].force_n.x, 3 * sizeof(double));
     return out;
   }
 
   // The C++ side of the Python-versus-C++ tick measurement (bench/python/tick_cost.py): ticks on
   // positions[k] (k ticks of (n, 3)), each timed alone on the steady clock, in nanoseconds.
   py::array_t<std::int64_t> time_ticks(const py::array_t<double, py::array::c_style | py::array::forcecast>& positions) {
-    if (positions.ndim() != 3 || static_cast<std::size_t>(positions.shape(1)) != fingers() || positions.shape(2) != 3) {
-      throw py::value_error("_time_ticks: give (ticks, " + std::to_string(fingers()) + ", 3) positions");
+    if (positions.ndim() != 3 || static_cast<std::size_t>(positions.shape(1)) != devices() || positions.shape(2) != 3) {
+      throw py::value_error("_time_ticks: give (ticks, " + std::to_string(devices()) + ", 3) positions");
     }
     const std::size_t ticks = static_cast<std::size_t>(positions.shape(0));
     py::array_t<std::int64_t> ns(static_cast<py::ssize_t>(ticks));
@@ -113,8 +119,8 @@ class Session {
     const double* p = positions.data();
     for (std::size_t k = 0; k < ticks; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      for (std::size_t i = 0; i < fingers(); ++i) {
-        const double* q = p + (k * fingers() + i) * 3;
+      for (std::size_t i = 0; i < devices(); ++i) {
+        const double* q = p + (k * devices() + i) * 3;
         samples_[i].position_m = {q[0], q[1], q[2]};
         samples_[i].timestamp_s = static_cast<double>(state_->tick) * model_->dt_s;
         samples_[i].sequence = state_->tick;
@@ -185,7 +191,7 @@ void bind_session(py::module_& m) {
   py::class_<Session>(m, "Session", "A scene compiled once, ticked step by step with device samples from Python")
       .def(py::init<const Scene&, bool>(), py::arg("scene"), py::arg("record") = true)
       .def("tick", &Session::tick, py::arg("positions"), py::arg("buttons") = py::none(),
-           "One tick on the fingers' device positions ((n, 3) metres); returns the commands, (n, 3) newtons in each "
+           "One tick on the devices' positions ((n, 3) metres: the fingers', then the wrist device's if any); returns the commands, (n, 3) newtons in each "
            "device's frame. Raises SessionError when the tick refused its inputs (zero force was sent)")
       .def("save", &Session::save, "The whole state now, as bytes that restore() takes in any Session of the same scene (any process)")
       .def("restore", &Session::restore, py::arg("save"), "Back to the state save() gave")
@@ -193,6 +199,8 @@ void bind_session(py::module_& m) {
       .def("state_hash", &Session::state_hash, "The session state's hash (as graspsim.run's state_hash)")
       .def_property_readonly("tick_index", &Session::tick_index, "Ticks done")
       .def_property_readonly("finger_count", &Session::fingers)
+      .def_property_readonly("device_count", &Session::devices,
+                             "Rows of tick()'s positions and commands: the haptic fingers, then the wrist device if the scene has one")
       .def_property_readonly("dt_s", [](const Session& s) { return s.model().dt_s; })
       .def_property_readonly("ticks", [](const Session& s) { return s.model().ticks; }, "The scene's duration in ticks")
       .def_property_readonly("column_names", [](const Session& s) { return s.recording().column_names(); })

@@ -116,3 +116,28 @@ def test_a_refused_tick_raises_session_error(recorded):
 def test_session_refuses_what_is_not_a_scene():
     with pytest.raises(TypeError):
         graspsim.Session({"graspsim_scene": 1})
+
+
+def _wrist_scene():
+    """The index on a scripted device and the palm on a wrist device ("wrist_from": {"device"})."""
+    return {"graspsim_scene": 1, "duration_s": 0.1, "gravity_m_per_s2": [0, 0, 0], "objects": [],
+            "hand": {"side": "right", "synergies": 6,
+                     "wrist_from": {"device": {"backend": "scripted", "trajectory": "still",
+                                               "map": {"scale": 2.0, "offset_m": [0.0, 0.0, 0.1]}}}},
+            "fingers": [{"finger": "index", "device": {"backend": "scripted", "trajectory": "still"}}]}
+
+
+def test_a_wrist_device_is_one_more_row_of_the_ticks_samples_and_commands():
+    session = graspsim.Session(graspsim.scene_from_dict(_wrist_scene()))
+    assert session.finger_count == 1 and session.device_count == 2
+    commands = session.tick([[0.0, 0.1, 0.05], [0.01, 0.0, 0.0]])
+    assert commands.shape == (2, 3)
+    np.testing.assert_array_equal(commands[1], [0.0, 0.0, 0.0])  # the wrist is sent no force
+    # the wrist's row moves the palm, so the hand and the hash: another row, another state
+    same = graspsim.Session(graspsim.scene_from_dict(_wrist_scene()))
+    same.tick([[0.0, 0.1, 0.05], [0.01, 0.0, 0.0]])
+    other = graspsim.Session(graspsim.scene_from_dict(_wrist_scene()))
+    other.tick([[0.0, 0.1, 0.05], [0.02, 0.0, 0.0]])
+    assert same.state_hash() == session.state_hash() != other.state_hash()
+    with pytest.raises(ValueError, match=r"the scene has 2 devices \(the haptic fingers, then the wrist\)"):
+        session.tick([[0.0, 0.1, 0.05]])

@@ -29,6 +29,12 @@ void refuse_hardware(const SessionModel& model) {
     throw SceneError(f.device.where + "/backend: graspsim bench runs offline and \"" + f.device.backend +
                      "\" is a real device; give the finger a scripted or operator device");
   }
+  if (model.wrist_device) {
+    const DeviceDescription& d = *model.scene.hand->wrist_from->device;
+    if (!offline_backend(d.backend))
+      throw SceneError(d.where + "/backend: graspsim bench runs offline and \"" + d.backend +
+                       "\" is a real device; give the wrist a scripted device");
+  }
 }
 
 }  // namespace
@@ -44,8 +50,8 @@ SessionStatus timed_tick(const SessionModel& model, SessionState& state, std::sp
 BenchSession::BenchSession(const SessionModel& model, const haptics::Registry& registry)
     : model_(model),
       state_(std::make_unique<SessionState>(model)),
-      samples_(model.fingers.size()),
-      commands_(model.fingers.size()),
+      samples_(model.devices()),
+      commands_(model.devices()),
       recording_(model.column_names, kRecordedRows) {
   refuse_hardware(model);
   RunOptions options;

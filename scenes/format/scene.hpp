@@ -102,46 +102,6 @@ struct DeviceMap {
   int clutch_button = -1;  ///< while held, moving the device does not move its world point
 };
 
-/// One frame of a tracked-hand recording's wrist joint (OpenXR axes) in its tracking space.
-struct TrackedWristKey {
-  double time_s = 0.0;
-  glm::dvec3 position_m{0.0};
-  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
-};
-
-/// "wrist_from": {"tracked_hand": FILE, "map": {...}}: the palm set each tick from a recording's
-/// wrist joint, mapped into the world as a device's point is (the map of the tracked fingers).
-struct WristFromDescription {
-  std::string file;                   ///< the recording, resolved in the scene's folder
-  std::vector<TrackedWristKey> keys;  ///< its wrist joint, one per frame, times increasing
-  DeviceMap map;                      ///< scale, orientation, offset_m (force_scale unused)
-};
-
-struct HandDescription {
-  enum class Side { right, left } side = Side::left;
-  int synergies = 3;
-  double scale = 1.0;                ///< every bone length times this
-  double thumb_distal_m = 0.022;     ///< dp_T; the other lengths follow Table 1's ratios
-  double index_distal_m = 0.019;     ///< dp_I; middle, ring and pinky follow it
-  // controller gains (avatar::ControllerGains); defaults there
-  std::optional<double> spring_n_per_m, synergy_gain_rad_per_n_m, damping_m2_per_rad2,
-      posture_stiffness_n_m_per_rad, wrist_gain_m_per_n, max_stretch_m;
-  // wrist rotation ("hand": {"wrist": {...}}, avatar::ControllerGains); defaults there
-  std::optional<double> wrist_rotation_gain_rad_per_n_m, wrist_rotation_stiffness_n_m_per_rad;
-  std::optional<double> wrist_flexion_deg, wrist_deviation_deg, wrist_twist_min_deg, wrist_twist_max_deg;
-  std::vector<double> start_z;  ///< empty: the mean posture
-  ScenePose wrist;              ///< palm frame in the world at the start
-  /// "contact": "whole": every segment touches (scenes/hand/whole_hand.hpp), the joints compliant
-  /// about the synergies' posture; "fingertips" (the default): only the haptic fingertips do.
-  bool whole_hand_contact = false;
-  double joint_stiffness_n_m_per_rad = 0.5;  ///< K_q of the soft-synergy hand, every joint
-  double segment_force_limit_n = 20.0;       ///< the most one segment contact pushes
-  double segment_friction = 0.6;             ///< Coulomb mu at the segments (scenes::kDefaultSegmentFriction)
-  /// The palm driven each tick from outside (scenes/session/tracked_wrist.hpp); none: eq. 5.
-  std::optional<WristFromDescription> wrist_from;
-  double synergy_reaction_gain = 0.01;       ///< k_c, the joints' reaction into z (avatar/synergy_reaction.hpp)
-};
-
 struct OperatorImpedance {
   double mass_kg = 0.05;
   double stiffness_n_per_m = 200.0;
@@ -173,6 +133,50 @@ struct DeviceDescription {
   TrajectoryDescription trajectory;  ///< scripted and operator
   OperatorImpedance impedance;       ///< operator
   DeviceMap map;
+};
+
+/// One frame of a tracked-hand recording's wrist joint (OpenXR axes) in its tracking space.
+struct TrackedWristKey {
+  double time_s = 0.0;
+  glm::dvec3 position_m{0.0};
+  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
+};
+
+/// "wrist_from": {"tracked_hand": FILE, "map": {...}}: the palm set each tick from a recording's
+/// wrist joint, mapped into the world as a device's point is (the map of the tracked fingers);
+/// or {"device": {...}}: from one more device's sample each tick (scenes/session/device_wrist.hpp).
+struct WristFromDescription {
+  std::string file;                   ///< the recording, resolved in the scene's folder
+  std::vector<TrackedWristKey> keys;  ///< its wrist joint, one per frame, times increasing
+  DeviceMap map;                      ///< scale, orientation, offset_m (force_scale unused)
+  /// the wrist device (falcon, spacemouse; scripted or replay for tests): its map puts the point
+  /// into the world, `keys` and `file` are then empty
+  std::optional<DeviceDescription> device;
+};
+
+struct HandDescription {
+  enum class Side { right, left } side = Side::left;
+  int synergies = 3;
+  double scale = 1.0;                ///< every bone length times this
+  double thumb_distal_m = 0.022;     ///< dp_T; the other lengths follow Table 1's ratios
+  double index_distal_m = 0.019;     ///< dp_I; middle, ring and pinky follow it
+  // controller gains (avatar::ControllerGains); defaults there
+  std::optional<double> spring_n_per_m, synergy_gain_rad_per_n_m, damping_m2_per_rad2,
+      posture_stiffness_n_m_per_rad, wrist_gain_m_per_n, max_stretch_m;
+  // wrist rotation ("hand": {"wrist": {...}}, avatar::ControllerGains); defaults there
+  std::optional<double> wrist_rotation_gain_rad_per_n_m, wrist_rotation_stiffness_n_m_per_rad;
+  std::optional<double> wrist_flexion_deg, wrist_deviation_deg, wrist_twist_min_deg, wrist_twist_max_deg;
+  std::vector<double> start_z;  ///< empty: the mean posture
+  ScenePose wrist;              ///< palm frame in the world at the start
+  /// "contact": "whole": every segment touches (scenes/hand/whole_hand.hpp), the joints compliant
+  /// about the synergies' posture; "fingertips" (the default): only the haptic fingertips do.
+  bool whole_hand_contact = false;
+  double joint_stiffness_n_m_per_rad = 0.5;  ///< K_q of the soft-synergy hand, every joint
+  double segment_force_limit_n = 20.0;       ///< the most one segment contact pushes
+  double segment_friction = 0.6;             ///< Coulomb mu at the segments (scenes::kDefaultSegmentFriction)
+  /// The palm driven each tick from outside (scenes/session/tracked_wrist.hpp); none: eq. 5.
+  std::optional<WristFromDescription> wrist_from;
+  double synergy_reaction_gain = 0.01;       ///< k_c, the joints' reaction into z (avatar/synergy_reaction.hpp)
 };
 
 struct FingerDescription {

@@ -68,6 +68,8 @@ TrajectoryDescription read_trajectory(const Context& c, const JsonValue& v) {
   return t;
 }
 
+}  // namespace
+
 DeviceDescription read_device(const Context& c, const JsonValue& v) {
   v.expect_keys({"backend", "index", "options", "trajectory", "operator", "map", "clutch_button"});
   DeviceDescription d;
@@ -103,6 +105,8 @@ DeviceDescription read_device(const Context& c, const JsonValue& v) {
   if (const auto b = v.find("clutch_button")) d.map.clutch_button = b->integer_in(0, 31, "a button number from 0 to 31");
   return d;
 }
+
+namespace {
 
 FingerDescription read_finger(const Context& c, const JsonValue& v) {
   v.expect_keys({"finger", "radius_m", "stiffness_n_per_m", "damping_ns_per_m", "hysteresis", "material", "torsion", "device"});
@@ -222,8 +226,15 @@ void read_hand(Context& c, const JsonValue& v) {
     if (v.has("wrist")) w.fail_with("\"wrist_from\" sets the palm each tick: remove \"wrist\" (the turn's gains and range)");
     if (const auto g = v.find("gains"); g && g->has("wrist_gain_m_per_n"))
       w.fail_with("\"wrist_from\" sets the palm each tick: remove \"gains\": {\"wrist_gain_m_per_n\"} (eq. 5's wrist gain)");
-    if (const auto s = v.find("start"); s && s->has("wrist"))
+    const auto s = v.find("start");
+    if (h.wrist_from->device) {
+      // the device gives the palm's origin; its start orientation is the palm's turn at rest
+      if (s && s->has("wrist") && s->at("wrist", "").has("position_m"))
+        s->at("wrist", "").at("position_m", "").fail_with("the wrist device sets the palm's origin each tick: remove \"position_m\" "
+                                                        "(\"orientation\" is the palm's turn with the device at rest)");
+    } else if (s && s->has("wrist")) {
       w.fail_with("\"wrist_from\" sets the palm each tick, from its recording's first frame on: remove \"start\": {\"wrist\"}");
+    }
   }
   c.scene.hand = h;
 }

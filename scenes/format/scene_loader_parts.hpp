@@ -53,6 +53,9 @@ void read_materials(Context& c, const JsonValue& v);              // scene_loade
 void read_objects(Context& c, const JsonValue& v);                // scene_loader_objects.cpp
 void read_hand(Context& c, const JsonValue& v);                   // scene_loader_fingers.cpp
 DeviceMap read_map(const JsonValue& v);                         // scene_loader_fingers.cpp
+/// A device as a finger's "device" is written (backend, index, options, trajectory, operator, map,
+/// clutch_button); where it is made (make_devices) its backend's options are checked.
+DeviceDescription read_device(const Context& c, const JsonValue& v);  // scene_loader_fingers.cpp
 void read_wrist_from(const Context& c, const JsonValue& v, HandDescription& h);  // scene_loader_wrist.cpp
 void read_fingers(Context& c, const JsonValue& v);                // scene_loader_fingers.cpp
 void read_wrenches(Context& c, const JsonValue& v);               // scene_loader_check.cpp

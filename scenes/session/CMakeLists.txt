@@ -10,6 +10,7 @@ add_library(graspsim_session STATIC
   session_stages.cpp
   session_tick.cpp
   tracked_wrist.cpp
+  device_wrist.cpp
   session_bytes.cpp
   kinematic_path.cpp
   json_names.cpp

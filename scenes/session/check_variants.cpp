@@ -29,13 +29,15 @@ SceneDescription turned_about_gravity(const SceneDescription& scene, double angl
     o.angular_velocity_rad_per_s = q * o.angular_velocity_rad_per_s;
     for (PoseKeyframe& k : o.path.keyframes) turn(k.pose);
   }
-  for (FingerDescription& f : s.fingers) {
-    // x_world = offset + scale R x_device becomes q x_world: the offset and R turn with it
-    DeviceMap& m = f.device.map;
+  // x_world = offset + scale R x_device becomes q x_world: the offset and R turn with it
+  const auto turn_map = [&](DeviceMap& m) {
     m.offset_m = q * m.offset_m;
     m.orientation = glm::normalize(q * m.orientation);
-  }
+  };
+  for (FingerDescription& f : s.fingers) turn_map(f.device.map);
   if (s.hand) turn(s.hand->wrist);
+  // a wrist device's palm, exp(R r) start, turns with R and the start
+  if (s.hand && s.hand->wrist_from && s.hand->wrist_from->device) turn_map(s.hand->wrist_from->device->map);
   for (ScheduledWrench& w : s.wrenches) {  // point_m is in the object's frame: it turns with it
     w.force_n = q * w.force_n;
     w.torque_n_m = q * w.torque_n_m;

@@ -78,30 +78,35 @@ std::vector<std::unique_ptr<haptics::Device>> make_devices(const SessionModel& m
     } catch (const std::exception& e) {
       throw SceneError(std::string("--replay: ") + e.what());
     }
-    if (log->devices() != fingers.size()) {
+    if (log->devices() != model.devices()) {
       throw SceneError("--replay " + options.replay_path + ": the log holds " + std::to_string(log->devices()) +
-                       " devices and the scene has " + std::to_string(fingers.size()) +
-                       " haptic fingers: replay a log recorded with this scene");
+                       " devices and the scene has " + std::to_string(fingers.size()) + " haptic fingers" +
+                       (model.wrist_device ? " and a wrist device" : "") + ": replay a log recorded with this scene");
     }
     if (std::abs(log->header.period_s - model.dt_s) > 1e-12) {
       throw SceneError("--replay " + options.replay_path + ": the log was recorded at a period of " +
                        std::to_string(log->header.period_s) + " s and the scene steps " + std::to_string(model.dt_s) + " s");
     }
-    for (std::size_t i = 0; i < fingers.size(); ++i) {
+    for (std::size_t i = 0; i < model.devices(); ++i) {
       out.push_back(std::make_unique<haptics::ReplayDevice>("replay:" + std::to_string(i), log, i));
     }
     return out;
   }
   if (options.registry == nullptr) throw std::logic_error("make_devices: no registry");
   std::map<std::string, int> next_index;
-  for (const FingerDescription& f : fingers) {
-    const DeviceDescription& d = f.device;
+  // the next free name of a backend, unique among the devices made so far
+  const auto name_of = [&](const DeviceDescription& d, const char* user) {
     const int index = d.index >= 0 ? d.index : next_index[d.backend];
     next_index[d.backend] = index + 1;
     const std::string name = d.backend + ":" + std::to_string(index);
     for (const auto& other : out) {
-      if (other->name() == name) throw SceneError(d.where + ": device " + name + " is already used by another finger");
+      if (other->name() == name) throw SceneError(d.where + ": device " + name + " is already used by " + user);
     }
+    return name;
+  };
+  for (const FingerDescription& f : fingers) {
+    const DeviceDescription& d = f.device;
+    const std::string name = name_of(d, "another finger");
     try {
       // a glove's device drives the scene finger it is given to unless it names another
       DeviceDescription with_finger = d;
@@ -109,6 +114,18 @@ std::vector<std::unique_ptr<haptics::Device>> make_devices(const SessionModel& m
       if (d.backend == "glove" && !names_finger)
         with_finger.options.emplace_back("finger", std::string(kFingerNames[static_cast<std::size_t>(f.finger)]));
       out.push_back(make_one(with_finger, name, model.dt_s, *options.registry));
+    } catch (const SceneError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw SceneError(d.where + ": " + e.what());
+    }
+  }
+  // the wrist device last, so that the loop reads, watches and faults it with the fingers'
+  if (model.wrist_device) {
+    const DeviceDescription& d = *model.scene.hand->wrist_from->device;
+    const std::string name = name_of(d, "a finger: give the wrist's \"index\" another");
+    try {
+      out.push_back(make_one(d, name, model.dt_s, *options.registry));
     } catch (const SceneError&) {
       throw;
     } catch (const std::exception& e) {

@@ -18,6 +18,7 @@
 #include "haptics/device.hpp"
 #include "scenes/hand/whole_hand.hpp"
 #include "scenes/session/recording.hpp"
+#include "scenes/session/device_wrist.hpp"
 #include "scenes/session/tracked_wrist.hpp"
 #include "scenes/format/scene.hpp"
 #include "sim/sim.hpp"
@@ -33,6 +34,9 @@ struct CompileOptions {
 struct SessionFinger {
   avatar::Finger finger = avatar::Finger::thumb;
   DeviceMap map;
+  /// A glove's finger with a wrist device: its point is a fingertip in the palm's frame, mapped
+  /// by this tick's palm (point_in_palm, the map's scale kept) instead of the map's offset and turn.
+  bool in_palm = false;
 };
 
 /// A kinematic object's path, by the sim body it moves.
@@ -92,6 +96,8 @@ struct SessionModel {
   std::optional<WholeHandModel> whole_hand;          ///< "contact": "whole": the segments' shapes and the soft hand
   std::size_t segment_columns = 0;                   ///< first column of the hand segments' block
   std::optional<WristTrack> wrist_track;             ///< "wrist_from": the palm set each tick (tracked_wrist.hpp)
+  /// "wrist_from": {"device"}: the palm from one more device, after the fingers' (device_wrist.hpp)
+  std::optional<WristDevice> wrist_device;
   double dt_s = 1e-3;
   std::uint64_t ticks = 0;                 ///< the run's length: duration / dt
   std::vector<std::string> column_names;   ///< of the recording (quantities.hpp)
@@ -103,6 +109,8 @@ struct SessionModel {
   GraspObjects grasp;  ///< the objects whose grasp quality the writer records (none: no columns)
   /// kDivergedSpeed plus twice the fastest start speed of a dynamic object (a fault beyond it)
   double diverged_speed_m_per_s = kDivergedSpeed;
+  /// The devices the tick reads and writes: one per haptic finger, then the wrist device's.
+  std::size_t devices() const { return fingers.size() + (wrist_device ? 1 : 0); }
 };
 
 /// Why the tick stopped feeling: the inputs contact refused (a NaN device point), a body that
@@ -114,7 +122,7 @@ enum class SessionStatus {
   sim_refused_step,
   kinematic_refused_pose,
   body_diverged,  ///< a dynamic object's fastest point beyond SessionModel::diverged_speed_m_per_s
-  wrong_span_sizes,  ///< fewer samples or commands than haptic fingers: nothing was read or written
+  wrong_span_sizes,  ///< fewer samples or commands than devices (model.devices()): nothing was read or written
 };
 
 
@@ -149,10 +157,12 @@ struct SessionState {
   avatar::HandState hand;
   std::optional<WholeHandState> whole_hand;  ///< with whole-hand contact: the shown, compliant posture and its contacts
   std::vector<glm::dvec3> device_points_m;  ///< this tick's, world, one per haptic finger
+  /// this tick's palm from the wrist device (read_inputs; set on the hand by follow_with_hand)
+  avatar::Pose wrist_palm;
   /// Each object's body pose (centre of mass frame) at the tick's start, read from sim once a
   /// tick: contact touches these, and the recording's object block is their shape frames.
   std::vector<sim::Pose> body_poses;
-  std::vector<Clutch> clutches;
+  std::vector<Clutch> clutches;  ///< one per device (model.devices()): the wrist device's last
   sim::StepReport last_step;  ///< what sim's last step said
   SessionStatus status = SessionStatus::ok;
   /// What the refusing module said, for explain_status (not hashed: it follows from the rest).
@@ -192,7 +202,8 @@ void check_scene_cost(const SceneDescription& scene);
 std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const CompileOptions& options);
 
 /// The combined tick (docs/architecture.md): one device sample per haptic finger in, one command per
-/// finger's device out (in its frame), one row of `recording` and a snapshot out.
+/// finger's device out (in its frame), one row of `recording` and a snapshot out; with a wrist
+/// device (device_wrist.hpp) one more of each after the fingers' (its command always zero).
 SessionStatus tick(const SessionModel& model, SessionState& state, std::span<const haptics::DeviceSample> samples_in,
                    std::span<haptics::DeviceCommand> commands_out, Recording& recording, SnapshotBuffer& snapshots);
 

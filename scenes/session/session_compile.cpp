@@ -282,12 +282,22 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
       // the palm follows the recording from its first frame; eq. 5 and the turn must not move it
       m->hand->gains.wrist_gain_m_per_n = 0.0;
       m->hand->gains.wrist_rotation_gain_rad_per_n_m = 0.0;
-      m->wrist_track = compile_wrist_track(*scene.hand->wrist_from);
-      place_tracked_wrist(*m->wrist_track, *m->hand, 0.0, m->hand_start);
+      const WristFromDescription& from = *scene.hand->wrist_from;
+      if (from.device) {
+        // until the first tick reads it, the palm is where the device at its origin puts it
+        m->wrist_device = WristDevice{from.device->map, scene.hand->wrist.orientation};
+        avatar::set_wrist_pose(*m->hand, palm_of_wrist_sample(*m->wrist_device, from.device->map.offset_m, glm::dvec3(0.0)), m->hand_start);
+      } else {
+        m->wrist_track = compile_wrist_track(from);
+        place_tracked_wrist(*m->wrist_track, *m->hand, 0.0, m->hand_start);
+      }
     }
     if (scene.hand->whole_hand_contact) m->whole_hand = build_whole_hand(scene, *m->hand_mesh);
   }
-  for (const FingerDescription& f : scene.fingers) m->fingers.push_back({static_cast<avatar::Finger>(f.finger), f.device.map});
+  for (const FingerDescription& f : scene.fingers) {
+    // a glove's tips are in the palm's frame: with a wrist device they move with the palm
+    m->fingers.push_back({static_cast<avatar::Finger>(f.finger), f.device.map, m->wrist_device && f.device.backend == "glove"});
+  }
   for (std::size_t b = 0; b < scene.objects.size(); ++b) {
     if (scene.objects[b].motion == Motion::kinematic) m->kinematic.push_back({static_cast<sim::BodyId>(b), scene.objects[b].path});
   }

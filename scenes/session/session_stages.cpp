@@ -123,6 +123,16 @@ std::size_t segments_into(const SessionModel& model, const WholeHandState& w, do
   return c;
 }
 
+// A device's mapped point with its clutch: while the button is held the point stays where it was,
+// and the offset gathered stays after release (the workspace re-centred).
+glm::dvec3 clutched(const DeviceMap& map, const glm::dvec3& mapped, const haptics::DeviceSample& sample, Clutch& c) {
+  const bool held = map.clutch_button >= 0 && ((sample.buttons >> map.clutch_button) & 1u) != 0;
+  if (held && !c.held) c.frozen_m = mapped + c.offset_m;  // the point stays where it was
+  if (held) c.offset_m = c.frozen_m - mapped;
+  c.held = held;
+  return mapped + c.offset_m;
+}
+
 }  // namespace
 
 double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm::dvec3& w) {
@@ -131,15 +141,18 @@ double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm
 }
 
 void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state) {
+  // the wrist device first: a glove's fingertips are in the palm it gives
+  if (model.wrist_device) {
+    const std::size_t w = model.fingers.size();
+    const DeviceMap& map = model.wrist_device->map;
+    const glm::dvec3 origin = clutched(map, map.offset_m + map.scale * (map.orientation * samples[w].position_m), samples[w], state.clutches[w]);
+    state.wrist_palm = palm_of_wrist_sample(*model.wrist_device, origin, samples[w].rotation_rad);
+  }
   for (std::size_t i = 0; i < model.fingers.size(); ++i) {
     const DeviceMap& map = model.fingers[i].map;
-    const glm::dvec3 mapped = map.offset_m + map.scale * (map.orientation * samples[i].position_m);
-    Clutch& c = state.clutches[i];
-    const bool held = map.clutch_button >= 0 && ((samples[i].buttons >> map.clutch_button) & 1u) != 0;
-    if (held && !c.held) c.frozen_m = mapped + c.offset_m;  // the point stays where it was
-    if (held) c.offset_m = c.frozen_m - mapped;
-    c.held = held;
-    state.device_points_m[i] = mapped + c.offset_m;
+    const glm::dvec3 mapped = model.fingers[i].in_palm ? point_in_palm(state.wrist_palm, map.scale, samples[i].position_m)
+                                                       : map.offset_m + map.scale * (map.orientation * samples[i].position_m);
+    state.device_points_m[i] = clutched(map, mapped, samples[i], state.clutches[i]);
   }
   for (std::size_t b = 0; b < state.body_poses.size(); ++b) state.body_poses[b] = state.sim.pose(static_cast<sim::BodyId>(b));
 }
@@ -191,6 +204,8 @@ bool follow_with_hand(const SessionModel& model, SessionState& state) {
   if (!model.hand) return true;
   // "wrist_from": the palm where the tracked wrist is at this tick's time, before the update
   if (model.wrist_track) place_tracked_wrist(*model.wrist_track, *model.hand, static_cast<double>(state.tick) * model.dt_s, state.hand);
+  // {"device"}: the palm the wrist device gave this tick (read_inputs)
+  if (model.wrist_device) avatar::set_wrist_pose(*model.hand, state.wrist_palm, state.hand);
   const avatar::UpdateStatus s = avatar::update(*model.hand, hand_targets(model, state), state.hand).status;
   if (s != avatar::UpdateStatus::ok && s != avatar::UpdateStatus::no_active_finger) {
     state.refusal.hand = s;
@@ -233,9 +248,13 @@ bool check_objects(const SessionModel& model, SessionState& state) {
 void write_outputs(const SessionModel& model, const SessionState& state, std::span<haptics::DeviceCommand> commands) {
   for (std::size_t i = 0; i < model.fingers.size(); ++i) {
     const DeviceMap& map = model.fingers[i].map;
-    const glm::dvec3 f = map.force_scale * (glm::conjugate(map.orientation) * state.contact.proxies[i].record.force_n);
+    // a fingertip in the palm's frame feels its force there
+    const glm::dquat& turn = model.fingers[i].in_palm ? state.wrist_palm.orientation : map.orientation;
+    const glm::dvec3 f = map.force_scale * (glm::conjugate(turn) * state.contact.proxies[i].record.force_n);
     commands[i].force_n = f;
   }
+  // the wrist pushes nothing back (a SpaceMouse has no motor; a Falcon as the wrist point holds still)
+  if (model.wrist_device) commands[model.fingers.size()].force_n = glm::dvec3(0.0);
 }
 
 static_assert(kFingerQuantities.size() == 24, "publish() writes the finger block in kFingerQuantities' order");

@@ -15,8 +15,8 @@ namespace graspsim::scenes::stages {
 double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm::dvec3& w);
 
 /// Reads the device samples, the device maps and sim's poses; writes the world device points,
-/// the clutches, and the body poses as this tick sees them (read once: contact touches them,
-/// publish records their shape frames).
+/// the clutches, the wrist device's palm, and the body poses as this tick sees them (read once:
+/// contact touches them, publish records their shape frames).
 void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state);
 /// Reads the kinematic paths and the force schedule at this tick's time; writes sim's kinematic
 /// targets and external wrenches. False if sim refused a kinematic pose.
@@ -36,7 +36,8 @@ bool step_objects(const SessionModel& model, SessionState& state);
 /// Reads sim's velocities; writes the fault's object and speed. False if a dynamic object's
 /// fastest point moves faster than model.diverged_speed_m_per_s (or not finitely): it diverged.
 bool check_objects(const SessionModel& model, SessionState& state);
-/// Reads the proxies' forces; writes one command per finger's device, in the device's frame.
+/// Reads the proxies' forces; writes one command per finger's device, in the device's frame, and
+/// zero to the wrist device.
 void write_outputs(const SessionModel& model, const SessionState& state, std::span<haptics::DeviceCommand> commands);
 /// Reads the whole state (the proxies' records, the poses, sim's contacts of the recorded pairs);
 /// writes the tick's row of the recording and the newest snapshot.
@@ -58,7 +59,7 @@ SessionStatus run_stages(const SessionModel& model, SessionState& state, std::sp
     if (ok()) state.status = why;
   };
   // a caller's mistake, not a device's: nothing is read, written or published
-  if (samples_in.size() < model.fingers.size() || commands_out.size() < model.fingers.size()) {
+  if (samples_in.size() < model.devices() || commands_out.size() < model.devices()) {
     fail(SessionStatus::wrong_span_sizes);
     return SessionStatus::wrong_span_sizes;
   }

@@ -18,7 +18,7 @@ SessionState::SessionState(const SessionModel& model)
                                   : std::nullopt),
       device_points_m(model.fingers.size(), glm::dvec3(0.0)),
       body_poses(model.object_count),
-      clutches(model.fingers.size()) {}
+      clutches(model.devices()) {}
 
 SessionState::SessionState(const SessionState& other) : contact(other.contact), bridge(*other.contact.model) { *this = other; }
 
@@ -30,6 +30,7 @@ SessionState& SessionState::operator=(const SessionState& other) {
   hand = other.hand;
   whole_hand = other.whole_hand;
   device_points_m = other.device_points_m;
+  wrist_palm = other.wrist_palm;
   body_poses = other.body_poses;
   clutches = other.clutches;
   last_step = other.last_step;
@@ -71,8 +72,9 @@ std::string explain_status(const SessionModel& model, const SessionState& state)
     case SessionStatus::sim_refused_step:
       return "the simulation refused to step: " + sim::explain(model.sim, state.sim, state.last_step) + "; zero force was sent";
     case SessionStatus::wrong_span_sizes:
-      return "tick() was given fewer samples or commands than the scene's " + std::to_string(model.fingers.size()) +
-             " haptic fingers (one of each per haptic finger, in the scene's finger order); nothing was sent";
+      return "tick() was given fewer samples or commands than the scene's " + std::to_string(model.devices()) +
+             " devices (one of each per haptic finger, in the scene's finger order" +
+             std::string(model.wrist_device ? ", then the wrist device's" : "") + "); nothing was sent";
     case SessionStatus::kinematic_refused_pose:
       return "the path of kinematic object '" + model.scene.objects[state.refusal.body].name +
              "' gave a pose sim refused: " + sim::explain_move(model.sim, state.refusal.body, state.refusal.pose, state.refusal.move) +

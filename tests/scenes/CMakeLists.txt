@@ -9,7 +9,7 @@ if(TARGET graspsim)
       session/limits_test.cpp session/cli_outputs_test.cpp session/check_test.cpp session/contact_columns_test.cpp
       session/simulation_settings_test.cpp session/recording_stream_test.cpp session/tick_times_test.cpp
       session/check_jobs_test.cpp session/check_junit_test.cpp session/check_hash_test.cpp session/whole_hand_session_test.cpp
-      session/tracked_hand_test.cpp session/tracked_wrist_test.cpp session/grasp_columns_test.cpp
+      session/tracked_hand_test.cpp session/tracked_wrist_test.cpp session/device_wrist_test.cpp session/grasp_columns_test.cpp
     LIBS graspsim::session)
   # check --junit's report is read back by Python's XML parser, where there is one
   find_package(Python3 COMPONENTS Interpreter)
@@ -44,7 +44,7 @@ if(TARGET graspsim_haptics_hw_emulators AND UMOCKDEV_WRAPPER AND UMOCKDEV_FOUND)
   set(CMAKE_CROSSCOMPILING_EMULATOR env UMOCKDEV_WRAPPER=${UMOCKDEV_WRAPPER} /bin/sh
     ${PROJECT_SOURCE_DIR}/tests/haptics/hw/run_under_umockdev.sh)
   graspsim_add_test(NAME scenes_hw_tests LABEL scenes
-    SOURCES hw/realtime_falcons_test.cpp ${PROJECT_SOURCE_DIR}/tests/haptics/hw/umockdev_falcon.cpp
+    SOURCES hw/realtime_falcons_test.cpp hw/glove_wrist_test.cpp ${PROJECT_SOURCE_DIR}/tests/haptics/hw/umockdev_falcon.cpp
     LIBS graspsim::session graspsim::program_registry graspsim_haptics_hw_emulators PkgConfig::UMOCKDEV)
   unset(CMAKE_CROSSCOMPILING_EMULATOR)
 endif()
