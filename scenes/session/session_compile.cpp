@@ -295,8 +295,14 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
     if (scene.hand->whole_hand_contact) m->whole_hand = build_whole_hand(scene, *m->hand_mesh);
   }
   for (const FingerDescription& f : scene.fingers) {
-    // a glove's tips are in the palm's frame: with a wrist device they move with the palm
-    m->fingers.push_back({static_cast<avatar::Finger>(f.finger), f.device.map, m->wrist_device && f.device.backend == "glove"});
+    // a glove's tips are in the palm's frame: with a wrist device they move with the palm, whose
+    // pose replaces the map's offset and turn (a map giving them would be ignored)
+    const bool in_palm = m->wrist_device && f.device.backend == "glove";
+    const DeviceMap& map = f.device.map;
+    if (in_palm && (map.offset_m != glm::dvec3(0.0) || map.orientation != glm::dquat(1.0, 0.0, 0.0, 0.0)))
+      throw SceneError(f.device.where + "/map: the wrist device (\"wrist_from\": {\"device\"}) places the glove's fingertips by "
+                       "the palm each tick: remove \"offset_m\" and \"orientation\" (\"scale\" stays)");
+    m->fingers.push_back({static_cast<avatar::Finger>(f.finger), map, in_palm});
   }
   for (std::size_t b = 0; b < scene.objects.size(); ++b) {
     if (scene.objects[b].motion == Motion::kinematic) m->kinematic.push_back({static_cast<sim::BodyId>(b), scene.objects[b].path});

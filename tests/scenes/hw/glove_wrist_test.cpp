@@ -213,14 +213,19 @@ TEST_F(GloveFalconWrist, UnpluggingTheWristMidRunGivesZeroForceEverywhereAndName
               static_cast<unsigned long long>(r.loop.ticks), pressing, r.loop.message.c_str());
 }
 
-// scenes/examples/glove_wrist_falcon.json as it is but for the glove's port (the pty) and 1 s:
+// scenes/examples/glove_wrist_falcon.json as it is but for the glove's port (the pty, with a
+// longer line timeout) and 1 s:
 // run in real time against the emulators and recorded, its log holds the five glove fingers and
 // the Falcon, and the replay of that log (no device opened) gives the same bits.
 TEST_F(GloveFalconWrist, TheExampleRunsUnderTheEmulators) {
   const std::string example = std::string(GRASPSIM_SOURCE_DIR) + "/scenes/examples/glove_wrist_falcon.json";
   GloveStream glove("A0B1024C2048D0E0\n");
   nlohmann::json doc = nlohmann::json::parse(haptics::read_regular_file(example, std::size_t{1} << 20, "the example"));
-  for (auto& f : doc["fingers"]) f["device"]["options"]["port"] = glove.path();
+  for (auto& f : doc["fingers"]) {
+    f["device"]["options"]["port"] = glove.path();
+    // the emulator's thread on a loaded machine may miss 0.1 s: the glove's watchdog is not under test
+    f["device"]["options"]["line_timeout_s"] = 0.5;
+  }
   doc["duration_s"] = 1.0;
   graspsim::test::ScratchDir dir("glove_wrist_example");
   RunOptions o = options(registry);

@@ -76,6 +76,21 @@ std::unique_ptr<SessionModel> compiled(const std::string& text) {
   return compile_session(parse_scene(text, "wrist.json", ""), test::offline().compile);
 }
 
+// A compiled scene and its state, ticked by the test: one sample and one command per device.
+struct Ticked {
+  explicit Ticked(const std::string& text)
+      : model(compiled(text)), state(*model), recording(make_recording(*model)), samples(model->devices()), commands(model->devices()) {
+    size_snapshots(*model, snapshots);
+  }
+  SessionStatus tick() { return scenes::tick(*model, state, samples, commands, recording, snapshots); }
+  std::unique_ptr<SessionModel> model;
+  SessionState state;
+  Recording recording;
+  SnapshotBuffer snapshots;
+  std::vector<haptics::DeviceSample> samples;
+  std::vector<haptics::DeviceCommand> commands;
+};
+
 double angle_between(const glm::dquat& a, const glm::dquat& b) {
   const glm::dquat d = glm::conjugate(a) * b;
   return 2.0 * std::asin(std::min(1.0, glm::length(glm::dvec3(d.x, d.y, d.z))));
@@ -86,16 +101,13 @@ double angle_between(const glm::dquat& a, const glm::dquat& b) {
 // orientation the start's (a point device turns nothing); the controller (its wrist gains 0)
 // never moved it; the wrist's command is zero; and the tick allocates nothing.
 TEST(DeviceWrist, ThePalmFollowsTheWristDeviceEveryTick) {
-  const std::unique_ptr<SessionModel> model = compiled(wrist_scene(scripted_wrist(), kIndexPress));
+  Ticked t(wrist_scene(scripted_wrist(), kIndexPress));
+  const std::unique_ptr<SessionModel>& model = t.model;
   ASSERT_TRUE(model->wrist_device.has_value());
   EXPECT_FALSE(model->wrist_track.has_value());
   EXPECT_EQ(model->devices(), 2u);
   EXPECT_EQ(model->hand->gains.wrist_gain_m_per_n, 0.0);
   EXPECT_EQ(model->hand->gains.wrist_rotation_gain_rad_per_n_m, 0.0);
-  SessionState state(*model);
-  Recording recording = make_recording(*model);
-  SnapshotBuffer snapshots;
-  size_snapshots(*model, snapshots);
   double worst_position = 0.0, worst_angle = 0.0, travelled = 0.0;
   std::size_t at_warm = 0, at_end = 0;
   glm::dvec3 first(0.0);
@@ -103,11 +115,11 @@ TEST(DeviceWrist, ThePalmFollowsTheWristDeviceEveryTick) {
   auto devices = make_devices(*model, test::offline());
   ASSERT_EQ(devices.size(), 2u);
   EXPECT_EQ(devices[1]->name(), "scripted:1");  // after the index's scripted:0
-  test::drive_offline(*model, state, recording, snapshots, [&](std::uint64_t k, bool before) {
+  test::drive_offline(*model, t.state, t.recording, t.snapshots, [&](std::uint64_t k, bool before) {
     if (before && k == 20) at_warm = graspsim::test::allocation_count();
     if (before) return;
     if (k == model->ticks - 1) at_end = graspsim::test::allocation_count();
-    const avatar::Pose got = avatar::wrist_pose(*model->hand, state.hand);
+    const avatar::Pose got = avatar::wrist_pose(*model->hand, t.state.hand);
     const glm::dvec3 want = kMapOffset + kMapScale * (kMapTurn * path_at(1e-3 * static_cast<double>(k)));
     if (k == 0) first = got.position_m;
     travelled = std::max(travelled, glm::length(got.position_m - first));
@@ -126,31 +138,25 @@ TEST(DeviceWrist, ThePalmFollowsTheWristDeviceEveryTick) {
 // (R the map's turn): exp(R r) start, which is R exp(r) R^-1 start; the origin is its mapped point.
 TEST(DeviceWrist, ASpaceMousesRotationTurnsThePalmAboutTheMappedAxis) {
   const std::string mouse = R"({"backend": "spacemouse", "options": {"control": "position"}, "map": )" + std::string(kMap) + "}";
-  const std::unique_ptr<SessionModel> model = compiled(wrist_scene(mouse, kIndexPress));
-  SessionState state(*model);
-  Recording recording = make_recording(*model);
-  SnapshotBuffer snapshots;
-  size_snapshots(*model, snapshots);
-  std::vector<haptics::DeviceSample> samples(2);
-  std::vector<haptics::DeviceCommand> commands(2);
-  samples[0].position_m = {0.0, 0.0, 0.2};
+  Ticked t(wrist_scene(mouse, kIndexPress));
+  t.samples[0].position_m = {0.0, 0.0, 0.2};
   const glm::dvec3 p(0.01, 0.02, -0.005), r(0.3, -0.2, 0.5);
-  samples[1].position_m = p;
-  samples[1].rotation_rad = r;
-  commands[1].force_n = {1.0, 2.0, 3.0};  // whatever was there: the tick writes zero
-  ASSERT_EQ(tick(*model, state, samples, commands, recording, snapshots), SessionStatus::ok);
-  const avatar::Pose got = avatar::wrist_pose(*model->hand, state.hand);
+  t.samples[1].position_m = p;
+  t.samples[1].rotation_rad = r;
+  t.commands[1].force_n = {1.0, 2.0, 3.0};  // whatever was there: the tick writes zero
+  ASSERT_EQ(t.tick(), SessionStatus::ok);
+  const avatar::Pose got = avatar::wrist_pose(*t.model->hand, t.state.hand);
   const glm::dvec3 world_axis = kMapTurn * (r / glm::length(r));
   const glm::dquat want = glm::angleAxis(glm::length(r), world_axis) * kStart;
   EXPECT_LT(glm::length(got.position_m - (kMapOffset + kMapScale * (kMapTurn * p))), 1e-12);
   EXPECT_LT(angle_between(got.orientation, want), 1e-12);
   EXPECT_NEAR(angle_between(got.orientation, kStart), glm::length(r), 1e-12);
-  EXPECT_EQ(commands[1].force_n, glm::dvec3(0.0));
+  EXPECT_EQ(t.commands[1].force_n, glm::dvec3(0.0));
   // too few samples (the fingers' alone) is the caller's mistake: nothing read or written
-  SessionState fresh(*model);
-  EXPECT_EQ(tick(*model, fresh, std::span(samples.data(), 1), std::span(commands.data(), 1), recording, snapshots),
+  SessionState fresh(*t.model);
+  EXPECT_EQ(tick(*t.model, fresh, std::span(t.samples.data(), 1), std::span(t.commands.data(), 1), t.recording, t.snapshots),
             SessionStatus::wrong_span_sizes);
-  EXPECT_NE(explain_status(*model, fresh).find("2 devices"), std::string::npos) << explain_status(*model, fresh);
+  EXPECT_NE(explain_status(*t.model, fresh).find("2 devices"), std::string::npos) << explain_status(*t.model, fresh);
 }
 
 // A glove's fingertip is in the palm's frame: with a wrist device its world point is the tick's
@@ -159,35 +165,61 @@ TEST(DeviceWrist, ASpaceMousesRotationTurnsThePalmAboutTheMappedAxis) {
 TEST(DeviceWrist, AGlovesTipsAreMappedByTheTicksPalm) {
   const std::string glove = R"({"finger": "index", "stiffness_n_per_m": 500, "device": {"backend": "glove",
       "options": {"port": "/dev/ttyUSB7"}, "map": {"scale": 1.25}}})";
-  const std::unique_ptr<SessionModel> model = compiled(wrist_scene(scripted_wrist(), glove));
-  ASSERT_TRUE(model->fingers[0].in_palm);
-  SessionState state(*model);
-  Recording recording = make_recording(*model);
-  SnapshotBuffer snapshots;
-  size_snapshots(*model, snapshots);
-  std::vector<haptics::DeviceSample> samples(2);
-  std::vector<haptics::DeviceCommand> commands(2);
+  Ticked t(wrist_scene(scripted_wrist(), glove));
+  ASSERT_TRUE(t.model->fingers[0].in_palm);
+  // the palm replaces the map's offset and turn: a glove map giving them is refused, naming it
+  std::string offset = glove;
+  offset.replace(offset.find(R"("scale": 1.25)"), 13, R"("scale": 1.25, "offset_m": [0, 0, 0.1])");
+  try {
+    compiled(wrist_scene(scripted_wrist(), offset));
+    ADD_FAILURE() << "compiled";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("wrist.json: /fingers/0/device/map: the wrist device"), std::string::npos) << e.what();
+  }
   // the tip 9 cm along the palm's fingers (y) and 2 cm to its palm side (-z), 2.5 cm below the
   // palm's origin; the wrist device lowers the palm 0.6 mm a tick from 9 cm up: the tip reaches
   // the table's top (z = -0.05) after some 190 ticks and pushes into it
   const glm::dvec3 tip(0.0, 0.09, -0.02);
   double worst = 0.0, worst_force = 0.0, largest_force = 0.0;
   for (int k = 0; k < 300; ++k) {
-    samples[0].position_m = tip;
-    samples[1].position_m = {0.0, -0.02 - 4e-4 * k, 0.0};  // device y: world z, 1.5 times
-    ASSERT_EQ(tick(*model, state, samples, commands, recording, snapshots), SessionStatus::ok) << explain_status(*model, state);
-    const avatar::Pose palm = avatar::wrist_pose(*model->hand, state.hand);
-    worst = std::max(worst, glm::length(state.device_points_m[0] - (palm.position_m + 1.25 * (palm.orientation * tip))));
-    const glm::dvec3 world_force = state.contact.proxies[0].record.force_n;
-    worst_force = std::max(worst_force, glm::length(commands[0].force_n - glm::conjugate(kStart) * world_force));
+    t.samples[0].position_m = tip;
+    t.samples[1].position_m = {0.0, -0.02 - 4e-4 * k, 0.0};  // device y: world z, 1.5 times
+    ASSERT_EQ(t.tick(), SessionStatus::ok) << explain_status(*t.model, t.state);
+    const avatar::Pose palm = avatar::wrist_pose(*t.model->hand, t.state.hand);
+    worst = std::max(worst, glm::length(t.state.device_points_m[0] - (palm.position_m + 1.25 * (palm.orientation * tip))));
+    const glm::dvec3 world_force = t.state.contact.proxies[0].record.force_n;
+    worst_force = std::max(worst_force, glm::length(t.commands[0].force_n - glm::conjugate(kStart) * world_force));
     largest_force = std::max(largest_force, glm::length(world_force));
-    EXPECT_EQ(commands[1].force_n, glm::dvec3(0.0));
+    EXPECT_EQ(t.commands[1].force_n, glm::dvec3(0.0));
   }
   std::printf("[ measured ] glove tip off palm + 1.25 Q p: %.3g m; force off Q^-1 F: %.3g N (largest %.3f N)\n", worst, worst_force,
               largest_force);
   EXPECT_LT(worst, 1e-12);
   EXPECT_LT(worst_force, 1e-12);
   EXPECT_GT(largest_force, 1.0);  // the tip pressed the table: a force to turn
+}
+
+// The wrist's clutch re-centres the workspace: while its button is held the palm stays where it
+// was whatever the device does; released, the offset it gathered stays (the palm moves on from
+// where it was held, by the device's motion since the release).
+TEST(DeviceWrist, TheWristsClutchHoldsThePalmAndKeepsTheOffset) {
+  const std::string wrist = R"({"backend": "falcon", "clutch_button": 2, "map": )" + std::string(kMap) + "}";
+  Ticked t(wrist_scene(wrist, kIndexPress));
+  t.samples[0].position_m = {0.0, 0.0, 0.2};
+  const auto palm_at = [&](const glm::dvec3& p, std::uint32_t buttons) {
+    t.samples[1].position_m = p;
+    t.samples[1].buttons = buttons;
+    EXPECT_EQ(t.tick(), SessionStatus::ok);
+    return avatar::wrist_pose(*t.model->hand, t.state.hand).position_m;
+  };
+  const glm::dvec3 a(0.01, 0.0, 0.0), b(0.03, 0.01, 0.0), c(0.04, 0.01, -0.01);
+  const glm::dvec3 held = palm_at(a, 0);
+  EXPECT_LT(glm::length(palm_at(a, 1u << 2) - held), 1e-15);
+  EXPECT_LT(glm::length(palm_at(b, 1u << 2) - held), 1e-15) << "held: the palm stays";
+  EXPECT_LT(glm::length(palm_at(b, 0) - held), 1e-15) << "released where it was held";
+  // then it moves by the device's motion since, mapped: scale R (c - b)
+  EXPECT_LT(glm::length(palm_at(c, 0) - (held + kMapScale * (kMapTurn * (c - b)))), 1e-12);
+  EXPECT_LT(glm::length(palm_at(c, 1u << 1) - (held + kMapScale * (kMapTurn * (c - b)))), 1e-12) << "another button is no clutch";
 }
 
 // Recorded with its wrist device, a session log holds fingers + 1 devices and replays to the
