@@ -62,11 +62,17 @@ void segment_friction(const sim::Model& world, const sim::State& sim, double mu,
     bool on_cone = false;
   };
   std::array<Row, avatar::kMaxSegmentContacts> rows{};
-  // the body's velocity change over the step from what is known: gravity, where nothing of
-  // sim's carries the body (no contact of its pushed in the last step), then the friction's. The
-  // segments' normal pushes are left out: where sim's contacts (the table's) stop them, their
-  // part along another contact's surface would be a friction force nothing resists, and a hard
-  // push on an object standing on the table would throw it.
+  // the body's velocity change over the step from what is known, where nothing of sim's
+  // carries the body (no contact of its pushed in the last step): gravity and the wrench already
+  // on it for this step (the proxies' reactions, scheduled forces), then the friction's. Gravity
+  // alone asked the friction for the whole weight where the proxies carry most of it: on its
+  // cone, its direction following each tick's velocity, it rang every other tick (a pinched
+  // 60 g cube by 7 um). Where sim's contacts (the table's) carry the body, neither: the step
+  // holds it. The segments' normal pushes are left out: where sim's contacts stop them, their
+  // part along another contact's surface would be a friction force nothing resists (a hard push
+  // on an object standing on the table would throw it), and in a hollow (a ball cradled on the
+  // palm's spring) each contact's friction would chase the others' spring forces: the weight
+  // the hand carries swung between 0.71 and 1.15 of the ball's.
   std::array<glm::dvec3, avatar::kMaxSegmentContacts> dv{}, dw{};
   const auto push = [&](int g, const glm::dvec3& arm, const glm::dvec3& impulse) {
     const sim::Body& body = world.body(contacts[static_cast<std::size_t>(g)].body);
@@ -82,8 +88,14 @@ void segment_friction(const sim::Model& world, const sim::State& sim, double mu,
     row.group = i;
     for (int k = 0; k < i && row.group == i; ++k)
       if (rows[static_cast<std::size_t>(k)].group >= 0 && contacts[static_cast<std::size_t>(k)].body == c.body) row.group = rows[static_cast<std::size_t>(k)].group;
-    if (row.group == i && !supported(sim, c.body)) dv[static_cast<std::size_t>(i)] = world.settings.gravity_m_per_s2 * dt;
     row.arm = c.point_m - sim.position_m[c.body];
+    const auto g = static_cast<std::size_t>(row.group);
+    if (row.group == i && !supported(sim, c.body)) {
+      const glm::dquat turn = sim.orientation[c.body];
+      const sim::Body& body = world.body(c.body);
+      dv[g] = (world.settings.gravity_m_per_s2 + body.inverse_mass_per_kg * sim.external_force_n[c.body]) * dt;
+      dw[g] = turn * (body.inverse_inertia_per_kg_m2 * (glm::conjugate(turn) * (sim.external_torque_n_m[c.body] * dt)));
+    }
     row.limit = mu * c.normal_force_n * dt;
     const int k = match(last, taken, c, sim);
     if (k >= 0) {

@@ -144,5 +144,43 @@ TEST(SegmentFriction, ALightBodySqueezedBetweenTwoSegmentsStopsWithoutGainingEne
   EXPECT_LE(cone, 1.0 + 1e-12);
 }
 
+// A body held in the air mostly by another force already on it for the step (the proxies'
+// reactions, here a constant external force carrying 0.8 of its weight) and touched by one
+// segment whose cone holds 0.5 m g: the friction takes only the rest, 0.2 m g, inside its cone,
+// and the body stays where it is, to round-off. Friction that saw gravity alone asked the segment
+// for the whole weight, took its cone (0.5 m g) and threw the body up, then pulled it back by
+// its anchor: 7.9 um off after 1 s (in the paper demo, on the cone every tick, a ring).
+TEST(SegmentFriction, TakesOnlyWhatTheForcesAlreadyOnTheBodyLeave) {
+  sim::ModelBuilder builder;
+  sim::BodySettings b;
+  const double m = 0.05, mu = 0.6, share = 0.8;
+  b.shape = sim::SphereSettings{0.02};
+  b.mass_kg = m;
+  const sim::BodyId id = builder.add_body(b);
+  const sim::Model world = builder.build();
+  sim::State state = sim::make_state(world);
+  const double fn = 0.5 * m * kG / mu;  // the cone holds half the weight
+  // the segment pushing along +x, its contact taken at the centre of mass so that the closed form
+  // has no turning (as on the slope above)
+  const FrictionContact c{0, id, glm::dvec3(0.0), {-1.0, 0.0, 0.0}, fn};
+  FrictionAnchors anchors;
+  glm::dvec3 friction(0.0);
+  double worst = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    // what the others put on the body for this step, then the segment's normal push balanced by
+    // a push from the other side (a pinch), so the body is carried only by the segment's friction
+    sim::apply_force_at_point(world, state, id, {-fn, 0.0, share * m * kG}, state.position_m[id]);
+    segment_friction(world, state, mu, std::span<const FrictionContact>(&c, 1), anchors, std::span<glm::dvec3>(&friction, 1));
+    worst = std::max(worst, std::abs(glm::length(friction) - (1.0 - share) * m * kG));
+    sim::apply_force_at_point(world, state, id, -fn * c.normal + friction, c.point_m);
+    sim::step(world, state);
+  }
+  std::printf("[ measured ] carried 0.8 m g by another force: moved %.3g m in 1 s, friction %.9f N (0.2 m g = %.9f N)\n",
+              glm::length(state.position_m[id]), glm::length(friction), (1.0 - share) * m * kG);
+  EXPECT_LT(glm::length(state.position_m[id]), 1e-12);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_NEAR(friction.z, (1.0 - share) * m * kG, 1e-12);
+}
+
 }  // namespace
 }  // namespace graspsim::scenes
