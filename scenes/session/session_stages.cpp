@@ -191,7 +191,8 @@ bool follow_with_hand(const SessionModel& model, SessionState& state) {
   if (!model.hand) return true;
   // "wrist_from": the palm where the tracked wrist is at this tick's time, before the update
   if (model.wrist_track) place_tracked_wrist(*model.wrist_track, *model.hand, static_cast<double>(state.tick) * model.dt_s, state.hand);
-  const avatar::UpdateStatus s = avatar::update(*model.hand, hand_targets(model, state), state.hand).status;
+  const avatar::FingerTargets targets = hand_targets(model, state);
+  const avatar::UpdateStatus s = avatar::update(*model.hand, targets, state.hand).status;
   if (s != avatar::UpdateStatus::ok && s != avatar::UpdateStatus::no_active_finger) {
     state.refusal.hand = s;
     return false;
@@ -202,12 +203,13 @@ bool follow_with_hand(const SessionModel& model, SessionState& state) {
     touch_with_hand(*model.whole_hand, *model.hand, model.sim, state.sim, avatar::wrist_pose(*model.hand, state.hand), state.hand.q,
                     *state.whole_hand);
     // the reactions: what the joints' ranges cannot take moves the wrist (avatar/wrist_yield.hpp),
-    // what the joints hold moves z (avatar/synergy_reaction.hpp)
+    // what the joints hold moves z where the haptic fingertips leave it free (avatar/synergy_reaction.hpp)
     const WholeHandState& w = *state.whole_hand;
     avatar::yield_wrist(*model.hand, std::span<const avatar::SegmentContact>(w.contacts.data(), static_cast<std::size_t>(w.contact_count)),
                         w.result, state.hand);
     const avatar::SoftHandSettings& soft = model.whole_hand->soft;
-    avatar::feed_reactions(*model.hand, w.q, soft.joint_stiffness_n_m_per_rad, soft.synergy_reaction_gain_per_n_m, state.hand);
+    avatar::feed_reactions(*model.hand, w.q, soft.joint_stiffness_n_m_per_rad, soft.synergy_reaction_gain_per_n_m, state.hand,
+                           targets.active);
   }
   return true;
 }

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include <Eigen/Cholesky>
 #include <glm/gtc/quaternion.hpp>
 
 #include "avatar/soft_hand.hpp"
@@ -15,24 +17,24 @@ namespace graspsim::avatar {
 namespace {
 
 struct PlaneCase {
-  HandModel m = test::model(Side::right, 6);
+  HandModel m;
   Pose wrist{{0.1, 0.0, 0.2}, glm::angleAxis(0.4, glm::normalize(glm::dvec3(1, 1, 0)))};
-  HandState state = mean_state(m);
+  HandState state;
   JointVector q0;
   SegmentContact c;
   JointVector a = JointVector::Zero();  // the contact's row n^T J on the whole posture
   SoftHandSettings soft;
-  PlaneCase() {
+  explicit PlaneCase(int synergies = 6, Finger finger = Finger::index) : m(test::model(Side::right, synergies)), state(mean_state(m)) {
     q0 = state.q;
-    const int slot = bone_slot(Finger::index, Bone::mp);
+    const int slot = bone_slot(finger, Bone::mp);
     BonePoses poses;
     bone_poses(m.skeleton, q0, poses);
     const Pose& p = poses[static_cast<std::size_t>(slot)];
     const glm::dvec3 x = p.position_m + p.orientation * glm::dvec3(0.01, -0.006, 0.0);
     const glm::dvec3 n = glm::normalize(glm::dvec3(0.2, 0.9, 0.1));
     c = {slot, wrist.position_m + wrist.orientation * x, wrist.orientation * n, -0.001};
-    const FingerJacobian j = bone_point_jacobian(m.skeleton, Finger::index, Bone::mp, finger_joints(q0, Finger::index), x);
-    a.segment<4>(4) = j.transpose() * test::eigen(n);
+    const FingerJacobian j = bone_point_jacobian(m.skeleton, finger, Bone::mp, finger_joints(q0, finger), x);
+    a.segment<4>(4 * finger_index(finger)) = j.transpose() * test::eigen(n);
     soft.synergy_reaction_gain_per_n_m = 0.5;
   }
   double reference_gap() const { return c.separation_m + a.dot(state.q - q0); }
@@ -110,6 +112,60 @@ TEST(SynergyReaction, NoContactNoChangeAndTheRangesHold) {
     EXPECT_LE(q[j], p.m.limits.upper_rad[j] + 1e-12) << j;
   }
   EXPECT_LT(((q - p.m.limits.lower_rad).cwiseMin(p.m.limits.upper_rad - q)).minCoeff(), 1e-12);  // on a range
+}
+
+// A contact on the middle finger's middle phalanx with the thumb and index haptic (the controller
+// drives their tracked points): the step is
+// k_c M^-2 S^T tau, M = I + G / mu, G = sum_f (J_f S_f)^T (J_f S_f) (here from central finite
+// differences of the tracked points over z, not the analytic Jacobian the code uses): it keeps
+// out of what the tips constrain. Along an eigendirection of G with g the step keeps
+// (mu / (g + mu))^2 of itself and moves the tips sqrt(g) times that, at most
+// max_x sqrt(x) / (1 + x)^2 = (3 / 16) sqrt(3) (at x = g / mu = 1 / 3) times sqrt(mu) |k_c S^T tau|.
+// The plain step (no haptic fingers) moved them 60 times further than that bound.
+TEST(SynergyReaction, TheStepKeepsOutOfWhatTheHapticFingertipsConstrain) {
+  PlaneCase p(10, Finger::middle);  // 10 synergies: the two tips' 6 constraints leave z 4 free directions
+  std::array<bool, kFingerCount> haptic{};
+  haptic[static_cast<std::size_t>(finger_index(Finger::thumb))] = true;
+  haptic[static_cast<std::size_t>(finger_index(Finger::index))] = true;
+  SoftHandResult r;
+  soft_posture(p.m, p.wrist, p.state.q, p.q0, std::span<const SegmentContact>(&p.c, 1), p.soft, r);
+  const double k = p.soft.joint_stiffness_n_m_per_rad, kc = p.soft.synergy_reaction_gain_per_n_m;
+  const Eigen::VectorXd c = kc * (p.m.synergies.transpose() * (k * (r.q - p.state.q)));
+  ASSERT_GT(c.norm(), 0.0);
+  const int n = p.m.synergy_count;
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, n);
+  const double h = 1e-6;
+  for (const Finger f : {Finger::thumb, Finger::index}) {
+    Eigen::MatrixXd jz(3, n);
+    for (int i = 0; i < n; ++i) {
+      SynergyVector up = p.state.z, down = p.state.z;
+      up[i] += h;
+      down[i] -= h;
+      jz.col(i) = test::eigen((tracked_point(p.m, f, synergy_posture(p.m, up)) - tracked_point(p.m, f, synergy_posture(p.m, down))) / (2.0 * h));
+    }
+    g += jz.transpose() * jz;
+  }
+  const double mu = p.m.gains.damping_m2_per_rad2;
+  const Eigen::MatrixXd metric = Eigen::MatrixXd::Identity(n, n) + g / mu;
+  const Eigen::VectorXd expected = metric.ldlt().solve(metric.ldlt().solve(c));
+  const HandState before = p.state;
+  HandState plain = p.state;
+  feed_reactions(p.m, r.q, k, kc, plain);
+  const SynergyReactionResult s = feed_reactions(p.m, r.q, k, kc, p.state, haptic);
+  ASSERT_EQ(s.step_fraction, 1.0);
+  EXPECT_LT((Eigen::VectorXd(s.dz) - expected).norm(), 1e-6 * c.norm());
+  EXPECT_GT(expected.norm(), 0.1 * c.norm());  // a free direction takes some of it
+  const auto tips_moved = [&](const HandState& after) {
+    double worst = 0.0;
+    for (const Finger f : {Finger::thumb, Finger::index})
+      worst = std::max(worst, glm::length(tracked_point(p.m, f, after.q) - tracked_point(p.m, f, before.q)));
+    return worst;
+  };
+  const double bound = 3.0 / 16.0 * std::sqrt(3.0) * std::sqrt(mu) * c.norm();
+  std::printf("[ measured ] step %.3e of %.3e kept; haptic tips moved %.3e m by it, %.3e m by the plain step; bound %.3e m\n",
+              s.dz.norm(), c.norm(), tips_moved(p.state), tips_moved(plain), bound);
+  EXPECT_LE(tips_moved(p.state), bound);
+  EXPECT_GT(tips_moved(plain), 10.0 * bound);
 }
 
 }  // namespace
