@@ -156,22 +156,19 @@ def with_grade(s, graded, name, more_description):
 
 def graded_whole_hand_pinch():
     """The cube pinch with whole-hand contact, its grasp graded (4 cone edges, every 50th tick):
-    the thumb's proximal phalanx rests on the cube, and the grasp wrench space of the two soft
-    fingers and that hard contact (mu the segments' 0.6) has epsilon_L1 0.0524 where the fingers
-    alone have 0.0464 (grasp_columns_test.cpp); the bound between them fails without the segment.
-    The segment's friction holds the cube where the avatar's thumb is, which lags the device
-    points: the cube hangs 0.5 mm lower than the fingers alone hold it and creeps 0.018 mm while
-    held, so the lift and hold bounds of the fingertip pinch are widened here to 9.3 cm and
-    0.03 mm."""
+    the thumb's proximal phalanx rests on the cube's upper edge, and the grasp wrench space of the
+    two soft fingers and that hard contact (mu the segments' 0.6) has epsilon_L1 0.0468 where the
+    two fingers alone have 0.0389 (grasp_columns_test.cpp); the bound between them fails without
+    the segment. The segment's friction holds the cube back while it is lifted, so the cube hangs
+    6 mm lower than the fingers alone hold it and the lift bound of the fingertip pinch is
+    lowered here to 9.3 cm; held, it moves less than 0.01 mm, as with the fingertips."""
     s = single_pinch("left", "cube")
     s["hand"]["contact"] = "whole"
     for e in s["expect"]:
         if e.get("quantity") == "cube.lift_m":
             e["label"], e["at_least"] = "cube lifted at least 9.3 cm from 3.5 to 5.5 s (the thumb's phalanx holds it back)", 0.093
-        if e.get("held") == "cube":
-            e["label"], e["tolerance_m"] = "cube moves < 0.03 mm relative to the fingers from 4 to 5.5 s", 3e-05
-    graded = {"label": "the whole hand's grasp epsilon at least 0.05 while held (the fingers alone: 0.046)",
-              "grasp_quality": "cube", "at_least": 0.05, "over_s": [4.0, 5.5]}
+    graded = {"label": "the whole hand's grasp epsilon at least 0.045 while held (its two fingers alone: 0.039)",
+              "grasp_quality": "cube", "at_least": 0.045, "over_s": [4.0, 5.5]}
     return with_grade(s, graded, "cube pinch, left hand, whole-hand contact, its grasp quality graded",
                       " Every segment touches; the thumb's proximal phalanx rests on the cube and joins the grasp's wrench space.")
 
@@ -756,13 +753,11 @@ def paper_demo_whole_hand():
     s = paper_demo("right")
     s["name"] = "paper demo (right hand) with whole-hand contact"
     s["description"] += (" Every segment of the hand touches (\"contact\": \"whole\"): the free fingers rest on the "
-                         "table and the objects instead of passing through, none more than 2 mm in (the deepest, the ring "
-                         "finger's tip on the table, 1.57 mm), and the thumb's proximal phalanx presses the held objects, "
-                         "so they move up to 0.1 mm against the devices while held (0.01 mm with the fingertips alone).")
+                         "table and the objects instead of passing through, none more than 2 mm in, and the thumb's proximal "
+                         "phalanx presses the held objects, which still move less than 0.01 mm against the devices while "
+                         "held, as with the fingertips alone.")
     s["hand"] = whole(s["hand"])
-    held_whole = [dict(e, label=e["label"].replace("0.01 mm", "0.1 mm"), tolerance_m=1e-4) if "held" in e else e
-                  for e in s["expect"][:-len(ALWAYS)]]
-    s["expect"] = held_whole + segments_shallow(s["duration_s"], at_most=0.002) + ALWAYS
+    s["expect"] = s["expect"][:-len(ALWAYS)] + segments_shallow(s["duration_s"], at_most=0.002) + ALWAYS
     return s
 
 

@@ -172,7 +172,7 @@ TEST(GraspColumns, TheWholeHandsSegmentsJoinTheGrasp) {
   const double tips = contact::grasp_quality(std::span(contacts.data(), 2), object, settings).epsilon_l1;
   std::printf("[ measured ] cube's epsilon_L1 at 4.5 s: %.4f with the segment, %.4f the fingers alone\n", all, tips);
   EXPECT_EQ(col("cube.grasp_epsilon"), all);
-  EXPECT_GT(all, tips * 1.1) << "the segment widens the wrench space (0.0524 against 0.0464)";
+  EXPECT_GT(all, tips * 1.1) << "the segment widens the wrench space (0.0468 against 0.0389)";
   EXPECT_TRUE(std::isnan(col("cube.grasp_epsilon_linf"))) << "past the fingers' own 49 Minkowski points: not evaluated";
   for (const ExpectationResult& e : evaluate_expectations(model, rec)) EXPECT_TRUE(e.passed) << e.label << ": " << e.detail;
 }
