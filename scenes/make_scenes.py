@@ -749,9 +749,9 @@ def segments_shallow(t_to, at_most=0.001, leave=("thumb.dp", "index.dp")):
              "over_s": [0.0, t_to], "statistic": "max", "at_most": at_most} for n in SEGMENTS if n not in leave]
 
 
-def paper_demo_whole_hand():
-    s = paper_demo("right")
-    s["name"] = "paper demo (right hand) with whole-hand contact"
+def paper_demo_whole_hand(side="right"):
+    s = paper_demo(side)
+    s["name"] = f"paper demo ({side} hand) with whole-hand contact"
     s["description"] += (" Every segment of the hand touches (\"contact\": \"whole\"): the free fingers rest on the "
                          "table and the objects instead of passing through, none more than 2 mm in, and the thumb's proximal "
                          "phalanx presses the held objects, which still move less than 0.01 mm against the devices while "
@@ -895,6 +895,7 @@ def main():
     write(os.path.join(reg, "wrist_turn_held_cylinder.json"), wrist_turn_held_cylinder())
     write(os.path.join(reg, "wrist_turn_knob.json"), wrist_turn_knob())
     write(os.path.join(reg, "paper_demo_whole_hand.json"), paper_demo_whole_hand())
+    write(os.path.join(reg, "paper_demo_whole_hand_left.json"), paper_demo_whole_hand("left"))
     write(os.path.join(reg, "cradled_ball_in_palm.json"), cradled_ball_in_palm())
     write(os.path.join(reg, "middle_finger_knocks_block.json"), middle_finger_knocks_block())
 
