@@ -48,7 +48,9 @@ struct SoftHandSettings {
   double palm_damping_n_s_per_m = 20.0;
   int sweeps = 40;                           ///< projected Gauss-Seidel sweeps
   /// k_c, the gain of the joints' reaction into z (synergy_reaction.hpp; z per N m per tick):
-  /// one contact's reference gap closes by r = k_c K_q |S^T a|^2 / |a|^2 a tick (a = J^T n).
+  /// one contact's reference gap closes by r = k_c K_q |S^T a|^2 / |a|^2 a tick (a = J^T n)
+  /// without haptic fingertips; with them the step is filtered by M^-2 of their tracking and
+  /// closes the gap only along what they leave free.
   /// The Santello synergies on 6 columns have |S| = 1.33 (largest singular value), so r is at
   /// most 0.009 at K_q = 0.5: a time constant of at least 110 ticks, slower than the
   /// controller's own 20 (hand_model.hpp), so the fingertips' pull is not fought tick by tick.
