@@ -152,12 +152,13 @@ struct EdgeQuery {
 };
 
 // Do the arcs ab and cd of two Gauss maps cross? (a, b: normals of edge A's faces; c, d: the
-// negated normals of edge B's faces; bxa = b x a, dxc = d x c precomputed.) Only crossing
-// pairs give a face of the Minkowski difference.
-bool is_minkowski_face(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& bxa, const glm::dvec3& c,
-                       const glm::dvec3& d, const glm::dvec3& dxc) {
-  const double cba = glm::dot(c, bxa), dba = glm::dot(d, bxa), adc = glm::dot(a, dxc), bdc = glm::dot(b, dxc);
-  return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
+// negated normals of edge B's faces, given as cba = c . (b x a), dba = d . (b x a), and
+// dxc = d x c.) Only crossing pairs give a face of the Minkowski difference. c . x is
+// -(n . x) for c = -n, bit for bit (negation is exact, and round to nearest is symmetric).
+bool is_minkowski_face(const glm::dvec3& a, const glm::dvec3& b, double cba, double dba, const glm::dvec3& dxc) {
+  if (!(cba * dba < 0.0)) return false;
+  const double adc = glm::dot(a, dxc), bdc = glm::dot(b, dxc);
+  return adc * bdc < 0.0 && cba * bdc > 0.0;
 }
 
 // Sutherland-Hodgman clip of polygon `in` against dot(side, x - a) <= 0.
@@ -190,7 +191,6 @@ std::size_t collide_polytopes(const ConvexShape& a, const Pose& pa, const Convex
   const std::span<glm::dvec3> vb = buf.vertices.first(B.vertices_m.size());
   for (std::size_t i = 0; i < vb.size(); ++i) vb[i] = transform(rel, B.vertices_m[i]);
   const std::span<glm::dvec3> nb = buf.face_normals.first(B.faces.size());
-  for (std::size_t f = 0; f < nb.size(); ++f) nb[f] = rotate(rel.orientation, B.faces[f].normal);
   auto b_normal = [&](std::uint32_t f) { return nb[f]; };
   auto b_offset = [&](std::uint32_t f, const glm::dvec3& n) { return B.faces[f].offset_m + glm::dot(n, rel.position_m); };
 
@@ -202,6 +202,8 @@ std::size_t collide_polytopes(const ConvexShape& a, const Pose& pa, const Convex
     if (s > margin) return 0;
     if (s > face_a.separation) face_a = {s, f};
   }
+  // b's normals only once a's faces have not told the pair apart
+  for (std::size_t f = 0; f < nb.size(); ++f) nb[f] = rotate(rel.orientation, B.faces[f].normal);
   for (std::uint32_t f = 0; f < B.faces.size(); ++f) {
     const glm::dvec3 n = b_normal(f);
     double s = INFINITY;
@@ -210,26 +212,28 @@ std::size_t collide_polytopes(const ConvexShape& a, const Pose& pa, const Convex
     if (s > margin) return 0;
     if (s > face_b.separation) face_b = {s, f};
   }
-  // b's edge arcs once per pair: c, d and d x c
-  const std::span<glm::dvec3> arcs = buf.edge_arcs.first(3 * B.edges.size());
-  for (std::size_t j = 0; j < B.edges.size(); ++j) {
-    arcs[3 * j] = -nb[B.edges[j].face0];
-    arcs[3 * j + 1] = -nb[B.edges[j].face1];
-    arcs[3 * j + 2] = glm::cross(arcs[3 * j + 1], arcs[3 * j]);
-  }
+  // b's edge arcs once per pair: d x c (c, d the negated normals of the edge's faces; the cross
+  // product of the two negated is that of the two, bit for bit)
+  const std::span<glm::dvec3> arcs = buf.edge_arcs.first(B.edges.size());
+  for (std::size_t j = 0; j < B.edges.size(); ++j) arcs[j] = glm::cross(-nb[B.edges[j].face1], -nb[B.edges[j].face0]);
+  // the side of each of b's normals of the plane of a's arc, once per edge of a, not twice per
+  // edge pair (the half of the Gauss-map test that most pairs fail)
+  const std::span<double> side = buf.face_sides.first(B.faces.size());
   EdgeQuery edge;
   for (std::uint32_t i = 0; i < A.edges.size(); ++i) {
     const auto& ea = A.edges[i];
     const glm::dvec3 pa0 = va[ea.v0], da = va[ea.v1] - pa0;
     const glm::dvec3 na0 = A.faces[ea.face0].normal, na1 = A.faces[ea.face1].normal;
     const glm::dvec3 bxa = glm::cross(na1, na0);
+    const double parallel_da = 1e-6 * glm::length(da);  // the first factor of the parallel test's bound, once per edge of a
+    for (std::size_t f = 0; f < side.size(); ++f) side[f] = glm::dot(nb[f], bxa);
     for (std::uint32_t j = 0; j < B.edges.size(); ++j) {
       const auto& eb = B.edges[j];
-      if (!is_minkowski_face(na0, na1, bxa, arcs[3 * j], arcs[3 * j + 1], arcs[3 * j + 2])) continue;
+      if (!is_minkowski_face(na0, na1, -side[eb.face0], -side[eb.face1], arcs[j])) continue;
       const glm::dvec3 pb0 = vb[eb.v0], db = vb[eb.v1] - pb0;
       glm::dvec3 axis = glm::cross(da, db);
       const double len = glm::length(axis);
-      if (len < 1e-6 * glm::length(da) * glm::length(db)) continue;  // parallel edges: a face axis covers it
+      if (len < parallel_da * glm::length(db)) continue;  // parallel edges: a face axis covers it
       axis /= len;
       // outward from a: away from a point inside it (not its frame's origin, which for a
       // compound's part lies outside the part)

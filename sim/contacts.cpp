@@ -71,7 +71,7 @@ void carry_impulses(const ContactManifold& prev, double near, ContactManifold& m
 
 std::size_t update_contacts(const Model& model, State& s) {
   StepScratch& w = s.scratch;
-  const NarrowphaseBuffers buffers{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates};
+  const NarrowphaseBuffers buffers{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates, w.face_sides};
   const double dt = model.settings.dt_s;
   const double spec = model.settings.speculative_distance_m;
   const double near = 0.25 * spec;

@@ -11,10 +11,11 @@ namespace graspsim::sim {
 struct NarrowphaseBuffers {
   std::span<glm::dvec3> vertices;      ///< >= largest polytope
   std::span<glm::dvec3> face_normals;  ///< >= most faces
-  std::span<glm::dvec3> edge_arcs;     ///< >= 3 x most edges
+  std::span<glm::dvec3> edge_arcs;     ///< >= most edges
   std::span<glm::dvec3> clip_in, clip_out;  ///< >= 2 x largest face + 8
   std::span<std::uint32_t> clip_in_ids, clip_out_ids;
   std::span<ContactPoint> candidates;  ///< >= both of the above
+  std::span<double> face_sides;        ///< >= most faces
 };
 
 /// One convex shape as the pair functions see it: a body's own shape, or one part of a

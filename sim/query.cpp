@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 
 #include <glm/geometric.hpp>
@@ -26,22 +27,34 @@ double reach_of(const QueryShape& s) {
 // shapes' points on its own path, a few 1e-16 m apart from theirs at the scenes' metre sizes.
 constexpr double kBallSlackM = 1e-9;
 
-// Whether a ball reaches the body's world box (its local box turned by the pose) within margin;
-// a half-space: whether it dips within reach of the plane. The ball holds every point of the
-// shape, so where it does not reach, collide_shapes finds no point within the margin either
-// (collide_half_space: no vertex or core end within it) and the results are those without
-// the test; it spares the pair test of every hand part high over the table.
-bool ball_reaches(const Body& body, const Pose& pose, const glm::dvec3& centre, double radius) {
+// A body's world box: its local box turned by the pose (a half-space: its plane's normal and
+// offset), made as the ball test below has always made it, so that a kept one gives the same bits.
+void bound_body(const Body& body, const Pose& pose, glm::dvec3& centre_m, glm::dvec3& half_m) {
   if (body.kind == ShapeKind::half_space) {
-    const glm::dvec3 n = pose.orientation * glm::dvec3(0.0, 0.0, 1.0);
-    return glm::dot(n, centre) - glm::dot(n, pose.position_m) <= radius + kBallSlackM;
+    centre_m = pose.orientation * glm::dvec3(0.0, 0.0, 1.0);
+    half_m = glm::dvec3(glm::dot(centre_m, pose.position_m), 0.0, 0.0);
+    return;
   }
   const glm::dmat3 r = glm::mat3_cast(pose.orientation);
-  const glm::dvec3 c = pose.position_m + r * body.local_bounds_center_m;
-  glm::dvec3 half(0.0);
+  centre_m = pose.position_m + r * body.local_bounds_center_m;
+  half_m = glm::dvec3(0.0);
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) half[i] += std::abs(r[j][i]) * body.local_bounds_half_m[j];
-  const glm::dvec3 d = glm::max(glm::abs(centre - c) - half, glm::dvec3(0.0));
+    for (int j = 0; j < 3; ++j) half_m[i] += std::abs(r[j][i]) * body.local_bounds_half_m[j];
+}
+
+bool same_bits(const Pose& a, const Pose& b) {
+  return std::memcmp(&a.position_m, &b.position_m, sizeof a.position_m) == 0 &&
+         std::memcmp(&a.orientation, &b.orientation, sizeof a.orientation) == 0;
+}
+
+// Whether a ball reaches the body's world box (bound_body) within margin; a half-space: whether
+// it dips within reach of the plane. The ball holds every point of the shape, so where it does
+// not reach, collide_shapes finds no point within the margin either (collide_half_space: no
+// vertex or core end within it) and the results are those without the test; it spares the
+// pair test of every hand part high over the table.
+bool ball_reaches(ShapeKind kind, const glm::dvec3& box_centre, const glm::dvec3& box_half, const glm::dvec3& centre, double radius) {
+  if (kind == ShapeKind::half_space) return glm::dot(box_centre, centre) - box_half.x <= radius + kBallSlackM;
+  const glm::dvec3 d = glm::max(glm::abs(centre - box_centre) - box_half, glm::dvec3(0.0));
   return glm::dot(d, d) <= radius * radius;
 }
 
@@ -142,7 +155,8 @@ QueryScratch::QueryScratch(const Model& model, std::span<const ConvexPolytope* c
   const std::size_t clip = 2 * face_vertices + 8;
   vertices_.resize(vertices);
   face_normals_.resize(faces);
-  edge_arcs_.resize(3 * edges);
+  edge_arcs_.resize(edges);
+  face_sides_.resize(faces);
   clip_in_.resize(clip);
   clip_out_.resize(clip);
   clip_in_ids_.resize(clip);
@@ -153,12 +167,13 @@ QueryScratch::QueryScratch(const Model& model, std::span<const ConvexPolytope* c
     polytope_rows_.emplace_back(p, static_cast<std::uint32_t>(polytope_rows_.size()));
   std::sort(polytope_rows_.begin(), polytope_rows_.end(), by_address);
   separating_.assign(polytope_rows_.size() * body_count_, kUnknown);
+  body_bounds_.resize(body_count_);
 }
 
 std::size_t query_contacts(const Model& model, const State& state, const QueryShape& shape, const Pose& pose,
                            double margin_m, QueryScratch& w, std::span<QueryContact> out) {
   const NarrowphaseBuffers buffers{w.vertices_, w.face_normals_, w.edge_arcs_, w.clip_in_, w.clip_out_,
-                                   w.clip_in_ids_, w.clip_out_ids_, w.candidates_};
+                                   w.clip_in_ids_, w.clip_out_ids_, w.candidates_, w.face_sides_};
   const ConvexShape query{shape.kind, shape.polytope, shape.radius_m, shape.half_height_m};
   const bool bounded = shape.bound_radius_m > 0.0;
   const double reach = (bounded ? shape.bound_radius_m : reach_of(shape)) + margin_m;
@@ -179,7 +194,14 @@ std::size_t query_contacts(const Model& model, const State& state, const QuerySh
   for (BodyId b = 0; b < model.body_count(); ++b) {
     const Body& body = model.bodies[b];
     const Pose pb = state.pose(b);
-    if (!ball_reaches(body, pb, centre, reach)) continue;
+    QueryScratch::BodyBound spare;  // for a scratch made for another model
+    QueryScratch::BodyBound& box = w.body_count_ == model.body_count() ? w.body_bounds_[b] : spare;
+    if (!box.known || !same_bits(box.pose, pb)) {
+      bound_body(body, pb, box.centre_m, box.half_m);
+      box.pose = pb;
+      box.known = true;
+    }
+    if (!ball_reaches(body.kind, box.centre_m, box.half_m, centre, reach)) continue;
     const bool compound = body.kind == ShapeKind::compound;
     const bool keeps = kept != nullptr && !compound && body.kind != ShapeKind::half_space;
     if (keeps && kept[b] >= 0) {

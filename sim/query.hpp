@@ -56,11 +56,20 @@ class QueryScratch {
   friend std::size_t query_contacts(const Model&, const State&, const QueryShape&, const Pose&, double, QueryScratch&,
                                     std::span<QueryContact>);
   std::vector<glm::dvec3> vertices_, face_normals_, edge_arcs_, clip_in_, clip_out_;
+  std::vector<double> face_sides_;
   std::vector<std::uint32_t> clip_in_ids_, clip_out_ids_;
   std::vector<ContactPoint> candidates_;
   // one pair's manifold, made once (zeroing its points on every query was a tenth of its time)
   ContactManifold manifold_;
   std::uint64_t pair_tests_ = 0;
+  // Each body's world box (a half-space: its plane), kept with the pose it was made at: the
+  // shapes of one tick query the same poses, and the box was a third of a query's own time.
+  struct BodyBound {
+    Pose pose;
+    bool known = false;
+    glm::dvec3 centre_m{0.0}, half_m{0.0};  ///< a half-space: its normal in centre_m, dot(n, position) in half_m.x
+  };
+  std::vector<BodyBound> body_bounds_;
   // The last separating face of each query polytope and body (query.cpp, "separating faces"):
   // the polytopes sorted by address with their rows, then a row of body_count entries each.
   std::vector<std::pair<const ConvexPolytope*, std::uint32_t>> polytope_rows_;

@@ -107,6 +107,7 @@ void StepScratch::resize_like(const StepScratch& o) {
   size(vertices_m, o.vertices_m);
   size(face_normals, o.face_normals);
   size(edge_arcs, o.edge_arcs);
+  size(face_sides, o.face_sides);
   size(clip_in_m, o.clip_in_m);
   size(clip_out_m, o.clip_out_m);
   size(clip_in_ids, o.clip_in_ids);
@@ -153,7 +154,8 @@ State make_state(const Model& model) {
   w.turned_rad.resize(n);
   w.vertices_m.resize(std::max<std::size_t>(model.max_polytope_vertices, 8));
   w.face_normals.resize(std::max<std::size_t>(model.max_polytope_faces, 6));
-  w.edge_arcs.resize(3 * std::max<std::size_t>(model.max_polytope_edges, 12));
+  w.edge_arcs.resize(std::max<std::size_t>(model.max_polytope_edges, 12));
+  w.face_sides.resize(w.face_normals.size());
   const std::size_t clip = 2 * model.max_face_vertices + 8;
   w.clip_in_m.resize(clip);
   w.clip_out_m.resize(clip);

@@ -45,7 +45,8 @@ struct StepScratch {
   double elapsed_s = 0.0;  ///< sub-steps done, in s (a kinematic body's move is its speed times it)
   std::vector<glm::dvec3> vertices_m;                  ///< one polytope transformed
   std::vector<glm::dvec3> face_normals;                ///< and its face normals
-  std::vector<glm::dvec3> edge_arcs;                   ///< and its edges' Gauss-map arcs (3 each)
+  std::vector<glm::dvec3> edge_arcs;                   ///< and its edges' Gauss-map arcs
+  std::vector<double> face_sides;                      ///< its normals' sides of the other's arc
   std::vector<glm::dvec3> clip_in_m, clip_out_m;       ///< face clipping
   std::vector<std::uint32_t> clip_in_ids, clip_out_ids;
   std::vector<ContactPoint> candidates;                ///< contact points before reduction

@@ -84,14 +84,20 @@ void touch_with_hand(const WholeHandModel& model, const avatar::HandModel& hand,
   avatar::bone_transforms(hand.skeleton, state.q, bones);
   state.contact_count = 0;
   state.contacts_left_out = 0;
+  // a bone's turn as a quaternion, made once for the hull parts that share it (they follow one another)
+  int turn_slot = -1;
+  glm::dquat bone_turn(1.0, 0.0, 0.0, 0.0);
   for (std::size_t part_index = 0; part_index < model.parts.size(); ++part_index) {
     const WholeHandModel::Part& part = model.parts[part_index];
     // the part in the world: wrist * bone * in_bone (the palm's bone frame is the palm frame)
     sim::Pose in_palm = part.in_bone;
     if (part.slot < avatar::kPalmSlot) {
       const avatar::Transform& t = bones[static_cast<std::size_t>(part.slot)];
-      const Eigen::Quaterniond r(t.linear());
-      const glm::dquat bone_turn(r.w(), r.x(), r.y(), r.z());
+      if (part.slot != turn_slot) {
+        const Eigen::Quaterniond r(t.linear());
+        bone_turn = glm::dquat(r.w(), r.x(), r.y(), r.z());
+        turn_slot = part.slot;
+      }
       const Eigen::Vector3d o = t * Eigen::Vector3d(part.in_bone.position_m.x, part.in_bone.position_m.y, part.in_bone.position_m.z);
       in_palm = {{o.x(), o.y(), o.z()}, bone_turn * part.in_bone.orientation};
     }

@@ -28,7 +28,7 @@ Pair collide(const ShapeSettings& a, const Pose& pa, const ShapeSettings& b, con
   Pair p{builder.build(), {}, {}};
   p.state = make_state(p.model);
   StepScratch& w = p.state.scratch;
-  const NarrowphaseBuffers buf{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates};
+  const NarrowphaseBuffers buf{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates, w.face_sides};
   p.manifold.body_a = 0, p.manifold.body_b = 1;
   collide_bodies(p.model.bodies[0], p.state.pose(0), p.model.bodies[1], p.state.pose(1), margin, buf, p.manifold);
   return p;
@@ -190,7 +190,7 @@ TEST(Narrowphase, RandomOverlapsOfEveryPairKindGiveFiniteUnitNormalsAndAtMostFou
   const Model model = builder.build();
   State state = make_state(model);
   StepScratch& w = state.scratch;
-  const NarrowphaseBuffers buf{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates};
+  const NarrowphaseBuffers buf{w.vertices_m, w.face_normals, w.edge_arcs, w.clip_in_m, w.clip_out_m, w.clip_in_ids, w.clip_out_ids, w.candidates, w.face_sides};
   scenes::Random rng(42);
   auto random_pose = [&](double spread) {
     return Pose{spread * glm::dvec3(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5),

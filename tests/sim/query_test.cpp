@@ -204,3 +204,44 @@ TEST(QueryContacts, AKeptSeparatingFaceSparesThePairTestAndChangesNothing) {
 
 }  // namespace
 }  // namespace graspsim::sim
+
+namespace graspsim::sim {
+namespace {
+
+// Each body's world box is kept with the pose it was made at (speed only): a box that moves
+// between two queries on one scratch is bounded afresh. The cube hull sunk 1 mm into the top of
+// the 10 cm box is found on it (4 points); the box moved 12 cm aside, the hull, now beside it,
+// no longer reaches its box and costs no pair test (a kept box would still say it reaches);
+// moved up over the hull, the hull 1 mm into its bottom face is found as a fresh scratch finds it.
+TEST(QueryContacts, ABodysKeptBoxFollowsTheBodysPose) {
+  World w = world();
+  const Model cube_model = cube_hull_model();
+  const ConvexPolytope* hull = &cube_model.body(0).polytope;
+  QueryShape shape{ShapeKind::convex_hull, hull, 0.0, 0.0};
+  bound_query_shape(shape);
+  const std::span<const ConvexPolytope* const> hulls(&hull, 1);
+  QueryScratch kept(w.model, hulls);
+  std::array<QueryContact, 16> out{}, fresh_out{};
+  const Pose pose{{-0.5, 0.0, 0.1 + 0.01 - 0.001}, glm::dquat(1, 0, 0, 0)};
+  ASSERT_EQ(query_contacts(w.model, w.state, shape, pose, 0.001, kept, out), 4u);
+  EXPECT_EQ(out[0].body, w.box);
+  const std::uint64_t tests = kept.pair_tests();
+  w.state.position_m[w.box] = {-0.5 - 0.12, 0.0, 0.05};  // its +x face 6 cm short of the hull
+  EXPECT_EQ(query_contacts(w.model, w.state, shape, pose, 0.001, kept, out), 0u);
+  EXPECT_EQ(kept.pair_tests(), tests);
+  w.state.position_m[w.box] = {-0.5, 0.0, 0.05 + 0.118};  // its bottom face 1 mm below the hull's top
+  QueryScratch fresh(w.model, hulls);
+  const std::size_t n = query_contacts(w.model, w.state, shape, pose, 0.001, kept, out);
+  ASSERT_EQ(n, query_contacts(w.model, w.state, shape, pose, 0.001, fresh, fresh_out));
+  ASSERT_EQ(n, 4u);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(out[i].body, w.box);
+    EXPECT_NEAR(out[i].separation_m, -0.001, 1e-12);
+    EXPECT_NEAR(out[i].normal.z, -1.0, 1e-12);
+    EXPECT_EQ(out[i].position_m, fresh_out[i].position_m);
+    EXPECT_EQ(out[i].separation_m, fresh_out[i].separation_m);
+  }
+}
+
+}  // namespace
+}  // namespace graspsim::sim
