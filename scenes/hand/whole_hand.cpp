@@ -2,6 +2,7 @@
 #include "scenes/hand/whole_hand.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -78,30 +79,45 @@ WholeHandModel compile_whole_hand(const avatar::HandMesh& mesh, std::span<const 
 WholeHandState::WholeHandState(const WholeHandModel& model, const sim::Model& world, const avatar::JointVector& q_start)
     : q(q_start), scratch(world, hulls_of(model)) {}
 
+namespace {
+
+bool same_bits(const sim::Pose& a, const sim::Pose& b) {
+  return std::memcmp(&a.position_m, &b.position_m, sizeof a.position_m) == 0 &&
+         std::memcmp(&a.orientation, &b.orientation, sizeof a.orientation) == 0;
+}
+
+// The part in the world: wrist * bone * in_bone (the palm's bone frame is the palm frame).
+sim::Pose world_pose(const WholeHandModel::Part& part, const avatar::BoneTransforms& bones, const avatar::Pose& wrist) {
+  sim::Pose in_palm = part.in_bone;
+  if (part.slot < avatar::kPalmSlot) {
+    const avatar::Transform& t = bones[static_cast<std::size_t>(part.slot)];
+    const Eigen::Quaterniond r(t.linear());
+    const glm::dquat bone_turn(r.w(), r.x(), r.y(), r.z());
+    const Eigen::Vector3d o = t * Eigen::Vector3d(part.in_bone.position_m.x, part.in_bone.position_m.y, part.in_bone.position_m.z);
+    in_palm = {{o.x(), o.y(), o.z()}, bone_turn * part.in_bone.orientation};
+  }
+  return {wrist.position_m + wrist.orientation * in_palm.position_m, wrist.orientation * in_palm.orientation};
+}
+
+}  // namespace
+
 void touch_with_hand(const WholeHandModel& model, const avatar::HandModel& hand, const sim::Model& world, sim::State& sim,
                      const avatar::Pose& wrist, const avatar::JointVector& q_reference, WholeHandState& state) {
   avatar::BoneTransforms bones;
   avatar::bone_transforms(hand.skeleton, state.q, bones);
   state.contact_count = 0;
   state.contacts_left_out = 0;
-  // a bone's turn as a quaternion, made once for the hull parts that share it (they follow one another)
-  int turn_slot = -1;
-  glm::dquat bone_turn(1.0, 0.0, 0.0, 0.0);
+  // The hull parts of a segment follow one another and share its frame (in_bone the identity):
+  // their world pose is made once, from the same inputs by the same operations, so the same bits.
+  int posed_slot = -1;
+  sim::Pose posed_in_bone, pose;
   for (std::size_t part_index = 0; part_index < model.parts.size(); ++part_index) {
     const WholeHandModel::Part& part = model.parts[part_index];
-    // the part in the world: wrist * bone * in_bone (the palm's bone frame is the palm frame)
-    sim::Pose in_palm = part.in_bone;
-    if (part.slot < avatar::kPalmSlot) {
-      const avatar::Transform& t = bones[static_cast<std::size_t>(part.slot)];
-      if (part.slot != turn_slot) {
-        const Eigen::Quaterniond r(t.linear());
-        bone_turn = glm::dquat(r.w(), r.x(), r.y(), r.z());
-        turn_slot = part.slot;
-      }
-      const Eigen::Vector3d o = t * Eigen::Vector3d(part.in_bone.position_m.x, part.in_bone.position_m.y, part.in_bone.position_m.z);
-      in_palm = {{o.x(), o.y(), o.z()}, bone_turn * part.in_bone.orientation};
+    if (part.slot != posed_slot || !same_bits(part.in_bone, posed_in_bone)) {
+      pose = world_pose(part, bones, wrist);
+      posed_slot = part.slot;
+      posed_in_bone = part.in_bone;
     }
-    const sim::Pose pose{wrist.position_m + wrist.orientation * in_palm.position_m, wrist.orientation * in_palm.orientation};
     const std::size_t n = sim::query_contacts(world, sim, model.shape_of(part), pose, model.margin_m, state.scratch, state.found);
     for (std::size_t i = 0; i < n && i < state.found.size(); ++i) {
       if (state.contact_count == avatar::kMaxSegmentContacts) {

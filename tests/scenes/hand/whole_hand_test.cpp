@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -158,6 +160,73 @@ TEST(WholeHand, AnObjectIsPushedByTheReactionsOfTheSegments) {
   sim::step(world, sim);
   const glm::dvec3 momentum = 0.1 * sim.linear_velocity_m_per_s[0];
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(momentum[k], world.settings.dt_s * pushed[k], 1e-12);
+}
+
+}  // namespace
+}  // namespace graspsim::scenes
+
+namespace graspsim::scenes {
+namespace {
+
+// The hull parts of a segment share its world pose, made once (speed only): the contacts
+// touch_with_hand records are, bit for bit and in order, those of each part posed on its own
+// (wrist * bone * in_bone) and queried with a fresh scratch. The table top 3 mm above the
+// lowest vertex of the hand's hull parts that are not the first of their segment (the palm
+// frame 3 cm up, turned 0.2 rad about x), so that a part whose pose is shared touches it.
+TEST(WholeHand, TheContactsAreThoseOfEachPartPosedOnItsOwn) {
+  const avatar::HandModel hand = avatar::build_hand_model(avatar::Side::right, 6, santello());
+  const WholeHandModel whole = compile_whole_hand(load(hand), {}, avatar::SoftHandSettings{});
+  const avatar::JointVector q = hand.mean_rad;
+  const avatar::Pose wrist{{0.01, -0.02, 0.03}, glm::angleAxis(0.2, glm::dvec3(1.0, 0.0, 0.0))};
+  avatar::BoneTransforms bones;
+  avatar::bone_transforms(hand.skeleton, q, bones);
+  std::vector<sim::Pose> poses;
+  double low = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < whole.parts.size(); ++i) {
+    const WholeHandModel::Part& p = whole.parts[i];
+    sim::Pose in_palm = p.in_bone;
+    if (p.slot < avatar::kPalmSlot) {
+      const avatar::Transform& t = bones[static_cast<std::size_t>(p.slot)];
+      const Eigen::Quaterniond r(t.linear());
+      const Eigen::Vector3d o = t * Eigen::Vector3d(p.in_bone.position_m.x, p.in_bone.position_m.y, p.in_bone.position_m.z);
+      in_palm = {{o.x(), o.y(), o.z()}, glm::dquat(r.w(), r.x(), r.y(), r.z()) * p.in_bone.orientation};
+    }
+    poses.push_back({wrist.position_m + wrist.orientation * in_palm.position_m, wrist.orientation * in_palm.orientation});
+    if (p.hull < 1) continue;  // a segment's second hull part or later: the one that shares a pose
+    for (const glm::dvec3& v : whole.shape_of(p).polytope->vertices_m)
+      low = std::min(low, (poses.back().position_m + poses.back().orientation * v).z);
+  }
+  sim::ModelBuilder builder;
+  sim::BodySettings table;
+  table.shape = sim::HalfSpaceSettings{};
+  table.motion = sim::MotionType::static_body;
+  table.pose.position_m = {0.0, 0.0, low + 0.003};
+  builder.add_body(table);
+  const sim::Model world = builder.build();
+  sim::State sim = sim::make_state(world);
+  WholeHandState state(whole, world, q);
+  touch_with_hand(whole, hand, world, sim, wrist, q, state);
+  ASSERT_EQ(state.contacts_left_out, 0u);
+  int k = 0, hull_contacts = 0;
+  std::array<sim::QueryContact, 32> found{};
+  std::vector<const sim::ConvexPolytope*> hulls;  // a scratch is sized for the shapes it queries
+  for (const WholeHandModel::Part& p : whole.parts)
+    if (p.hull >= 0) hulls.push_back(whole.shape_of(p).polytope);
+  for (std::size_t i = 0; i < whole.parts.size(); ++i) {
+    sim::QueryScratch fresh(world, hulls);
+    const std::size_t n = sim::query_contacts(world, sim, whole.shape_of(whole.parts[i]), poses[i], whole.margin_m, fresh, found);
+    for (std::size_t j = 0; j < n; ++j, ++k) {
+      ASSERT_LT(k, state.contact_count);
+      const avatar::SegmentContact& c = state.contacts[static_cast<std::size_t>(k)];
+      EXPECT_EQ(c.slot, whole.parts[i].slot);
+      EXPECT_EQ(c.point_m, found[j].position_m);
+      EXPECT_EQ(c.normal, found[j].normal);
+      EXPECT_EQ(c.separation_m, found[j].separation_m);
+      if (whole.parts[i].hull >= 1) ++hull_contacts;
+    }
+  }
+  EXPECT_EQ(k, state.contact_count);
+  EXPECT_GT(hull_contacts, 0);
 }
 
 }  // namespace
