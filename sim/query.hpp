@@ -63,7 +63,7 @@ class QueryScratch {
   ContactManifold manifold_;
   std::uint64_t pair_tests_ = 0;
   // Each body's world box (a half-space: its plane), kept with the pose it was made at: the
-  // shapes of one tick query the same poses, and the box was a third of a query's own time.
+  // shapes of one tick query the same poses (it was made afresh for each of them).
   struct BodyBound {
     Pose pose;
     bool known = false;

@@ -50,6 +50,17 @@ Model cube_hull_model() {
   return builder.build();
 }
 
+// The cube hull as a bounded query shape (made in place: the shape points into the model).
+struct CubeHull {
+  Model model = cube_hull_model();
+  const ConvexPolytope* hull = &model.body(0).polytope;
+  QueryShape shape = bounded(QueryShape{ShapeKind::convex_hull, hull, 0.0, 0.0});
+  static QueryShape bounded(QueryShape s) {
+    bound_query_shape(s);
+    return s;
+  }
+};
+
 // A capsule of radius 1 cm, lying along x (its z axis turned onto x), its axis 8 mm over the
 // ground: 2 mm into it at both ends, the normal straight up; the ball and the box are far.
 TEST(QueryContacts, ACapsuleLyingOnTheGroundIsInByItsRadiusLessItsHeight) {
@@ -155,11 +166,9 @@ TEST(QueryContacts, TheGroundIsTestedOnlyWhereTheShapesBallReachesIt) {
 // finds it, bit for bit; a sphere (the ball) the same.
 TEST(QueryContacts, AKeptSeparatingFaceSparesThePairTestAndChangesNothing) {
   World w = world();
-  const Model cube_model = cube_hull_model();
-  const ConvexPolytope* hull = &cube_model.body(0).polytope;
-  QueryShape shape{ShapeKind::convex_hull, hull, 0.0, 0.0};
-  bound_query_shape(shape);
-  const std::span<const ConvexPolytope* const> hulls(&hull, 1);
+  const CubeHull cube;
+  const QueryShape& shape = cube.shape;
+  const std::span<const ConvexPolytope* const> hulls(&cube.hull, 1);
   QueryScratch kept(w.model, hulls);
   std::array<QueryContact, 16> out{}, fresh_out{};
   const glm::dquat tilt = glm::angleAxis(0.1, glm::normalize(glm::dvec3(1, 2, 3)));
@@ -202,11 +211,6 @@ TEST(QueryContacts, AKeptSeparatingFaceSparesThePairTestAndChangesNothing) {
   EXPECT_EQ(kept.pair_tests(), before + 2);
 }
 
-}  // namespace
-}  // namespace graspsim::sim
-
-namespace graspsim::sim {
-namespace {
 
 // Each body's world box is kept with the pose it was made at (speed only): a box that moves
 // between two queries on one scratch is bounded afresh. The cube hull sunk 1 mm into the top of
@@ -215,11 +219,9 @@ namespace {
 // moved up over the hull, the hull 1 mm into its bottom face is found as a fresh scratch finds it.
 TEST(QueryContacts, ABodysKeptBoxFollowsTheBodysPose) {
   World w = world();
-  const Model cube_model = cube_hull_model();
-  const ConvexPolytope* hull = &cube_model.body(0).polytope;
-  QueryShape shape{ShapeKind::convex_hull, hull, 0.0, 0.0};
-  bound_query_shape(shape);
-  const std::span<const ConvexPolytope* const> hulls(&hull, 1);
+  const CubeHull cube;
+  const QueryShape& shape = cube.shape;
+  const std::span<const ConvexPolytope* const> hulls(&cube.hull, 1);
   QueryScratch kept(w.model, hulls);
   std::array<QueryContact, 16> out{}, fresh_out{};
   const Pose pose{{-0.5, 0.0, 0.1 + 0.01 - 0.001}, glm::dquat(1, 0, 0, 0)};

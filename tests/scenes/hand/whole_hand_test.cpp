@@ -60,6 +60,17 @@ double lowest_point(const WholeHandModel& m, const avatar::HandModel& hand, cons
   return low;
 }
 
+// A world of one static table top (a half-space) at height z.
+sim::Model table_at(double z) {
+  sim::ModelBuilder builder;
+  sim::BodySettings table;
+  table.shape = sim::HalfSpaceSettings{};
+  table.motion = sim::MotionType::static_body;
+  table.pose.position_m = {0.0, 0.0, z};
+  builder.add_body(table);
+  return builder.build();
+}
+
 TEST(WholeHand, SegmentsPushedIntoTheTableStopOnIt) {
   const avatar::HandModel hand = avatar::build_hand_model(avatar::Side::right, 6, santello());
   const avatar::HandMesh mesh = load(hand);
@@ -69,13 +80,7 @@ TEST(WholeHand, SegmentsPushedIntoTheTableStopOnIt) {
   const double low = lowest_point(whole, hand, q_r, lowest_slot);
   std::printf("[ measured ] lowest segment %s at z = %.4f m\n", avatar::segment_name(lowest_slot).c_str(), low);
   // the table top 4 mm above the lowest point: that segment is 4 mm in at the reference
-  sim::ModelBuilder builder;
-  sim::BodySettings table;
-  table.shape = sim::HalfSpaceSettings{};
-  table.motion = sim::MotionType::static_body;
-  table.pose.position_m = {0.0, 0.0, low + 0.004};
-  builder.add_body(table);
-  const sim::Model world = builder.build();
+  const sim::Model world = table_at(low + 0.004);
   sim::State sim = sim::make_state(world);
   WholeHandState state(whole, world, q_r);
   for (int tick = 0; tick < 50; ++tick) touch_with_hand(whole, hand, world, sim, avatar::Pose{}, q_r, state);
@@ -162,11 +167,6 @@ TEST(WholeHand, AnObjectIsPushedByTheReactionsOfTheSegments) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(momentum[k], world.settings.dt_s * pushed[k], 1e-12);
 }
 
-}  // namespace
-}  // namespace graspsim::scenes
-
-namespace graspsim::scenes {
-namespace {
 
 // The hull parts of a segment share its world pose, made once (speed only): the contacts
 // touch_with_hand records are, bit for bit and in order, those of each part posed on its own
@@ -196,13 +196,7 @@ TEST(WholeHand, TheContactsAreThoseOfEachPartPosedOnItsOwn) {
     for (const glm::dvec3& v : whole.shape_of(p).polytope->vertices_m)
       low = std::min(low, (poses.back().position_m + poses.back().orientation * v).z);
   }
-  sim::ModelBuilder builder;
-  sim::BodySettings table;
-  table.shape = sim::HalfSpaceSettings{};
-  table.motion = sim::MotionType::static_body;
-  table.pose.position_m = {0.0, 0.0, low + 0.003};
-  builder.add_body(table);
-  const sim::Model world = builder.build();
+  const sim::Model world = table_at(low + 0.003);
   sim::State sim = sim::make_state(world);
   WholeHandState state(whole, world, q);
   touch_with_hand(whole, hand, world, sim, wrist, q, state);
