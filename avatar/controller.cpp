@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <stdexcept>
 
 #include "avatar/linalg.hpp"
 #include "avatar/range_qp.hpp"
+#include "avatar/synergy_algebra.hpp"
 #include "avatar/wrist_turn.hpp"
 
 namespace graspsim::avatar {
@@ -20,7 +22,7 @@ bool unit(const glm::dquat& q) {
 }
 
 bool state_fits(const HandModel& model, const HandState& state) {
-  return state.z.size() == model.synergy_count && state.z.allFinite() && state.q.allFinite() && finite(state.wrist_m) &&
+  return model.synergy_count >= 1 && model.synergy_count <= kMaxSynergies && state.z.size() == model.synergy_count && state.z.allFinite() && state.q.allFinite() && finite(state.wrist_m) &&
          unit(state.wrist_turn);
 }
 
@@ -80,28 +82,30 @@ std::string_view to_string(UpdateStatus status) {
   return "unknown status";
 }
 
-UpdateResult update(const HandModel& model, const FingerTargets& targets, HandState& state) {
+namespace {
+
+// The tick for n_z = N known at compile time, so that every loop over z is unrolled (update
+// picks the instance; its checks have passed).
+template <int N>
+UpdateResult tick_of_size(const HandModel& model, const FingerTargets& targets, HandState& state, int active) {
+  constexpr int n = N;
   const ControllerGains& g = model.gains;
-  const int n = model.synergy_count;
-  if (!state_fits(model, state)) return {UpdateStatus::invalid_state, 0};
-  int active = 0;
-  for (Finger f : kAllFingers) {
-    const auto i = static_cast<std::size_t>(finger_index(f));
-    if (!targets.active[i]) continue;
-    if (!finite(targets.position_m[i])) return {UpdateStatus::invalid_target, 0};
-    ++active;
-  }
-  if (active == 0) return {UpdateStatus::no_active_finger, 0};
 
   // springs and sigma = S_bar^T J^T F, G = S_bar^T J^T J S_bar (per finger blocks of eq. 4), on
   // the hand's axes: the targets are turned there once (a turned wrist: onto the start's axes,
-  // less the wrist, then back by the turn)
+  // less the wrist, then back by the turn). The synergy-space algebra runs on inline arrays
+  // (synergy_algebra.hpp); S is stored by columns of kJointCount.
   const glm::dquat to_palm = glm::conjugate(model.palm_orientation);
   const bool turned = !is_identity(state.wrist_turn);
   const glm::dquat to_hand = glm::conjugate(state.wrist_turn);
   const Vec3 wrist = to_eigen(state.wrist_m);
-  SynergyVector sigma = SynergyVector::Zero(n);
-  SynergySquare gram = SynergySquare::Zero(n, n);
+  const double* s = model.synergies.data();
+  SynergyArray sigma{};
+  SynergyMetric metric;
+  metric.n = n;
+  SynergySquareArray& gram = metric.m;  // G (its lower triangle), then M = I + G / mu in place
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b <= a; ++b) gram[static_cast<std::size_t>(a * kSynergyStride + b)] = 0.0;
   Vec3 force_sum = Vec3::Zero();
   Vec3 moment = Vec3::Zero();  // M_w on the hand's axes: the tracked points are their own lever arms
   for (Finger f : kAllFingers) {
@@ -118,30 +122,58 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
     const Vec3 force = g.spring_n_per_m * stretch;
     force_sum += force;
     moment += to_eigen(tip).cross(force);
-    const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSynergies> js =
-        j * model.synergies.middleRows<kJointsPerFinger>(i * kJointsPerFinger);
-    sigma.noalias() += js.transpose() * force;
-    gram.noalias() += js.transpose() * js;
+    // js = J S_f (3 x n), the finger's rows of S, column by column
+    std::array<SynergyArray, 3> js;
+    const double* sf = s + i * kJointsPerFinger;
+    for (int a = 0; a < n; ++a) {
+      const double* col = sf + kJointCount * a;
+      for (int r = 0; r < 3; ++r)
+        js[static_cast<std::size_t>(r)][static_cast<std::size_t>(a)] =
+            j(r, 0) * col[0] + j(r, 1) * col[1] + j(r, 2) * col[2] + j(r, 3) * col[3];
+    }
+    for (int a = 0; a < n; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      sigma[ua] += js[0][ua] * force.x() + js[1][ua] * force.y() + js[2][ua] * force.z();
+      for (int b = 0; b <= a; ++b) {
+        const auto ub = static_cast<std::size_t>(b);
+        gram[ua * kSynergyStride + ub] += js[0][ua] * js[0][ub] + js[1][ua] * js[1][ub] + js[2][ua] * js[2][ub];
+      }
+    }
   }
 
   // dz = k_sigma M^-1 sigma, M = I + G/mu, restricted to the ranges: the QP
   //   min 0.5 (dz - dz_des)^T M (dz - dz_des), M dz_des = c = k_sigma sigma,
   // on lo <= q + S dz <= hi (range_qp.hpp), warm-started from the last tick's active ranges
-  SynergySquare metric = gram / g.damping_m2_per_rad2;
-  metric.diagonal().array() += 1.0;
-  const Eigen::LLT<SynergySquare> metric_llt(metric);
-  if (metric_llt.info() != Eigen::Success) return {UpdateStatus::numerical_failure, 0};
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b <= a; ++b) {
+      const std::size_t ab = static_cast<std::size_t>(a * kSynergyStride + b);
+      gram[ab] = gram[ab] / g.damping_m2_per_rad2 + (a == b ? 1.0 : 0.0);
+      gram[static_cast<std::size_t>(b * kSynergyStride + a)] = gram[ab];
+    }
+  if (!metric.llt.factor(metric.m, n)) return {UpdateStatus::numerical_failure, 0};
   // the posture spring, filtered twice by M^-1 = mu (G + mu I)^-1 so that it acts only where the
   // fingertips leave z free: along an eigendirection of G where the tips move by sqrt(g_i) m/rad
   // it keeps (mu / (g_i + mu))^2 of its strength, and so does not hold a tip off its target
-  sigma.noalias() -= g.posture_stiffness_n_m_per_rad * metric_llt.solve(metric_llt.solve(state.z));
-  const SynergyVector c = g.synergy_gain_rad_per_n_m * sigma;
+  SynergyArray pull;
+  for (int a = 0; a < n; ++a) pull[static_cast<std::size_t>(a)] = state.z[a];
+  metric.llt.solve(pull.data());
+  metric.llt.solve(pull.data());
+  SynergyVector c(n);
+  for (int a = 0; a < n; ++a) {
+    const auto ua = static_cast<std::size_t>(a);
+    c[a] = g.synergy_gain_rad_per_n_m * (sigma[ua] - g.posture_stiffness_n_m_per_rad * pull[ua]);
+  }
   SynergyVector dz(n);
   RangeSet working = state.active_ranges;
-  const RangeStepResult step = range_constrained_step(model, state.q, metric, metric_llt, c, working, dz);
+  const RangeStepResult step = range_constrained_step(model, state.q, metric, c, working, dz);
   if (!step.ok) return {UpdateStatus::numerical_failure, 0};
-  state.z += dz;
-  state.q = model.mean_rad + model.synergies * state.z;
+  for (int a = 0; a < n; ++a) state.z[a] += dz[a];
+  JointVector sz = JointVector::Zero();  // S z along S's columns: each row summed in order of a
+  for (int a = 0; a < n; ++a) {
+    const double za = state.z[a];
+    for (int jt = 0; jt < kJointCount; ++jt) sz[jt] += s[jt + kJointCount * a] * za;
+  }
+  for (int jt = 0; jt < kJointCount; ++jt) state.q[jt] = model.mean_rad[jt] + sz[jt];
   // round-off only (<= 1e-12 rad): the shown posture is never outside its range
   clamp_to_limits(model, state.q);
   state.active_ranges = working;
@@ -152,6 +184,28 @@ UpdateResult update(const HandModel& model, const FingerTargets& targets, HandSt
   state.wrist_m = to_glm(wrist + g.wrist_gain_m_per_n * to_eigen(mean_force));
   if (g.wrist_rotation_gain_rad_per_n_m != 0.0) state.wrist_turn = turn_step(g, state.wrist_turn, moment);
   return result;
+}
+
+using TickOfSize = UpdateResult (*)(const HandModel&, const FingerTargets&, HandState&, int);
+template <int... N>
+constexpr std::array<TickOfSize, sizeof...(N)> ticks_of_size(std::integer_sequence<int, N...>) {
+  return {&tick_of_size<N + 1>...};
+}
+constexpr auto kTicksOfSize = ticks_of_size(std::make_integer_sequence<int, kMaxSynergies>{});
+
+}  // namespace
+
+UpdateResult update(const HandModel& model, const FingerTargets& targets, HandState& state) {
+  if (!state_fits(model, state)) return {UpdateStatus::invalid_state, 0};
+  int active = 0;
+  for (Finger f : kAllFingers) {
+    const auto i = static_cast<std::size_t>(finger_index(f));
+    if (!targets.active[i]) continue;
+    if (!finite(targets.position_m[i])) return {UpdateStatus::invalid_target, 0};
+    ++active;
+  }
+  if (active == 0) return {UpdateStatus::no_active_finger, 0};
+  return kTicksOfSize[static_cast<std::size_t>(model.synergy_count - 1)](model, targets, state, active);
 }
 
 std::string explain(UpdateStatus status, const HandModel& model, const FingerTargets& targets,

@@ -12,9 +12,8 @@
 // several ranges meet, and never keeps a range the step pulls away from.
 #include <cstdint>
 
-#include <Eigen/Cholesky>
-
 #include "avatar/hand_model.hpp"
+#include "avatar/synergy_algebra.hpp"
 
 namespace graspsim::avatar {
 
@@ -30,12 +29,13 @@ struct RangeStepResult {
 };
 
 /// Solves the QP above for `dz` (n_z entries). `metric` is M (n_z x n_z, symmetric positive
-/// definite) and `metric_llt` its Cholesky factorisation, `c` the linear term, `q` the current posture (inside the ranges up to round-off).
+/// definite) with its Cholesky factor (factored by the caller), `c` the linear term, `q` the
+/// current posture (inside the ranges up to round-off). All of it on inline arrays with plain
+/// loops (synergy_algebra.hpp).
 /// `working` holds on entry the bounds active at the end of the previous solve (the warm start;
 /// bounds that are no longer met are ignored) and on return the final working set.
 /// Allocates nothing.
-RangeStepResult range_constrained_step(const HandModel& model, const JointVector& q, const SynergySquare& metric,
-                                       const Eigen::LLT<SynergySquare>& metric_llt, const SynergyVector& c,
-                                       RangeSet& working, SynergyVector& dz);
+RangeStepResult range_constrained_step(const HandModel& model, const JointVector& q, const SynergyMetric& metric,
+                                       const SynergyVector& c, RangeSet& working, SynergyVector& dz);
 
 }  // namespace graspsim::avatar

@@ -55,10 +55,14 @@ TEST(AvatarRangeQp, SolutionSatisfiesTheKktConditionsFromColdAndWarmStarts) {
     int with_active = 0, max_active = 0;
     for (int trial = 0; trial < 200; ++trial) {
       Problem p = random_problem(m, rng);
-      const Eigen::LLT<SynergySquare> llt(p.metric);
+      SynergyMetric metric;
+      metric.n = n;
+      for (int i = 0; i < n; ++i)
+        for (int k = 0; k < n; ++k) metric.m[static_cast<std::size_t>(i * kSynergyStride + k)] = p.metric(i, k);
+      ASSERT_TRUE(metric.llt.factor(metric.m, n));
       RangeSet cold = 0;
       SynergyVector dz(n);
-      const RangeStepResult r = range_constrained_step(m, p.q, p.metric, llt, p.c, cold, dz);
+      const RangeStepResult r = range_constrained_step(m, p.q, metric, p.c, cold, dz);
       ASSERT_TRUE(r.ok);
       const JointVector q1 = p.q + m.synergies * dz;
       EXPECT_LE(violation(m, q1), 1e-12) << "n_z " << n_z << " trial " << trial;
@@ -91,7 +95,7 @@ TEST(AvatarRangeQp, SolutionSatisfiesTheKktConditionsFromColdAndWarmStarts) {
       // warm start from the solution's own working set, at the same q: same minimiser
       RangeSet warm = cold;
       SynergyVector dz_warm(n);
-      ASSERT_TRUE(range_constrained_step(m, p.q, p.metric, llt, p.c, warm, dz_warm).ok);
+      ASSERT_TRUE(range_constrained_step(m, p.q, metric, p.c, warm, dz_warm).ok);
       EXPECT_LT((dz_warm - dz).norm(), 1e-9 * (1.0 + dz.norm())) << "n_z " << n_z << " trial " << trial;
     }
     EXPECT_GT(with_active, 50) << "n_z " << n_z << ": the test must exercise the ranges";

@@ -13,6 +13,7 @@
 
 #include "avatar/wrist_turn.hpp"
 #include "sim/hash.hpp"
+#include "tests/avatar/reference_controller.hpp"
 #include "tests/avatar/test_support.hpp"
 #include "tests/avatar/wrist_reference_drive.hpp"
 #include "tests/support/alloc_counter.hpp"
@@ -35,13 +36,20 @@ Vec3 world_rotation_vector(const HandModel& m, const HandState& s) {
 
 // The state after 400 ticks of the reference drive, recorded from the controller before wrist
 // rotation existed (commit e1a9ce7, a program linking that avatar library): 248 bytes with this
-// FNV-1a hash. Rotation off, with or without the rotation's other settings, gives the same bits.
+// FNV-1a hash; the Eigen tick kept in the tests (reference_controller.hpp) still gives those bits.
+// The fixed-size tick differs from it by rounding only (test_fixed_size_controller.cpp), so its
+// state after the drive has its own hash, recorded from it (commit "avatar: the controller's
+// tick on fixed-size arrays"). Rotation off, with or without the rotation's other settings,
+// gives those bits.
 TEST(WristTurn, RotationOffIsThePaperPathBitForBit) {
   constexpr std::uint64_t kPaperHash = 0x110fb7e563decf28ull;
+  constexpr std::uint64_t kFixedSizeHash = 0x48fd189102ba8deeull;
+  HandModel eigen_tick = test::model(Side::left, 6);
+  EXPECT_EQ(state_hash(reference_drive(eigen_tick, &reference::update)), kPaperHash);
   HandModel plain = test::model(Side::left, 6);
   const HandState a = reference_drive(plain);
-  EXPECT_EQ(state_hash(a), kPaperHash);
-  EXPECT_EQ(a.wrist_m.x, -0.044634677424789861);
+  EXPECT_EQ(state_hash(a), kFixedSizeHash);
+  EXPECT_NEAR(a.wrist_m.x, -0.044634677424789861, 1e-12);
   EXPECT_TRUE(is_identity(a.wrist_turn));
   std::vector<std::uint8_t> bytes;
   save_state(a, bytes);
@@ -50,7 +58,7 @@ TEST(WristTurn, RotationOffIsThePaperPathBitForBit) {
   off.gains.wrist_rotation_gain_rad_per_n_m = 0.0;
   off.gains.wrist_rotation_stiffness_n_m_per_rad = 0.3;
   off.gains.wrist_range.twist_max_rad = 0.1;
-  EXPECT_EQ(state_hash(reference_drive(off)), kPaperHash);
+  EXPECT_EQ(state_hash(reference_drive(off)), kFixedSizeHash);
 }
 
 TEST(WristTurn, ExpAndLogAreInverse) {
