@@ -30,21 +30,25 @@ namespace detail {
 // SynergyCholesky picks the instance for its n once, when it factors.
 template <int N>
 bool cholesky_factor(const double* a, double* lower, double* upper) {
+  double pivot[N];  // the diagonal of L, kept apart so the rows below read it from registers
   for (int i = 0; i < N; ++i) {
     double* li = lower + i * kSynergyStride;
-    for (int j = 0; j <= i; ++j) {
+#pragma GCC unroll 16
+    for (int j = 0; j < i; ++j) {
       const double* lj = lower + j * kSynergyStride;
       double s = a[i * kSynergyStride + j];
+#pragma GCC unroll 16
       for (int k = 0; k < j; ++k) s -= li[k] * lj[k];
-      if (j == i) {
-        if (!(s > 0.0) || !std::isfinite(s)) return false;
-        li[i] = std::sqrt(s);
-      } else {
-        li[j] = s / lj[j];
-      }
-      upper[j * kSynergyStride + i] = li[j];
+      li[j] = s / pivot[j];
     }
+    double d = a[i * kSynergyStride + i];
+#pragma GCC unroll 16
+    for (int k = 0; k < i; ++k) d -= li[k] * li[k];
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    li[i] = pivot[i] = std::sqrt(d);
   }
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j <= i; ++j) upper[j * kSynergyStride + i] = lower[i * kSynergyStride + j];
   return true;
 }
 
