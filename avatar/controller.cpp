@@ -26,6 +26,28 @@ bool state_fits(const HandModel& model, const HandState& state) {
          unit(state.wrist_turn);
 }
 
+// the finger's kept kinematics when they are still those of its angles and tracked point, bit
+// for bit (memcmp: -0.0 and 0.0 turn the frames' zeros differently)
+const HandState::FingerKinematics* kept(const HandModel& model, const HandState& state, Finger f) {
+  const auto i = static_cast<std::size_t>(finger_index(f));
+  const HandState::FingerKinematics& k = state.kinematics[i];
+  if (!k.valid) return nullptr;
+  const FingerJoints q = finger_joints(state.q, f);
+  if (std::memcmp(k.q.data(), q.data(), sizeof(double) * kJointsPerFinger) != 0) return nullptr;
+  if (std::memcmp(&k.point_in_distal_m[0], &model.tracked_point_m[i][0], 3 * sizeof(double)) != 0) return nullptr;
+  return &k;
+}
+
+HandState::FingerKinematics finger_kinematics(const HandModel& model, const JointVector& q, Finger f) {
+  const auto i = static_cast<std::size_t>(finger_index(f));
+  HandState::FingerKinematics k;
+  k.valid = true;
+  k.q = finger_joints(q, f);
+  k.point_in_distal_m = model.tracked_point_m[i];
+  k.jacobian = distal_point_jacobian(model.skeleton, f, k.q, k.point_in_distal_m, &k.point_m);
+  return k;
+}
+
 // a point on the hand's (turned) axes onto the palm's start axes: the unturned wrist takes the
 // paper's path, no rotation at all, so that its bits are what they were
 glm::dvec3 unturn(const glm::dquat& turn, const glm::dvec3& x) { return is_identity(turn) ? x : turn * x; }
@@ -68,7 +90,10 @@ glm::dvec3 world_fingertip(const HandModel& model, const HandState& state, Finge
 }
 
 glm::dvec3 world_tracked_point(const HandModel& model, const HandState& state, Finger f) {
-  return model.palm_orientation * (state.wrist_m + unturn(state.wrist_turn, tracked_point(model, f, state.q)));
+  // distal_point_jacobian's point is distal_point's, bit for bit (the same frames and sums)
+  const HandState::FingerKinematics* k = kept(model, state, f);
+  const glm::dvec3 p = k != nullptr ? k->point_m : tracked_point(model, f, state.q);
+  return model.palm_orientation * (state.wrist_m + unturn(state.wrist_turn, p));
 }
 
 std::string_view to_string(UpdateStatus status) {
@@ -111,9 +136,15 @@ UpdateResult tick_of_size(const HandModel& model, const FingerTargets& targets, 
   for (Finger f : kAllFingers) {
     const int i = finger_index(f);
     if (!targets.active[static_cast<std::size_t>(i)]) continue;
-    glm::dvec3 tip;
-    const FingerJacobian j = distal_point_jacobian(model.skeleton, f, finger_joints(state.q, f),
-                                                   model.tracked_point_m[static_cast<std::size_t>(i)], &tip);
+    // the chain at q: kept from the last tick where q is still its posture
+    const HandState::FingerKinematics* k = kept(model, state, f);
+    HandState::FingerKinematics computed;
+    if (k == nullptr) {
+      computed = finger_kinematics(model, state.q, f);
+      k = &computed;
+    }
+    const glm::dvec3 tip = k->point_m;
+    const FingerJacobian& j = k->jacobian;
     const glm::dvec3 target = to_palm * targets.position_m[static_cast<std::size_t>(i)];
     Vec3 stretch = turned ? Vec3(to_eigen(to_hand * (target - state.wrist_m)) - to_eigen(tip))
                           : Vec3(to_eigen(target) - (wrist + to_eigen(tip)));
@@ -177,6 +208,11 @@ UpdateResult tick_of_size(const HandModel& model, const FingerTargets& targets, 
   // round-off only (<= 1e-12 rad): the shown posture is never outside its range
   clamp_to_limits(model, state.q);
   state.active_ranges = working;
+  // the driven fingers' chains at the posture left: what the session publishes and the next
+  // tick starts from, computed once here
+  for (Finger f : kAllFingers)
+    if (targets.active[static_cast<std::size_t>(finger_index(f))])
+      state.kinematics[static_cast<std::size_t>(finger_index(f))] = finger_kinematics(model, state.q, f);
   UpdateResult result;
   result.ranges_met = step.active;
   // eq. 5: the wrist follows the mean spring force (on the start's axes); and turns by its moment

@@ -53,6 +53,21 @@ struct HandState {
   /// T, the wrist's turn from its start orientation, on the palm's start axes (unit quaternion):
   /// the palm frame's orientation in the world is R T.
   glm::dquat wrist_turn{1.0, 0.0, 0.0, 0.0};
+
+  /// One finger's tracked point and its Jacobian at the posture they were computed at. update()
+  /// keeps them for the fingers it drove at the posture it leaves, so that each chain is computed
+  /// once a tick: world_tracked_point() (the session's publish) and the next tick's start read
+  /// them instead of computing the same chain again. Derived from q alone (never saved, no state
+  /// of its own): used only while the finger's four angles and tracked point are, bit for bit,
+  /// those it was computed at, so a q changed by anything else is computed afresh.
+  struct FingerKinematics {
+    bool valid = false;
+    FingerJoints q = FingerJoints::Zero();  ///< the finger's angles it was computed at
+    glm::dvec3 point_in_distal_m{0.0};     ///< HandModel::tracked_point_m it was computed for
+    glm::dvec3 point_m{0.0};               ///< the tracked point on the palm's axes (distal_point)
+    FingerJacobian jacobian = FingerJacobian::Zero();  ///< distal_point_jacobian there
+  };
+  std::array<FingerKinematics, kFingerCount> kinematics{};
 };
 
 /// The mean posture (z = 0) with the palm's origin at `wrist_m` in the world.

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -156,6 +157,54 @@ TEST(FixedSizeController, TheCholeskySolveIsEigensToRounding) {
     EXPECT_LT(max_abs_diff(x, expected), 1e-12 * expected.lpNorm<Eigen::Infinity>()) << "n " << n;
     fixed[static_cast<std::size_t>((n - 1) * kSynergyStride + n - 1)] = -1.0;  // no longer positive definite
     EXPECT_FALSE(llt.factor(fixed, n)) << "n " << n;
+  }
+}
+
+HandState without_kept_kinematics(HandState s) {
+  for (auto& k : s.kinematics) k.valid = false;
+  return s;
+}
+
+::testing::AssertionResult same_bits(const glm::dvec3& a, const glm::dvec3& b) {
+  if (std::memcmp(&a[0], &b[0], 3 * sizeof(double)) == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "(" << a.x << ", " << a.y << ", " << a.z << ") against (" << b.x << ", " << b.y << ", "
+                                       << b.z << ")";
+}
+
+// update() keeps the driven fingers' chains at the posture it leaves (HandState::kinematics), for
+// world_tracked_point and the next tick: they are the chains computed afresh, bit for bit, and a
+// posture or tracked point changed by anything else is computed afresh, not read stale.
+TEST(FixedSizeController, KeptKinematicsAreTheChainsComputedAfresh) {
+  for (const Side side : {Side::right, Side::left}) {
+    HandModel m = test::model(side, 6);
+    m.tracked_point_m[1] = tip_in_distal_frame(m.skeleton, Finger::index) + glm::dvec3(-0.003, -0.004, 0.0);
+    HandState s = mean_state(m, glm::dvec3(0.0, 0.0, 0.1));
+    const HandState start = s;
+    const Drive d{side, 6, false, false};
+    for (int tick = 0; tick < 700; ++tick) {
+      const FingerTargets t = drive_targets(m, start, d, tick);
+      HandState fresh = without_kept_kinematics(s);
+      update(m, t, s);
+      update(m, t, fresh);
+      ASSERT_EQ(std::memcmp(s.z.data(), fresh.z.data(), sizeof(double) * 6), 0) << "tick " << tick;
+      for (Finger f : {Finger::thumb, Finger::index}) {
+        ASSERT_TRUE(s.kinematics[static_cast<std::size_t>(finger_index(f))].valid);
+        ASSERT_TRUE(same_bits(world_tracked_point(m, s, f), world_tracked_point(m, without_kept_kinematics(s), f)))
+            << finger_name(f) << " tick " << tick;
+      }
+    }
+    // q changed from outside (as the soft hand's stages may): the kept chains no longer answer
+    HandState moved = s;
+    moved.q[joint_index(Finger::index, 1)] += 0.01;
+    EXPECT_TRUE(same_bits(world_tracked_point(m, moved, Finger::index),
+                          world_tracked_point(m, without_kept_kinematics(moved), Finger::index)));
+    EXPECT_GT(glm::length(world_tracked_point(m, moved, Finger::index) - world_tracked_point(m, s, Finger::index)), 1e-4);
+    // nor do they for another tracked point
+    HandModel other = m;
+    other.tracked_point_m[1] = tip_in_distal_frame(m.skeleton, Finger::index);
+    EXPECT_TRUE(same_bits(world_tracked_point(other, s, Finger::index),
+                          world_tracked_point(other, without_kept_kinematics(s), Finger::index)));
+    EXPECT_GT(glm::length(world_tracked_point(other, s, Finger::index) - world_tracked_point(m, s, Finger::index)), 1e-3);
   }
 }
 
