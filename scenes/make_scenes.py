@@ -845,6 +845,64 @@ def middle_finger_knocks_block():
                  camera={"position_m": [-0.25, -0.30, 0.20], "target_m": [-0.02, 0.04, 0.05]})
 
 
+# ---- the power grasp of the issue's first scene, as far as this hand gets (scenes/hand/README.md,
+# "The power grasp"): the hand brought to the mug's side, the palm facing its axis
+
+SIDE_ON = [0.0, math.sqrt(0.5), 0.0, -math.sqrt(0.5)]  # palm x, y, z on world -z, -y, -x: thumb up, palm facing +x
+# the tracked points (each pad less the proxy radius, from `graspsim hand pose --synergies 6 --z=...`'s
+# distal joints and tips and the pads of avatar/README.md) in the palm frame, of the open start posture
+# z = (1, 0, -0.5, 0, 0, 0), and of z = (-1, 0, ...), a closed posture whose direction about the mug's
+# axis gives where thumb and index press
+GRASP_OPEN = {"thumb": [-0.08271, 0.03459, -0.07677], "index": [-0.05024, 0.12011, -0.04653]}
+GRASP_CLOSED = {"thumb": [-0.04510, 0.05912, -0.07954], "index": [-0.03575, 0.08711, -0.05449]}
+
+
+def power_grasp_mug():
+    """The right hand beside a standing 300 g mug (a 32-sided prism), the palm facing its axis, the
+    fingers horizontal; it starts open around the mug, clear of it, and the thumb and index devices
+    close on opposite sides, then rise 10 cm and hold 2 s. The proxies are soft (400 N/m, 2.5 mm in:
+    1 N nominal, 2 mu F = 1.6 N < m g = 2.94 N), so the synergies' other segments must carry the rest."""
+    r, height, mass, k, squeeze = 0.025, 0.14, 0.3, 400.0, 0.0025
+    axis_palm = (0.07, -0.05)        # the mug's axis in the palm frame (y, z): 1.3 cm off the palm's hollow
+    wrist = [axis_palm[1], axis_palm[0], 0.047]  # so that the axis is on world (0, 0)
+    to_world = lambda p: [wrist[0] - p[2], wrist[1] - p[1], wrist[2] - p[0]]
+    t_close, t_lift, t_up, t_end, lift, h = 0.5, 1.8, 3.0, 5.0, 0.10, 0.097
+    reach = r + FINGER_R - squeeze
+    fingers = []
+    for name in ("thumb", "index"):
+        start = [round(c, 6) for c in to_world(GRASP_OPEN[name])]
+        c = to_world(GRASP_CLOSED[name])
+        a = math.atan2(c[1], c[0])   # the closed posture's direction about the axis
+        press = [round(reach * math.cos(a), 6), round(reach * math.sin(a), 6), h]
+        up = press[:2] + [round(h + lift, 6)]
+        f = finger(name, [{"t_s": t, "position_m": p} for t, p in
+                          ((0.0, start), (t_close, start), (t_close + 1.0, press), (t_lift, press), (t_up, up), (t_end, up))])
+        f["stiffness_n_per_m"] = k
+        fingers.append(f)
+    obj = prism("mug", r, height, mass, "#dcdcdc")
+    h_desc = {"side": "right", "synergies": 6, "gains": {"wrist_gain_m_per_n": 0.004},
+              "start": {"z": [1, 0, -0.5, 0, 0, 0], "wrist": {"position_m": wrist, "orientation": {"quaternion_wxyz": SIDE_ON}}},
+              "contact": "whole", "synergy_reaction_gain": 0}
+    expect = [lifted("mug", t_up, t_end, 0.06),
+              {"label": "the hand's segments carry part of its weight over the hold (mean share)", "quantity": "mug.hand_weight_share",
+               "over_s": [t_up, t_end], "statistic": "mean", "at_least": 0.3},
+              {"label": "and it stays in the hand: within 5 mm of the devices over the hold", "held": "mug", "over_s": [t_up, t_end],
+               "tolerance_m": 0.005, "tolerance_rad": 0.1}]
+    expect += segments_shallow(t_end)
+    return scene("a power grasp of a mug, from the side (the issue's first scene, not yet met)",
+                 "The right hand brought to a standing 300 g mug (a 32-sided prism of radius 2.5 cm, 14 cm tall) from the side: "
+                 "the palm faces its axis, the fingers are horizontal and the thumb up, and the hand starts open around it, clear "
+                 "of it. The thumb and index devices close on opposite sides at 9.7 cm, rise 10 cm and hold 2 s. The proxies are "
+                 "soft (400 N/m, 2.5 mm in: 1 N each as set, 2 mu F = 1.6 N < m g = 2.94 N; with \"contact\": \"fingertips\" "
+                 "the mug stays on the table), so the rest must come from the hand's other segments, joints compliant about the "
+                 "synergies' posture (\"synergy_reaction_gain\": 0 keeps that posture from giving way). They carry a part (the "
+                 "weight share's mean 0.47 over the hold), mostly the thumb's metacarpal, which also presses the mug into the "
+                 "index proxy (4 N), and the mug rises 6.4 cm of the 10: the issue's acceptance is not met "
+                 "(scenes/hand/README.md, \"The power grasp\").",
+                 t_end, [TABLE, obj], fingers, expect, h_desc,
+                 camera={"position_m": [0.05, -0.35, 0.14], "target_m": [0.0, 0.0, 0.08]})
+
+
 def write(path, s):
     # a scene's golden state hash is the program's to write (graspsim check --update-hashes): kept
     # from the file as it is, as its last key, where that command puts it
@@ -867,6 +925,7 @@ def main():
     write(os.path.join(HERE, "examples", "realtime_spacemouse.json"), realtime_spacemouse())
     write(os.path.join(HERE, "examples", "realtime_falcons_glove.json"), realtime_falcons_glove())
     write(os.path.join(HERE, "examples", "tracked_wrist.json"), tracked_wrist())
+    write(os.path.join(HERE, "examples", "power_grasp_mug.json"), power_grasp_mug())
     reg = os.path.join(HERE, "regression")
     os.makedirs(reg, exist_ok=True)
     for side in ("left", "right"):
