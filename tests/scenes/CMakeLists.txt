@@ -9,7 +9,7 @@ if(TARGET graspsim)
       session/limits_test.cpp session/cli_outputs_test.cpp session/check_test.cpp session/contact_columns_test.cpp
       session/simulation_settings_test.cpp session/recording_stream_test.cpp session/tick_times_test.cpp
       session/check_jobs_test.cpp session/check_junit_test.cpp session/check_hash_test.cpp session/whole_hand_session_test.cpp
-      session/tracked_hand_test.cpp session/tracked_wrist_test.cpp session/grasp_columns_test.cpp
+      session/tracked_hand_test.cpp session/tracked_wrist_test.cpp session/grasp_columns_test.cpp session/power_grasp_test.cpp
     LIBS graspsim::session)
   # check --junit's report is read back by Python's XML parser, where there is one
   find_package(Python3 COMPONENTS Interpreter)
