@@ -221,7 +221,7 @@ bool follow_with_hand(const SessionModel& model, SessionState& state) {
     // what the joints hold moves z where the haptic fingertips leave it free (avatar/synergy_reaction.hpp)
     const WholeHandState& w = *state.whole_hand;
     avatar::yield_wrist(*model.hand, std::span<const avatar::SegmentContact>(w.contacts.data(), static_cast<std::size_t>(w.contact_count)),
-                        w.result, state.hand);
+                        w.result, model.whole_hand->margin_m, state.hand);
     const avatar::SoftHandSettings& soft = model.whole_hand->soft;
     avatar::feed_reactions(*model.hand, w.q, soft.joint_stiffness_n_m_per_rad, soft.synergy_reaction_gain_per_n_m, state.hand,
                            targets.active);

@@ -51,7 +51,8 @@ TEST(WristYield, TheWristTakesTheDepthTheRangesLeave) {
   const double w = a.squaredNorm() / settings.joint_stiffness_n_m_per_rad;
   EXPECT_NEAR(r.unheld_n[0], 0.002 / w, 1e-12);
   const glm::dvec3 before = state.wrist_m;
-  const glm::dvec3 f = yield_wrist(m, std::span<const SegmentContact>(&c, 1), r, state);
+  // 37 mm asked: the bound (AStepStopsAtTheContactsMargin) kept out of the way
+  const glm::dvec3 f = yield_wrist(m, std::span<const SegmentContact>(&c, 1), r, 1.0, state);
   const glm::dvec3 expected = 0.004 * (0.002 / w) * n_palm;  // the normal on the palm's axes
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(f[i], (0.002 / w) * c.normal[i], 1e-12);
@@ -68,8 +69,42 @@ TEST(WristYield, TheWristTakesTheDepthTheRangesLeave) {
   const SegmentContact c0{slot, wrist.position_m + wrist.orientation * x0, wrist.orientation * n_palm, -0.001};
   soft_posture(m, wrist, free_state.q, free_state.q, std::span<const SegmentContact>(&c0, 1), settings, r);
   const glm::dvec3 still = free_state.wrist_m;
-  EXPECT_LT(glm::length(yield_wrist(m, std::span<const SegmentContact>(&c0, 1), r, free_state)), 1e-12);  // rounding of the closed gap
+  EXPECT_LT(glm::length(yield_wrist(m, std::span<const SegmentContact>(&c0, 1), r, 0.005, free_state)), 1e-12);  // rounding of the closed gap
   EXPECT_LT(glm::length(free_state.wrist_m - still), 1e-14);
+}
+
+// r_i = depth_i / W_ii grows without bound as a contact nears its joint: a start posture 2 mm
+// into an object at W_ii = 2e-6 m/N asks k_w r = 4 m of the wrist. The step stops at the bound
+// (the contacts' margin), along the same direction; below it, it is eq. 5's k_w sum_i n_i r_i.
+TEST(WristYield, AStepStopsAtTheContactsMargin) {
+  HandModel m = test::model(Side::right, 6);
+  m.palm_orientation = glm::angleAxis(0.4, glm::normalize(glm::dvec3(1.0, 0.2, -0.3)));
+  m.gains.wrist_gain_m_per_n = 0.004;
+  HandState state = mean_state(m, {0.1, 0.0, 0.2});
+  const glm::dvec3 n1 = glm::normalize(glm::dvec3(0.2, -0.3, 1.0));
+  const glm::dvec3 n2 = glm::normalize(glm::dvec3(-0.5, 0.1, 1.0));
+  const SegmentContact c[2] = {{bone_slot(Finger::index, Bone::pp), glm::dvec3(0.0), n1, -0.002},
+                               {bone_slot(Finger::middle, Bone::pp), glm::dvec3(0.0), n2, -0.001}};
+  SoftHandResult r;
+  r.contacts = 2;
+  r.gap_m[0] = -0.002;
+  r.gap_m[1] = -0.001;
+  r.unheld_n[0] = 0.002 / 2e-6;
+  r.unheld_n[1] = 0.001 / 1e-3;
+  const glm::dvec3 f_expected = r.unheld_n[0] * n1 + r.unheld_n[1] * n2;
+  const glm::dvec3 before = wrist_pose(m, state).position_m;
+  const glm::dvec3 f = yield_wrist(m, std::span<const SegmentContact>(c, 2), r, 0.005, state);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(f[i], f_expected[i], 1e-9);  // the force is reported whole
+  const glm::dvec3 moved = wrist_pose(m, state).position_m - before;
+  EXPECT_NEAR(glm::length(moved), 0.005, 1e-15);  // unbounded: 0.004 |f| = 4.0 m
+  EXPECT_NEAR(glm::length(glm::cross(moved, f_expected)) / glm::length(f_expected), 0.0, 1e-15);  // along the force
+  EXPECT_GT(glm::dot(moved, f_expected), 0.0);
+  // below the bound the step is k_w f itself: the second contact alone asks 4 mm
+  r.unheld_n[0] = 0.0;
+  const glm::dvec3 before2 = wrist_pose(m, state).position_m;
+  yield_wrist(m, std::span<const SegmentContact>(c, 2), r, 0.005, state);
+  const glm::dvec3 moved2 = wrist_pose(m, state).position_m - before2;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(moved2[i], 0.004 * r.unheld_n[1] * n2[i], 1e-15);
 }
 
 }  // namespace

@@ -114,5 +114,32 @@ TEST(PowerGraspMug, HeldItsUpwardForcesAverageToItsWeight) {
   EXPECT_NEAR(whole.up_mean_n, kWeight, 0.01 * kWeight);
 }
 
+// A start that overlaps the mug (the palm 2.5 cm nearer its axis than the example's, the thumb's
+// segments 13 mm in it): the wrist's yield takes the hand out at most the contacts' margin, 5 mm,
+// a tick (avatar/wrist_yield.hpp), and the couplings bring it back to the devices. Unbounded, the
+// first tick's yield threw the hand 159 m (thumb.hand_error_m 159.18 m at t = 0).
+TEST(PowerGraspMug, AStartOverlappingTheMugDoesNotThrowTheHand) {
+  SceneDescription s = load_scene(kScene);
+  s.expectations.clear();
+  s.expect_hash.reset();
+  s.duration_s = 0.05;
+  s.hand->wrist.position_m.x = -0.025;
+  const RunResult r = run_scene(s, test::offline());
+  ASSERT_TRUE(r.session_error.empty()) << r.session_error;
+  const Recording& rec = r.recording;
+  const auto err = static_cast<std::size_t>(rec.column("thumb.hand_error_m"));
+  const auto depth = static_cast<std::size_t>(rec.column("hand.thumb.mc.depth_m"));
+  double worst = 0.0, deepest = 0.0;
+  for (std::size_t row = 0; row < rec.rows(); ++row) {
+    worst = std::max(worst, rec.at(row, err));
+    deepest = std::max(deepest, rec.at(row, depth));
+  }
+  std::printf("[ measured ] overlapping start: thumb's tracking error at most %.1f mm, its metacarpal %.1f mm in at most\n", 1e3 * worst,
+              1e3 * deepest);
+  EXPECT_GT(deepest, 0.005);  // the start does overlap, deeper than one bounded step
+  EXPECT_LT(worst, 0.02);     // the hand stays by its devices: 14 mm at the first tick, then less
+  EXPECT_LT(rec.at(rec.rows() - 1, err), 0.005);
+}
+
 }  // namespace
 }  // namespace graspsim::scenes
