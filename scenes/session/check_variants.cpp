@@ -34,10 +34,15 @@ SceneDescription turned_about_gravity(const SceneDescription& scene, double angl
     m.offset_m = q * m.offset_m;
     m.orientation = glm::normalize(q * m.orientation);
   };
-  for (FingerDescription& f : s.fingers) turn_map(f.device.map);
+  // a glove's fingers beside a wrist device are placed by the palm (their map must stay bare:
+  // session_compile), so they turn with the palm, not by their own map
+  const bool wrist_device = s.hand && s.hand->wrist_from && s.hand->wrist_from->device;
+  for (FingerDescription& f : s.fingers) {
+    if (!(wrist_device && f.device.backend == "glove")) turn_map(f.device.map);
+  }
   if (s.hand) turn(s.hand->wrist);
   // a wrist device's palm, exp(R r) start, turns with R and the start
-  if (s.hand && s.hand->wrist_from && s.hand->wrist_from->device) turn_map(s.hand->wrist_from->device->map);
+  if (wrist_device) turn_map(s.hand->wrist_from->device->map);
   for (ScheduledWrench& w : s.wrenches) {  // point_m is in the object's frame: it turns with it
     w.force_n = q * w.force_n;
     w.torque_n_m = q * w.torque_n_m;

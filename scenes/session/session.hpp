@@ -123,6 +123,7 @@ enum class SessionStatus {
   kinematic_refused_pose,
   body_diverged,  ///< a dynamic object's fastest point beyond SessionModel::diverged_speed_m_per_s
   wrong_span_sizes,  ///< fewer samples or commands than devices (model.devices()): nothing was read or written
+  wrist_refused_input,  ///< the wrist device's sample is not finite (its point or rotation): the palm kept its last pose
 };
 
 

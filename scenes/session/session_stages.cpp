@@ -2,6 +2,7 @@
 #include "scenes/session/session_stages.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <glm/geometric.hpp>
 
@@ -140,13 +141,19 @@ double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm
   return glm::length(v) + glm::length(w) * reach;
 }
 
-void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state) {
+bool read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state) {
   // the wrist device first: a glove's fingertips are in the palm it gives
+  bool wrist_ok = true;
   if (model.wrist_device) {
     const std::size_t w = model.fingers.size();
     const DeviceMap& map = model.wrist_device->map;
-    const glm::dvec3 origin = clutched(map, map.offset_m + map.scale * (map.orientation * samples[w].position_m), samples[w], state.clutches[w]);
-    state.wrist_palm = palm_of_wrist_sample(*model.wrist_device, origin, samples[w].rotation_rad);
+    const haptics::DeviceSample& s = samples[w];
+    const auto finite3 = [](const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    wrist_ok = finite3(s.position_m) && finite3(s.rotation_rad);
+    if (wrist_ok) {
+      const glm::dvec3 origin = clutched(map, map.offset_m + map.scale * (map.orientation * s.position_m), s, state.clutches[w]);
+      state.wrist_palm = palm_of_wrist_sample(*model.wrist_device, origin, s.rotation_rad);
+    }
   }
   for (std::size_t i = 0; i < model.fingers.size(); ++i) {
     const DeviceMap& map = model.fingers[i].map;
@@ -155,6 +162,7 @@ void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSampl
     state.device_points_m[i] = clutched(map, mapped, samples[i], state.clutches[i]);
   }
   for (std::size_t b = 0; b < state.body_poses.size(); ++b) state.body_poses[b] = state.sim.pose(static_cast<sim::BodyId>(b));
+  return wrist_ok;
 }
 
 bool drive_objects(const SessionModel& model, SessionState& state) {

@@ -17,7 +17,9 @@ double fastest_point_speed(const sim::Body& body, const glm::dvec3& v, const glm
 /// Reads the device samples, the device maps and sim's poses; writes the world device points,
 /// the clutches, the wrist device's palm, and the body poses as this tick sees them (read once:
 /// contact touches them, publish records their shape frames).
-void read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state);
+/// False when the wrist device's sample is not finite: the palm then keeps its last pose (a
+/// glove's tips stay finite) and the tick refuses it (SessionStatus::wrist_refused_input).
+bool read_inputs(const SessionModel& model, std::span<const haptics::DeviceSample> samples, SessionState& state);
 /// Reads the kinematic paths and the force schedule at this tick's time; writes sim's kinematic
 /// targets and external wrenches. False if sim refused a kinematic pose.
 bool drive_objects(const SessionModel& model, SessionState& state);
@@ -65,7 +67,7 @@ SessionStatus run_stages(const SessionModel& model, SessionState& state, std::sp
   }
   at(0);
   // 1. input: device samples into the world (maps, clutches); the poses this tick sees
-  read_inputs(model, samples_in, state);
+  if (!read_inputs(model, samples_in, state)) fail(SessionStatus::wrist_refused_input);
   // kinematic objects along their paths, scheduled forces and torques on the others
   if (!drive_objects(model, state)) fail(SessionStatus::kinematic_refused_pose);
   at(1);

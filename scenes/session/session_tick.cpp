@@ -75,6 +75,16 @@ std::string explain_status(const SessionModel& model, const SessionState& state)
       return "tick() was given fewer samples or commands than the scene's " + std::to_string(model.devices()) +
              " devices (one of each per haptic finger, in the scene's finger order" +
              std::string(model.wrist_device ? ", then the wrist device's" : "") + "); nothing was sent";
+    case SessionStatus::wrist_refused_input: {
+      const DeviceDescription& d = *model.scene.hand->wrist_from->device;
+      std::string name = d.backend;
+      if (d.index >= 0) name += ':' + std::to_string(d.index);
+      std::string out = "the wrist device (" + name + ", " + d.where;
+      out += ") gave a sample that is not finite (its point or rotation is NaN or infinite) at tick ";
+      out += std::to_string(state.tick - 1);
+      out += "; zero force was sent. Check its connection, or the samples given to tick() (the wrist's row is the last)";
+      return out;
+    }
     case SessionStatus::kinematic_refused_pose:
       return "the path of kinematic object '" + model.scene.objects[state.refusal.body].name +
              "' gave a pose sim refused: " + sim::explain_move(model.sim, state.refusal.body, state.refusal.pose, state.refusal.move) +

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "haptics/session_log.hpp"
 #include "scenes/format/json_reader.hpp"
 #include "scenes/format/scene_loader.hpp"
+#include "scenes/session/check_variants.hpp"
 #include "scenes/session/run.hpp"
 #include "tests/scenes/session/offline_options.hpp"
 #include "tests/support/alloc_counter.hpp"
@@ -78,8 +80,10 @@ std::unique_ptr<SessionModel> compiled(const std::string& text) {
 
 // A compiled scene and its state, ticked by the test: one sample and one command per device.
 struct Ticked {
-  explicit Ticked(const std::string& text)
-      : model(compiled(text)), state(*model), recording(make_recording(*model)), samples(model->devices()), commands(model->devices()) {
+  explicit Ticked(const std::string& text) : Ticked(parse_scene(text, "wrist.json", "")) {}
+  explicit Ticked(const SceneDescription& scene)
+      : model(compile_session(scene, test::offline().compile)), state(*model), recording(make_recording(*model)), samples(model->devices()),
+        commands(model->devices()) {
     size_snapshots(*model, snapshots);
   }
   SessionStatus tick() { return scenes::tick(*model, state, samples, commands, recording, snapshots); }
@@ -197,6 +201,56 @@ TEST(DeviceWrist, AGlovesTipsAreMappedByTheTicksPalm) {
   EXPECT_LT(worst, 1e-12);
   EXPECT_LT(worst_force, 1e-12);
   EXPECT_GT(largest_force, 1.0);  // the tip pressed the table: a force to turn
+}
+
+// check's scene turned about gravity (check_variants.hpp) turns the wrist device's map and the
+// start, so the palm turns; a glove's fingers ride on the palm and keep their bare map. Turning
+// their map too made every turned variant of a glove-and-wrist scene a compile error ("remove
+// offset_m and orientation") the user never wrote. The turned run's tips are the first's, turned.
+TEST(DeviceWrist, ASceneTurnedAboutGravityTurnsTheGlovesTipsWithThePalm) {
+  const std::string glove = R"({"finger": "index", "device": {"backend": "glove", "options": {"port": "/dev/ttyUSB7"},
+      "map": {"scale": 1.25}}})";
+  const SceneDescription scene = parse_scene(wrist_scene(scripted_wrist(), glove), "wrist.json", "");
+  const double angle = 0.5;
+  const SceneDescription turned = turned_about_gravity(scene, angle);
+  const glm::dquat q = glm::angleAxis(angle, glm::dvec3(0, 0, 1));  // zero gravity: about +z
+  Ticked a(scene);
+  Ticked b(turned);
+  double worst = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    for (Ticked* t : {&a, &b}) {
+      t->samples[0].position_m = {0.01, 0.09, -0.02};
+      t->samples[1].position_m = {0.0, 2e-4 * k, 0.0};
+      ASSERT_EQ(t->tick(), SessionStatus::ok) << explain_status(*t->model, t->state);
+    }
+    worst = std::max(worst, glm::length(b.state.device_points_m[0] - q * a.state.device_points_m[0]));
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+// A wrist sample that is not finite (a Python tick()'s row, a damaged log) is refused as the wrist
+// device's, naming it, with zero force to every device; the palm keeps its last pose, so a glove's
+// tips stay finite. Before, the NaN went into the hand's state and the message blamed the state.
+TEST(DeviceWrist, ANonFiniteWristSampleIsRefusedNamingTheWristDevice) {
+  const std::string glove = R"({"finger": "index", "device": {"backend": "glove", "options": {"port": "/dev/ttyUSB7"},
+      "map": {"scale": 1.25}}})";
+  for (int bad = 0; bad < 2; ++bad) {
+    Ticked t(wrist_scene(scripted_wrist(), glove));
+    t.samples[0].position_m = {0.0, 0.09, -0.02};
+    for (int k = 0; k < 10; ++k) ASSERT_EQ(t.tick(), SessionStatus::ok) << explain_status(*t.model, t.state);
+    const avatar::Pose before = avatar::wrist_pose(*t.model->hand, t.state.hand);
+    if (bad == 0) t.samples[1].position_m.y = std::nan("");
+    else t.samples[1].rotation_rad.z = std::numeric_limits<double>::infinity();
+    t.commands[0].force_n = t.commands[1].force_n = glm::dvec3(1.0);
+    EXPECT_EQ(t.tick(), SessionStatus::wrist_refused_input);
+    const std::string why = explain_status(*t.model, t.state);
+    EXPECT_NE(why.find("the wrist device (scripted, wrist.json: /hand/wrist_from/device) gave a sample that is not finite"), std::string::npos) << why;
+    EXPECT_NE(why.find("at tick 10"), std::string::npos) << why;
+    for (const haptics::DeviceCommand& c : t.commands) EXPECT_EQ(c.force_n, glm::dvec3(0.0));
+    const avatar::Pose after = avatar::wrist_pose(*t.model->hand, t.state.hand);
+    EXPECT_EQ(after.position_m, before.position_m);
+    EXPECT_TRUE(std::isfinite(t.state.device_points_m[0].x) && std::isfinite(t.state.device_points_m[0].y));
+  }
 }
 
 // The wrist's clutch re-centres the workspace: while its button is held the palm stays where it
