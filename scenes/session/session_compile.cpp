@@ -3,6 +3,7 @@
 // once, before the first tick.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -182,12 +183,23 @@ avatar::HandMesh build_hand_mesh(const SceneDescription& scene, avatar::HandMode
   return mesh;
 }
 
-// the wrist in the palm frame and the synergy coordinates the scene starts from
-avatar::HandState start_posture(const HandDescription& h, const avatar::HandModel& hand) {
+// the wrist in the palm frame and the synergy coordinates the scene starts from; a start z whose
+// posture leaves a joint's range is refused: the first tick would clamp it and the hand jump
+avatar::HandState start_posture(const HandDescription& h, const avatar::HandModel& hand, const std::string& file) {
   avatar::HandState state = avatar::mean_state(hand, h.wrist.position_m);
   if (!h.start_z.empty()) {
     for (int k = 0; k < hand.synergy_count; ++k) state.z[k] = h.start_z[static_cast<std::size_t>(k)];
     state.q = avatar::synergy_posture(hand, state.z);
+    constexpr double kSlackRad = 1e-9;  // the rounding of q_m + S z, not a posture
+    for (int j = 0; j < avatar::kJointCount; ++j) {
+      const double q = state.q[j], lo = hand.limits.lower_rad[j], hi = hand.limits.upper_rad[j];
+      if (q >= lo - kSlackRad && q <= hi + kSlackRad) continue;
+      constexpr double kDeg = 180.0 / std::numbers::pi;
+      char where[200];
+      std::snprintf(where, sizeof where, "%.2f deg, outside its range %.2f to %.2f deg", q * kDeg, lo * kDeg, hi * kDeg);
+      throw SceneError(file + ": /hand/start/z puts joint " + std::string(avatar::joint_name(j)) + " at " + where +
+                       "; choose z inside the ranges (graspsim hand pose --z=... prints the posture and its clamped joints)");
+    }
   }
   return state;
 }
@@ -277,7 +289,7 @@ std::unique_ptr<SessionModel> compile_session(SceneDescription scene, const Comp
   if (scene.hand) {
     m->hand = build_hand(*scene.hand, options, scene.file);
     m->hand_mesh = build_hand_mesh(scene, *m->hand, options);
-    m->hand_start = start_posture(*scene.hand, *m->hand);
+    m->hand_start = start_posture(*scene.hand, *m->hand, scene.file);
     if (scene.hand->wrist_from) {
       // the palm follows the recording from its first frame; eq. 5 and the turn must not move it
       m->hand->gains.wrist_gain_m_per_n = 0.0;

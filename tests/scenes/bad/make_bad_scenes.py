@@ -138,6 +138,8 @@ CASES = [
      "/hand/segment_force_limit_n: expected a force from 0.01 to 1000 N, found 0"),
     ("hand_friction_negative.json", change(lambda s: s.__setitem__("hand", {"contact": "whole", "segment_friction": -0.1})),
      "/hand/segment_friction: expected a friction coefficient from 0 to 2, found -0.1"),
+    ("hand_start_z_out_of_range.json", change(lambda s: s.__setitem__("hand", {"synergies": 6, "start": {"z": [3, 0, 0, 0, 0, 0]}})),
+     "/hand/start/z puts joint thumb_tm_flex at"),
     ("expect_hash_upper_case.json", change(lambda s: s.__setitem__("expect_hash", "0123456789ABCDEF")),
      '/expect_hash: expected 16 lower-case hex digits, the state_hash of summary.json'),
     ("expect_hash_too_short.json", change(lambda s: s.__setitem__("expect_hash", "123abc")),
