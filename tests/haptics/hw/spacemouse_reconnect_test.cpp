@@ -38,9 +38,11 @@ struct Bus {
   HidTransportFactory factory() {
     return [this]() -> std::unique_ptr<HidTransport> {
       if (!plugged.load()) throw DeviceError("spacemouse:0: no such SpaceMouse (0 connected)");
-      ++opens;
       auto t = std::make_unique<NotedTransport>(pid.load(), &closed_on);
+      // the node first, then the count the test waits on: counted first, a test that saw the
+      // count could still load the old node, which the finder has freed (ASan: use after free)
       current.store(t.get());
+      ++opens;
       return t;
     };
   }
